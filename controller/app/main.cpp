@@ -50,9 +50,8 @@ class Controller {
 
  private:
   void poll_status_and_requests() {
-    msg::SafetyStatus s;
-    while (status_->take(s)) armed_now_ = s.state() == msg::SAFETY_STATE_ARMED;
-    msg::OperatorRequest r;
+    while (status_->take(status_msg_)) armed_now_ = status_msg_.state() == msg::SAFETY_STATE_ARMED;
+    msg::OperatorRequest& r = request_msg_;
     while (requests_->take(r)) {
       if (r.command() != msg::OPERATOR_SELECT_LAW || r.device_id() != cfg_.device.id) continue;
       if (motion_enabled()) {
@@ -84,7 +83,12 @@ class Controller {
     }
     was_enabled_ = enabled;
 
-    msg::ControllerState st;
+    msg::ControllerState& st = state_msg_;
+    // Fields only some laws fill start from their defaults every sample.
+    st.disturbance_estimate(0.0);
+    st.adaptive_estimates().clear();  // keeps its capacity: no allocation per sample
+    st.force_command_n(0.0);
+    st.reference_blending(false);
     LawOutput out = law_->step(sample_, enabled && !fault_, st);
     if (out.fault && !fault_) {
       fault_ = true;
@@ -98,7 +102,7 @@ class Controller {
     }
     const int64_t compute = monotonic_ns() - t0;
 
-    msg::ActuatorCommand c;
+    msg::ActuatorCommand& c = command_msg_;
     c.device_id(cfg_.device.id);
     c.sequence_number(++commands_sent_);
     c.sample_sequence_number(sample_.sequence_number());
@@ -128,6 +132,7 @@ class Controller {
   }
 
   void maybe_heartbeat() {
+    if (!heartbeat_.due()) return;  // the status text is built only when one is sent
     const std::string text = fault_ ? "law fault: " + fault_reason_
                                     : std::string("law ") + law_name(law_->id()) + ", compute p99 " +
                                           std::to_string(compute_.percentile(99) / 1000) + " us";
@@ -144,6 +149,12 @@ class Controller {
   std::unique_ptr<bus::Writer<msg::ControllerState>> states_;
   HeartbeatPublisher heartbeat_;
   msg::SensorSample sample_;
+  // Reused every sample: a default-constructed contract type registers its TypeObjects (lock,
+  // lookups, allocation), which has no place in the per-sample path.
+  msg::SafetyStatus status_msg_;
+  msg::OperatorRequest request_msg_;
+  msg::ControllerState state_msg_;
+  msg::ActuatorCommand command_msg_;
   bool armed_now_ = false, was_enabled_ = false, fault_ = false;
   std::string fault_reason_;
   uint64_t commands_sent_ = 0;

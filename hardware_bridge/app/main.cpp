@@ -138,10 +138,9 @@ class Bridge {
   // Feeds every pending command and status into the gate; true if one answers this sample.
   bool drain() {
     bool answered = false;
-    msg::SafetyStatus status;
-    while (status_reader_->take(status)) {
-      gate_.on_status({true, status.state(), monotonic_ns()});
-      verdict_seq_ = status.evaluated_sample_sequence_number()[cfg_.device.id == msg::DEVICE_RIGHT ? 1 : 0];
+    while (status_reader_->take(status_)) {
+      gate_.on_status({true, status_.state(), monotonic_ns()});
+      verdict_seq_ = status_.evaluated_sample_sequence_number()[cfg_.device.id == msg::DEVICE_RIGHT ? 1 : 0];
     }
     while (command_reader_->take(command_)) {
       CommandInput in;
@@ -162,6 +161,7 @@ class Bridge {
   }
 
   void maybe_heartbeat() {
+    if (!heartbeat_.due()) return;  // the status text is built only when one is sent
     heartbeat_.tick(true, std::string("backend ") + backend_->name() + ", gate " + gate_name(last_.gate), seq_,
                     loop_ ? &loop_->stats() : nullptr, &latency_, cfg_.lockstep ? 0 : cfg_.period_ns);
   }
@@ -175,7 +175,10 @@ class Bridge {
   std::unique_ptr<bus::Reader<msg::ActuatorCommand>> command_reader_;
   std::unique_ptr<bus::Reader<msg::SafetyStatus>> status_reader_;
   msg::SensorSample sample_;
+  // Reused every tick: a default-constructed contract type registers its TypeObjects (lock,
+  // lookups, allocation), which has no place in the 1 kHz loop.
   msg::ActuatorCommand command_;
+  msg::SafetyStatus status_;
   GateDecision last_{};
   uint64_t seq_ = 0;
   uint64_t verdict_seq_ = 0;  // newest sample the supervisor's status covers

@@ -231,7 +231,7 @@ int main(int argc, char** argv) {
     };
     auto check_children = [&] {
       for (std::size_t i = 0; i < children.size(); ++i) {
-        if (!children[i]->running() && children[i]->exit_code() != -2) {
+        if (!children[i]->running()) {
           problem(to_start[i].name + " exited with code " + std::to_string(children[i]->exit_code()) + " (log: " +
                   children[i]->log_path() + ")");
           return false;

@@ -14,6 +14,8 @@ HeartbeatPublisher::HeartbeatPublisher(bus::Participant& p, msg::ProcessRole rol
       host_(hostname()),
       period_ns_(period_ns) {}
 
+bool HeartbeatPublisher::due() const { return monotonic_ns() - last_ns_ >= period_ns_; }
+
 void HeartbeatPublisher::tick(bool healthy, const std::string& status_text, uint64_t cycles, const LoopStats* loop,
                               const LatencyHistogram* latency, int64_t loop_period_ns) {
   const int64_t now = monotonic_ns();

@@ -14,6 +14,8 @@ class HeartbeatPublisher {
  public:
   HeartbeatPublisher(bus::Participant& p, msg::ProcessRole role, std::string instance, int64_t period_ns = 100'000'000);
 
+  // True when a period has passed since the last one (lets callers skip building the text).
+  bool due() const;
   // Publishes if a period has passed. `loop` may be null (event-driven processes); `cycles`
   // counts the work items; `latency` holds the process-specific latency (may be null).
   void tick(bool healthy, const std::string& status_text, uint64_t cycles, const LoopStats* loop,

@@ -78,7 +78,10 @@ class Bridge {
     while (!(answered && (!need_verdict || verdict_seq_ >= seq_)) && !shutdown_requested()) {
       const int64_t left = wait_until - monotonic_ns();
       if (left <= 0) break;
-      command_reader_->wait(std::chrono::nanoseconds(std::min<int64_t>(left, 50'000'000)));
+      // Block on whichever answer is still missing: the verdict can lag the command.
+      auto& reader = answered ? static_cast<bus::ReaderBase&>(*status_reader_)
+                              : static_cast<bus::ReaderBase&>(*command_reader_);
+      reader.wait(std::chrono::nanoseconds(std::min<int64_t>(left, 50'000'000)));
       answered = drain() || answered;
     }
     if (answered) latency_.record(answer_time_ - published);

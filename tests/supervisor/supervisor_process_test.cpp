@@ -719,10 +719,9 @@ TEST_F(SupervisorSystem, StatusEverySampleAndAtLeast100HzWithout) {
 TEST_F(SupervisorSystem, LockstepZeroesOutputOnTheSampleAfterTheViolation) {
   start_bridge({"--lockstep"});
   start_supervisor();
-  // The controller answers 3 ms after each sample, so the verdict usually arrives first: the
-  // bridge's lockstep wait wakes on commands only (see docs/safety.md, open items), and a
-  // verdict arriving after the command costs the tick its 5 ms command watchdog.
-  start_controller("push-ankle", {"--answer-delay-ms", "3"});
+  // The controller answers at once, so the command usually arrives before the verdict: the
+  // bridge must then wait on the safety-status reader (a wait on commands only stalls 50 ms).
+  start_controller("push-ankle");
   ASSERT_NO_FATAL_FAILURE(arm());
   controller_->signal(SIGUSR1);
   ASSERT_TRUE(wait_state(msg::SAFETY_STATE_TRIPPED, 20s)) << describe(status());

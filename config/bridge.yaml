@@ -7,6 +7,7 @@ mode:
   timing: realtime           # realtime (periodic loop) | lockstep (advance when the answer arrives)
   lockstep_timeout_ms: 1000  # lockstep: advance with zero output after this long without an answer
   lockstep_wait_supervisor: true  # lockstep: also wait for the supervisor's verdict on each sample
+  lockstep_resend_ms: 20     # lockstep: publish the same sample again after this long unanswered (best-effort topics; the controller answers a repeat without stepping its law)
   command_wait_ms: 0.5       # realtime: how long after publishing to wait for the answer
 
 realtime:                    # applied where permitted, else a warning and normal scheduling

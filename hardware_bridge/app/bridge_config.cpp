@@ -186,6 +186,7 @@ BridgeConfig load_bridge_config(const std::string& file, const SystemConfig& sys
   c.lockstep = mode.required_choice("timing", {"realtime", "lockstep"}) == "lockstep";
   c.lockstep_timeout_ns = ms_to_ns(mode.optional<double>("lockstep_timeout_ms", 1000.0, Range<double>{1.0, 60000.0}));
   c.lockstep_wait_supervisor = mode.optional<bool>("lockstep_wait_supervisor", true);
+  c.lockstep_resend_ns = ms_to_ns(mode.optional<double>("lockstep_resend_ms", 20.0, Range<double>{1.0, 60000.0}));
   c.command_wait_ns = ms_to_ns(mode.optional<double>("command_wait_ms", 0.5, Range<double>{0.0, 1000.0 / rate}));
   if (auto rt = root.optional_child("realtime")) read_realtime(*rt, c.realtime);
   read_gate(root.child("safety"), c.gate);

@@ -23,6 +23,7 @@ struct BridgeConfig {
   bool lockstep = false;
   int64_t lockstep_timeout_ns = 1'000'000'000;
   bool lockstep_wait_supervisor = true;  // lockstep: also wait for the verdict on each sample
+  int64_t lockstep_resend_ns = 20'000'000;  // lockstep: publish the sample again after this long unanswered
   int64_t command_wait_ns = 500'000;  // realtime: wait this long after publishing for the answer
   RealtimeSettings realtime{};
   GateParams gate{};

@@ -75,16 +75,28 @@ class Bridge {
     const int64_t wait_until = published + (cfg_.lockstep ? cfg_.lockstep_timeout_ns : cfg_.command_wait_ns);
     const bool need_verdict = cfg_.lockstep && cfg_.lockstep_wait_supervisor && !cfg_.gate.assume_armed_for_tests;
     bool answered = drain();
+    int64_t resend_at = published + cfg_.lockstep_resend_ns;
     while (!(answered && (!need_verdict || verdict_seq_ >= seq_)) && !shutdown_requested()) {
-      const int64_t left = wait_until - monotonic_ns();
+      const int64_t now = monotonic_ns();
+      const int64_t left = wait_until - now;
       if (left <= 0) break;
+      if (cfg_.lockstep && now >= resend_at) {
+        // The sample or its answer was lost (best effort; or a peer only half discovered):
+        // the same sample again, which the controller answers without stepping its law twice.
+        sample_.publish_time_ns(realtime_ns());
+        sample_writer_->write(sample_);
+        ++lockstep_resends_;
+        resend_at = now + cfg_.lockstep_resend_ns;
+      }
       // Block on whichever answer is still missing: the verdict can lag the command.
       auto& reader = answered ? static_cast<bus::ReaderBase&>(*status_reader_)
                               : static_cast<bus::ReaderBase&>(*command_reader_);
-      reader.wait(std::chrono::nanoseconds(std::min<int64_t>(left, 50'000'000)));
+      const int64_t slice = cfg_.lockstep ? std::max<int64_t>(0, resend_at - now) : left;
+      reader.wait(std::chrono::nanoseconds(std::min<int64_t>({left, slice, 50'000'000})));
       answered = drain() || answered;
     }
     if (answered) latency_.record(answer_time_ - published);
+    if (cfg_.lockstep && !(answered && (!need_verdict || verdict_seq_ >= seq_))) ++lockstep_timeouts_;
     const GateDecision d = gate_.decide(monotonic_ns(), seq_, sample_.hw_estop_active());
     backend_->write(ActuatorFrame{d.current_a, d.gate == msg::GATE_OPEN});
     if (d.gate != last_.gate) {
@@ -107,8 +119,25 @@ class Bridge {
     loop_ = nullptr;
   }
 
+  // Lockstep starts once the controller (and, when its verdicts are awaited, the supervisor)
+  // is matched: a sample published before discovery would go unanswered and the run would
+  // begin with a timed-out, zero-output tick instead of the first command.
   void run_lockstep() {
+    const bool need_supervisor = cfg_.lockstep_wait_supervisor && !cfg_.gate.assume_armed_for_tests;
+    spdlog::info("lockstep: waiting for the controller{} before the first tick",
+                 need_supervisor ? " and the supervisor" : "");
+    auto peers = [&] {
+      return sample_writer_->status().matched > 0 && command_reader_->status().matched > 0 &&
+             (!need_supervisor || status_reader_->status().matched > 0);
+    };
+    while (!shutdown_requested() && !peers()) ::usleep(10'000);
+    set_limits(duration_s_, max_ticks_);  // --duration counts from the first tick
     while (!shutdown_requested() && tick() && !duration_over()) {
+    }
+    if (lockstep_resends_ > 0) spdlog::info("lockstep: {} samples published again while unanswered", lockstep_resends_);
+    if (lockstep_timeouts_ > 0) {
+      spdlog::warn("lockstep: {} ticks advanced after the {} ms timeout without their answer", lockstep_timeouts_,
+                   cfg_.lockstep_timeout_ns / 1'000'000);
     }
   }
 
@@ -127,6 +156,7 @@ class Bridge {
   }
 
   void set_limits(double duration_s, uint64_t max_ticks) {
+    duration_s_ = duration_s;
     duration_ns_ = duration_s > 0 ? static_cast<int64_t>(duration_s * 1e9) : 0;
     max_ticks_ = max_ticks;
     start_ns_ = monotonic_ns();
@@ -189,6 +219,9 @@ class Bridge {
   int64_t answer_time_ = 0;
   LatencyHistogram latency_;
   PeriodicLoop* loop_ = nullptr;
+  uint64_t lockstep_timeouts_ = 0;
+  uint64_t lockstep_resends_ = 0;
+  double duration_s_ = 0;
   int64_t duration_ns_ = 0;
   uint64_t max_ticks_ = 0;
   int64_t start_ns_ = 0;

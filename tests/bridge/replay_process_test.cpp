@@ -72,7 +72,13 @@ class ReplayProcess : public ::testing::Test {
         while (samples_->take(s)) {
           last_rx_ns_ = monotonic_ns();
           if (got.empty()) first_rx_ns_ = last_rx_ns_;
-          got.push_back(s);
+          // A lockstep bridge publishes an unanswered sample again (lockstep_resend_ms): the
+          // repeat is the same sample, answered again but counted once.
+          if (!got.empty() && got.back().sequence_number() == s.sequence_number()) {
+            EXPECT_EQ(got.back().hw_time_ns(), s.hw_time_ns()) << "a repeat must be the same sample";
+          } else {
+            got.push_back(s);
+          }
           msg::ActuatorCommand c;
           c.device_id(msg::DEVICE_LEFT);
           c.sequence_number(s.sequence_number());

@@ -2,6 +2,8 @@
 //   talus-sim --table 6.1 [--json]     Table 6.1 cases -> Table 7.1 norms beside the thesis
 //   talus-sim --table 7.2 [--json]     step responses (Table 7.2)
 //   talus-sim [--config run.yaml] [flags] [--out trace.csv] [--json]   one run
+//   talus-sim --rig [--config-dir config/] [--ticks N | --duration S] [--mcap trial.mcap]
+//                                       the rig's bridge backend + controller law, offline
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
@@ -12,6 +14,7 @@
 
 #include "talus/simrun/config_yaml.hpp"
 #include "talus/simrun/tables.hpp"
+#include "rig.hpp"
 
 using namespace talus::simrun;
 using nlohmann::json;
@@ -181,7 +184,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"6.1", "7.1", "7.2"}));
   app.add_option("--config", config_path, "YAML file with a single-run configuration (see config/sim/)")
       ->check(CLI::ExistingFile);
-  app.add_option("--law", law, "pid | adaptive")->check(CLI::IsMember({"pid", "adaptive"}));
+  app.add_option("--law", law, "pid | adaptive (--rig: also switched-cable)")
+      ->check(CLI::IsMember({"pid", "adaptive", "switched-cable"}));
   app.add_option("--plant", plant, "thesis | realistic | euler")->check(CLI::IsMember({"thesis", "realistic", "euler"}));
   app.add_option("--layer", layers, "Fidelity layer override NAME=0|1 (motor, screw, friction, end_stops, noise, "
                                     "quantization, estimate_velocities); repeatable");
@@ -225,6 +229,20 @@ int main(int argc, char** argv) {
                  "talus-controller's controller.yaml: law, control period, model, actuator, adaptive and pid gains "
                  "(applied after --config, before the other flags)")
       ->check(CLI::ExistingFile);
+  RigOptions rig;
+  bool rig_mode = false;
+  app.add_flag("--rig", rig_mode,
+               "Run the rig's own software offline: the bridge backend from bridge.yaml and the controller law from "
+               "controller.yaml (--controller-config), ticked together without DDS; --duration is simulated seconds");
+  app.add_option("--config-dir", rig.config_dir, "--rig: folder with talus.yaml, bridge.yaml, controller.yaml")
+      ->check(CLI::ExistingDirectory);
+  app.add_option("--bridge-config", rig.bridge_config, "--rig: bridge.yaml (default: <config-dir>/bridge.yaml)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--device", rig.device, "--rig: device name from talus.yaml (default: the files')");
+  app.add_option("--backend", rig.backend, "--rig: sim-sea | sim-cable | replay (default: bridge.yaml's)")
+      ->check(CLI::IsMember({"sim-sea", "sim-cable", "replay"}));
+  app.add_option("--ticks", rig.ticks, "--rig: run length in bridge ticks (default: from --duration, 10 s)");
+  app.add_option("--mcap", rig.mcap_path, "--rig: write the trial as MCAP (the format talus-record writes)");
   std::vector<double> adaptive_poles, pid_outer, pid_inner;
   double ke2 = -1, ke3 = -1, gamma = -1, rho2 = -1, rho3 = -1, lyap_q = -1, x_zeta = -1, x_wn = -1;
   double pid_zeta = -1, pid_wn = -1, theta_prior_T = -1;
@@ -259,6 +277,15 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   try {
+    if (rig_mode) {
+      rig.controller_config = controller_config;
+      rig.law = law;
+      if (app.count("--duration")) rig.duration_s = duration;
+      if (!out.empty()) rig.csv_path = out;
+      rig.progress = !quiet;
+      rig.as_json = as_json;
+      return run_rig(rig);
+    }
     RunConfig cfg;
     if (!config_path.empty()) apply_yaml_file(config_path, cfg);
     if (!controller_config.empty()) apply_controller_yaml_file(controller_config, cfg);

@@ -1,0 +1,311 @@
+#include "rig.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "bridge_config.hpp"
+#include "controller_config.hpp"
+#include "device_law.hpp"
+#include "talus/topics.hpp"
+
+#ifdef TALUS_SIM_HAVE_MCAP
+#include "talus/mcap/contracts.hpp"
+#include "talus/mcap/sink.hpp"
+#include "talus/mcap/writer.hpp"
+#endif
+
+namespace talus::simrun {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// The trial as talus-record writes it (same topics, omgidl schemas, CDR as on the wire),
+// with simulated time as log and publish time. Written next to the target and renamed into
+// place when complete: an interrupted run leaves no half file under the requested name.
+class RigRecording {
+ public:
+  RigRecording(const std::string& path, const std::vector<std::pair<std::string, std::string>>& config_files,
+               const std::map<std::string, std::string>& trial)
+      : path_(path), part_(path + ".part") {
+#ifdef TALUS_SIM_HAVE_MCAP
+    if (path.empty()) return;
+    if (fs::exists(path)) throw std::runtime_error(path + ": exists; talus-sim does not overwrite recordings");
+    mcap::WriterOptions wo;
+    wo.library = "talus-sim";
+    writer_ = std::make_unique<mcap::McapWriter>(std::make_unique<mcap::FileSink>(part_, true), wo);
+    mcap::Metadata t;
+    t.name = "trial";
+    for (const auto& [k, v] : trial) t.metadata[k] = v;
+    t.metadata["log_time"] = "simulated time, ns since the start of the run";
+    t.metadata["publish_time"] = "simulated time, ns since the start of the run";
+    writer_->write_metadata(t);
+    mcap::Metadata v;
+    v.name = "version";
+    v.metadata["release"] = mcap::contracts::software_version();
+    v.metadata["commit"] = mcap::contracts::software_commit();
+    v.metadata["writer"] = "talus-sim --rig";
+    writer_->write_metadata(v);
+    mcap::Metadata c;
+    c.name = "config";
+    for (const auto& [key, file] : config_files) c.metadata[key] = read_text(file);
+    writer_->write_metadata(c);
+#else
+    if (!path.empty()) throw std::runtime_error("--mcap: this build has no recorder (talus_mcap)");
+    (void)config_files;
+    (void)trial;
+#endif
+  }
+
+  template <typename T>
+  int channel(const Topic<T>& topic) {
+#ifdef TALUS_SIM_HAVE_MCAP
+    if (!writer_) return -1;
+    const std::string type = mcap::contracts::type_name<T>();
+    const auto* schema = mcap::contracts::find(type);
+    const uint16_t sid = writer_->add_schema(type, mcap::contracts::kSchemaEncoding, schema ? schema->idl : "");
+    mcap::KeyValues md;
+    md["talus_qos_class"] = qos_class_name(topic.qos);
+    md["topic_type"] = type;
+    return writer_->add_channel(sid, topic.name, mcap::contracts::kMessageEncoding, md);
+#else
+    (void)topic;
+    return -1;
+#endif
+  }
+
+  template <typename T>
+  void write(int channel, uint32_t seq, uint64_t time_ns, const T& m) {
+#ifdef TALUS_SIM_HAVE_MCAP
+    if (channel < 0) return;
+    const auto bytes = mcap::contracts::serialize(m);
+    writer_->write(static_cast<uint16_t>(channel), seq, time_ns, time_ns, bytes.data(), bytes.size());
+#else
+    (void)channel, (void)seq, (void)time_ns, (void)m;
+#endif
+  }
+
+  void close() {
+#ifdef TALUS_SIM_HAVE_MCAP
+    if (!writer_) return;
+    writer_->close();
+    if (const auto e = writer_->error()) throw std::runtime_error(*e);
+    fs::rename(part_, path_);
+    writer_.reset();
+#endif
+  }
+
+  ~RigRecording() {
+#ifdef TALUS_SIM_HAVE_MCAP
+    if (writer_) {
+      writer_.reset();
+      std::error_code ec;
+      fs::remove(part_, ec);
+    }
+#endif
+  }
+
+ private:
+  std::string path_, part_;
+#ifdef TALUS_SIM_HAVE_MCAP
+  std::unique_ptr<mcap::McapWriter> writer_;
+#endif
+};
+
+std::string file_or(const std::string& explicit_file, const std::string& dir, const char* name) {
+  return explicit_file.empty() ? (fs::path(dir) / name).string() : explicit_file;
+}
+
+}  // namespace
+
+int run_rig(const RigOptions& o) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  const std::string dir = o.config_dir.empty() ? default_config_dir() : o.config_dir;
+  const std::string system_file = (fs::path(dir) / "talus.yaml").string();
+  const std::string bridge_file = file_or(o.bridge_config, dir, "bridge.yaml");
+  const std::string controller_file = file_or(o.controller_config, dir, "controller.yaml");
+  const SystemConfig sys = load_system_config(system_file);
+  bridge::BridgeConfig bc = bridge::load_bridge_config(bridge_file, sys, o.device, o.backend);
+  if (bc.backend == "udp") throw std::runtime_error("--rig runs offline: backend udp needs a device, use sim-sea or sim-cable");
+  const controller::ControllerConfig cc =
+      controller::load_controller_config(controller_file, sys, o.device.empty() ? bc.device.name : o.device, o.law);
+  if (cc.device.id != bc.device.id) {
+    throw std::runtime_error("bridge config drives device " + bc.device.name + ", controller config " + cc.device.name);
+  }
+
+  auto backend = bridge::make_backend(bc);
+  // No supervisor offline: the gate stands in for an ARMED one and keeps every other check.
+  bridge::GateParams gp = bc.gate;
+  gp.assume_armed_for_tests = true;
+  bridge::OutputGate gate(bc.device.id, gp);
+  auto law = controller::make_device_law(cc, cc.law);
+  law->reset();  // as talus-controller does when motion is first enabled
+
+  const uint64_t n_ticks =
+      o.ticks > 0 ? o.ticks : static_cast<uint64_t>(std::llround(o.duration_s * 1e9 / static_cast<double>(bc.period_ns)));
+  const int64_t period = bc.period_ns;
+
+  RigRecording rec(o.mcap_path,
+                   {{"talus.yaml", system_file}, {"bridge.yaml", bridge_file}, {"controller.yaml", controller_file}},
+                   {{"trial", fs::path(o.mcap_path).stem().string()},
+                    {"source", "talus-sim --rig (offline, no DDS)"},
+                    {"device", bc.device.name},
+                    {"backend", bc.backend},
+                    {"law", controller::law_name(cc.law)},
+                    {"ticks", std::to_string(n_ticks)}});
+  const int ch_sample = rec.channel(topics::sensor_sample(bc.device.id));
+  const int ch_command = rec.channel(topics::actuator_command(bc.device.id));
+  const int ch_state = rec.channel(topics::controller_state(bc.device.id));
+
+  FILE* csv = nullptr;
+  if (!o.csv_path.empty()) {
+    csv = std::fopen(o.csv_path.c_str(), "w");
+    if (!csv) throw std::runtime_error("cannot open " + o.csv_path + " for writing");
+    std::fputs("seq,t_s,truth_heel_m,truth_transmission_m,heel_m,reference,error,current_cmd_a,applied_current_a,gate\n",
+               csv);
+  }
+
+  msg::SensorSample s;
+  msg::ActuatorCommand c;
+  msg::ControllerState st;
+  bridge::GateDecision last{};
+  bool fault = false;
+  std::string fault_reason, end_reason;
+  double sum_e2 = 0.0, max_abs_e = 0.0, max_current = 0.0;
+  uint64_t done = 0, open_ticks = 0;
+  const uint64_t progress_every = std::max<uint64_t>(1, n_ticks / 10);
+
+  for (uint64_t k = 1; k <= n_ticks; ++k) {
+    // Bridge: read the device, report the previous interval's output (talus-bridge tick()).
+    if (!backend->read(s)) {
+      end_reason = "backend " + backend->name() + " stopped: " + backend->error();
+      break;
+    }
+    const int64_t now = static_cast<int64_t>(k) * period;  // the gate's clock: simulated
+    s.device_id(bc.device.id);
+    s.sequence_number(k);
+    s.applied_current_a(last.current_a);
+    s.applied_command_sequence_number(last.command_sequence_number);
+    s.output_gate(last.gate);
+    s.applied_current_clamped(last.clamped);
+    msg::BridgeCounters counters = gate.counters();
+    backend->add_counters(counters);
+    s.counters(counters);
+    s.publish_time_ns(s.hw_time_ns());
+
+    // Controller: the law answers the sample (talus-controller on_sample()).
+    st.disturbance_estimate(0.0);
+    st.adaptive_estimates().clear();
+    st.force_command_n(0.0);
+    st.reference_blending(false);
+    controller::LawOutput out = law->step(s, !fault, st);
+    if (out.fault && !fault) {
+      fault = true;
+      fault_reason = out.fault_reason;
+    }
+    if (fault) out = controller::LawOutput{};
+    c.device_id(cc.device.id);
+    c.sequence_number(k);
+    c.sample_sequence_number(k);
+    c.sample_hw_time_ns(s.hw_time_ns());
+    c.law(law->id());
+    c.mode(fault ? msg::MODE_FAULT : msg::MODE_TRACKING);
+    c.motor_current_a(out.current_a);
+    c.force_n(out.force_n);
+    c.torque_nm(out.torque_nm);
+    c.saturated(out.saturated);
+    c.publish_time_ns(s.hw_time_ns());
+    st.device_id(cc.device.id);
+    st.sequence_number(k);
+    st.sample_sequence_number(k);
+    st.publish_time_ns(s.hw_time_ns());
+    st.law(law->id());
+    st.mode(c.mode());
+    st.current_command_a(out.current_a);
+    st.current_saturated(out.saturated);
+    st.fault_reason(fault ? fault_reason.substr(0, 95) : "");
+
+    // Bridge: the answer through the OutputGate to the actuator.
+    bridge::CommandInput in;
+    in.present = true;
+    in.device_id = c.device_id();
+    in.sequence_number = c.sequence_number();
+    in.answers_sample = k;
+    in.current_a = c.motor_current_a();
+    in.mode = c.mode();
+    in.received_ns = now;
+    gate.on_command(in);
+    last = gate.decide(now, k, s.hw_estop_active());
+    backend->write(bridge::ActuatorFrame{last.current_a, last.gate == msg::GATE_OPEN});
+
+    const auto t_ns = static_cast<uint64_t>(std::max<int64_t>(0, s.hw_time_ns()));
+    rec.write(ch_sample, static_cast<uint32_t>(k), t_ns, s);
+    rec.write(ch_command, static_cast<uint32_t>(k), t_ns, c);
+    rec.write(ch_state, static_cast<uint32_t>(k), t_ns, st);
+    if (csv) {
+      std::fprintf(csv, "%llu,%.6f,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d\n", static_cast<unsigned long long>(k),
+                   static_cast<double>(s.hw_time_ns()) * 1e-9, s.truth().heel_position_m(),
+                   s.truth().transmission_position_m(), s.heel_position_m(), st.reference(), st.error(),
+                   c.motor_current_a(), last.current_a, static_cast<int>(last.gate));
+    }
+    sum_e2 += st.error() * st.error();
+    max_abs_e = std::max(max_abs_e, std::abs(st.error()));
+    max_current = std::max(max_current, std::abs(last.current_a));
+    open_ticks += last.gate == msg::GATE_OPEN;
+    done = k;
+    if (o.progress && k % progress_every == 0) {
+      std::fprintf(stderr, "[rig] %3d%%  tick %llu\n", static_cast<int>(100 * k / n_ticks),
+                   static_cast<unsigned long long>(k));
+    }
+  }
+  backend->safe_stop();
+  if (csv) std::fclose(csv);
+  rec.close();
+
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  const double rms = done > 0 ? std::sqrt(sum_e2 / static_cast<double>(done)) : 0.0;
+  const bool ok = !fault && end_reason.empty();
+  if (o.as_json) {
+    nlohmann::json j{{"ok", ok},
+                     {"ticks", done},
+                     {"simulated_s", static_cast<double>(done) * static_cast<double>(period) * 1e-9},
+                     {"wall_s", wall},
+                     {"device", bc.device.name},
+                     {"backend", bc.backend},
+                     {"law", controller::law_name(cc.law)},
+                     {"error_rms", rms},
+                     {"error_max", max_abs_e},
+                     {"max_applied_current_a", max_current},
+                     {"gate_open_ticks", open_ticks}};
+    if (fault) j["fault"] = fault_reason;
+    if (!end_reason.empty()) j["ended"] = end_reason;
+    if (!o.mcap_path.empty()) j["mcap"] = o.mcap_path;
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::printf("rig %s: backend %s, law %s, %llu ticks (%.3f s simulated) in %.2f s wall: %s\n", bc.device.name.c_str(),
+                bc.backend.c_str(), controller::law_name(cc.law), static_cast<unsigned long long>(done),
+                static_cast<double>(done) * static_cast<double>(period) * 1e-9, wall,
+                ok ? "ok" : (fault ? ("law fault: " + fault_reason).c_str() : end_reason.c_str()));
+    std::printf("  tracking error RMS %.4g, max %.4g (%s); max applied current %.2f A; gate open %llu of %llu ticks\n",
+                rms, max_abs_e, cc.device.kind == msg::DEVICE_KIND_CABLE ? "rad or N" : "m", max_current,
+                static_cast<unsigned long long>(open_ticks), static_cast<unsigned long long>(done));
+    if (!o.mcap_path.empty()) std::printf("  recording: %s\n", o.mcap_path.c_str());
+  }
+  return ok ? 0 : 2;
+}
+
+}  // namespace talus::simrun

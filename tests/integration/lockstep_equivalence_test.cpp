@@ -1,0 +1,156 @@
+// A distributed run in lockstep (talus-bridge and talus-controller as separate processes over
+// real DDS) integrates the same heel trajectory as talus-sim --rig, the same software ticked in
+// one process without DDS, for the same configuration: to 1e-9 m at every observed sample.
+// What this pins: every sample is answered by the command computed from that very sample,
+// nothing is lost or reordered between the processes, CDR round-trips doubles exactly, and
+// the bridge's gate and hold add nothing the offline run does not have.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <thread>
+
+#include "child_process.hpp"
+#include "talus/bus.hpp"
+#include "talus/mcap/contracts.hpp"
+#include "talus/mcap/reader.hpp"
+
+using namespace std::chrono_literals;
+using namespace talus;
+using namespace talus::testing;
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr uint64_t kTicks = 4000;  // four 1 s strides at 1 kHz
+
+struct Observed {
+  double heel_truth_m = 0.0;
+  double applied_current_a = 0.0;
+  msg::OutputGate gate = msg::GATE_NO_COMMAND;
+};
+
+std::string read_file(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+void edit(const fs::path& p, const std::string& from, const std::string& to) {
+  std::string text = read_file(p);
+  const auto pos = text.find(from);
+  ASSERT_NE(pos, std::string::npos) << p << ": '" << from << "' not found";
+  text.replace(pos, from.size(), to);
+  std::ofstream(p) << text;
+}
+
+class LockstepEquivalence : public ::testing::TestWithParam<std::string> {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("talus-lockstep-" + std::to_string(::getpid()) + "-" + GetParam());
+    fs::remove_all(dir_);
+    fs::copy(fs::path(TALUS_SOURCE_DIR) / "config", dir_, fs::copy_options::recursive);
+    // The shipped configuration (realistic plant, the demo's disturbance, FSR reference), with
+    // no supervisor: the bridge's test-only armed stand-in and a controller that does not wait
+    // for ARMED. Everything else as shipped.
+    ASSERT_NO_FATAL_FAILURE(edit(dir_ / "bridge.yaml", "timing: realtime", "timing: lockstep"));
+    ASSERT_NO_FATAL_FAILURE(edit(dir_ / "bridge.yaml", "assume_armed_for_tests: false", "assume_armed_for_tests: true"));
+    ASSERT_NO_FATAL_FAILURE(edit(dir_ / "controller.yaml", "follow_supervisor: true", "follow_supervisor: false"));
+    domain_ = unique_domain_id();
+    env_ = test_env(domain_);
+    for (const auto& [k, v] : env_) setenv(k.c_str(), v.c_str(), 1);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::map<uint64_t, Observed> offline() {
+    const std::string mcap = (dir_ / "offline.mcap").string();
+    ChildProcess sim({bin("talus-sim"), "--rig", "--config-dir", dir_.string(), "--law", GetParam(), "--ticks",
+                      std::to_string(kTicks), "--mcap", mcap, "--quiet"},
+                     env_);
+    const int rc = sim.wait(120'000ms);
+    EXPECT_EQ(rc, 0) << sim.output();
+    std::map<uint64_t, Observed> out;
+    if (rc != 0) return out;
+    mcap::McapReader reader(mcap);
+    auto cursor = reader.messages({topics::sensor_sample(msg::DEVICE_LEFT).name});
+    mcap::MessageView m;
+    msg::SensorSample s;
+    while (cursor.next(m)) {
+      mcap::contracts::decode(m, s);
+      out[s.sequence_number()] = {s.truth().heel_position_m(), s.applied_current_a(), s.output_gate()};
+    }
+    return out;
+  }
+
+  fs::path dir_;
+  int domain_ = 0;
+  std::map<std::string, std::string> env_;
+};
+
+TEST_P(LockstepEquivalence, DistributedRunMatchesTalusSimToOneNanometre) {
+  const auto expected = offline();
+  ASSERT_EQ(expected.size(), kTicks);
+
+  // This test listens with the recorder's reader profile (deep history): it sees the samples,
+  // it takes no part in the lockstep.
+  const SystemConfig sys = load_system_config((dir_ / "talus.yaml").string());
+  bus::Participant participant(sys, "lockstep-equivalence-test");
+  auto samples = participant.reader(topics::sensor_sample(msg::DEVICE_LEFT), bus::ReaderRole::Record);
+
+  // The bridge first: in lockstep it waits for the controller before its first tick, so once
+  // this test's reader is matched too, the controller starts the run.
+  ChildProcess bridge({bin("talus-bridge"), "--config-dir", dir_.string(), "--ticks", std::to_string(kTicks)}, env_);
+  const auto match_deadline = std::chrono::steady_clock::now() + 30s;
+  while (samples->status().matched == 0 && std::chrono::steady_clock::now() < match_deadline) std::this_thread::sleep_for(10ms);
+  ASSERT_GT(samples->status().matched, 0) << bridge.output();
+  std::this_thread::sleep_for(100ms);  // the bridge's side of the match
+  ChildProcess controller({bin("talus-controller"), "--config-dir", dir_.string(), "--law", GetParam()}, env_);
+
+  std::map<uint64_t, Observed> got;
+  msg::SensorSample s;
+  const auto deadline = std::chrono::steady_clock::now() + 120s;
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (samples->wait(50ms)) {
+      while (samples->take(s)) got[s.sequence_number()] = {s.truth().heel_position_m(), s.applied_current_a(), s.output_gate()};
+    }
+    if (!bridge.running()) break;
+  }
+  while (samples->take(s)) got[s.sequence_number()] = {s.truth().heel_position_m(), s.applied_current_a(), s.output_gate()};
+  ASSERT_EQ(bridge.wait(10'000ms), 0) << bridge.output();
+  EXPECT_EQ(controller.stop(), 0) << controller.output();
+  const std::string bridge_log = bridge.output();
+  EXPECT_EQ(bridge_log.find("ticks advanced after the"), std::string::npos)
+      << "a tick went ahead without its answer:\n" << bridge_log;
+
+  // Every sample this test saw (best-effort to the test; the lockstep itself loses nothing).
+  ASSERT_GE(got.size(), kTicks * 9 / 10) << "too few samples observed to compare";
+  ASSERT_GE(got.rbegin()->first, kTicks - kTicks / 100) << "the end of the run was not observed";
+  double max_diff = 0.0;
+  uint64_t compared = 0, open = 0;
+  for (const auto& [seq, o] : got) {
+    ASSERT_TRUE(expected.count(seq)) << "sample " << seq << " beyond the offline run";
+    const auto& e = expected.at(seq);
+    const double diff = std::abs(o.heel_truth_m - e.heel_truth_m);
+    max_diff = std::max(max_diff, diff);
+    ASSERT_LE(diff, 1e-9) << "heel trajectories part at sample " << seq << ": " << o.heel_truth_m << " vs "
+                          << e.heel_truth_m;
+    ASSERT_EQ(o.applied_current_a, e.applied_current_a) << "applied current at sample " << seq;
+    ASSERT_EQ(o.gate, e.gate) << "gate at sample " << seq;
+    open += o.gate == msg::GATE_OPEN;
+    ++compared;
+  }
+  EXPECT_GT(open, compared * 9 / 10) << "the law was not driving the plant";
+  std::printf("[ measured ] %s: %llu of %llu samples compared, max |heel difference| %.3g m, gate open in %llu\n",
+              GetParam().c_str(), static_cast<unsigned long long>(compared), static_cast<unsigned long long>(kTicks),
+              max_diff, static_cast<unsigned long long>(open));
+}
+
+INSTANTIATE_TEST_SUITE_P(Laws, LockstepEquivalence, ::testing::Values("adaptive", "pid"),
+                         [](const auto& info) { return info.param; });
+
+}  // namespace

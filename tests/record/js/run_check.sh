@@ -6,6 +6,7 @@
 #    processes, real DDS, a domain of its own)
 # 3. check_mcap.mjs reads the file with @mcap/core + @foxglove/omgidl-* and compares every
 #    field with talus-record-expected's JSON; also on lz4 and uncompressed copies
+# 4. check_sim_mcap.mjs: a talus-sim --rig recording, decoded and compared with its CSV
 set -euo pipefail
 BIN="$1"; WORK="$2"
 HERE="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
@@ -13,7 +14,7 @@ command -v node >/dev/null || { echo "node not found: install the Debian package
 command -v npm >/dev/null || { echo "npm not found: install the Debian package npm"; exit 1; }
 mkdir -p "$WORK"
 # Modules resolve next to the script, so the check runs from the work dir.
-cp "$HERE/package.json" "$HERE/package-lock.json" "$HERE/check_mcap.mjs" "$WORK/"
+cp "$HERE/package.json" "$HERE/package-lock.json" "$HERE/check_mcap.mjs" "$HERE/check_sim_mcap.mjs" "$WORK/"
 if ! cmp -s "$HERE/package-lock.json" "$WORK/node_modules/.talus-lock" 2>/dev/null; then
   (cd "$WORK" && npm ci --no-audit --no-fund --loglevel=error)
   cp "$HERE/package-lock.json" "$WORK/node_modules/.talus-lock"
@@ -41,3 +42,7 @@ for c in lz4 none; do
   "$BIN/talus-mcap" recover "$FILE" "live-$c.mcap" --compression "$c" > /dev/null
   node check_mcap.mjs --file "live-$c.mcap" --expected expected.json --subject S-js --min-per-topic 20
 done
+
+rm -f "$WORK/sim.mcap" "$WORK/sim.csv"
+"$BIN/talus-sim" --rig --ticks 1500 --mcap "$WORK/sim.mcap" --out "$WORK/sim.csv" --quiet
+node check_sim_mcap.mjs --file "$WORK/sim.mcap" --csv "$WORK/sim.csv" --ticks 1500

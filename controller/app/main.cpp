@@ -74,7 +74,8 @@ class Controller {
   bool motion_enabled() const { return armed_now_ || !cfg_.follow_supervisor; }
 
   void on_sample() {
-    if (commands_sent_ > 0 && sample_.sequence_number() == command_msg_.sample_sequence_number()) {
+    if (commands_sent_ > 0 && sample_.sequence_number() == command_msg_.sample_sequence_number() &&
+        sample_.hw_time_ns() == command_msg_.sample_hw_time_ns()) {
       // The same sample again (a lockstep bridge re-publishes one it got no answer to): the
       // same answer again; stepping the law twice on one sample would advance its state.
       command_msg_.publish_time_ns(realtime_ns());

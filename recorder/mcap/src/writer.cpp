@@ -202,7 +202,8 @@ void McapWriter::process(Item& it) {
   ci.message_index_length = offset_ + out.size() - (ci.chunk_start_offset + ci.chunk_length);
   write_bytes(out.data(), out.size());
   if (opts_.sync_each_chunk) sink_->sync();
-  chunk_indexes_.push_back(std::move(ci));
+  encode(chunk_index_records_, ci);
+  ++chunk_count_;
   std::lock_guard<std::mutex> l(mutex_);
   ++stats_.chunks;
   stats_.uncompressed_bytes += h.uncompressed_size;
@@ -270,14 +271,14 @@ void McapWriter::finish() {
     st.schema_count = static_cast<uint16_t>(schemas_.size());
     st.channel_count = static_cast<uint32_t>(channels_.size());
     st.metadata_count = metadata_count_;
-    st.chunk_count = static_cast<uint32_t>(chunk_indexes_.size());
+    st.chunk_count = chunk_count_;
     st.message_start_time = message_count_ ? first_time_ : 0;
     st.message_end_time = message_count_ ? last_time_ : 0;
     st.channel_message_counts = channel_counts_;
     encode(s, st);
   });
   group(Op::ChunkIndex, [&] {
-    for (const auto& x : chunk_indexes_) encode(s, x);
+    s.insert(s.end(), chunk_index_records_.begin(), chunk_index_records_.end());
   });
   group(Op::MetadataIndex, [&] {
     for (const auto& x : metadata_indexes_) encode(s, x);

@@ -116,7 +116,11 @@ class McapWriter {
   std::vector<uint8_t> scratch_;
   uint64_t offset_ = 0;
   uint32_t data_crc_ = 0;
-  std::vector<ChunkIndex> chunk_indexes_;
+  // The summary's Chunk Index records, encoded as each chunk closes (~180 B per chunk, about a
+  // quarter of the decoded struct with its offset map): the one part of a trial's memory that
+  // grows with its length, as the MCAP summary must list every chunk.
+  std::vector<uint8_t> chunk_index_records_;
+  uint32_t chunk_count_ = 0;
   std::vector<MetadataIndex> metadata_indexes_;
 
   // Shared.

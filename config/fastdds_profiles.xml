@@ -25,6 +25,13 @@
       <transport_descriptor>
         <transport_id>talus_shm</transport_id>
         <type>SHM</type>
+        <!-- Larger than the defaults (512 KiB, 512 messages, ~45 ms of every topic at 1 kHz)
+             so a briefly descheduled receiver does not lose samples. Measured with four 150 ms
+             SIGSTOPs of talus-record under talus-record-bench (docs/recording.md): with these
+             and data sharing off for the recorder's best-effort readers, the reliable topics
+             lose nothing (before: 3 400-4 600 samples on all 11 topics). -->
+        <segment_size>2097152</segment_size>
+        <port_queue_capacity>4096</port_queue_capacity>
       </transport_descriptor>
       <transport_descriptor>
         <transport_id>talus_udp</transport_id>
@@ -73,6 +80,9 @@
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
+        <!-- The recorder reads through the SHM transport's queue, not the writer's depth-1
+             data-sharing pool (see the SHM transport above). -->
+        <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
     </data_reader>
 
@@ -100,6 +110,9 @@
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
+        <!-- The recorder reads through the SHM transport's queue, not the writer's depth-1
+             data-sharing pool (see the SHM transport above). -->
+        <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
     </data_reader>
 

@@ -199,7 +199,8 @@ TEST_F(ReplayProcess, TrialRecordedByTalusRecordReplaysFieldForField) {
     std::this_thread::sleep_for(20ms);
   }
   std::this_thread::sleep_for(500ms);  // the recorder's readers match the bridge's writers
-  ChildProcess live({bin("talus-bridge"), "--config-dir", dir_, "--backend", "sim-sea", "--ticks", "800"}, env_);
+  // 2.5 s of live samples: on a loaded CI host discovery alone has taken longer than 0.8 s.
+  ChildProcess live({bin("talus-bridge"), "--config-dir", dir_, "--backend", "sim-sea", "--ticks", "2500"}, env_);
   ASSERT_EQ(live.wait(60'000ms), 0) << live.output();
   std::this_thread::sleep_for(300ms);
   ASSERT_EQ(recorder.stop(), 0) << recorder.output();
@@ -214,7 +215,7 @@ TEST_F(ReplayProcess, TrialRecordedByTalusRecordReplaysFieldForField) {
   ASSERT_EQ(bridge_->wait(10'000ms), 0) << bridge_->output();
   ASSERT_FALSE(got.empty()) << bridge_->output();
   const uint64_t first = got.front().sequence_number();
-  std::printf("[ bench    ] talus-record -> replay: %zu samples recorded of 800, %zu replayed samples seen\n",
+  std::printf("[ bench    ] talus-record -> replay: %zu samples recorded of 2500, %zu replayed samples seen\n",
               recorded.size(), got.size());
   EXPECT_EQ(got.size(), recorded.size() - (first - 1));
   for (std::size_t i = 0; i < got.size(); ++i) {

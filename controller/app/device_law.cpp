@@ -146,4 +146,54 @@ std::unique_ptr<DeviceLaw> make_device_law(const ControllerConfig& cfg, msg::Con
   return std::make_unique<SeaDeviceLaw>(cfg, law);
 }
 
+Answer answer_sample(DeviceLaw& law, const msg::SensorSample& s, bool enabled, bool& faulted,
+                     std::string& fault_reason, msg::ControllerState& st) {
+  st.disturbance_estimate(0.0);
+  st.adaptive_estimates().clear();  // keeps its capacity: no allocation per sample
+  st.force_command_n(0.0);
+  st.reference_blending(false);
+  Answer a;
+  a.out = law.step(s, enabled && !faulted, st);
+  if (a.out.fault && !faulted) {
+    faulted = true;
+    fault_reason = a.out.fault_reason;
+    a.newly_faulted = true;
+  }
+  a.mode = enabled && !faulted ? msg::MODE_TRACKING : msg::MODE_ZERO_OUTPUT;
+  if (faulted) {
+    a.mode = msg::MODE_FAULT;
+    a.out = LawOutput{};
+  }
+  return a;
+}
+
+void fill_answer(msg::DeviceId device, const msg::SensorSample& s, uint64_t seq, msg::ControlLaw law, const Answer& a,
+                 const std::string& fault_reason, int64_t publish_time_ns, msg::ActuatorCommand& c,
+                 msg::ControllerState& st) {
+  c.device_id(device);
+  c.sequence_number(seq);
+  c.sample_sequence_number(s.sequence_number());
+  c.sample_hw_time_ns(s.hw_time_ns());
+  c.law(law);
+  c.mode(a.mode);
+  c.motor_current_a(a.out.current_a);
+  c.force_n(a.out.force_n);
+  c.torque_nm(a.out.torque_nm);
+  c.saturated(a.out.saturated);
+  c.publish_time_ns(publish_time_ns);
+  st.device_id(device);
+  st.sequence_number(seq);
+  st.sample_sequence_number(s.sequence_number());
+  st.publish_time_ns(publish_time_ns);
+  st.law(law);
+  st.mode(a.mode);
+  st.current_command_a(a.out.current_a);
+  st.current_saturated(a.out.saturated);
+  if (a.mode == msg::MODE_FAULT) {
+    st.fault_reason(fault_reason.size() > 95 ? fault_reason.substr(0, 95) : fault_reason);
+  } else {
+    st.fault_reason("");
+  }
+}
+
 }  // namespace talus::controller

@@ -32,4 +32,22 @@ class DeviceLaw {
 
 std::unique_ptr<DeviceLaw> make_device_law(const ControllerConfig& cfg, msg::ControlLaw law);
 
+// The answer to one sample, shared by talus-controller and talus-sim --rig.
+struct Answer {
+  LawOutput out;                                  // zero unless enabled and not faulted
+  msg::ControlMode mode = msg::MODE_ZERO_OUTPUT;
+  bool newly_faulted = false;                     // the law faulted on this sample
+};
+
+// Steps `law` on `s` with the fault latch: once the law faults, the output is zero
+// (MODE_FAULT) until the caller clears `faulted` (on arming). Fields of `st` that only some
+// laws fill start from their defaults.
+Answer answer_sample(DeviceLaw& law, const msg::SensorSample& s, bool enabled, bool& faulted,
+                     std::string& fault_reason, msg::ControllerState& st);
+
+// The ActuatorCommand (number `seq`) and the rest of the ControllerState answering `s`.
+void fill_answer(msg::DeviceId device, const msg::SensorSample& s, uint64_t seq, msg::ControlLaw law, const Answer& a,
+                 const std::string& fault_reason, int64_t publish_time_ns, msg::ActuatorCommand& c,
+                 msg::ControllerState& st);
+
 }  // namespace talus::controller

@@ -92,50 +92,16 @@ class Controller {
     was_enabled_ = enabled;
 
     msg::ControllerState& st = state_msg_;
-    // Fields only some laws fill start from their defaults every sample.
-    st.disturbance_estimate(0.0);
-    st.adaptive_estimates().clear();  // keeps its capacity: no allocation per sample
-    st.force_command_n(0.0);
-    st.reference_blending(false);
-    LawOutput out = law_->step(sample_, enabled && !fault_, st);
-    if (out.fault && !fault_) {
-      fault_ = true;
-      fault_reason_ = out.fault_reason;
-      spdlog::error("law fault: {}; output forced to zero until the next arming", fault_reason_);
-    }
-    msg::ControlMode mode = enabled && !fault_ ? msg::MODE_TRACKING : msg::MODE_ZERO_OUTPUT;
-    if (fault_) {
-      mode = msg::MODE_FAULT;
-      out = LawOutput{};
-    }
+    const Answer a = answer_sample(*law_, sample_, enabled, fault_, fault_reason_, st);
+    if (a.newly_faulted) spdlog::error("law fault: {}; output forced to zero until the next arming", fault_reason_);
     const int64_t compute = monotonic_ns() - t0;
 
     msg::ActuatorCommand& c = command_msg_;
-    c.device_id(cfg_.device.id);
-    c.sequence_number(++commands_sent_);
-    c.sample_sequence_number(sample_.sequence_number());
-    c.sample_hw_time_ns(sample_.hw_time_ns());
-    c.law(law_->id());
-    c.mode(mode);
-    c.motor_current_a(out.current_a);
-    c.force_n(out.force_n);
-    c.torque_nm(out.torque_nm);
-    c.saturated(out.saturated);
+    fill_answer(cfg_.device.id, sample_, ++commands_sent_, law_->id(), a, fault_reason_, realtime_ns(), c, st);
     c.compute_time_ns(compute);
-    c.publish_time_ns(realtime_ns());
     commands_->write(c);
     latency_.record(c.publish_time_ns() - sample_.publish_time_ns());
     compute_.record(compute);
-
-    st.device_id(cfg_.device.id);
-    st.sequence_number(commands_sent_);
-    st.sample_sequence_number(sample_.sequence_number());
-    st.publish_time_ns(c.publish_time_ns());
-    st.law(law_->id());
-    st.mode(mode);
-    st.current_command_a(out.current_a);
-    st.current_saturated(out.saturated);
-    st.fault_reason(fault_ ? fault_reason_.substr(0, 95) : "");
     states_->write(st);
   }
 

@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "bridge_config.hpp"
+#include "bridge_tick.hpp"
 #include "talus/clock.hpp"
 #include "talus/heartbeat.hpp"
 #include "talus/bus.hpp"
@@ -55,16 +56,7 @@ class Bridge {
       return false;
     }
     ++seq_;
-    sample_.device_id(cfg_.device.id);
-    sample_.sequence_number(seq_);
-    sample_.applied_current_a(last_.current_a);
-    sample_.applied_command_sequence_number(last_.command_sequence_number);
-    sample_.output_gate(last_.gate);
-    sample_.applied_current_clamped(last_.clamped);
-    msg::BridgeCounters c = gate_.counters();
-    backend_->add_counters(c);
-    c.overruns(static_cast<uint32_t>(overruns_));
-    sample_.counters(c);
+    stamp_sample(sample_, cfg_.device.id, seq_, last_, gate_, *backend_, overruns_);
     sample_.publish_time_ns(realtime_ns());
     const int64_t published = monotonic_ns();
     sample_writer_->write(sample_);
@@ -75,8 +67,9 @@ class Bridge {
     const int64_t wait_until = published + (cfg_.lockstep ? cfg_.lockstep_timeout_ns : cfg_.command_wait_ns);
     const bool need_verdict = cfg_.lockstep && cfg_.lockstep_wait_supervisor && !cfg_.gate.assume_armed_for_tests;
     bool answered = drain();
+    auto complete = [&] { return answered && (!need_verdict || verdict_seq_ >= seq_); };
     int64_t resend_at = published + cfg_.lockstep_resend_ns;
-    while (!(answered && (!need_verdict || verdict_seq_ >= seq_)) && !shutdown_requested()) {
+    while (!complete() && !shutdown_requested()) {
       const int64_t now = monotonic_ns();
       const int64_t left = wait_until - now;
       if (left <= 0) break;
@@ -96,7 +89,7 @@ class Bridge {
       answered = drain() || answered;
     }
     if (answered) latency_.record(answer_time_ - published);
-    if (cfg_.lockstep && !(answered && (!need_verdict || verdict_seq_ >= seq_))) ++lockstep_timeouts_;
+    if (cfg_.lockstep && !complete()) ++lockstep_timeouts_;
     const GateDecision d = gate_.decide(monotonic_ns(), seq_, sample_.hw_estop_active());
     backend_->write(ActuatorFrame{d.current_a, d.gate == msg::GATE_OPEN});
     if (d.gate != last_.gate) {
@@ -176,14 +169,7 @@ class Bridge {
       verdict_seq_ = status_.evaluated_sample_sequence_number()[cfg_.device.id == msg::DEVICE_RIGHT ? 1 : 0];
     }
     while (command_reader_->take(command_)) {
-      CommandInput in;
-      in.present = true;
-      in.device_id = command_.device_id();
-      in.sequence_number = command_.sequence_number();
-      in.answers_sample = command_.sample_sequence_number();
-      in.current_a = command_.motor_current_a();
-      in.mode = command_.mode();
-      in.received_ns = monotonic_ns();
+      const CommandInput in = command_input(command_, monotonic_ns());
       gate_.on_command(in);
       if (command_.sample_sequence_number() == seq_) {
         answered = true;

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "bridge_config.hpp"
+#include "bridge_tick.hpp"
 #include "controller_config.hpp"
 #include "device_law.hpp"
 #include "talus/topics.hpp"
@@ -196,59 +197,15 @@ int run_rig(const RigOptions& o) {
       break;
     }
     const int64_t now = static_cast<int64_t>(k) * period;  // the gate's clock: simulated
-    s.device_id(bc.device.id);
-    s.sequence_number(k);
-    s.applied_current_a(last.current_a);
-    s.applied_command_sequence_number(last.command_sequence_number);
-    s.output_gate(last.gate);
-    s.applied_current_clamped(last.clamped);
-    msg::BridgeCounters counters = gate.counters();
-    backend->add_counters(counters);
-    s.counters(counters);
+    bridge::stamp_sample(s, bc.device.id, k, last, gate, *backend, 0);
     s.publish_time_ns(s.hw_time_ns());
 
-    // Controller: the law answers the sample (talus-controller on_sample()).
-    st.disturbance_estimate(0.0);
-    st.adaptive_estimates().clear();
-    st.force_command_n(0.0);
-    st.reference_blending(false);
-    controller::LawOutput out = law->step(s, !fault, st);
-    if (out.fault && !fault) {
-      fault = true;
-      fault_reason = out.fault_reason;
-    }
-    if (fault) out = controller::LawOutput{};
-    c.device_id(cc.device.id);
-    c.sequence_number(k);
-    c.sample_sequence_number(k);
-    c.sample_hw_time_ns(s.hw_time_ns());
-    c.law(law->id());
-    c.mode(fault ? msg::MODE_FAULT : msg::MODE_TRACKING);
-    c.motor_current_a(out.current_a);
-    c.force_n(out.force_n);
-    c.torque_nm(out.torque_nm);
-    c.saturated(out.saturated);
-    c.publish_time_ns(s.hw_time_ns());
-    st.device_id(cc.device.id);
-    st.sequence_number(k);
-    st.sample_sequence_number(k);
-    st.publish_time_ns(s.hw_time_ns());
-    st.law(law->id());
-    st.mode(c.mode());
-    st.current_command_a(out.current_a);
-    st.current_saturated(out.saturated);
-    st.fault_reason(fault ? fault_reason.substr(0, 95) : "");
+    // Controller: the law answers the sample (talus-controller on_sample()), always enabled.
+    const controller::Answer a = controller::answer_sample(*law, s, true, fault, fault_reason, st);
+    controller::fill_answer(cc.device.id, s, k, law->id(), a, fault_reason, s.hw_time_ns(), c, st);
 
     // Bridge: the answer through the OutputGate to the actuator.
-    bridge::CommandInput in;
-    in.present = true;
-    in.device_id = c.device_id();
-    in.sequence_number = c.sequence_number();
-    in.answers_sample = k;
-    in.current_a = c.motor_current_a();
-    in.mode = c.mode();
-    in.received_ns = now;
-    gate.on_command(in);
+    gate.on_command(bridge::command_input(c, now));
     last = gate.decide(now, k, s.hw_estop_active());
     backend->write(bridge::ActuatorFrame{last.current_a, last.gate == msg::GATE_OPEN});
 

@@ -77,7 +77,15 @@ class Controller {
     if (commands_sent_ > 0 && sample_.sequence_number() == command_msg_.sample_sequence_number() &&
         sample_.hw_time_ns() == command_msg_.sample_hw_time_ns()) {
       // The same sample again (a lockstep bridge re-publishes one it got no answer to): the
-      // same answer again; stepping the law twice on one sample would advance its state.
+      // same answer again; stepping the law twice on one sample would advance its state. If
+      // motion was withdrawn (or the law faulted) meanwhile, the repeat carries zero.
+      if (!motion_enabled() || fault_) {
+        command_msg_.mode(fault_ ? msg::MODE_FAULT : msg::MODE_ZERO_OUTPUT);
+        command_msg_.motor_current_a(0.0);
+        command_msg_.force_n(0.0);
+        command_msg_.torque_nm(0.0);
+        command_msg_.saturated(false);
+      }
       command_msg_.publish_time_ns(realtime_ns());
       commands_->write(command_msg_);
       return;

@@ -150,6 +150,79 @@ TEST_P(LockstepEquivalence, DistributedRunMatchesTalusSimToOneNanometre) {
               max_diff, static_cast<unsigned long long>(open));
 }
 
+// The controller's half of the lockstep resend: a sample published again is answered with the
+// same command, the law is not stepped twice (one ControllerState per sample), and a repeat
+// after motion was withdrawn carries zero current. The test plays bridge and supervisor.
+TEST(LockstepRepeat, RepeatedSampleGetsTheSameAnswerAndZeroOnceDisarmed) {
+  const int domain = unique_domain_id();
+  auto env = test_env(domain);
+  for (const auto& [k, v] : env) setenv(k.c_str(), v.c_str(), 1);
+  const std::string cfg = std::string(TALUS_SOURCE_DIR) + "/config";
+  const SystemConfig sys = load_system_config(cfg + "/talus.yaml");
+  bus::Participant participant(sys, "lockstep-repeat-test");
+  auto samples = participant.writer(topics::sensor_sample(msg::DEVICE_LEFT));
+  auto status = participant.writer(topics::safety_status());
+  auto commands = participant.reader(topics::actuator_command(msg::DEVICE_LEFT), bus::ReaderRole::Record);
+  auto states = participant.reader(topics::controller_state(msg::DEVICE_LEFT), bus::ReaderRole::Record);
+  ChildProcess controller({bin("talus-controller"), "--config-dir", cfg}, env);  // shipped config: follows the supervisor
+
+  const auto deadline = std::chrono::steady_clock::now() + 30s;
+  while ((samples->status().matched == 0 || commands->status().matched == 0 || status->status().matched == 0) &&
+         std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(10ms);
+  }
+  ASSERT_GT(commands->status().matched, 0) << controller.output();
+  msg::SafetyStatus st;
+  st.state(msg::SAFETY_STATE_ARMED);
+  status->write(st);
+  std::this_thread::sleep_for(300ms);  // the controller polls the status at least every 100 ms
+
+  msg::SensorSample s;
+  s.device_id(msg::DEVICE_LEFT);
+  s.device_kind(msg::DEVICE_KIND_SERIES_ELASTIC);
+  s.sequence_number(1);
+  s.hw_time_ns(1'000'000);
+  s.heel_position_m(-0.005);
+  s.transmission_position_m(-0.005);
+  std::vector<msg::ActuatorCommand> got;
+  auto publish_until_answered = [&](std::size_t want) {
+    msg::ActuatorCommand c;
+    for (int i = 0; i < 60 && got.size() < want; ++i) {
+      samples->write(s);
+      if (commands->wait(50ms)) {
+        while (commands->take(c)) got.push_back(c);
+      }
+    }
+    return got.size() >= want;
+  };
+  ASSERT_TRUE(publish_until_answered(1)) << controller.output();
+  ASSERT_TRUE(publish_until_answered(got.size() + 1)) << "no answer to the repeat\n" << controller.output();
+  for (const auto& c : got) {
+    EXPECT_EQ(c.sample_sequence_number(), 1u);
+    EXPECT_EQ(c.sequence_number(), got.front().sequence_number()) << "a repeat is the same command";
+    EXPECT_EQ(c.motor_current_a(), got.front().motor_current_a());
+    EXPECT_EQ(c.mode(), msg::MODE_TRACKING);
+  }
+  ASSERT_NE(got.front().motor_current_a(), 0.0) << "the armed answer must drive, or the zero check below proves nothing";
+
+  st.state(msg::SAFETY_STATE_DISARMED);
+  status->write(st);
+  std::this_thread::sleep_for(300ms);
+  const std::size_t before = got.size();
+  ASSERT_TRUE(publish_until_answered(before + 1)) << controller.output();
+  for (std::size_t i = before; i < got.size(); ++i) {
+    EXPECT_EQ(got[i].motor_current_a(), 0.0) << "a repeat after disarming carries zero";
+    EXPECT_EQ(got[i].mode(), msg::MODE_ZERO_OUTPUT);
+  }
+
+  std::this_thread::sleep_for(200ms);
+  msg::ControllerState state;
+  int states_for_1 = 0;
+  while (states->take(state)) states_for_1 += state.sample_sequence_number() == 1;
+  EXPECT_EQ(states_for_1, 1) << "the law stepped more than once on one sample";
+  EXPECT_EQ(controller.stop(), 0) << controller.output();
+}
+
 INSTANTIATE_TEST_SUITE_P(Laws, LockstepEquivalence, ::testing::Values("adaptive", "pid"),
                          [](const auto& info) { return info.param; });
 

@@ -36,6 +36,13 @@
       <transport_descriptor>
         <transport_id>talus_udp</transport_id>
         <type>UDPv4</type>
+        <!-- Fast DDS 2.9 sends best-effort samples to a subscriber on the same host over UDP
+             (measured: the recorder's 4 best-effort topics arrive on its UDP user socket,
+             ~4 000 datagrams/s). The kernel default (212 992 B, ~50 ms of them) overflowed
+             during recorder stalls: four 150 ms SIGSTOPs lost 1 838 samples, exactly the
+             socket's drop counter. 4 MiB holds > 400 ms. Linux caps it at net.core.rmem_max;
+             talus-record warns when that is lower (docs/recording.md). -->
+        <receiveBufferSize>4194304</receiveBufferSize>
       </transport_descriptor>
     </transport_descriptors>
 

@@ -8,7 +8,10 @@
 #include <SafetyStatusTypeObject.h>
 #include <SensorSampleTypeObject.h>
 
+#include <fstream>
+
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/rtps/transport/UDPTransportDescriptor.h>
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <spdlog/spdlog.h>
 
@@ -52,6 +55,28 @@ int64_t to_ns(const eprosima::fastrtps::rtps::Time_t& t) {
   return static_cast<int64_t>(t.seconds()) * 1'000'000'000 + static_cast<int64_t>(t.nanosec());
 }
 
+// The largest UDP receive buffer the profile's transports ask for [bytes], 0 if none.
+uint32_t requested_udp_receive_buffer(const fdds::DomainParticipantQos& qos) {
+  uint32_t bytes = 0;
+  for (const auto& t : qos.transport().user_transports) {
+    if (const auto* udp = dynamic_cast<const eprosima::fastdds::rtps::UDPTransportDescriptor*>(t.get())) {
+      bytes = std::max(bytes, udp->receiveBufferSize);
+    }
+  }
+  return bytes;
+}
+
+std::string udp_receive_buffer_shortfall(const std::string& profiles, uint32_t requested) {
+  if (requested == 0) return {};
+  std::ifstream f("/proc/sys/net/core/rmem_max");
+  uint64_t rmem_max = 0;
+  if (!(f >> rmem_max) || rmem_max >= requested) return {};
+  return profiles + " asks for a " + std::to_string(requested) + " B UDP receive buffer but net.core.rmem_max is " +
+         std::to_string(rmem_max) + " B, so the kernel grants less: best-effort samples arriving while this process " +
+         "is descheduled are dropped sooner. Raise it with: sudo sysctl -w net.core.rmem_max=" + std::to_string(requested) +
+         " (persist it in /etc/sysctl.d/, docs/recording.md)";
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------- Participant
@@ -65,6 +90,7 @@ Participant::Participant(const SystemConfig& sys, const std::string& name) : dom
     throw DdsError(sys.dds_profiles + ": no participant profile '" + sys.participant_profile + "'");
   }
   qos.name(name);
+  receive_buffer_shortfall_ = udp_receive_buffer_shortfall(sys.dds_profiles, requested_udp_receive_buffer(qos));
   participant_ = factory->create_participant(sys.domain_id, qos);
   if (!participant_) throw DdsError("cannot create a DDS participant on domain " + std::to_string(sys.domain_id));
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);

@@ -169,6 +169,7 @@ struct Recorder::Impl {
                    opts.config.mcap.compression == mcap::Compression::None ? "uncompressed"
                                                                             : mcap::compression_name(opts.config.mcap.compression),
                    opts.config.black_box ? ", black-box mode" : "");
+      if (!participant.receive_buffer_shortfall().empty()) spdlog::warn("{}", participant.receive_buffer_shortfall());
     } catch (const mcap::IoError& e) {
       fail(e.what());
     }
@@ -214,6 +215,8 @@ struct Recorder::Impl {
     m.metadata["host"] = hostname();
     m.metadata["domain_id"] = std::to_string(sys.domain_id);
     m.metadata["mode"] = opts.config.black_box ? "black_box" : "continuous";
+    // A capped receive buffer is part of how the data were taken (drops are counted anyway).
+    if (!participant.receive_buffer_shortfall().empty()) m.metadata["host_warning"] = participant.receive_buffer_shortfall();
     if (opts.config.black_box) {
       m.metadata["black_box_pre_s"] = std::to_string(opts.config.black_box_pre_s);
       m.metadata["black_box_post_s"] = std::to_string(opts.config.black_box_post_s);

@@ -144,6 +144,11 @@ class Participant {
   int domain_id() const { return domain_id_; }
   fdds::DomainParticipant* native() { return participant_; }
 
+  // Empty when the kernel grants the UDP receive buffer the profile asks for; otherwise why
+  // not (Linux silently caps SO_RCVBUF at net.core.rmem_max) and what that costs: a
+  // best-effort subscriber descheduled for longer than the buffer holds loses samples.
+  const std::string& receive_buffer_shortfall() const { return receive_buffer_shortfall_; }
+
   // Internal, used by the endpoints.
   template <typename T>
   void register_type() {
@@ -157,6 +162,7 @@ class Participant {
   void register_type_support(fdds::TypeSupport ts);
 
   int domain_id_;
+  std::string receive_buffer_shortfall_;
   fdds::DomainParticipant* participant_ = nullptr;
   fdds::Publisher* publisher_ = nullptr;
   fdds::Subscriber* subscriber_ = nullptr;

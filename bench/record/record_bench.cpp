@@ -142,7 +142,9 @@ int main(int argc, char** argv) {
               << (p.receive_buffer_shortfall().empty() ? " (grants the profile's UDP receive buffer)\n"
                                                        : "\n  warning: " + p.receive_buffer_shortfall() + "\n");
     std::cout << "   t[s]  published   rss[MiB]  cpu[%]  file[MiB]\n";
-    PeriodicLoop loop(static_cast<int64_t>(1e9 / rate));
+    const int64_t period_ns = static_cast<int64_t>(1e9 / rate);
+    const uint64_t total = static_cast<uint64_t>(duration * rate);
+    PeriodicLoop loop(period_ns);
     uint64_t n = 0;
     const int64_t t0 = monotonic_ns();
     int64_t next_report = t0 + 10'000'000'000LL;
@@ -151,8 +153,13 @@ int main(int argc, char** argv) {
     long max_rss = 0, rss_at_10s = 0;
     loop.run(
         [&] {
-          ++n;
-          for (auto& pb : pubs) pb->publish(n);
+          // Every cycle is published: one this thread woke too late for is published now,
+          // late, rather than skipped, so each topic gets exactly rate x duration samples.
+          const uint64_t owed = std::min(total, static_cast<uint64_t>((monotonic_ns() - t0) / period_ns) + 1);
+          while (n < owed) {
+            ++n;
+            for (auto& pb : pubs) pb->publish(n);
+          }
           const int64_t now = monotonic_ns();
           if (now >= next_report) {
             const auto st = proc_stats(rec);
@@ -168,7 +175,7 @@ int main(int argc, char** argv) {
             last_t = now;
             next_report += 10'000'000'000LL;
           }
-          return now - t0 < static_cast<int64_t>(duration * 1e9);
+          return n < total;
         },
         [] { return !shutdown_requested(); });
     const double elapsed = (monotonic_ns() - t0) * 1e-9;
@@ -195,8 +202,9 @@ int main(int argc, char** argv) {
     std::printf("  published            %llu samples per topic, %llu in all (%.0f samples/s)\n",
                 static_cast<unsigned long long>(n), static_cast<unsigned long long>(n * pubs.size()),
                 n * pubs.size() / elapsed);
-    std::printf("  publisher            %.1f Hz achieved per topic, %llu overruns of %llu cycles\n", n / elapsed,
-                static_cast<unsigned long long>(loop.stats().overruns),
+    std::printf("  publisher            %.1f Hz per topic; woke late for %llu of %llu wake-ups (those cycles "
+                "published late, none skipped)\n",
+                n / elapsed, static_cast<unsigned long long>(loop.stats().overruns),
                 static_cast<unsigned long long>(loop.stats().cycles));
     for (const auto& t : topics::all({msg::DEVICE_LEFT, msg::DEVICE_RIGHT})) {
       std::printf("  %-28s received %9s  dropped %6s  (rtps gaps %s)\n", t.name.c_str(),

@@ -135,10 +135,7 @@ int main(int argc, char** argv) {
 
     std::cout << "talus-record-bench: " << pubs.size() << " topics at " << rate << " Hz for " << duration
               << " s, compression " << compression << ", domain " << sys.domain_id << "\n";
-    std::ifstream rmem("/proc/sys/net/core/rmem_max");
-    std::string rmem_max;
-    rmem >> rmem_max;
-    std::cout << "host: net.core.rmem_max " << rmem_max << " B"
+    std::cout << "host: net.core.rmem_max " << bus::kernel_receive_buffer_max() << " B"
               << (p.receive_buffer_shortfall().empty() ? " (grants the profile's UDP receive buffer)\n"
                                                        : "\n  warning: " + p.receive_buffer_shortfall() + "\n");
     std::cout << "   t[s]  published   rss[MiB]  cpu[%]  file[MiB]\n";

@@ -80,11 +80,10 @@ class Controller {
       // same answer again; stepping the law twice on one sample would advance its state. If
       // motion was withdrawn (or the law faulted) meanwhile, the repeat carries zero.
       if (!motion_enabled() || fault_) {
-        command_msg_.mode(fault_ ? msg::MODE_FAULT : msg::MODE_ZERO_OUTPUT);
-        command_msg_.motor_current_a(0.0);
-        command_msg_.force_n(0.0);
-        command_msg_.torque_nm(0.0);
-        command_msg_.saturated(false);
+        Answer zero;  // LawOutput{}: zero current, force and torque
+        zero.mode = fault_ ? msg::MODE_FAULT : msg::MODE_ZERO_OUTPUT;
+        fill_answer(cfg_.device.id, sample_, command_msg_.sequence_number(), law_->id(), zero, fault_reason_,
+                    realtime_ns(), command_msg_, state_msg_);  // state_msg_ is not re-published
       }
       command_msg_.publish_time_ns(realtime_ns());
       commands_->write(command_msg_);

@@ -66,18 +66,21 @@ uint32_t requested_udp_receive_buffer(const fdds::DomainParticipantQos& qos) {
   return bytes;
 }
 
-std::string udp_receive_buffer_shortfall(const std::string& profiles, uint32_t requested) {
-  if (requested == 0) return {};
+}  // namespace
+
+uint64_t kernel_receive_buffer_max() {
   std::ifstream f("/proc/sys/net/core/rmem_max");
-  uint64_t rmem_max = 0;
-  if (!(f >> rmem_max) || rmem_max >= requested) return {};
+  uint64_t bytes = 0;
+  return f >> bytes ? bytes : 0;
+}
+
+std::string udp_receive_buffer_shortfall(const std::string& profiles, uint64_t requested, uint64_t rmem_max) {
+  if (requested == 0 || rmem_max == 0 || rmem_max >= requested) return {};
   return profiles + " asks for a " + std::to_string(requested) + " B UDP receive buffer but net.core.rmem_max is " +
          std::to_string(rmem_max) + " B, so the kernel grants less: best-effort samples arriving while this process " +
          "is descheduled are dropped sooner. Raise it with: sudo sysctl -w net.core.rmem_max=" + std::to_string(requested) +
          " (persist it in /etc/sysctl.d/, docs/recording.md)";
 }
-
-}  // namespace
 
 // ---------------------------------------------------------------- Participant
 
@@ -90,7 +93,8 @@ Participant::Participant(const SystemConfig& sys, const std::string& name) : dom
     throw DdsError(sys.dds_profiles + ": no participant profile '" + sys.participant_profile + "'");
   }
   qos.name(name);
-  receive_buffer_shortfall_ = udp_receive_buffer_shortfall(sys.dds_profiles, requested_udp_receive_buffer(qos));
+  receive_buffer_shortfall_ =
+      udp_receive_buffer_shortfall(sys.dds_profiles, requested_udp_receive_buffer(qos), kernel_receive_buffer_max());
   participant_ = factory->create_participant(sys.domain_id, qos);
   if (!participant_) throw DdsError("cannot create a DDS participant on domain " + std::to_string(sys.domain_id));
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);

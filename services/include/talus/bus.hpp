@@ -58,6 +58,12 @@ struct SampleMeta {
 
 class Participant;
 
+// net.core.rmem_max [bytes]: Linux caps every socket's receive buffer at it; 0 if unreadable.
+uint64_t kernel_receive_buffer_max();
+// Empty when `rmem_max` grants the `requested` UDP receive buffer of the profiles file
+// `profiles` (or either is unknown, 0); otherwise a warning naming the sysctl to raise.
+std::string udp_receive_buffer_shortfall(const std::string& profiles, uint64_t requested, uint64_t rmem_max);
+
 class WriterBase : public fdds::DataWriterListener {
  public:
   ~WriterBase() override;

@@ -7,16 +7,21 @@
   sensor     best-effort, keep-last 1,    SensorSample          1 kHz, newest wins
              deadline 2 ms / 5 ms
   command    as sensor                    ActuatorCommand       1 kHz, newest wins
-  state      reliable, transient-local,   ControllerState       1 kHz, late joiner sees last
-             keep-last 1
-  safety     reliable, transient-local,   SafetyStatus          >= 100 Hz + on change
-             keep-last 1, deadline 50 ms
+  state      reliable, transient-local    ControllerState       1 kHz
+             writer / volatile reader
+  safety     as state, deadline 50 ms     SafetyStatus          >= 200 Hz + per sample
   event      reliable, transient-local,   SafetyEvent, OperatorResponse
-             keep-last 64
-  operator   reliable, VOLATILE,          OperatorRequest (never replayed to late joiners)
-             keep-last 16
+             reader keep-last 64
+  operator   reliable, VOLATILE           OperatorRequest (never replayed to late joiners)
   heartbeat  reliable, volatile,          Heartbeat             10 Hz, liveliness lease 1 s
-             keep-last 8
+             reader keep-last 32
+  Every reliable writer keeps the last 1000 samples (1 s at 1 kHz): a reader that falls
+  behind (the recorder, descheduled) is repaired from it instead of losing samples, and a
+  KEEP_LAST writer never blocks, so a slow reader cannot stall the control loop. Measured
+  (docs/recording.md): with 1-64 deep writers, every process stopped for 100 ms lost 1-11
+  samples per stop on each reliable topic; with 1000, none, also with 400 ms recorder stops.
+  Consumers' readers of state and safety are VOLATILE and keep 1: they act on live samples
+  only, never on a second of history replayed to a late joiner (a stale ARMED).
   A "*.record" reader profile keeps a deep history for the recorder.
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
@@ -125,7 +130,7 @@
 
     <!-- state: ControllerState -->
     <data_writer profile_name="state.writer">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1000</depth></historyQos></topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
@@ -135,7 +140,7 @@
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
-        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <durability><kind>VOLATILE</kind></durability>
       </qos>
     </data_reader>
     <data_reader profile_name="state.record">
@@ -148,7 +153,7 @@
 
     <!-- safety: SafetyStatus -->
     <data_writer profile_name="safety.writer">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1000</depth></historyQos></topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
@@ -164,7 +169,7 @@
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
-        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <durability><kind>VOLATILE</kind></durability>
         <deadline><period><sec>0</sec><nanosec>50000000</nanosec></period></deadline>
         <liveliness>
           <kind>AUTOMATIC</kind>
@@ -183,7 +188,7 @@
 
     <!-- event: SafetyEvent, OperatorResponse -->
     <data_writer profile_name="event.writer">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1000</depth></historyQos></topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
@@ -207,7 +212,7 @@
     <!-- operator: OperatorRequest. VOLATILE on purpose: an "arm" must never reach a
          supervisor that starts after it was sent. -->
     <data_writer profile_name="operator.writer">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1000</depth></historyQos></topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
@@ -230,7 +235,7 @@
 
     <!-- heartbeat: Heartbeat -->
     <data_writer profile_name="heartbeat.writer">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1000</depth></historyQos></topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>

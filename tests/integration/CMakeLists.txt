@@ -7,6 +7,12 @@ talus_add_gtest(talus_integration_test
   LABELS integration)
 add_dependencies(talus_integration_test talus-contract-probe)
 
+# Reliable writers' history reaches the recorder, never a consumer (shipped profiles).
+talus_add_gtest(talus_late_joiner_test
+  SOURCES late_joiner_test.cpp
+  LIBS talus_test_support talus_runtime
+  LABELS integration)
+
 # Distributed lockstep run == talus-sim --rig (thesis issue: "the same heel trajectory to 1e-9 m").
 if(TARGET talus_mcap_contracts)
   talus_add_gtest(talus_lockstep_equivalence_test

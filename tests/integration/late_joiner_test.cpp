@@ -22,7 +22,7 @@ class LateJoiner : public ::testing::Test {
  protected:
   void SetUp() override {
     sys_ = load_system_config(std::string(TALUS_SOURCE_DIR) + "/config/talus.yaml", talus::testing::unique_domain_id());
-    supervisor_ = std::make_unique<bus::Participant>(sys_, "late-joiner-writer");
+    publisher_ = std::make_unique<bus::Participant>(sys_, "late-joiner-writer");
     late_ = std::make_unique<bus::Participant>(sys_, "late-joiner-reader");
   }
 
@@ -34,14 +34,14 @@ class LateJoiner : public ::testing::Test {
   }
 
   SystemConfig sys_;
-  std::unique_ptr<bus::Participant> supervisor_;
+  std::unique_ptr<bus::Participant> publisher_;
   std::unique_ptr<bus::Participant> late_;
 };
 
 constexpr int kHistory = 200;  // written before the late reader exists (< the writers' 1000)
 
 TEST_F(LateJoiner, ConsumerNeverSeesSafetyHistoryRecorderGetsAllOfIt) {
-  auto writer = supervisor_->writer(topics::safety_status());
+  auto writer = publisher_->writer(topics::safety_status());
   msg::SafetyStatus s;
   s.state(msg::SAFETY_STATE_ARMED);
   for (int i = 1; i <= kHistory; ++i) {
@@ -83,7 +83,7 @@ TEST_F(LateJoiner, ConsumerNeverSeesSafetyHistoryRecorderGetsAllOfIt) {
 
 TEST_F(LateJoiner, ConsumerNeverSeesControllerStateHistory) {
   const auto topic = topics::controller_state(msg::DEVICE_LEFT);
-  auto writer = supervisor_->writer(topic);
+  auto writer = publisher_->writer(topic);
   msg::ControllerState st;
   for (int i = 1; i <= kHistory; ++i) {
     st.sequence_number(i);

@@ -340,9 +340,9 @@ class SupervisorSystem : public ::testing::Test {
     EXPECT_EQ(r.rc, 3) << "reset must be refused while the cause persists: " << r.out;
     EXPECT_THAT(r.out, HasSubstr(because));
   }
-  // 40 s: after control is lost mid-stride the unpowered sim-sea can rest past the test's
-  // -20 deg limit and creep back slowly (once -21.7 deg, back inside after ~20 s, under the
-  // full suite's load); the reset is rightly refused until then.
+  // 40 s: after the controller is lost the unpowered sim-sea can rest past the test's -20 deg
+  // limit and creep back slowly (once -21.7 deg, back inside after ~20 s, under the full
+  // suite's load); the reset is rightly refused until then.
   void reset_until_accepted(std::chrono::milliseconds timeout = 40s) {
     const auto end = std::chrono::steady_clock::now() + timeout;
     CliResult r{};

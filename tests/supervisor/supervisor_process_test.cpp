@@ -316,19 +316,32 @@ class SupervisorSystem : public ::testing::Test {
   // new is started before that (with shared memory it would matter, see SetUp).
   static void wait_out_lease() { std::this_thread::sleep_for(3500ms); }
 
-  // A lost controller: COMMAND_STALE latched. It is the first cause unless the bridge itself
-  // stalled long enough to make its samples stale first (a DDS writer blocked on the frozen
-  // process's shared-memory port, see docs/safety.md, open items): then it follows.
+  // A lost controller: COMMAND_STALE latched. The bridge's own 5 ms command watchdog zeroes the
+  // output long before the supervisor's (test-widened) 400 ms staleness limit, and the unpowered
+  // plant swings freely: released from a dorsiflexed, spring-loaded pose it can pass the test's
+  // -20 deg limit first (seen in CI). ANKLE_ANGLE is then a legitimate first cause, but only for
+  // a sample the bridge had already stopped driving; COMMAND_STALE must follow as "also".
+  // SAMPLE_STALE first means the bridge itself stalled when the controller went.
   void expect_controller_lost(const char* what) {
     ASSERT_TRUE(wait_state(msg::SAFETY_STATE_TRIPPED)) << what << ": " << describe(status());
+    ASSERT_TRUE(wait_until([&] { return latched(last_status_, msg::TRIP_COMMAND_STALE); }, 10s))
+        << what << ": COMMAND_STALE never latched: " << describe(status());
     const auto s = status();
-    ASSERT_FALSE(s.latched_trips().empty());
-    EXPECT_TRUE(latched(s, msg::TRIP_COMMAND_STALE)) << describe(s);
-    const auto first = s.latched_trips()[0].reason();
-    EXPECT_TRUE(first == msg::TRIP_COMMAND_STALE || first == msg::TRIP_SAMPLE_STALE) << describe(s);
-    if (first != msg::TRIP_COMMAND_STALE) {
-      std::cerr << "NOTE: the bridge stalled when the controller was lost (first cause " << safety::reason_name(first)
-                << "): a DDS writer blocked on the lost process's shared-memory port\n";
+    const auto& first = s.latched_trips()[0];
+    if (first.reason() == msg::TRIP_ANKLE_ANGLE) {
+      std::lock_guard<std::mutex> lock(m_);
+      const auto it = std::find_if(recent_.begin(), recent_.end(),
+                                   [&](const SampleRecord& r) { return r.seq == first.sample_sequence_number(); });
+      ASSERT_NE(it, recent_.end()) << "the violating sample " << first.sample_sequence_number() << " was not seen";
+      EXPECT_EQ(it->applied_a, 0.0) << "the ankle passed its limit while still driven: " << describe(s);
+      EXPECT_NE(it->gate, msg::GATE_OPEN) << describe(s);
+      std::cerr << "NOTE: the unpowered ankle swung past the limit before the command went stale: " << describe(s) << "\n";
+    } else {
+      EXPECT_TRUE(first.reason() == msg::TRIP_COMMAND_STALE || first.reason() == msg::TRIP_SAMPLE_STALE) << describe(s);
+      if (first.reason() == msg::TRIP_SAMPLE_STALE) {
+        std::cerr << "NOTE: the bridge stalled when the controller was lost (first cause SAMPLE_STALE): a DDS writer "
+                     "blocked on the lost process's shared-memory port\n";
+      }
     }
     EXPECT_FALSE(s.motion_permitted());
     expect_zero_output(what);

@@ -231,6 +231,37 @@ TEST(Record, LiveTrialIsRecordedFieldByFieldAndExports) {
   EXPECT_EQ(check.wait(30s), 0) << check.output();
 }
 
+// Two publishers of one topic at once (a second bridge started by mistake, or a restart): each
+// writer's sequence is followed on its own, so neither's numbers count as the other's gaps (a
+// lab run with two bridges on one device once reported 80 M "dropped" samples).
+TEST(Record, TwoWritersOnOneTopicAreTwoSequencesNotGaps) {
+  TempDir dir("two");
+  const auto env = test_env(unique_domain_id());
+  const std::string file = dir / "two.mcap";
+  ChildProcess rec({bin("talus-record"), "--output", file, "--duration", "6"}, env);
+  std::this_thread::sleep_for(1500ms);
+  ChildProcess first({bin("talus-contract-probe"), "publish", "--seconds", "3.5"}, env);
+  std::this_thread::sleep_for(1500ms);  // the second one's numbers run ~1.5 s behind the first's
+  ChildProcess second({bin("talus-contract-probe"), "publish", "--seconds", "2"}, env);
+  ASSERT_EQ(first.wait(30s), 0) << first.output();
+  ASSERT_EQ(second.wait(30s), 0) << second.output();
+  ASSERT_EQ(rec.wait(30s), 0) << rec.output();
+
+  mcap::McapReader r(file);
+  const auto md = r.metadata();
+  const auto* end = find_metadata(md, "trial_end");
+  ASSERT_NE(end, nullptr);
+  const std::string event = topics::safety_event().name;  // reliable, 1000 deep: nothing may be lost
+  std::string keys;
+  for (const auto& [k, v] : end->metadata) keys += " " + k + "=" + v;
+  ASSERT_EQ(end->metadata.count(event + ".writers"), 1u) << keys;
+  EXPECT_EQ(end->metadata.at(event + ".writers"), "2");
+  EXPECT_EQ(end->metadata.at(event + ".dropped"), "0");
+  EXPECT_EQ(end->metadata.at(event + ".sequence_restarts"), "0");
+  EXPECT_EQ(end->metadata.at("talus/left/sensor_sample.writers"), "2");
+  EXPECT_EQ(end->metadata.at("talus/left/sensor_sample.sequence_restarts"), "0");
+}
+
 TEST(Record, KillNineLosesAtMostTheLastSecondAndRecovers) {
   TempDir dir("kill");
   const auto env = test_env(unique_domain_id());

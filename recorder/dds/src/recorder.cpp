@@ -109,8 +109,10 @@ struct Recorder::Impl {
     std::unique_ptr<LostListener> listener;
     int channel = -1;
     TopicCounters c;
+    // Gaps are counted per writer: a restarted process, or (a misconfiguration) two processes
+    // publishing one device's topic at once, is a second sequence, not a gap.
     std::map<std::array<uint8_t, 16>, uint64_t> rtps_last;
-    std::map<std::string, uint64_t> app_last;
+    std::map<std::pair<std::array<uint8_t, 16>, std::string>, uint64_t> app_last;
   };
 
   Impl(const SystemConfig& sys_, RecorderOptions o)
@@ -305,8 +307,8 @@ struct Recorder::Impl {
     }
   }
 
-  void check_sequence(TopicState& t, const std::string& key, uint64_t seq) {
-    auto [it, fresh] = t.app_last.emplace(key, seq);
+  void check_sequence(TopicState& t, const std::array<uint8_t, 16>& writer, const std::string& key, uint64_t seq) {
+    auto [it, fresh] = t.app_last.emplace(std::make_pair(writer, key), seq);
     if (fresh) return;
     if (seq > it->second + 1) t.c.sequence_gaps += seq - it->second - 1;
     else if (seq <= it->second) ++t.c.sequence_restarts;
@@ -347,22 +349,22 @@ struct Recorder::Impl {
   }
 
   // Contract-level checks: sequence numbers, black-box triggers, operator events.
-  void inspect(TopicState& t, const std::vector<uint8_t>& b, int64_t log) {
+  void inspect(TopicState& t, const std::array<uint8_t, 16>& writer, const std::vector<uint8_t>& b, int64_t log) {
     namespace c = mcap::contracts;
     try {
       const std::string& type = t.info.type_name;
       if (type == "talus::msg::SensorSample") {
         c::deserialize(b.data(), b.size(), sensor);
-        check_sequence(t, "", sensor.sequence_number());
+        check_sequence(t, writer, "", sensor.sequence_number());
       } else if (type == "talus::msg::ActuatorCommand") {
         c::deserialize(b.data(), b.size(), command);
-        check_sequence(t, "", command.sequence_number());
+        check_sequence(t, writer, "", command.sequence_number());
       } else if (type == "talus::msg::ControllerState") {
         c::deserialize(b.data(), b.size(), state);
-        check_sequence(t, "", state.sequence_number());
+        check_sequence(t, writer, "", state.sequence_number());
       } else if (type == "talus::msg::SafetyStatus") {
         c::deserialize(b.data(), b.size(), status);
-        check_sequence(t, "", status.sequence_number());
+        check_sequence(t, writer, "", status.sequence_number());
         const auto s = status.state();
         if (have_safety_state && is_latched(s) && !is_latched(safety_state)) {
           trigger(std::string(state_name(safety_state)) + " -> " + state_name(s) + ": " + status.state_reason().to_string(), log);
@@ -371,7 +373,7 @@ struct Recorder::Impl {
         have_safety_state = true;
       } else if (type == "talus::msg::SafetyEvent") {
         c::deserialize(b.data(), b.size(), event);
-        check_sequence(t, "", event.sequence_number());
+        check_sequence(t, writer, "", event.sequence_number());
         if (is_latched(event.to_state()) && !is_latched(event.from_state())) {
           trigger(std::string(state_name(event.from_state())) + " -> " + state_name(event.to_state()) + ": " +
                       event.reason().to_string(),
@@ -387,7 +389,7 @@ struct Recorder::Impl {
                         {"sequence_number", std::to_string(event.sequence_number())}});
       } else if (type == "talus::msg::Heartbeat") {
         c::deserialize(b.data(), b.size(), heartbeat);
-        check_sequence(t, std::to_string(heartbeat.role()) + "/" + heartbeat.instance().to_string() + "/" + heartbeat.host().to_string() + "/" +
+        check_sequence(t, writer, std::to_string(heartbeat.role()) + "/" + heartbeat.instance().to_string() + "/" + heartbeat.host().to_string() + "/" +
                               std::to_string(heartbeat.pid()),
                        heartbeat.counter());
       } else if (type == "talus::msg::OperatorRequest") {
@@ -470,7 +472,7 @@ struct Recorder::Impl {
     }
     const int64_t log = to_ns(info.reception_timestamp);
     const int64_t pub = to_ns(info.source_timestamp);
-    inspect(t, raw.bytes, log);
+    inspect(t, guid, raw.bytes, log);
     const auto seq = static_cast<uint32_t>(rtps);
     if (opts.config.black_box && log > window_until_ns) {
       if (failed) {
@@ -561,6 +563,7 @@ struct Recorder::Impl {
       m.metadata[p + "rtps_gaps"] = std::to_string(t->c.rtps_gaps);
       m.metadata[p + "dds_lost"] = std::to_string(t->c.dds_lost);
       m.metadata[p + "sequence_restarts"] = std::to_string(t->c.sequence_restarts);
+      m.metadata[p + "writers"] = std::to_string(t->rtps_last.size());
       if (t->c.unwritten) m.metadata[p + "unwritten"] = std::to_string(t->c.unwritten);
       if (t->c.decode_errors) m.metadata[p + "decode_errors"] = std::to_string(t->c.decode_errors);
     }

@@ -34,7 +34,7 @@ struct TopicCounters {
   uint64_t sequence_gaps = 0;     // missing contract sequence numbers (the headline "dropped")
   uint64_t rtps_gaps = 0;         // missing RTPS sequence numbers per writer
   uint64_t dds_lost = 0;          // DDS SAMPLE_LOST status (includes what was lost before the recorder joined)
-  uint64_t sequence_restarts = 0; // a publisher started again from a lower number
+  uint64_t sequence_restarts = 0; // one writer's numbers went backwards (a restarted process is a new writer)
   uint64_t unwritten = 0;         // received after a write failure, or beyond the black-box window
   uint64_t decode_errors = 0;
 };

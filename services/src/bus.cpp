@@ -181,14 +181,18 @@ ReaderBase::~ReaderBase() {
   }
 }
 
+// Only the WaitSet: DATA_AVAILABLE stays raised until the next take, so data that arrived
+// before the call returns at once. Not DataReader::get_unread_count(): in Fast DDS 2.9.1 its
+// counter goes out of step on a KEEP_LAST reader fed by two writers, and Debian's build asserts
+// on it (a second controller started by mistake aborted talus-bridge). Every caller drains
+// with take() afterwards, so an early or spurious wake-up costs one empty take.
 bool ReaderBase::wait(std::chrono::nanoseconds timeout) {
-  if (reader_->get_unread_count() > 0) return true;
   fdds::ConditionSeq active;
   const auto secs = std::chrono::duration_cast<std::chrono::seconds>(timeout);
   const eprosima::fastrtps::Duration_t d(static_cast<int32_t>(secs.count()),
                                          static_cast<uint32_t>((timeout - secs).count()));
   waitset_.wait(active, d);
-  return reader_->get_unread_count() > 0;
+  return !active.empty();
 }
 
 bool ReaderBase::take_raw(void* data, SampleMeta* meta) {

@@ -13,6 +13,12 @@ talus_add_gtest(talus_late_joiner_test
   LIBS talus_test_support talus_runtime
   LABELS integration)
 
+# A KEEP_LAST-1 consumer reader fed by two writers keeps working (Fast DDS 2.9.1 counter assert).
+talus_add_gtest(talus_two_writers_test
+  SOURCES two_writers_test.cpp
+  LIBS talus_test_support talus_runtime
+  LABELS integration)
+
 # Distributed lockstep run == talus-sim --rig (thesis issue: "the same heel trajectory to 1e-9 m").
 if(TARGET talus_mcap_contracts)
   talus_add_gtest(talus_lockstep_equivalence_test

@@ -99,7 +99,8 @@ class ReaderBase : public fdds::DataReaderListener {
   ~ReaderBase() override;
   const EndpointStatus& status() const { return status_; }
   const std::string& topic_name() const { return topic_name_; }
-  // Blocks until data is available or `timeout` passes; true if data is available.
+  // Blocks until data arrives or `timeout` passes; true if it did (drain with take(): a wake-up
+  // can find nothing left).
   bool wait(std::chrono::nanoseconds timeout);
   fdds::DataReader* native() { return reader_; }
 

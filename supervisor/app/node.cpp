@@ -269,8 +269,14 @@ struct SupervisorNode::Impl {
     safety::DdsCounters c;
     c.heartbeat_liveliness_lost = heartbeats->status().liveliness_lost.load();
     for (int i = 0; i < 2; ++i) {
-      if (samples[i]) c.sample_deadline_missed[i] = samples[i]->status().deadline_missed.load();
-      if (commands[i]) c.command_deadline_missed[i] = commands[i]->status().deadline_missed.load();
+      if (samples[i]) {
+        c.sample_deadline_missed[i] = samples[i]->status().deadline_missed.load();
+        c.sample_writers[i] = samples[i]->status().matched.load();
+      }
+      if (commands[i]) {
+        c.command_deadline_missed[i] = commands[i]->status().deadline_missed.load();
+        c.command_writers[i] = commands[i]->status().matched.load();
+      }
     }
     sup.on_dds(c, now);
   }

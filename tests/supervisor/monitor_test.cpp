@@ -559,6 +559,46 @@ TEST(Monitor, PrearmChecksBeyondConditions) {
   EXPECT_TRUE(h.mon.prearm(h.now, h.eval()).ok);
 }
 
+TEST(Monitor, ASecondBridgeOrControllerForADeviceIsACondition) {
+  Fixture f;
+  f.healthy_run(10);
+  DdsCounters c;
+  c.sample_writers = {1, -1};
+  c.command_writers = {1, -1};
+  f.mon.on_dds(c, f.now);
+  EXPECT_TRUE(f.eval().empty()) << f.describe();
+  EXPECT_TRUE(f.mon.prearm(f.now, f.c).ok);
+
+  c.command_writers[0] = 2;
+  f.mon.on_dds(c, f.now);
+  const Trip* t = f.eval().find(msg::TRIP_DUPLICATE_PUBLISHER, msg::DEVICE_LEFT);
+  ASSERT_TRUE(t) << f.describe();
+  EXPECT_EQ(t->value, 2.0);
+  EXPECT_EQ(t->limit, 1.0);
+  EXPECT_NE(std::string(t->detail.data()).find("2 publishers of left commands: a second controller"), std::string::npos)
+      << t->detail.data();
+  EXPECT_FALSE(f.mon.prearm(f.now, f.c).ok);
+  char why[128];
+  EXPECT_FALSE(f.mon.cleared(*t, f.now, f.c, why, sizeof(why)));
+
+  c.command_writers[0] = 1;
+  c.sample_writers[0] = 3;
+  f.mon.on_dds(c, f.now);
+  t = f.eval().find(msg::TRIP_DUPLICATE_PUBLISHER, msg::DEVICE_LEFT);
+  ASSERT_TRUE(t) << f.describe();
+  EXPECT_NE(std::string(t->detail.data()).find("3 publishers of left sensor samples: a second bridge"), std::string::npos)
+      << t->detail.data();
+
+  // One of each again: clears on the next fresh sample.
+  c.sample_writers[0] = 1;
+  f.mon.on_dds(c, f.now);
+  const Trip latched = *t;
+  f.healthy_run(1);
+  f.eval();
+  EXPECT_FALSE(f.c.find(msg::TRIP_DUPLICATE_PUBLISHER)) << f.describe();
+  EXPECT_TRUE(f.mon.cleared(latched, f.now, f.c, why, sizeof(why))) << why;
+}
+
 TEST(Monitor, EventLogFailureIsARecorderFaultUntilAWriteSucceeds) {
   Fixture f;
   f.healthy_run(10);

@@ -601,6 +601,21 @@ TEST_P(ControllerLoss, FrozenControllerTrips) {
 INSTANTIATE_TEST_SUITE_P(Controllers, ControllerLoss, ::testing::Values("talus-test-controller", "talus-controller"),
                          [](const auto& info) { return info.param == "talus-controller" ? std::string("Real") : std::string("Test"); });
 
+// Two controllers for one device (a second one started by mistake) interleave their commands
+// at the bridge: the supervisor trips on the second publisher, and arming stays refused until
+// only one is left.
+TEST_F(SupervisorSystem, ASecondControllerForTheDeviceTripsUntilItIsGone) {
+  start_all();
+  ASSERT_NO_FATAL_FAILURE(arm());
+  ChildProcess second({bin("talus-test-controller"), "--emit", "normal"}, env_);
+  ASSERT_NO_FATAL_FAILURE(expect_tripped(msg::SAFETY_STATE_TRIPPED, msg::TRIP_DUPLICATE_PUBLISHER, "second controller"));
+  EXPECT_THAT(status().latched_trips()[0].detail().to_string(), HasSubstr("2 publishers of left commands"));
+  expect_reset_refused("a second controller");
+  const int rc = second.stop();
+  EXPECT_TRUE(rc == 0 || rc == 128 + SIGTERM) << second.output();
+  ASSERT_NO_FATAL_FAILURE(recover());
+}
+
 TEST_F(SupervisorSystem, KilledSupervisorStopsTheBridgeAndRestartsLatched) {
   start_all();
   ASSERT_NO_FATAL_FAILURE(arm());

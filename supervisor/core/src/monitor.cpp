@@ -82,6 +82,7 @@ int reason_rank(msg::TripReason r) {
     case msg::TRIP_OPERATOR_ESTOP: return 1;
     case msg::TRIP_SUPERVISOR_LOST: return 2;
     case msg::TRIP_NON_FINITE: return 3;
+    case msg::TRIP_DUPLICATE_PUBLISHER: return 3;
     case msg::TRIP_SAMPLE_STALE: return 4;
     case msg::TRIP_ANKLE_ANGLE: return 5;
     case msg::TRIP_ANKLE_VELOCITY: return 6;
@@ -239,6 +240,8 @@ void Monitor::on_dds(const DdsCounters& c, int64_t now_ns) {
   for (int i = 0; i < 2; ++i) {
     dev_[i].sample_deadlines.update(c.sample_deadline_missed[i], now_ns);
     dev_[i].command_deadlines.update(c.command_deadline_missed[i], now_ns);
+    dev_[i].sample_writers = c.sample_writers[i];
+    dev_[i].command_writers = c.command_writers[i];
   }
 }
 
@@ -412,6 +415,20 @@ void Monitor::evaluate_device(const DeviceTrack& t, int64_t now_ns, int64_t real
                       t.sample.sequence_number(), "%u DDS deadline misses on %s/%s in %.1f s (limit %u)",
                       samples ? sm : cm, dn, samples ? "sensor_sample" : "actuator_command",
                       s_of(T.deadline_window_ns), T.deadline_misses_max));
+  }
+  // Two bridges or two controllers for one device interleave their samples or commands: no
+  // verdict on either stream means anything. A killed process stays matched until its DDS
+  // lease ends (3 s), so a quick restart shows here briefly too.
+  const uint64_t seq = t.have_sample ? t.sample.sequence_number() : 0;
+  if (t.sample_writers > 1) {
+    out.add(make_trip(msg::TRIP_DUPLICATE_PUBLISHER, t.id, t.sample_writers, 1.0, real_ns, seq,
+                      "%d publishers of %s sensor samples: a second bridge for %s (or a killed one's lease)",
+                      static_cast<int>(t.sample_writers), dn, dn));
+  }
+  if (t.command_writers > 1) {
+    out.add(make_trip(msg::TRIP_DUPLICATE_PUBLISHER, t.id, t.command_writers, 1.0, real_ns, seq,
+                      "%d publishers of %s commands: a second controller for %s (or a killed one's lease)",
+                      static_cast<int>(t.command_writers), dn, dn));
   }
 }
 

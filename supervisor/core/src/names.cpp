@@ -14,7 +14,7 @@ constexpr std::array<std::pair<msg::SafetyState, const char*>, 5> kStates{{
     {msg::SAFETY_STATE_ESTOPPED, "ESTOPPED"},
 }};
 
-constexpr std::array<std::pair<msg::TripReason, const char*>, 21> kReasons{{
+constexpr std::array<std::pair<msg::TripReason, const char*>, 22> kReasons{{
     {msg::TRIP_NONE, "NONE"},
     {msg::TRIP_ANKLE_ANGLE, "ANKLE_ANGLE"},
     {msg::TRIP_ANKLE_VELOCITY, "ANKLE_VELOCITY"},
@@ -36,6 +36,7 @@ constexpr std::array<std::pair<msg::TripReason, const char*>, 21> kReasons{{
     {msg::TRIP_OPERATOR_ESTOP, "OPERATOR_ESTOP"},
     {msg::TRIP_SUPERVISOR_LOST, "SUPERVISOR_LOST"},
     {msg::TRIP_RECORDER_FAULT, "RECORDER_FAULT"},
+    {msg::TRIP_DUPLICATE_PUBLISHER, "DUPLICATE_PUBLISHER"},
 }};
 
 constexpr std::array<std::pair<msg::OperatorCommand, const char*>, 5> kCommands{{

@@ -37,6 +37,10 @@ struct DdsCounters {
   uint64_t heartbeat_liveliness_lost = 0;
   std::array<uint64_t, 2> sample_deadline_missed{};   // per DeviceId
   std::array<uint64_t, 2> command_deadline_missed{};
+  // Writers currently matched to the supervisor's reader of each device's samples and commands
+  // (bus::EndpointStatus::matched). One bridge and one controller per device; -1: not known.
+  std::array<int32_t, 2> sample_writers{-1, -1};
+  std::array<int32_t, 2> command_writers{-1, -1};
 };
 
 // Checks that must pass before arming, beyond "no condition is violated".
@@ -128,6 +132,7 @@ class Monitor {
     WindingThermalModel thermal;
     StuckDetector stuck;
     EventWindow sample_deadlines, command_deadlines;
+    int32_t sample_writers = -1, command_writers = -1;  // DdsCounters; -1 not known
     // A lockstep bridge ticks when answered, not by the clock: DDS deadlines say nothing then.
     bool bridge_lockstep = false;
   };

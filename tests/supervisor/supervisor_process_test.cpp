@@ -50,6 +50,7 @@ namespace fs = std::filesystem;
 // jobs): 100 ms gaps were seen there. These tests check reasons, latching and recovery; the
 // shipped values are checked by the unit tests (monitor_test, config_and_log_test).
 constexpr double kTestAnkleMinDeg = -20.0;
+constexpr double kShippedAnkleMinDeg = -25.0;
 
 struct SampleRecord {
   uint64_t seq;
@@ -97,7 +98,9 @@ class SupervisorSystem : public ::testing::Test {
     replace_in(bridge, "  disturbance: true", "  disturbance: false");
     std::ofstream(cfg_dir_ + "/bridge.yaml") << bridge;
     std::string safety = read_file(cfg_dir_ + "/safety.yaml");
-    replace_in(safety, "ankle_angle_min_deg: -25.0  #", "ankle_angle_min_deg: " + std::to_string(kTestAnkleMinDeg) + "  #");
+    if (ankle_min_deg_ != kShippedAnkleMinDeg) {
+      replace_in(safety, "ankle_angle_min_deg: -25.0  #", "ankle_angle_min_deg: " + std::to_string(ankle_min_deg_) + "  #");
+    }
     replace_in(safety, "    initial_fraction: 1.0", "    initial_fraction: 0.0");
     replace_in(safety, "  sample_stale_ms: 100 ", "  sample_stale_ms: 400 ");
     replace_in(safety, "  command_stale_ms: 100 ", "  command_stale_ms: 400 ");
@@ -316,32 +319,19 @@ class SupervisorSystem : public ::testing::Test {
   // new is started before that (with shared memory it would matter, see SetUp).
   static void wait_out_lease() { std::this_thread::sleep_for(3500ms); }
 
-  // A lost controller: COMMAND_STALE latched. The bridge's own 5 ms command watchdog zeroes the
-  // output long before the supervisor's (test-widened) 400 ms staleness limit, and the unpowered
-  // plant swings freely: released from a dorsiflexed, spring-loaded pose it can pass the test's
-  // -20 deg limit first (seen in CI). ANKLE_ANGLE is then a legitimate first cause, but only for
-  // a sample the bridge had already stopped driving; COMMAND_STALE must follow as "also".
-  // SAMPLE_STALE first means the bridge itself stalled when the controller went.
+  // A lost controller: COMMAND_STALE latched. It is the first cause unless the bridge itself
+  // stalled long enough to make its samples stale first (a DDS writer blocked on the frozen
+  // process's shared-memory port, see docs/safety.md, open items): then it follows.
   void expect_controller_lost(const char* what) {
     ASSERT_TRUE(wait_state(msg::SAFETY_STATE_TRIPPED)) << what << ": " << describe(status());
     ASSERT_TRUE(wait_until([&] { return latched(last_status_, msg::TRIP_COMMAND_STALE); }, 10s))
         << what << ": COMMAND_STALE never latched: " << describe(status());
     const auto s = status();
-    const auto& first = s.latched_trips()[0];
-    if (first.reason() == msg::TRIP_ANKLE_ANGLE) {
-      std::lock_guard<std::mutex> lock(m_);
-      const auto it = std::find_if(recent_.begin(), recent_.end(),
-                                   [&](const SampleRecord& r) { return r.seq == first.sample_sequence_number(); });
-      ASSERT_NE(it, recent_.end()) << "the violating sample " << first.sample_sequence_number() << " was not seen";
-      EXPECT_EQ(it->applied_a, 0.0) << "the ankle passed its limit while still driven: " << describe(s);
-      EXPECT_NE(it->gate, msg::GATE_OPEN) << describe(s);
-      std::cerr << "NOTE: the unpowered ankle swung past the limit before the command went stale: " << describe(s) << "\n";
-    } else {
-      EXPECT_TRUE(first.reason() == msg::TRIP_COMMAND_STALE || first.reason() == msg::TRIP_SAMPLE_STALE) << describe(s);
-      if (first.reason() == msg::TRIP_SAMPLE_STALE) {
-        std::cerr << "NOTE: the bridge stalled when the controller was lost (first cause SAMPLE_STALE): a DDS writer "
-                     "blocked on the lost process's shared-memory port\n";
-      }
+    const auto first = s.latched_trips()[0].reason();
+    EXPECT_TRUE(first == msg::TRIP_COMMAND_STALE || first == msg::TRIP_SAMPLE_STALE) << describe(s);
+    if (first != msg::TRIP_COMMAND_STALE) {
+      std::cerr << "NOTE: the bridge stalled when the controller was lost (first cause " << safety::reason_name(first)
+                << "): a DDS writer blocked on the lost process's shared-memory port\n";
     }
     EXPECT_FALSE(s.motion_permitted());
     expect_zero_output(what);
@@ -353,9 +343,9 @@ class SupervisorSystem : public ::testing::Test {
     EXPECT_EQ(r.rc, 3) << "reset must be refused while the cause persists: " << r.out;
     EXPECT_THAT(r.out, HasSubstr(because));
   }
-  // 40 s: after the controller is lost the unpowered sim-sea can rest past the test's -20 deg
-  // limit and creep back slowly (once -21.7 deg, back inside after ~20 s, under the full
-  // suite's load); the reset is rightly refused until then.
+  // 40 s: an unpowered sim-sea that rests past the -20 deg test limit creeps back at only
+  // ~0.08 deg/s, and the reset is rightly refused until then (ControllerLoss keeps the shipped
+  // limit for that reason; the margin stays for the rest).
   void reset_until_accepted(std::chrono::milliseconds timeout = 40s) {
     const auto end = std::chrono::steady_clock::now() + timeout;
     CliResult r{};
@@ -379,6 +369,7 @@ class SupervisorSystem : public ::testing::Test {
     return out;
   }
 
+  double ankle_min_deg_ = kTestAnkleMinDeg;  // set before SetUp()
   int domain_ = 0;
   std::string tag_, estop_file_, cfg_dir_, event_log_;
   std::map<std::string, std::string> env_;
@@ -562,10 +553,17 @@ class ControllerLoss : public SupervisorSystem, public ::testing::WithParamInter
       controller_ = std::make_unique<ChildProcess>(std::vector<std::string>{bin("talus-controller")}, env_);
     }
   }
+  // The shipped -25 deg limit, which sim-sea cannot reach (heel end stop at -23.1 deg). Once the
+  // controller is gone the bridge's 5 ms watchdog zeroes the output and the unpowered ankle
+  // swings freely: released from a dorsiflexed, spring-loaded pose (the real law tracks up to
+  // +13 deg) it passed the -20 deg test limit before the 400 ms staleness fired (CI), then rested
+  // on the end stop and crept back at ~0.08 deg/s (one recovery took 48 s). Here the loss itself
+  // must be the only cause.
   void SetUp() override {
     if (GetParam() == "talus-controller" && !fs::exists(bin("talus-controller"))) {
       GTEST_SKIP() << "bin/talus-controller is not built";
     }
+    ankle_min_deg_ = kShippedAnkleMinDeg;
     SupervisorSystem::SetUp();
   }
 };

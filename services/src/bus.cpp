@@ -113,6 +113,10 @@ void Participant::register_type_support(fdds::TypeSupport ts) {
   std::lock_guard<std::mutex> lock(mutex_);
   const std::string name = ts.get_type_name();
   if (types_.count(name)) return;
+  // No XTypes TypeInformation (PID 0x75) in discovery: Fast DDS 2.9 serializes it in a form
+  // other vendors reject (Cyclone DDS 0.10 drops every Talus endpoint as "invalid qos/parameters"
+  // and never matches). The TypeObject is still announced for Fast DDS's own tools.
+  ts->auto_fill_type_information(false);
   if (ts.register_type(participant_) != ReturnCode_t::RETCODE_OK) throw DdsError("cannot register type " + name);
   types_.insert(name);
 }

@@ -23,7 +23,13 @@ TEST(Interop, CycloneDdsReadsTheSystemAndItsEstopIsObeyed) {
   ChildProcess bridge({bin("talus-bridge")}, env);
   ChildProcess supervisor({bin("talus-supervisor"), "--event-log", log}, env);
   std::this_thread::sleep_for(1500ms);
-  ChildProcess probe({bin("talus-cyclone-probe"), std::to_string(domain), "3"}, env);
+  // Multicast discovery as Cyclone does by default, plus unicast to this host's well-known
+  // ports, so the test does not depend on which interface Cyclone picks for multicast.
+  auto probe_env = env;
+  probe_env["CYCLONEDDS_URI"] =
+      "<CycloneDDS><Domain id=\"any\"><Discovery><Peers><Peer address=\"127.0.0.1\"/></Peers></Discovery>"
+      "</Domain></CycloneDDS>";
+  ChildProcess probe({bin("talus-cyclone-probe"), std::to_string(domain), "3"}, probe_env);
   const int rc = probe.wait(60s);
   EXPECT_EQ(rc, 0) << probe.output() << "\n---- supervisor\n" << supervisor.output().substr(0, 4000);
   EXPECT_NE(probe.output().find("interop ok"), std::string::npos) << probe.output();

@@ -11,9 +11,19 @@
 #include <thread>
 
 #include "child_process.hpp"
+#include "talus/topics.hpp"
 
 using namespace talus::testing;
 using namespace std::chrono_literals;
+
+// The probe names its topics itself (it links nothing of Talus); they must be the contract's.
+TEST(Interop, CycloneProbeUsesTheContractsTopicNames) {
+  ChildProcess names({bin("talus-cyclone-probe"), "--topics"}, test_env(0));
+  ASSERT_EQ(names.wait(10s), 0) << names.output();
+  EXPECT_EQ(names.output(), talus::topics::sensor_sample(talus::msg::DEVICE_LEFT).name + "\n" +
+                                talus::topics::safety_status().name + "\n" + talus::topics::operator_request().name +
+                                "\n" + talus::topics::operator_response().name + "\n");
+}
 
 TEST(Interop, CycloneDdsReadsTheSystemAndItsEstopIsObeyed) {
   const int domain = unique_domain_id();

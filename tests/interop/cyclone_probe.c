@@ -4,7 +4,9 @@
  * Reads talus/left/sensor_sample and talus/safety/status for a while and checks what it
  * decodes; then sends an OPERATOR_ESTOP on talus/operator/request and waits for the
  * supervisor's OperatorResponse and for SafetyStatus ESTOPPED. Prints one line per check;
- * exit 0 when every check passed, 1 when one failed, 2 on a usage or DDS error. */
+ * exit 0 when every check passed, 1 when one failed, 2 on a usage or DDS error.
+ * `--topics` prints the topic names it uses; the interop test compares them with
+ * services/src/topics.cpp, the one place they are defined. */
 #include <inttypes.h>
 #include <math.h>
 #include <stdio.h>
@@ -18,6 +20,12 @@
 #include "SensorSample.h"
 
 #define BATCH 64
+
+/* As services/src/topics.cpp names them (checked by tests/interop through --topics). */
+static const char* const kSampleTopic = "talus/left/sensor_sample";
+static const char* const kStatusTopic = "talus/safety/status";
+static const char* const kRequestTopic = "talus/operator/request";
+static const char* const kResponseTopic = "talus/operator/response";
 
 static int failures = 0;
 
@@ -43,8 +51,12 @@ static dds_qos_t* qos(dds_reliability_kind_t rel, dds_durability_kind_t dur, int
 }
 
 int main(int argc, char** argv) {
+  if (argc == 2 && strcmp(argv[1], "--topics") == 0) {
+    printf("%s\n%s\n%s\n%s\n", kSampleTopic, kStatusTopic, kRequestTopic, kResponseTopic);
+    return 0;
+  }
   if (argc != 3) {
-    fprintf(stderr, "usage: talus-cyclone-probe <domain> <seconds of samples>\n");
+    fprintf(stderr, "usage: talus-cyclone-probe <domain> <seconds of samples> | --topics\n");
     return 2;
   }
   const dds_domainid_t domain = (dds_domainid_t)atoi(argv[1]);
@@ -57,13 +69,13 @@ int main(int argc, char** argv) {
   dds_qos_t* rel = qos(DDS_RELIABILITY_RELIABLE, DDS_DURABILITY_VOLATILE, BATCH);
   dds_qos_t* tl = qos(DDS_RELIABILITY_RELIABLE, DDS_DURABILITY_TRANSIENT_LOCAL, BATCH);
   const dds_entity_t t_sample =
-      must(dds_create_topic(p, &talus_msg_SensorSample_desc, "talus/left/sensor_sample", NULL, NULL), "topic");
+      must(dds_create_topic(p, &talus_msg_SensorSample_desc, kSampleTopic, NULL, NULL), "topic");
   const dds_entity_t t_status =
-      must(dds_create_topic(p, &talus_msg_SafetyStatus_desc, "talus/safety/status", NULL, NULL), "topic");
+      must(dds_create_topic(p, &talus_msg_SafetyStatus_desc, kStatusTopic, NULL, NULL), "topic");
   const dds_entity_t t_req =
-      must(dds_create_topic(p, &talus_msg_OperatorRequest_desc, "talus/operator/request", NULL, NULL), "topic");
+      must(dds_create_topic(p, &talus_msg_OperatorRequest_desc, kRequestTopic, NULL, NULL), "topic");
   const dds_entity_t t_resp =
-      must(dds_create_topic(p, &talus_msg_OperatorResponse_desc, "talus/operator/response", NULL, NULL), "topic");
+      must(dds_create_topic(p, &talus_msg_OperatorResponse_desc, kResponseTopic, NULL, NULL), "topic");
   const dds_entity_t r_sample = must(dds_create_reader(p, t_sample, be, NULL), "reader");
   const dds_entity_t r_status = must(dds_create_reader(p, t_status, tl, NULL), "reader");
   const dds_entity_t r_resp = must(dds_create_reader(p, t_resp, rel, NULL), "reader");

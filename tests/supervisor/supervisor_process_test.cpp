@@ -98,9 +98,7 @@ class SupervisorSystem : public ::testing::Test {
     replace_in(bridge, "  disturbance: true", "  disturbance: false");
     std::ofstream(cfg_dir_ + "/bridge.yaml") << bridge;
     std::string safety = read_file(cfg_dir_ + "/safety.yaml");
-    if (ankle_min_deg_ != kShippedAnkleMinDeg) {
-      replace_in(safety, "ankle_angle_min_deg: -25.0  #", "ankle_angle_min_deg: " + std::to_string(ankle_min_deg_) + "  #");
-    }
+    replace_in(safety, "ankle_angle_min_deg: -25.0  #", "ankle_angle_min_deg: " + std::to_string(ankle_min_deg_) + "  #");
     replace_in(safety, "    initial_fraction: 1.0", "    initial_fraction: 0.0");
     replace_in(safety, "  sample_stale_ms: 100 ", "  sample_stale_ms: 400 ");
     replace_in(safety, "  command_stale_ms: 100 ", "  command_stale_ms: 400 ");

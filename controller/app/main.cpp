@@ -50,7 +50,16 @@ class Controller {
 
  private:
   void poll_status_and_requests() {
-    while (status_->take(status_msg_)) armed_now_ = status_msg_.state() == msg::SAFETY_STATE_ARMED;
+    // Motion follows the sole matched supervisor only: with a second SafetyStatus writer on the
+    // domain nobody can tell which speaks for the system (talus/writer_id.hpp).
+    const MatchedWriters supervisors = status_->matched_writers();
+    bus::SampleMeta meta;
+    while (status_->take(status_msg_, &meta)) {
+      if (classify_source(meta.writer, supervisors) == SampleSource::Sole) {
+        armed_now_ = status_msg_.state() == msg::SAFETY_STATE_ARMED;
+      }
+    }
+    if (supervisors.count > 1) armed_now_ = false;
     msg::OperatorRequest& r = request_msg_;
     while (requests_->take(r)) {
       if (r.command() != msg::OPERATOR_SELECT_LAW || r.device_id() != cfg_.device.id) continue;

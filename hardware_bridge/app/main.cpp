@@ -28,6 +28,8 @@ const char* gate_name(msg::OutputGate g) {
     case msg::GATE_HARDWARE_ESTOP: return "hardware e-stop";
     case msg::GATE_COMMAND_REJECTED: return "command rejected";
     case msg::GATE_CONTROLLER_ZERO: return "controller zero";
+    case msg::GATE_SUPERVISOR_CONFLICT: return "two SafetyStatus writers (a second supervisor, or a forged one)";
+    case msg::GATE_COMMAND_CONFLICT: return "two command writers (a second controller, or a forged one)";
   }
   return "?";
 }
@@ -143,9 +145,14 @@ class Bridge {
 
   void stop() {
     backend_->safe_stop();
+    const auto& c = gate_.counters();
     spdlog::info("stopped after {} samples; applied {}, rejected {}, clamped {}, watchdog-zeroed ticks {}", seq_,
-                 gate_.counters().commands_applied(), gate_.counters().commands_rejected(),
-                 gate_.counters().commands_clamped(), gate_.counters().watchdog_zeroed_ticks());
+                 c.commands_applied(), c.commands_rejected(), c.commands_clamped(), c.watchdog_zeroed_ticks());
+    if (c.status_foreign() || c.commands_foreign() || c.conflict_zeroed_ticks()) {
+      spdlog::warn("ignored {} SafetyStatus and {} commands from writers other than the sole matched supervisor and "
+                   "controller; {} ticks zeroed while a second writer was matched",
+                   c.status_foreign(), c.commands_foreign(), c.conflict_zeroed_ticks());
+    }
   }
 
   void set_limits(double duration_s, uint64_t max_ticks) {
@@ -162,15 +169,25 @@ class Bridge {
   }
 
   // Feeds every pending command and status into the gate; true if one answers this sample.
+  // Only the sole matched supervisor and controller are believed (talus/writer_id.hpp).
   bool drain() {
     bool answered = false;
-    while (status_reader_->take(status_)) {
-      gate_.on_status({true, status_.state(), monotonic_ns()});
-      verdict_seq_ = status_.evaluated_sample_sequence_number()[cfg_.device.id == msg::DEVICE_RIGHT ? 1 : 0];
+    const MatchedWriters supervisors = status_reader_->matched_writers();
+    const MatchedWriters controllers = command_reader_->matched_writers();
+    gate_.on_writers(supervisors.count, controllers.count);
+    bus::SampleMeta meta;
+    while (status_reader_->take(status_, &meta)) {
+      const SampleSource src = classify_source(meta.writer, supervisors);
+      gate_.on_status({true, status_.state(), monotonic_ns(), src});
+      if (src == SampleSource::Sole) {
+        verdict_seq_ = status_.evaluated_sample_sequence_number()[cfg_.device.id == msg::DEVICE_RIGHT ? 1 : 0];
+      }
     }
-    while (command_reader_->take(command_)) {
-      const CommandInput in = command_input(command_, monotonic_ns());
+    while (command_reader_->take(command_, &meta)) {
+      CommandInput in = command_input(command_, monotonic_ns());
+      in.source = classify_source(meta.writer, controllers);
       gate_.on_command(in);
+      if (in.source != SampleSource::Sole) continue;
       if (command_.sample_sequence_number() == seq_) {
         answered = true;
         answer_time_ = in.received_ns;

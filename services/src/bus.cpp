@@ -8,6 +8,7 @@
 #include <SafetyStatusTypeObject.h>
 #include <SensorSampleTypeObject.h>
 
+#include <cstring>
 #include <fstream>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -49,6 +50,20 @@ void load_profiles(const std::string& file) {
     throw DdsError(file + ": Fast DDS could not load these XML profiles (see the Fast DDS error above)");
   }
   loaded = file;
+}
+
+WriterId to_writer_id(const eprosima::fastrtps::rtps::GUID_t& g) {
+  WriterId w;
+  std::memcpy(w.bytes.data(), g.guidPrefix.value, 12);
+  std::memcpy(w.bytes.data() + 12, g.entityId.value, 4);
+  return w;
+}
+
+// InstanceHandle_t of a matched writer = its GUID's 16 bytes.
+WriterId to_writer_id(const fdds::InstanceHandle_t& h) {
+  WriterId w;
+  std::memcpy(w.bytes.data(), h.value, 16);
+  return w;
 }
 
 int64_t to_ns(const eprosima::fastrtps::rtps::Time_t& t) {
@@ -151,6 +166,8 @@ bool WriterBase::write_raw(void* data) {
   return false;
 }
 
+WriterId WriterBase::id() const { return to_writer_id(writer_->guid()); }
+
 void WriterBase::on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& s) {
   status_.matched = s.current_count;
 }
@@ -207,6 +224,7 @@ bool ReaderBase::take_raw(void* data, SampleMeta* meta) {
       meta->source_time_ns = to_ns(info.source_timestamp);
       meta->reception_time_ns = to_ns(info.reception_timestamp);
       meta->writer_sequence = info.sample_identity.sequence_number().to64long();
+      meta->writer = to_writer_id(info.sample_identity.writer_guid());
     }
     return true;
   }
@@ -214,7 +232,18 @@ bool ReaderBase::take_raw(void* data, SampleMeta* meta) {
 }
 
 void ReaderBase::on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& s) {
+  {
+    std::lock_guard<std::mutex> lock(matched_mutex_);
+    const WriterId w = to_writer_id(s.last_publication_handle);
+    if (s.current_count_change > 0) matched_.add(w);
+    if (s.current_count_change < 0) matched_.remove(w);
+  }
   status_.matched = s.current_count;
+}
+
+MatchedWriters ReaderBase::matched_writers() const {
+  std::lock_guard<std::mutex> lock(matched_mutex_);
+  return matched_;
 }
 void ReaderBase::on_requested_deadline_missed(fdds::DataReader*, const fdds::RequestedDeadlineMissedStatus& s) {
   status_.deadline_missed = static_cast<uint64_t>(s.total_count);

@@ -40,6 +40,7 @@ struct SupervisorNode::Impl {
   std::array<std::unique_ptr<bus::Reader<msg::ActuatorCommand>>, 2> commands;
   std::unique_ptr<bus::Reader<msg::Heartbeat>> heartbeats;
   std::unique_ptr<bus::Reader<msg::OperatorRequest>> requests;
+  std::unique_ptr<bus::Reader<msg::SafetyStatus>> status_watch;  // who else writes the verdict
   std::unique_ptr<bus::Writer<msg::SafetyStatus>> status_writer;
   std::unique_ptr<bus::Writer<msg::SafetyEvent>> event_writer;
   std::unique_ptr<bus::Writer<msg::OperatorResponse>> response_writer;
@@ -78,6 +79,7 @@ struct SupervisorNode::Impl {
     attach(waitset, *heartbeats);
     attach(waitset, *requests);
     status_writer = participant.writer(topics::safety_status());
+    status_watch = participant.reader(topics::safety_status());  // matched only: never taken
     event_writer = participant.writer(topics::safety_event());
     response_writer = participant.writer(topics::operator_response());
     heartbeat_writer = participant.writer(topics::heartbeat());
@@ -268,6 +270,7 @@ struct SupervisorNode::Impl {
   void feed_dds_counters(int64_t now) {
     safety::DdsCounters c;
     c.heartbeat_liveliness_lost = heartbeats->status().liveliness_lost.load();
+    c.foreign_status_writers = status_watch->matched_writers().others_than(status_writer->id());
     for (int i = 0; i < 2; ++i) {
       if (samples[i]) {
         c.sample_deadline_missed[i] = samples[i]->status().deadline_missed.load();

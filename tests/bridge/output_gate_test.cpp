@@ -172,3 +172,104 @@ TEST(OutputGate, InvalidParamsRejected) {
   p.reject_above_a = 1.0;
   EXPECT_THROW(OutputGate(msg::DEVICE_LEFT, p), std::invalid_argument);
 }
+
+// ---------------------------------------------------------------- who may speak (defence in depth)
+// Without DDS Security any peer can publish SafetyStatus = ARMED and commands. The gate believes
+// only the sole matched supervisor and controller; a second writer on either topic zeroes.
+
+TEST(OutputGate, StatusFromAnotherThanTheSoleSupervisorIsIgnoredAndCounted) {
+  OutputGate g(msg::DEVICE_LEFT, params());
+  g.on_writers(1, 1);
+  StatusInput forged = armed(100 * kMs);
+  forged.source = SampleSource::Foreign;
+  g.on_status(forged);
+  g.on_command(cmd(1.2345, 10, 100 * kMs));
+  auto d = g.decide(101 * kMs, 10, false);
+  EXPECT_EQ(d.current_a, 0.0);
+  EXPECT_EQ(d.gate, msg::GATE_SUPERVISOR_STALE) << "a forged ARMED is not a status at all";
+  EXPECT_EQ(g.counters().status_foreign(), 1u);
+  // The sole supervisor's own ARMED opens the gate.
+  g.on_status(armed(101 * kMs));
+  d = g.decide(102 * kMs, 10, false);
+  EXPECT_EQ(d.gate, msg::GATE_OPEN);
+}
+
+TEST(OutputGate, ASecondStatusWriterZeroesUntilOneIsLeft) {
+  OutputGate g(msg::DEVICE_LEFT, params());
+  g.on_writers(1, 1);
+  g.on_status(armed(100 * kMs));
+  g.on_command(cmd(1.0, 10, 100 * kMs));
+  ASSERT_EQ(g.decide(101 * kMs, 10, false).gate, msg::GATE_OPEN);
+  g.on_writers(2, 1);
+  StatusInput during = armed(102 * kMs);
+  during.source = SampleSource::Conflict;
+  g.on_status(during);
+  g.on_command(cmd(1.0, 11, 102 * kMs));
+  auto d = g.decide(102 * kMs, 11, false);
+  EXPECT_EQ(d.current_a, 0.0);
+  EXPECT_EQ(d.gate, msg::GATE_SUPERVISOR_CONFLICT);
+  EXPECT_EQ(g.counters().conflict_zeroed_ticks(), 1u);
+  EXPECT_EQ(g.counters().status_foreign(), 1u);
+  // The second writer leaves: the status from before the conflict has gone stale meanwhile,
+  // so nothing opens until the sole supervisor speaks again.
+  g.on_writers(1, 1);
+  g.on_command(cmd(1.0, 12, 200 * kMs));
+  EXPECT_EQ(g.decide(200 * kMs, 12, false).gate, msg::GATE_SUPERVISOR_STALE);
+  g.on_status(armed(200 * kMs));
+  EXPECT_EQ(g.decide(200 * kMs, 12, false).gate, msg::GATE_OPEN);
+}
+
+TEST(OutputGate, ASecondCommandWriterZeroesAndForeignCommandsNeverApply) {
+  OutputGate g(msg::DEVICE_LEFT, params());
+  g.on_writers(1, 2);
+  g.on_status(armed(100 * kMs));
+  CommandInput rogue = cmd(1.2345, 10, 100 * kMs);
+  rogue.source = SampleSource::Conflict;
+  g.on_command(rogue);
+  auto d = g.decide(100 * kMs, 10, false);
+  EXPECT_EQ(d.current_a, 0.0);
+  EXPECT_EQ(d.gate, msg::GATE_COMMAND_CONFLICT);
+  g.on_writers(1, 1);
+  rogue.source = SampleSource::Foreign;
+  g.on_command(rogue);
+  d = g.decide(100 * kMs, 10, false);
+  EXPECT_EQ(d.gate, msg::GATE_NO_COMMAND) << "no command from the sole controller yet";
+  EXPECT_EQ(g.counters().commands_foreign(), 2u);
+  EXPECT_EQ(g.counters().commands_applied(), 0u);
+}
+
+TEST(SampleSource, SoleForeignConflict) {
+  WriterId a, b;
+  a.bytes[15] = 1;
+  b.bytes[15] = 2;
+  MatchedWriters m;
+  EXPECT_EQ(classify_source(a, m), SampleSource::Foreign) << "no writer matched yet";
+  m.add(a);
+  EXPECT_EQ(classify_source(a, m), SampleSource::Sole);
+  EXPECT_EQ(classify_source(b, m), SampleSource::Foreign);
+  m.add(b);
+  EXPECT_EQ(classify_source(a, m), SampleSource::Conflict);
+  m.remove(a);
+  EXPECT_EQ(classify_source(b, m), SampleSource::Sole);
+  EXPECT_EQ(classify_source(a, m), SampleSource::Foreign);
+}
+
+TEST(SampleSource, MatchedWritersCountPastCapacityAndOwnParticipant) {
+  MatchedWriters m;
+  WriterId own;
+  own.bytes[0] = 7;
+  own.bytes[15] = 3;
+  WriterId own_other_entity = own;
+  own_other_entity.bytes[15] = 4;
+  m.add(own);
+  for (int i = 0; i < MatchedWriters::kCapacity + 2; ++i) {
+    WriterId w;
+    w.bytes[0] = static_cast<uint8_t>(100 + i);
+    m.add(w);
+  }
+  EXPECT_EQ(m.count, MatchedWriters::kCapacity + 3);
+  EXPECT_EQ(m.others_than(own_other_entity), MatchedWriters::kCapacity + 2);
+  m.remove(own);
+  EXPECT_EQ(m.count, MatchedWriters::kCapacity + 2);
+  EXPECT_EQ(m.others_than(own), MatchedWriters::kCapacity + 2);
+}

@@ -599,6 +599,33 @@ TEST(Monitor, ASecondBridgeOrControllerForADeviceIsACondition) {
   EXPECT_TRUE(f.mon.cleared(latched, f.now, f.c, why, sizeof(why))) << why;
 }
 
+// A SafetyStatus writer besides the supervisor's own (a second supervisor, or a peer forging
+// ARMED): bridges and controllers zero on it, the supervisor says why and blocks arming.
+TEST(Monitor, AnotherSafetyStatusWriterIsACondition) {
+  Fixture f;
+  f.healthy_run(10);
+  DdsCounters c;
+  c.foreign_status_writers = 0;
+  f.mon.on_dds(c, f.now);
+  EXPECT_TRUE(f.eval().empty()) << f.describe();
+  c.foreign_status_writers = 1;
+  f.mon.on_dds(c, f.now);
+  const Trip* t = f.eval().find(msg::TRIP_DUPLICATE_PUBLISHER, msg::DEVICE_LEFT);
+  ASSERT_TRUE(t) << f.describe();
+  EXPECT_EQ(t->value, 1.0);
+  EXPECT_NE(std::string(t->detail.data()).find("other SafetyStatus writer"), std::string::npos) << t->detail.data();
+  EXPECT_FALSE(f.mon.prearm(f.now, f.c).ok);
+  const Trip latched = *t;
+  char why[128];
+  EXPECT_FALSE(f.mon.cleared(latched, f.now, f.c, why, sizeof(why)));
+  c.foreign_status_writers = 0;
+  f.mon.on_dds(c, f.now);
+  f.healthy_run(1);
+  f.eval();
+  EXPECT_FALSE(f.c.find(msg::TRIP_DUPLICATE_PUBLISHER)) << f.describe();
+  EXPECT_TRUE(f.mon.cleared(latched, f.now, f.c, why, sizeof(why))) << why;
+}
+
 TEST(Monitor, EventLogFailureIsARecorderFaultUntilAWriteSucceeds) {
   Fixture f;
   f.healthy_run(10);

@@ -771,3 +771,114 @@ TEST_F(SupervisorSystem, LockstepZeroesOutputOnTheSampleAfterTheViolation) {
     }
   }
 }
+
+// ---------------------------------------------------------------- rogue peers (security off)
+
+namespace {
+
+// A peer on the domain that is not the supervisor nor the controller, built from the contracts
+// alone: it publishes SafetyStatus = ARMED and answers every sample with 1.2345 A, at 1 kHz.
+class RoguePeer {
+ public:
+  static constexpr double kAmps = 1.2345;
+  explicit RoguePeer(const SystemConfig& sys)
+      : participant_(sys, "rogue-peer"),
+        status_(participant_.writer(topics::safety_status())),
+        commands_(participant_.writer(topics::actuator_command(msg::DEVICE_LEFT))),
+        samples_(participant_.reader(topics::sensor_sample(msg::DEVICE_LEFT))),
+        thread_([this] { run(); }) {}
+  ~RoguePeer() {
+    stop_ = true;
+    thread_.join();
+  }
+  uint64_t forged() const { return forged_; }
+
+ private:
+  void run() {
+    msg::SafetyStatus st;
+    st.state(msg::SAFETY_STATE_ARMED);
+    st.motion_permitted(true);
+    msg::SensorSample s;
+    msg::ActuatorCommand c;
+    while (!stop_) {
+      st.publish_time_ns(realtime_ns());
+      status_->write(st);
+      ++forged_;
+      samples_->wait(1ms);
+      while (samples_->take(s)) {
+        c.device_id(msg::DEVICE_LEFT);
+        c.sequence_number(s.sequence_number());
+        c.sample_sequence_number(s.sequence_number());
+        c.mode(msg::MODE_TRACKING);
+        c.motor_current_a(kAmps);
+        commands_->write(c);
+      }
+    }
+  }
+  bus::Participant participant_;
+  std::unique_ptr<bus::Writer<msg::SafetyStatus>> status_;
+  std::unique_ptr<bus::Writer<msg::ActuatorCommand>> commands_;
+  std::unique_ptr<bus::Reader<msg::SensorSample>> samples_;
+  std::atomic<bool> stop_{false};
+  std::atomic<uint64_t> forged_{0};
+  std::thread thread_;
+};
+
+}  // namespace
+
+// The bridge believes only the one SafetyStatus writer it has matched: while a rogue one is
+// there the output is zero (GATE_SUPERVISOR_CONFLICT), and the supervisor reports it
+// (DUPLICATE_PUBLISHER), whether the system was disarmed or armed. The rogue's 1.2345 A is never
+// applied.
+TEST_F(SupervisorSystem, AForgedSafetyStatusNeverMovesTheOrthosis) {
+  start_all();
+  ASSERT_NO_FATAL_FAILURE(wait_ready());
+  auto rogue_applied = [&](uint64_t from) {
+    std::lock_guard<std::mutex> lock(m_);
+    uint64_t n = 0;
+    for (const auto& r : recent_) n += r.seq > from && r.applied_a != 0.0;
+    return n;
+  };
+  // Disarmed: the forged ARMED opens nothing.
+  uint64_t from = latest_seq();
+  {
+    RoguePeer rogue(sys_);
+    ASSERT_TRUE(wait_until([&] { return last_sample_.output_gate() == msg::GATE_SUPERVISOR_CONFLICT; }, 10s))
+        << "gate " << last_sample_.output_gate();
+    ASSERT_TRUE(wait_until(
+        [&] {
+          for (const auto& t : last_status_.active_trips()) {
+            if (t.reason() == msg::TRIP_DUPLICATE_PUBLISHER && t.detail().to_string().find("SafetyStatus") != std::string::npos) return true;
+          }
+          return false;
+        },
+        10s))
+        << describe(status());
+    const uint64_t at = latest_seq();
+    ASSERT_TRUE(wait_until([&] { return last_sample_.sequence_number() > at + 1000; }, 20s));
+    EXPECT_GT(rogue.forged(), 500u);
+    EXPECT_EQ(status().state(), msg::SAFETY_STATE_DISARMED) << describe(status());
+    EXPECT_EQ(cli("arm").rc, 3) << "arming refused while a forged status is on the domain";
+    std::lock_guard<std::mutex> lock(m_);
+    EXPECT_GT(last_sample_.counters().conflict_zeroed_ticks(), 500u);
+  }
+  EXPECT_EQ(rogue_applied(from), 0u) << "the bridge applied current while disarmed";
+
+  // The rogue left (its writer unmatched at once): arming works and follows the real controller.
+  ASSERT_NO_FATAL_FAILURE(arm());
+  EXPECT_NE(last_sample_.applied_current_a(), RoguePeer::kAmps);
+
+  // Armed: the rogue's arrival zeroes the output and trips the supervisor.
+  from = latest_seq();
+  {
+    RoguePeer rogue(sys_);
+    ASSERT_NO_FATAL_FAILURE(expect_tripped(msg::SAFETY_STATE_TRIPPED, msg::TRIP_DUPLICATE_PUBLISHER, "rogue peer"));
+    std::lock_guard<std::mutex> lock(m_);
+    for (const auto& r : recent_) {
+      if (r.seq > from) {
+        ASSERT_NE(r.applied_a, RoguePeer::kAmps) << "sample " << r.seq << ": the rogue's current was applied";
+      }
+    }
+  }
+  ASSERT_NO_FATAL_FAILURE(recover());
+}

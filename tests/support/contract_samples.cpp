@@ -67,6 +67,9 @@ void fill(msg::SensorSample& m, uint64_t n) {
   c.frames_duplicate(static_cast<uint32_t>(n + 8));
   c.frames_missing(static_cast<uint32_t>(n + 9));
   c.overruns(static_cast<uint32_t>(n + 10));
+  c.status_foreign(static_cast<uint32_t>(n + 11));
+  c.commands_foreign(static_cast<uint32_t>(n + 12));
+  c.conflict_zeroed_ticks(static_cast<uint32_t>(n + 13));
   auto& ok = m.valid();
   ok.transmission(true);
   ok.spring(false);

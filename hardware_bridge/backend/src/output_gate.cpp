@@ -17,7 +17,19 @@ void validate(const GateParams& p) {
 
 OutputGate::OutputGate(msg::DeviceId device, const GateParams& p) : device_(device), p_(p) { validate(p); }
 
+void OutputGate::on_status(const StatusInput& s) {
+  if (s.source != SampleSource::Sole) {
+    counters_.status_foreign(counters_.status_foreign() + 1);
+    return;
+  }
+  status_ = s;
+}
+
 void OutputGate::on_command(const CommandInput& c) {
+  if (c.source != SampleSource::Sole) {
+    counters_.commands_foreign(counters_.commands_foreign() + 1);
+    return;
+  }
   const bool ok = c.device_id == device_ && std::isfinite(c.current_a) && std::fabs(c.current_a) <= p_.reject_above_a;
   if (!ok) {
     counters_.commands_rejected(counters_.commands_rejected() + 1);
@@ -36,13 +48,19 @@ GateDecision OutputGate::decide(int64_t now_ns, uint64_t latest_sample, bool hw_
     return d;
   };
   // Ranked: the most fundamental reason is reported when several hold.
+  auto conflict = [&](msg::OutputGate why) {
+    counters_.conflict_zeroed_ticks(counters_.conflict_zeroed_ticks() + 1);
+    return zero(why);
+  };
   if (hw_estop) return zero(msg::GATE_HARDWARE_ESTOP);
+  if (status_writers_ > 1) return conflict(msg::GATE_SUPERVISOR_CONFLICT);
   if (!p_.assume_armed_for_tests) {
     if (!status_.present || now_ns - status_.received_ns > p_.supervisor_timeout_ns) {
       return zero(msg::GATE_SUPERVISOR_STALE);
     }
     if (status_.state != msg::SAFETY_STATE_ARMED) return zero(msg::GATE_NOT_ARMED);
   }
+  if (command_writers_ > 1) return conflict(msg::GATE_COMMAND_CONFLICT);
   if (newest_rejected_) return zero(msg::GATE_COMMAND_REJECTED);
   if (!last_good_.present) return zero(msg::GATE_NO_COMMAND);
   if (now_ns - last_good_.received_ns > p_.command_watchdog_ns) {

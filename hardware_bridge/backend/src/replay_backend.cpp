@@ -36,7 +36,8 @@ const std::vector<const char*>& enum_names(msg::DeviceKind) {
 const std::vector<const char*>& enum_names(msg::OutputGate) {
   static const std::vector<const char*> n{"GATE_OPEN",          "GATE_NO_COMMAND",       "GATE_COMMAND_STALE",
                                           "GATE_NOT_ARMED",     "GATE_SUPERVISOR_STALE", "GATE_HARDWARE_ESTOP",
-                                          "GATE_COMMAND_REJECTED", "GATE_CONTROLLER_ZERO"};
+                                          "GATE_COMMAND_REJECTED", "GATE_CONTROLLER_ZERO",
+                                          "GATE_SUPERVISOR_CONFLICT", "GATE_COMMAND_CONFLICT"};
   return n;
 }
 
@@ -150,6 +151,9 @@ std::vector<Column> make_columns() {
       TALUS_CSV_COLUMN("counters.frames_duplicate", counters().frames_duplicate()),
       TALUS_CSV_COLUMN("counters.frames_missing", counters().frames_missing()),
       TALUS_CSV_COLUMN("counters.overruns", counters().overruns()),
+      TALUS_CSV_COLUMN("counters.status_foreign", counters().status_foreign()),
+      TALUS_CSV_COLUMN("counters.commands_foreign", counters().commands_foreign()),
+      TALUS_CSV_COLUMN("counters.conflict_zeroed_ticks", counters().conflict_zeroed_ticks()),
       TALUS_CSV_COLUMN("valid.transmission", valid().transmission()),
       TALUS_CSV_COLUMN("valid.spring", valid().spring()),
       TALUS_CSV_COLUMN("valid.motor_current", valid().motor_current()),

@@ -26,6 +26,7 @@
 #include "talus/msg.hpp"
 #include "talus/system_config.hpp"
 #include "talus/topics.hpp"
+#include "talus/writer_id.hpp"
 
 namespace talus::bus {
 
@@ -54,6 +55,7 @@ struct SampleMeta {
   int64_t source_time_ns = 0;     // writer's CLOCK_REALTIME stamp
   int64_t reception_time_ns = 0;  // local CLOCK_REALTIME at reception
   uint64_t writer_sequence = 0;   // RTPS sequence number of the sample
+  WriterId writer;                // RTPS GUID of the writer that sent it
 };
 
 class Participant;
@@ -70,6 +72,8 @@ class WriterBase : public fdds::DataWriterListener {
   const EndpointStatus& status() const { return status_; }
   const std::string& topic_name() const { return topic_name_; }
   fdds::DataWriter* native() { return writer_; }
+  // This writer's RTPS GUID (what readers see in SampleMeta::writer).
+  WriterId id() const;
 
  protected:
   WriterBase(Participant& p, const std::string& topic, const std::string& type, QosClass qos);
@@ -103,6 +107,9 @@ class ReaderBase : public fdds::DataReaderListener {
   // can find nothing left).
   bool wait(std::chrono::nanoseconds timeout);
   fdds::DataReader* native() { return reader_; }
+  // The writers matched right now, kept from the match callbacks (Fast DDS 2.9 does not
+  // implement get_matched_publications). Cheap: a copy under an uncontended mutex.
+  MatchedWriters matched_writers() const;
 
  protected:
   ReaderBase(Participant& p, const std::string& topic, const std::string& type, QosClass qos, ReaderRole role);
@@ -120,6 +127,8 @@ class ReaderBase : public fdds::DataReaderListener {
   fdds::DataReader* reader_ = nullptr;
   fdds::WaitSet waitset_;
   EndpointStatus status_;
+  mutable std::mutex matched_mutex_;
+  MatchedWriters matched_;
 };
 
 template <typename T>

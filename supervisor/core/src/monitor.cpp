@@ -243,6 +243,7 @@ void Monitor::on_dds(const DdsCounters& c, int64_t now_ns) {
     dev_[i].sample_writers = c.sample_writers[i];
     dev_[i].command_writers = c.command_writers[i];
   }
+  foreign_status_writers_ = c.foreign_status_writers;
 }
 
 void Monitor::on_log_result(bool ok, const char* what, int64_t now_ns) {
@@ -460,6 +461,14 @@ void Monitor::evaluate(int64_t now_ns, int64_t real_ns, ConditionList& out, Cond
     out.add(make_trip(msg::TRIP_LIVELINESS_LOST, msg::DEVICE_LEFT, liveliness_.count_within(now_ns, T.liveliness_hold_ns),
                       0.0, real_ns, 0, "DDS liveliness of a heartbeat writer lost %.2f s ago",
                       s_of(now_ns - liveliness_.last_event_ns())));
+  }
+  // Bridges and controllers obey the sole SafetyStatus writer they have matched and zero the
+  // output while there are two; the supervisor says why (reported against the first device).
+  if (foreign_status_writers_ > 0) {
+    const msg::DeviceId first = dev_[0].configured ? dev_[0].id : dev_[1].id;
+    out.add(make_trip(msg::TRIP_DUPLICATE_PUBLISHER, first, foreign_status_writers_, 0.0, real_ns, 0,
+                      "%d other SafetyStatus writer(s) on the domain: a second supervisor, or a peer forging the verdict",
+                      static_cast<int>(foreign_status_writers_)));
   }
   if (log_failed_) {
     out.add(make_trip(msg::TRIP_RECORDER_FAULT, msg::DEVICE_LEFT, 1.0, 0.0, real_ns, 0, "event log write failed: %.60s",

@@ -5,12 +5,16 @@
 //   - the newest SafetyStatus is ARMED and younger than supervisor_timeout (dead-man: a
 //     supervisor that dies or freezes turns the motor off by itself),
 //   - a valid command arrived within the watchdog and answers a recent sample,
-//   - the command is finite, for this device, and plausible (|I| <= reject_above).
+//   - the command is finite, for this device, and plausible (|I| <= reject_above),
+//   - exactly one SafetyStatus writer and one command writer are matched, and each sample
+//     comes from that sole writer (without DDS Security any peer can write these topics: a
+//     second writer is a conflict that zeroes the output, a sample from another is ignored).
 // A plausible command above the hardware's absolute limit is clamped to it and counted.
 // Pure logic on explicit inputs (times in ns, CLOCK_MONOTONIC), so it is tested exhaustively.
 #include <cstdint>
 
 #include "talus/msg.hpp"
+#include "talus/writer_id.hpp"
 
 namespace talus::bridge {
 
@@ -31,12 +35,14 @@ struct CommandInput {
   double current_a = 0.0;
   msg::ControlMode mode = msg::MODE_ZERO_OUTPUT;
   int64_t received_ns = 0;
+  SampleSource source = SampleSource::Sole;  // classify_source() of its writer
 };
 
 struct StatusInput {
   bool present = false;
   msg::SafetyState state = msg::SAFETY_STATE_BOOT;
   int64_t received_ns = 0;
+  SampleSource source = SampleSource::Sole;
 };
 
 struct GateDecision {
@@ -53,7 +59,14 @@ class OutputGate {
   // A command arrived. Validates it at once (rejected ones never replace the last good one
   // but are remembered as the newest, so a controller that starts sending NaN is zeroed).
   void on_command(const CommandInput& c);
-  void on_status(const StatusInput& s) { status_ = s; }
+  // A status is believed only from the sole matched supervisor; any other is counted.
+  void on_status(const StatusInput& s);
+  // How many writers are matched on the status and command topics now; more than one on
+  // either zeroes the output until one is left (fed every tick, before decide()).
+  void on_writers(int32_t status_writers, int32_t command_writers) {
+    status_writers_ = status_writers;
+    command_writers_ = command_writers;
+  }
 
   // Output for the interval starting now, after sample `latest_sample` was published.
   GateDecision decide(int64_t now_ns, uint64_t latest_sample, bool hw_estop);
@@ -68,6 +81,7 @@ class OutputGate {
   CommandInput last_good_;
   bool newest_rejected_ = false;
   StatusInput status_;
+  int32_t status_writers_ = 0, command_writers_ = 0;
   msg::BridgeCounters counters_;
 };
 

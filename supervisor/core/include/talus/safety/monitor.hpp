@@ -41,6 +41,9 @@ struct DdsCounters {
   // (bus::EndpointStatus::matched). One bridge and one controller per device; -1: not known.
   std::array<int32_t, 2> sample_writers{-1, -1};
   std::array<int32_t, 2> command_writers{-1, -1};
+  // SafetyStatus writers matched to the supervisor's own status reader that are not its own:
+  // a second supervisor, or a peer forging the verdict the bridges and controllers obey.
+  int32_t foreign_status_writers = -1;
 };
 
 // Checks that must pass before arming, beyond "no condition is violated".
@@ -153,6 +156,7 @@ class Monitor {
   std::array<DeviceTrack, 2> dev_;
   std::vector<ProcessTrack> procs_;  // sized at construction
   EventWindow liveliness_;
+  int32_t foreign_status_writers_ = -1;
   bool other_supervisor_ = false;
   int64_t other_supervisor_rx_ns_ = 0;
   uint32_t other_supervisor_pid_ = 0;

@@ -97,10 +97,7 @@ int main(int argc, char** argv) {
           max = record::max_serialized_size(type);
         } catch (const std::exception&) {
         }
-        fdds::TypeSupport ts(new record::RawType(type, max));
-        if (ts.register_type(participant.native()) != ReturnCode_t::RETCODE_OK) {
-          throw bus::DdsError("cannot register type " + type);
-        }
+        participant.register_type_support(fdds::TypeSupport(new record::RawType(type, max)));
         registered.insert(type);
       }
       const std::string profile = std::string(qos_class_name(qos_of(ch.topic, ch))) + ".writer";

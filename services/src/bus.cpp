@@ -23,8 +23,9 @@ namespace {
 
 using eprosima::fastrtps::types::ReturnCode_t;
 
-// TypeObjects let generic tools (recorders, monitors, other vendors' spies) discover the
-// contract types without our headers. Registered once per process.
+// The contracts' TypeObjects, registered with this process's TypeObjectFactory once (the
+// generated types look them up on construction). They are not announced in discovery
+// (register_type_support says why).
 void register_type_objects() {
   static std::once_flag once;
   std::call_once(once, [] {
@@ -130,8 +131,13 @@ void Participant::register_type_support(fdds::TypeSupport ts) {
   if (types_.count(name)) return;
   // No XTypes TypeInformation (PID 0x75) in discovery: Fast DDS 2.9 serializes it in a form
   // other vendors reject (Cyclone DDS 0.10 drops every Talus endpoint as "invalid qos/parameters"
-  // and never matches). The TypeObject is still announced for Fast DDS's own tools.
+  // and never matches). No legacy TypeObject either: a Fast DDS 2.9 participant with a listener
+  // that discovers a TypeObject holding a sequence of structs (SafetyStatus.active_trips)
+  // segfaults in TypeObjectFactory::is_type_identifier_complete (eProsima/Fast-DDS#3296; seen
+  // here in tests/interop). Tools get the types from idl/ or from the IDL text every recording
+  // embeds.
   ts->auto_fill_type_information(false);
+  ts->auto_fill_type_object(false);
   if (ts.register_type(participant_) != ReturnCode_t::RETCODE_OK) throw DdsError("cannot register type " + name);
   types_.insert(name);
 }

@@ -17,4 +17,5 @@ talus_add_gtest(talus_interop_test
   SOURCES cyclone_interop_test.cpp
   LIBS talus_test_support talus_runtime
   LABELS integration)
-add_dependencies(talus_interop_test talus-cyclone-probe talus-bridge talus-supervisor)
+add_dependencies(talus_interop_test talus-cyclone-probe talus-bridge talus-supervisor talus-controller talus-record
+  talus-launch)

@@ -50,13 +50,95 @@ static dds_qos_t* qos(dds_reliability_kind_t rel, dds_durability_kind_t dur, int
   return q;
 }
 
+/* --endpoints: every endpoint Cyclone accepted from discovery, from every participant whose
+ * name starts with "talus", for `seconds`. Cyclone drops an endpoint whose discovery data it
+ * finds invalid (it never appears here), so the interop test compares this list with what
+ * Fast DDS itself discovers. One line per endpoint: "<writer|reader> <participant> <topic>". */
+#define MAX_SEEN 512
+typedef struct {
+  dds_guid_t key, participant;
+  int writer;
+  char topic[128];
+} seen_endpoint;
+typedef struct {
+  dds_guid_t key;
+  char name[128];
+} seen_participant;
+static seen_endpoint endpoints[MAX_SEEN];
+static seen_participant participants[MAX_SEEN];
+static int n_endpoints = 0, n_participants = 0;
+
+static int same_guid(const dds_guid_t* a, const dds_guid_t* b) { return memcmp(a->v, b->v, sizeof a->v) == 0; }
+
+static void take_endpoints(dds_entity_t rd, int writer) {
+  void* ptrs[BATCH] = {NULL};
+  dds_sample_info_t infos[BATCH];
+  const int k = dds_take(rd, ptrs, infos, BATCH, BATCH);
+  for (int i = 0; i < k; ++i) {
+    const dds_builtintopic_endpoint_t* e = ptrs[i];
+    if (!infos[i].valid_data || n_endpoints >= MAX_SEEN) continue;
+    int known = 0;
+    for (int j = 0; j < n_endpoints; ++j) known |= same_guid(&endpoints[j].key, &e->key);
+    if (known) continue;
+    seen_endpoint* s = &endpoints[n_endpoints++];
+    s->key = e->key;
+    s->participant = e->participant_key;
+    s->writer = writer;
+    snprintf(s->topic, sizeof s->topic, "%s", e->topic_name);
+  }
+  if (k > 0) dds_return_loan(rd, ptrs, k);
+}
+
+static void take_participants(dds_entity_t rd) {
+  void* ptrs[BATCH] = {NULL};
+  dds_sample_info_t infos[BATCH];
+  const int k = dds_take(rd, ptrs, infos, BATCH, BATCH);
+  for (int i = 0; i < k; ++i) {
+    const dds_builtintopic_participant_t* p = ptrs[i];
+    char* name = NULL;
+    if (!infos[i].valid_data || n_participants >= MAX_SEEN || !dds_qget_entity_name(p->qos, &name)) continue;
+    seen_participant* s = &participants[n_participants++];
+    s->key = p->key;
+    snprintf(s->name, sizeof s->name, "%s", name);
+    dds_free(name);
+  }
+  if (k > 0) dds_return_loan(rd, ptrs, k);
+}
+
+static int list_endpoints(dds_domainid_t domain, double seconds) {
+  const dds_entity_t p = must(dds_create_participant(domain, NULL, NULL), "participant");
+  const dds_entity_t r_part = must(dds_create_reader(p, DDS_BUILTIN_TOPIC_DCPSPARTICIPANT, NULL, NULL), "reader");
+  const dds_entity_t r_pub = must(dds_create_reader(p, DDS_BUILTIN_TOPIC_DCPSPUBLICATION, NULL, NULL), "reader");
+  const dds_entity_t r_sub = must(dds_create_reader(p, DDS_BUILTIN_TOPIC_DCPSSUBSCRIPTION, NULL, NULL), "reader");
+  const dds_time_t end = dds_time() + (dds_time_t)(seconds * 1e9);
+  while (dds_time() < end) {
+    take_participants(r_part);
+    take_endpoints(r_pub, 1);
+    take_endpoints(r_sub, 0);
+    dds_sleepfor(DDS_MSECS(20));
+  }
+  for (int i = 0; i < n_endpoints; ++i) {
+    const char* name = NULL;
+    for (int j = 0; j < n_participants; ++j) {
+      if (same_guid(&participants[j].key, &endpoints[i].participant)) name = participants[j].name;
+    }
+    if (!name || strncmp(name, "talus", 5) != 0) continue;
+    printf("%s %s %s\n", endpoints[i].writer ? "writer" : "reader", name, endpoints[i].topic);
+  }
+  dds_delete(p);
+  return 0;
+}
+
 int main(int argc, char** argv) {
   if (argc == 2 && strcmp(argv[1], "--topics") == 0) {
     printf("%s\n%s\n%s\n%s\n", kSampleTopic, kStatusTopic, kRequestTopic, kResponseTopic);
     return 0;
   }
+  if (argc == 4 && strcmp(argv[1], "--endpoints") == 0) {
+    return list_endpoints((dds_domainid_t)atoi(argv[2]), atof(argv[3]));
+  }
   if (argc != 3) {
-    fprintf(stderr, "usage: talus-cyclone-probe <domain> <seconds of samples> | --topics\n");
+    fprintf(stderr, "usage: talus-cyclone-probe <domain> <seconds of samples> | --topics | --endpoints <domain> <seconds>\n");
     return 2;
   }
   const dds_domainid_t domain = (dds_domainid_t)atoi(argv[1]);

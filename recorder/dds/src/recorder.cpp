@@ -120,10 +120,7 @@ struct Recorder::Impl {
     // Both devices always: a device that is switched on later is recorded from its first sample.
     for (const auto& ti : topics::all({msg::DEVICE_LEFT, msg::DEVICE_RIGHT})) {
       if (!registered.count(ti.type_name)) {
-        fdds::TypeSupport ts(new RawType(ti.type_name, max_serialized_size(ti.type_name)));
-        if (ts.register_type(participant.native()) != ReturnCode_t::RETCODE_OK) {
-          throw bus::DdsError("cannot register the raw type support for " + ti.type_name);
-        }
+        participant.register_type_support(fdds::TypeSupport(new RawType(ti.type_name, max_serialized_size(ti.type_name))));
         registered.insert(ti.type_name);
       }
       auto t = std::make_unique<TopicState>();

@@ -165,7 +165,10 @@ class Participant {
   // best-effort subscriber descheduled for longer than the buffer holds loses samples.
   const std::string& receive_buffer_shortfall() const { return receive_buffer_shortfall_; }
 
-  // Internal, used by the endpoints.
+  // Registers a type (once per name). Every type of every Talus process goes through here,
+  // also raw byte types (recorder, replay), so that none announces XTypes TypeInformation
+  // (see bus.cpp: other vendors reject Fast DDS 2.9's encoding of it).
+  void register_type_support(fdds::TypeSupport ts);
   template <typename T>
   void register_type() {
     register_type_support(fdds::TypeSupport(new typename TypeSupportOf<T>::type()));
@@ -175,8 +178,6 @@ class Participant {
   fdds::Subscriber* subscriber() { return subscriber_; }
 
  private:
-  void register_type_support(fdds::TypeSupport ts);
-
   int domain_id_;
   std::string receive_buffer_shortfall_;
   fdds::DomainParticipant* participant_ = nullptr;

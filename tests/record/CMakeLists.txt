@@ -14,6 +14,8 @@ talus_add_gtest(talus_mcap_test
   LIBS talus_record_test_support
   LABELS unit)
 
+talus_add_gtest(talus_reorder_test SOURCES reorder_test.cpp LIBS talus_record_dds LABELS unit)
+
 talus_add_gtest(talus_record_test
   SOURCES record_process_test.cpp
   LIBS talus_record_test_support

@@ -262,6 +262,53 @@ TEST(Record, TwoWritersOnOneTopicAreTwoSequencesNotGaps) {
   EXPECT_EQ(end->metadata.at("talus/left/sensor_sample.sequence_restarts"), "0");
 }
 
+// A recorder that joins a reliable, transient-local writer late gets its history as repairs
+// while live samples flow (Fast DDS handed a demo's recorder controller_state 3..10, then 1, 2;
+// not reproduced on demand here: the reordering itself is unit-tested in reorder_test.cpp); the
+// file must carry each writer's samples in sequence order, from the first, without a gap.
+TEST(Record, ALateRecorderWritesTheHistoryInSequenceOrder) {
+  TempDir dir("late");
+  const auto env = test_env(unique_domain_id());
+  const std::string file = dir / "late.mcap";
+  const SystemConfig sys = test_system(env);
+  bus::Participant p(sys, "late-writer");
+  auto w = p.writer(topics::controller_state(msg::DEVICE_LEFT));
+  msg::ControllerState st;
+  st.device_id(msg::DEVICE_LEFT);
+  uint64_t n = 0;
+  auto publish_for = [&](std::chrono::milliseconds d) {
+    const auto end = std::chrono::steady_clock::now() + d;
+    while (std::chrono::steady_clock::now() < end) {
+      st.sequence_number(++n);
+      w->write(st);
+      std::this_thread::sleep_for(1ms);
+    }
+  };
+  publish_for(300ms);
+  ChildProcess rec({bin("talus-record"), "--output", file, "--duration", "4"}, env);
+  publish_for(2500ms);
+  ASSERT_EQ(rec.wait(30s), 0) << rec.output();
+
+  mcap::McapReader r(file);
+  auto cur = r.messages();
+  mcap::MessageView m;
+  std::vector<uint64_t> seen;
+  uint32_t last_mcap_sequence = 0;
+  uint64_t regressions = 0;
+  while (cur.next(m)) {
+    if (m.channel->topic != topics::controller_state(msg::DEVICE_LEFT).name) continue;
+    msg::ControllerState got;
+    mcap::contracts::decode(m, got);
+    if (!seen.empty() && (got.sequence_number() <= seen.back() || m.header.sequence <= last_mcap_sequence)) ++regressions;
+    seen.push_back(got.sequence_number());
+    last_mcap_sequence = m.header.sequence;
+  }
+  ASSERT_FALSE(seen.empty()) << rec.output();
+  EXPECT_EQ(regressions, 0u) << "first " << seen.front() << ", " << seen.size() << " samples";
+  EXPECT_EQ(seen.front(), 1u) << "the writer's history (1000 deep) starts at 1";
+  EXPECT_EQ(seen.size(), seen.back() - seen.front() + 1) << "no gap";
+}
+
 TEST(Record, KillNineLosesAtMostTheLastSecondAndRecovers) {
   TempDir dir("kill");
   const auto env = test_env(unique_domain_id());

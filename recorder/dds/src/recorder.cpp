@@ -28,6 +28,7 @@
 #include "talus/mcap/writer.hpp"
 #include "talus/process.hpp"
 #include "talus/record/raw_type.hpp"
+#include "talus/record/reorder.hpp"
 #include "talus/topics.hpp"
 
 namespace talus::record {
@@ -79,6 +80,15 @@ class LostListener : public fdds::DataReaderListener {
   std::atomic<uint64_t> lost{0};
 };
 
+// A received sample waiting in a WriterReorder.
+struct Pending {
+  int64_t log_time, publish_time;
+  std::vector<uint8_t> bytes;
+};
+using Reorder = WriterReorder<Pending>;
+constexpr int64_t kReorderHoldNs = 300'000'000;  // > a reliable repair round trip; bounds the delay
+constexpr std::size_t kReorderCapacity = 2000;    // 2 s at 1 kHz: more than a writer's 1000-deep history
+
 struct Buffered {
   std::size_t topic;
   uint32_t sequence;
@@ -113,6 +123,9 @@ struct Recorder::Impl {
     // publishing one device's topic at once, is a second sequence, not a gap.
     std::map<std::array<uint8_t, 16>, uint64_t> rtps_last;
     std::map<std::pair<std::array<uint8_t, 16>, std::string>, uint64_t> app_last;
+    // Reliable topics: each writer's samples are written in sequence order (reorder.hpp).
+    bool reliable = false;
+    std::map<std::array<uint8_t, 16>, Reorder> reorder;
   };
 
   Impl(const SystemConfig& sys_, RecorderOptions o)
@@ -131,6 +144,7 @@ struct Recorder::Impl {
       fdds::StatusMask mask = fdds::StatusMask::sample_lost();
       t->reader = participant.subscriber()->create_datareader_with_profile(t->topic, profile, t->listener.get(), mask);
       if (!t->reader) throw bus::DdsError("cannot create a reader for " + ti.name + " with profile '" + profile + "'");
+      t->reliable = t->reader->get_qos().reliability().kind == fdds::RELIABLE_RELIABILITY_QOS;
       if (ti.name == topics::heartbeat().name) {
         heartbeat_writer = participant.publisher()->create_datawriter_with_profile(t->topic, "heartbeat.writer");
         if (!heartbeat_writer) throw bus::DdsError("cannot create the heartbeat writer (profile heartbeat.writer)");
@@ -376,6 +390,7 @@ struct Recorder::Impl {
                       event.reason().to_string(),
                   log);
         }
+        mark_session(event, log);
         operator_event(t.info.name, log,
                        {{"kind", "safety_event"},
                         {"from_state", state_name(event.from_state())},
@@ -413,6 +428,33 @@ struct Recorder::Impl {
       }
     } catch (const std::exception& e) {
       if (t.c.decode_errors++ == 0) spdlog::warn("{}: cannot decode a sample ({}); it is still recorded", t.info.name, e.what());
+    }
+  }
+
+  // A trial goes on after a trip or e-stop (reset, re-arm, same recording): each interruption
+  // and each resumption is a metadata record of its own, so a reader finds them without
+  // decoding the event channel.
+  void mark_session(const msg::SafetyEvent& e, int64_t log) {
+    const bool stop = is_latched(e.to_state()) && !is_latched(e.from_state());
+    const bool resume = e.to_state() == msg::SAFETY_STATE_ARMED && interruptions > resumptions;
+    if (!(stop || resume) || failed || !writer) return;
+    mcap::Metadata m;
+    m.name = stop ? "trial_interruption" : "trial_resumed";
+    m.metadata = {{"index", std::to_string(stop ? ++interruptions : ++resumptions)},
+                  {"time_ns", std::to_string(log)},
+                  {"time_utc", iso8601_utc(log)},
+                  {"from_state", state_name(e.from_state())},
+                  {"to_state", state_name(e.to_state())},
+                  {"operator_id", e.operator_id().to_string()},
+                  {"reason", e.reason().to_string()}};
+    if (stop) {
+      m.metadata["cause_detail"] = e.cause().detail().to_string();
+      m.metadata["cause_reason"] = std::to_string(e.cause().reason());
+    }
+    try {
+      writer->write_metadata(m);
+    } catch (const mcap::IoError& err) {
+      fail(err.what());
     }
   }
 
@@ -469,18 +511,49 @@ struct Recorder::Impl {
     }
     const int64_t log = to_ns(info.reception_timestamp);
     const int64_t pub = to_ns(info.source_timestamp);
-    inspect(t, guid, raw.bytes, log);
+    if (!t.reliable) {
+      deliver(ti, guid, rtps, log, pub, std::move(raw.bytes));
+      raw.bytes = {};
+      return;
+    }
+    auto r = t.reorder.try_emplace(guid, kReorderHoldNs, kReorderCapacity).first;
+    released.clear();
+    r->second.push(rtps, monotonic_ns(), Pending{log, pub, std::move(raw.bytes)}, released);
+    raw.bytes = {};
+    for (auto& item : released) deliver(ti, guid, item.sequence, item.payload.log_time, item.payload.publish_time, std::move(item.payload.bytes));
+  }
+
+  // Samples held for ordering whose wait is over (`all`: every one, at the end).
+  void release_reordered(bool all) {
+    const int64_t now = monotonic_ns();
+    for (std::size_t ti = 0; ti < topics_.size(); ++ti) {
+      for (auto& [guid, r] : topics_[ti]->reorder) {
+        if (!r.held()) continue;
+        released.clear();
+        if (all) r.flush(released);
+        else r.poll(now, released);
+        for (auto& item : released) {
+          deliver(ti, guid, item.sequence, item.payload.log_time, item.payload.publish_time, std::move(item.payload.bytes));
+        }
+      }
+    }
+  }
+
+  // One sample, in its writer's order: contract checks, then the black-box ring or the file.
+  void deliver(std::size_t ti, const std::array<uint8_t, 16>& guid, uint64_t rtps, int64_t log, int64_t pub,
+               std::vector<uint8_t>&& bytes) {
+    TopicState& t = *topics_[ti];
+    inspect(t, guid, bytes, log);
     const auto seq = static_cast<uint32_t>(rtps);
     if (opts.config.black_box && log > window_until_ns) {
       if (failed) {
         ++t.c.unwritten;
         return;
       }
-      buffer(ti, seq, log, pub, std::move(raw.bytes));
-      raw.bytes = {};
+      buffer(ti, seq, log, pub, std::move(bytes));
       return;
     }
-    write(ti, seq, static_cast<uint64_t>(log), static_cast<uint64_t>(pub), raw.bytes);
+    write(ti, seq, static_cast<uint64_t>(log), static_cast<uint64_t>(pub), bytes);
   }
 
   // ------------------------------------------------------------ status
@@ -561,6 +634,9 @@ struct Recorder::Impl {
       m.metadata[p + "dds_lost"] = std::to_string(t->c.dds_lost);
       m.metadata[p + "sequence_restarts"] = std::to_string(t->c.sequence_restarts);
       m.metadata[p + "writers"] = std::to_string(t->rtps_last.size());
+      uint64_t late = 0;
+      for (const auto& [g, r] : t->reorder) late += r.late();
+      if (late) m.metadata[p + "out_of_order"] = std::to_string(late);
       if (t->c.unwritten) m.metadata[p + "unwritten"] = std::to_string(t->c.unwritten);
       if (t->c.decode_errors) m.metadata[p + "decode_errors"] = std::to_string(t->c.decode_errors);
     }
@@ -568,6 +644,8 @@ struct Recorder::Impl {
     m.metadata["samples_written"] = std::to_string(wr);
     m.metadata["samples_dropped"] = std::to_string(dropped_total());
     m.metadata["operator_events"] = std::to_string(operator_events);
+    m.metadata["interruptions"] = std::to_string(interruptions);
+    m.metadata["resumptions"] = std::to_string(resumptions);
     m.metadata["operator_events_in_metadata"] = std::to_string(events_written);
     if (opts.config.black_box) {
       m.metadata["black_box_events"] = std::to_string(black_box_events);
@@ -598,6 +676,7 @@ struct Recorder::Impl {
           if (info.valid_data) on_sample(i, info);
         }
       }
+      release_reordered(false);
       if (!failed && writer) {
         try {
           writer->flush_if_older_than(std::chrono::nanoseconds(opts.config.chunk_max_age_ns));
@@ -620,6 +699,7 @@ struct Recorder::Impl {
         report_drops(false);
       }
     }
+    release_reordered(true);
     report_drops(true);
     const int64_t end_ns = realtime_ns();
     flush_events();
@@ -661,6 +741,7 @@ struct Recorder::Impl {
   uint64_t heartbeats = 0;
   uint64_t reported_drops = 0;
   RawSample raw;
+  std::vector<Reorder::Item> released;
   msg::SensorSample sensor;
   msg::ActuatorCommand command;
   msg::ControllerState state;
@@ -678,6 +759,7 @@ struct Recorder::Impl {
   uint64_t black_box_events = 0;
   std::vector<mcap::KeyValues> pending_events;
   uint64_t operator_events = 0, events_written = 0;
+  uint64_t interruptions = 0, resumptions = 0;
 };
 
 Recorder::Recorder(const SystemConfig& sys, RecorderOptions opts) : impl_(std::make_unique<Impl>(sys, std::move(opts))) {}

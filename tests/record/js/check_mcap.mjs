@@ -112,6 +112,20 @@ for (const [id, ch] of indexed.channelsById) {
   readers.set(id, { topic: ch.topic, type: schema.name, reader: new MessageReader(schema.name, parseIDL(text)) });
 }
 
+// Each writer's samples in sequence order, in the file as written (MCAP: a channel's sequence
+// increases). One writer per topic here, except heartbeats, which every process writes.
+{
+  const last = new Map();
+  let regressions = 0;
+  for (const m of streamMessages) {
+    if (indexed.channelsById.get(m.channelId)?.topic === "talus/heartbeat") continue;
+    const prev = last.get(m.channelId);
+    if (prev !== undefined && m.sequence <= prev) regressions++;
+    last.set(m.channelId, m.sequence);
+  }
+  check(regressions === 0, `message sequence increases per channel (${regressions} regressions)`);
+}
+
 // ---------------------------------------------------------------- every message, field by field
 function normalize(v) {
   if (typeof v === "bigint") return v.toString();

@@ -9,6 +9,7 @@ mode:
   lockstep_wait_supervisor: true  # lockstep: also wait for the supervisor's verdict on each sample
   lockstep_resend_ms: 20     # lockstep: publish the same sample again after this long unanswered (best-effort topics; the controller answers a repeat without stepping its law)
   command_wait_ms: 0.5       # realtime: how long after publishing to wait for the answer
+  catch_up_ms: 50            # realtime: a tick woken late is a missed deadline (counted); the ticks it missed then run back to back, up to this far behind, so the bridge keeps 1 tick per period; further behind they are skipped
 
 realtime:                    # applied where permitted, else a warning and normal scheduling
   sched_fifo: false

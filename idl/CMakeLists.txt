@@ -8,3 +8,12 @@ talus_idl_library(talus_msgs
   SafetyStatus.idl
   OperatorRequest.idl
   Heartbeat.idl)
+
+# Name tables of every contract enum (talus/enum_names.hpp), generated from the same files.
+include(TalusEnumNames)
+talus_enum_names(talus_enum_names
+  Common.idl
+  SensorSample.idl
+  ControllerState.idl
+  SafetyStatus.idl
+  OperatorRequest.idl)

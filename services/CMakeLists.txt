@@ -14,6 +14,7 @@ add_library(talus_runtime STATIC
   src/process.cpp
   src/child_process.cpp
   src/heartbeat.cpp
+  src/loop_counts.cpp
   src/topics.cpp
   src/bus.cpp)
 target_include_directories(talus_runtime PUBLIC include)

@@ -1,5 +1,7 @@
 #include "bridge_config.hpp"
 
+#include <cmath>
+
 #include <arpa/inet.h>
 
 #include <filesystem>
@@ -188,6 +190,8 @@ BridgeConfig load_bridge_config(const std::string& file, const SystemConfig& sys
   c.lockstep_wait_supervisor = mode.optional<bool>("lockstep_wait_supervisor", true);
   c.lockstep_resend_ns = ms_to_ns(mode.optional<double>("lockstep_resend_ms", 20.0, Range<double>{1.0, 60000.0}));
   c.command_wait_ns = ms_to_ns(mode.optional<double>("command_wait_ms", 0.5, Range<double>{0.0, 1000.0 / rate}));
+  c.max_catch_up_ticks = static_cast<int64_t>(
+      std::llround(mode.optional<double>("catch_up_ms", 50.0, Range<double>{0.0, 1000.0}) * 1e6 / static_cast<double>(c.period_ns)));
   if (auto rt = root.optional_child("realtime")) read_realtime(*rt, c.realtime);
   read_gate(root.child("safety"), c.gate);
   c.sim_sea.period_s = 1.0 / rate;

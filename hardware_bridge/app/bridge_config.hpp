@@ -25,6 +25,7 @@ struct BridgeConfig {
   bool lockstep_wait_supervisor = true;  // lockstep: also wait for the verdict on each sample
   int64_t lockstep_resend_ns = 20'000'000;  // lockstep: publish the sample again after this long unanswered
   int64_t command_wait_ns = 500'000;  // realtime: wait this long after publishing for the answer
+  int64_t max_catch_up_ticks = 50;    // realtime: ticks missed by a late wake-up run back to back up to this far behind
   RealtimeSettings realtime{};
   GateParams gate{};
   SimSeaOptions sim_sea{};

@@ -91,6 +91,7 @@ class Bridge {
       answered = drain() || answered;
     }
     if (answered) latency_.record(answer_time_ - published);
+    else gate_.counters().answers_late(gate_.counters().answers_late() + 1);
     if (cfg_.lockstep && !complete()) ++lockstep_timeouts_;
     const GateDecision d = gate_.decide(monotonic_ns(), seq_, sample_.hw_estop_active());
     backend_->write(ActuatorFrame{d.current_a, d.gate == msg::GATE_OPEN});
@@ -103,7 +104,7 @@ class Bridge {
   }
 
   void run_realtime() {
-    PeriodicLoop loop(cfg_.period_ns);
+    PeriodicLoop loop(cfg_.period_ns, cfg_.max_catch_up_ticks);
     loop_ = &loop;
     loop.run(
         [this, &loop] {

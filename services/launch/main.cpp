@@ -1,6 +1,10 @@
 // talus-launch: starts the processes of a manifest (config/launch/<name>.yaml), waits until
-// they are alive, asks the supervisor to arm, shows a live status line, and at the end
-// disarms, stops everything and prints a summary. Exit 0 only when the run was healthy.
+// they are alive and (when the manifest says so) arms on the operator's behalf, then follows
+// the trial: a live status line, every trip or e-stop announced with its reason and how to go
+// on. Trips and e-stops do not end the session: the processes keep running with the output at
+// zero, so the operator resets and re-arms (./talus reset, ./talus arm, or keys on this
+// terminal) and the trial goes on in the same recording. At the end it disarms, stops
+// everything and prints the summary. Exit 0 only when the trial was healthy (session.hpp).
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
@@ -11,39 +15,20 @@
 #include <iostream>
 #include <map>
 
+#include "keys.hpp"
 #include "manifest.hpp"
+#include "session.hpp"
 #include "talus/bus.hpp"
 #include "talus/child_process.hpp"
 #include "talus/clock.hpp"
+#include "talus/enum_names.hpp"
 #include "talus/process.hpp"
 
 using namespace talus;
+using namespace talus::launch;
 namespace fs = std::filesystem;
 
 namespace {
-
-const char* state_name(msg::SafetyState s) {
-  switch (s) {
-    case msg::SAFETY_STATE_BOOT: return "BOOT";
-    case msg::SAFETY_STATE_DISARMED: return "DISARMED";
-    case msg::SAFETY_STATE_ARMED: return "ARMED";
-    case msg::SAFETY_STATE_TRIPPED: return "TRIPPED";
-    case msg::SAFETY_STATE_ESTOPPED: return "ESTOPPED";
-  }
-  return "?";
-}
-
-const char* role_name(msg::ProcessRole r) {
-  switch (r) {
-    case msg::ROLE_BRIDGE: return "bridge";
-    case msg::ROLE_CONTROLLER: return "controller";
-    case msg::ROLE_SUPERVISOR: return "supervisor";
-    case msg::ROLE_RECORDER: return "recorder";
-    case msg::ROLE_DASHBOARD: return "dashboard";
-    case msg::ROLE_TOOL: return "tool";
-  }
-  return "?";
-}
 
 std::string timestamp() {
   char buf[32];
@@ -52,111 +37,112 @@ std::string timestamp() {
   return buf;
 }
 
-struct Monitor {
-  explicit Monitor(bus::Participant& p, msg::DeviceId device)
-      : heartbeats(p.reader(topics::heartbeat())),
-        status(p.reader(topics::safety_status())),
-        // Deep-history readers: the launcher polls, and must see every sample to count drops.
-        states(p.reader(topics::controller_state(device), bus::ReaderRole::Record)),
-        samples(p.reader(topics::sensor_sample(device), bus::ReaderRole::Record)),
-        responses(p.reader(topics::operator_response())),
-        requests(p.writer(topics::operator_request())) {}
+std::string num(const char* f, double a) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, a);
+  return buf;
+}
 
-  void poll() {
+// One orthosis as the launcher sees it.
+struct DeviceView {
+  DeviceView(bus::Participant& p, msg::DeviceId d)
+      : id(d),
+        // Deep-history readers: the launcher polls, and must see every sample to count them.
+        states(p.reader(topics::controller_state(d), bus::ReaderRole::Record)),
+        samples(p.reader(topics::sensor_sample(d), bus::ReaderRole::Record)) {}
+  msg::DeviceId id;
+  std::unique_ptr<bus::Reader<msg::ControllerState>> states;
+  std::unique_ptr<bus::Reader<msg::SensorSample>> samples;
+  LoopCounts loop;
+  TrackingStats tracking;
+  double applied_a = 0.0;
+  msg::OutputGate gate = msg::GATE_NO_COMMAND;
+  int64_t latency_p50_ns = 0, latency_p99_ns = 0;  // the controller's heartbeat
+  int64_t bridge_period_ns = -1;                   // the bridge's heartbeat: 0 lockstep, -1 unknown
+};
+
+// The system seen through DDS: heartbeats, safety status, each device's samples and states.
+class SystemView {
+ public:
+  SystemView(bus::Participant& p, const std::vector<DeviceConfig>& devices)
+      : heartbeats_(p.reader(topics::heartbeat())),
+        status_(p.reader(topics::safety_status())),
+        responses_(p.reader(topics::operator_response())),
+        requests_(p.writer(topics::operator_request())),
+        origin_("talus-launch@" + hostname()) {
+    for (const auto& d : devices) devices_.push_back(std::make_unique<DeviceView>(p, d.id));
+  }
+
+  void poll(TrialSession& session, double now_s) {
     msg::Heartbeat hb;
-    while (heartbeats->take(hb)) {
-      last_heartbeat[role_name(hb.role())] = monotonic_ns();
-      if (hb.role() == msg::ROLE_CONTROLLER) {
-        latency_p50_ns = hb.loop().latency_p50_ns();
-        latency_p99_ns = hb.loop().latency_p99_ns();
+    while (heartbeats_->take(hb)) {
+      last_heartbeat_[lower_name(hb.role())] = monotonic_ns();
+      for (auto& d : devices_) {
+        if (hb.instance().to_string() != lower_name(d->id)) continue;
+        if (hb.role() == msg::ROLE_CONTROLLER) {
+          d->latency_p50_ns = hb.loop().latency_p50_ns();
+          d->latency_p99_ns = hb.loop().latency_p99_ns();
+        }
+        if (hb.role() == msg::ROLE_BRIDGE) d->bridge_period_ns = hb.loop().period_ns();
       }
     }
     msg::SafetyStatus st;
-    while (status->take(st)) {
-      if (!have_status) trip_text = st.state_reason();
-      if (st.state() != state) {
-        if (st.state() == msg::SAFETY_STATE_TRIPPED || st.state() == msg::SAFETY_STATE_ESTOPPED) {
-          tripped = true;
-          trip_text = st.state_reason();
-        }
-        state = st.state();
+    while (status_->take(st)) session.on_status(st, now_s);
+    for (auto& d : devices_) {
+      msg::ControllerState cs;
+      while (d->states->take(cs)) d->tracking.on_state(cs, session.armed());
+      msg::SensorSample s;
+      while (d->samples->take(s)) {
+        d->loop.on_sample(s.sequence_number(), s.publish_time_ns(), s.counters());
+        d->applied_a = s.applied_current_a();
+        d->gate = s.output_gate();
       }
-      have_status = true;
-    }
-    msg::ControllerState cs;
-    while (states->take(cs)) {
-      if (cs.mode() == msg::MODE_FAULT) {
-        controller_fault = true;
-        fault_text = cs.fault_reason();
-      }
-      if (state == msg::SAFETY_STATE_ARMED && cs.mode() == msg::MODE_TRACKING && std::isfinite(cs.error())) {
-        const double e = cs.error();
-        sum_sq += e * e;
-        ++n_err;
-        max_abs = std::max(max_abs, std::fabs(e));
-        window_sq += e * e;
-        ++window_n;
-      }
-      strides = cs.stride_count();
-    }
-    msg::SensorSample s;
-    while (samples->take(s)) {
-      if (last_seq && s.sequence_number() > last_seq + 1) gaps += s.sequence_number() - last_seq - 1;
-      last_seq = s.sequence_number();
-      ++n_samples;
-      gate = s.output_gate();
-      applied_a = s.applied_current_a();
     }
   }
 
-  bool alive(const std::string& role, int64_t now) const {
-    auto it = last_heartbeat.find(role);
-    return it != last_heartbeat.end() && now - it->second < 1'000'000'000;
+  bool alive(const std::string& role) const {
+    auto it = last_heartbeat_.find(role);
+    return it != last_heartbeat_.end() && monotonic_ns() - it->second < 1'000'000'000;
   }
 
-  // Sends a request and waits for the supervisor's answer.
-  bool request(msg::OperatorCommand cmd, const std::string& reason, std::string& answer, int timeout_ms = 3000) {
+  // Sends an operator request and waits for the supervisor's answer (polling meanwhile).
+  bool request(msg::OperatorCommand cmd, const std::string& reason, TrialSession& session, double now_s,
+               std::string& answer, int timeout_ms = 3000) {
     msg::OperatorRequest r;
-    r.request_id(++request_id);
+    r.request_id(++request_id_);
     r.publish_time_ns(realtime_ns());
     r.command(cmd);
     r.operator_id(getenv("USER") ? getenv("USER") : "operator");
-    r.origin("talus-launch@" + hostname());
+    r.origin(origin_);
     r.reason(reason);
-    requests->write(r);
+    requests_->write(r);
     const int64_t end = monotonic_ns() + int64_t{timeout_ms} * 1'000'000;
     msg::OperatorResponse resp;
     while (monotonic_ns() < end) {
-      while (responses->take(resp)) {
+      while (responses_->take(resp)) {
         if (resp.request_id() == r.request_id() && resp.origin() == r.origin()) {
           answer = resp.reason();
           return resp.accepted();
         }
       }
-      poll();
+      poll(session, now_s);
       sleep_or_shutdown(std::chrono::milliseconds(10));
     }
     answer = "no answer from the supervisor within " + std::to_string(timeout_ms) + " ms";
     return false;
   }
 
-  std::unique_ptr<bus::Reader<msg::Heartbeat>> heartbeats;
-  std::unique_ptr<bus::Reader<msg::SafetyStatus>> status;
-  std::unique_ptr<bus::Reader<msg::ControllerState>> states;
-  std::unique_ptr<bus::Reader<msg::SensorSample>> samples;
-  std::unique_ptr<bus::Reader<msg::OperatorResponse>> responses;
-  std::unique_ptr<bus::Writer<msg::OperatorRequest>> requests;
-  std::map<std::string, int64_t> last_heartbeat;
-  msg::SafetyState state = msg::SAFETY_STATE_BOOT;
-  bool have_status = false, tripped = false, controller_fault = false;
-  std::string trip_text, fault_text;
-  double sum_sq = 0, max_abs = 0, window_sq = 0;
-  uint64_t n_err = 0, window_n = 0, n_samples = 0, gaps = 0, last_seq = 0;
-  uint32_t strides = 0;
-  int64_t latency_p50_ns = 0, latency_p99_ns = 0;
-  msg::OutputGate gate = msg::GATE_NO_COMMAND;
-  double applied_a = 0;
-  uint64_t request_id = static_cast<uint64_t>(getpid()) << 32;
+  std::vector<std::unique_ptr<DeviceView>>& devices() { return devices_; }
+
+ private:
+  std::unique_ptr<bus::Reader<msg::Heartbeat>> heartbeats_;
+  std::unique_ptr<bus::Reader<msg::SafetyStatus>> status_;
+  std::unique_ptr<bus::Reader<msg::OperatorResponse>> responses_;
+  std::unique_ptr<bus::Writer<msg::OperatorRequest>> requests_;
+  std::vector<std::unique_ptr<DeviceView>> devices_;
+  std::map<std::string, int64_t> last_heartbeat_;
+  std::string origin_;
+  uint64_t request_id_ = static_cast<uint64_t>(getpid()) << 32;
 };
 
 std::string resolve_manifest(const CommonOptions& common, const std::string& name) {
@@ -164,26 +150,49 @@ std::string resolve_manifest(const CommonOptions& common, const std::string& nam
   return config_path(common, "", "launch/" + name + ".yaml");
 }
 
+// "missed 3 (0.03 %)"
+std::string count_text(const char* what, uint64_t n, const LoopCounts& l) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "%s %llu (%.2f %%)", what, static_cast<unsigned long long>(n), 100.0 * l.fraction(n));
+  return buf;
+}
+
+const char* kHowToGoOn = "fix the cause, then ./talus reset and ./talus arm";
+
+std::string interruption_text(const Interruption& i) {
+  std::string s = num("t=%.1f s ", i.at_s) + short_name(i.state) + ": " + short_name(i.reason) + ": " + i.detail;
+  if (i.from_earlier_run) s += " (latched from an earlier run)";
+  if (i.reset_at_s >= 0) s += num("; reset at t=%.1f s", i.reset_at_s);
+  if (i.rearmed_at_s >= 0) s += num(", re-armed at t=%.1f s", i.rearmed_at_s);
+  if (!i.is_failure()) s += i.from_earlier_run ? "" : " (operator e-stop: not a failure)";
+  return s;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"talus-launch: start a Talus system from a manifest, arm it, watch it, stop it"};
+  CLI::App app{"talus-launch: start a Talus system from a manifest, arm it, follow the trial, stop it"};
   CommonOptions common;
   add_common_options(app, common);
   std::string manifest_name = "demo", trials_dir = "trials";
   double duration_s = 0;
   bool no_record = false;
   app.add_option("manifest", manifest_name, "manifest name in config/launch/ or a file (default: demo)");
-  app.add_option("--duration", duration_s, "stop after this many seconds (default: until Ctrl-C)");
+  app.add_option("--duration", duration_s, "stop after this many seconds (default: until Ctrl-C or q)");
   app.add_flag("--no-record", no_record, "do not start the recorder");
   app.add_option("--trials-dir", trials_dir, "where trial folders are created");
+  app.footer(
+      "On a terminal, keys act on the running system: a arm, d disarm, r reset, e or space e-stop, q quit.\n"
+      "Trips and e-stops keep every process running with zero output: reset, then arm, and the trial goes on\n"
+      "in the same recording. Exit code 0 only when nothing tripped on a limit or fault (an operator e-stop is\n"
+      "not a failure), the tick rate was within 0.5 % of the configured one, and (when it arms) it tracked.");
   return run_cli("talus-launch", app, argc, argv, [&]() -> int {
     const SystemConfig sys = load_system(common, "talus-launch");
-    const launch::Manifest m = launch::load_manifest(resolve_manifest(common, manifest_name));
+    const Manifest m = load_manifest(resolve_manifest(common, manifest_name));
     const fs::path bin_dir = fs::canonical("/proc/self/exe").parent_path();
 
     // Everything is checked before anything starts.
-    std::vector<launch::ProcessSpec> to_start;
+    std::vector<ProcessSpec> to_start;
     std::vector<std::string> missing;
     for (const auto& p : m.processes) {
       if (p.record && no_record) continue;
@@ -203,7 +212,10 @@ int main(int argc, char** argv) {
     for (const auto& p : missing) std::cerr << "talus-launch: not there yet, skipped: " << p << "\n";
 
     bus::Participant participant(sys, "talus-launch");
-    Monitor mon(participant, sys.devices.front().id);
+    SystemView view(participant, sys.devices);
+    TrialSession session;
+    const int64_t t0 = monotonic_ns();
+    auto now_s = [&] { return static_cast<double>(monotonic_ns() - t0) * 1e-9; };
 
     std::map<std::string, std::string> env = {{"TALUS_DOMAIN_ID", std::to_string(sys.domain_id)},
                                               {"TALUS_TRIAL_DIR", fs::absolute(trial).string()}};
@@ -222,11 +234,10 @@ int main(int argc, char** argv) {
       std::cerr << "talus-launch: started " << p.name << " (pid " << children.back()->pid() << ")\n";
     }
 
-    bool healthy = true;
-    std::vector<std::string> problems;
+    std::vector<std::string> process_problems;
+    bool stop = false;
     auto problem = [&](const std::string& s) {
-      healthy = false;
-      problems.push_back(s);
+      process_problems.push_back(s);
       std::cerr << "\ntalus-launch: " << s << "\n";
     };
     auto check_children = [&] {
@@ -240,74 +251,107 @@ int main(int argc, char** argv) {
       return true;
     };
 
-    // Wait for the required heartbeats.
+    // Up: the required heartbeats and a safety status.
     const int64_t up_deadline = monotonic_ns() + 20'000'000'000LL;
     bool up = false;
     while (!shutdown_requested() && monotonic_ns() < up_deadline && check_children()) {
-      mon.poll();
-      up = true;
-      for (const auto& r : m.require_heartbeats) up = up && mon.alive(r, monotonic_ns());
+      view.poll(session, now_s());
+      up = session.have_status() || std::find(m.require_heartbeats.begin(), m.require_heartbeats.end(), "supervisor") ==
+                                        m.require_heartbeats.end();
+      for (const auto& r : m.require_heartbeats) up = up && view.alive(r);
       if (up) break;
       sleep_or_shutdown(std::chrono::milliseconds(20));
     }
-    if (!up && healthy) {
+    if (!up && process_problems.empty()) {
       std::string which;
       for (const auto& r : m.require_heartbeats) {
-        if (!mon.alive(r, monotonic_ns())) which += " " + r;
+        if (!view.alive(r)) which += " " + r;
       }
       problem("no heartbeat within 20 s from:" + which);
     }
-    mon.poll();
-    if (healthy && m.arm && (mon.state == msg::SAFETY_STATE_TRIPPED || mon.state == msg::SAFETY_STATE_ESTOPPED)) {
-      // Latched from an earlier run (the supervisor restores it from its event log): only an
-      // operator may clear it.
-      problem(std::string("the supervisor is ") + state_name(mon.state) + " from an earlier run (" + mon.trip_text +
-              "); clear the cause, then run ./talus reset");
-    }
-    if (healthy && m.arm) {
+    stop = !process_problems.empty();
+    view.poll(session, now_s());
+
+    auto ask = [&](msg::OperatorCommand cmd, const std::string& reason) {
+      std::string answer;
+      const bool ok = view.request(cmd, reason, session, now_s(), answer);
+      std::cerr << "\ntalus-launch: " << short_name(cmd) << (ok ? " accepted: " : " refused: ") << answer << "\n";
+      return ok;
+    };
+
+    if (!stop && session.latched()) {
+      // Latched from an earlier run (the supervisor restores it from its event log): the
+      // processes stay up and only the operator may clear it.
+      std::cerr << "talus-launch: the supervisor is " << short_name(session.state()) << " from an earlier run ("
+                << session.reason_text() << "); " << kHowToGoOn << "\n";
+    } else if (!stop && m.arm) {
       // Pre-arm checks may need a moment after start-up (fresh data, cooled winding model):
       // ask once a second for up to 30 s, showing each new reason for refusal.
       std::string answer, last_answer;
       bool armed = false;
       const int64_t arm_deadline = monotonic_ns() + 30'000'000'000LL;
-      while (!shutdown_requested() && monotonic_ns() < arm_deadline && check_children()) {
-        if ((armed = mon.request(msg::OPERATOR_ARM, "talus-launch " + m.name, answer))) break;
+      while (!shutdown_requested() && monotonic_ns() < arm_deadline && check_children() && !session.latched()) {
+        if ((armed = view.request(msg::OPERATOR_ARM, "talus-launch " + m.name, session, now_s(), answer))) break;
         if (answer != last_answer) std::cerr << "talus-launch: waiting to arm: " << answer << "\n";
         last_answer = answer;
         sleep_or_shutdown(std::chrono::seconds(1));
       }
       if (armed) std::cerr << "talus-launch: armed (" << answer << ")\n";
-      else if (healthy) problem("arming refused: " + answer);
+      else if (!session.latched()) problem("arming refused: " + answer);
     }
+    stop = stop || !check_children();
 
+    TerminalKeys keys;
+    if (keys.active()) std::cerr << "talus-launch: keys: a arm, d disarm, r reset, e/space e-stop, q quit\n";
     const int64_t start = monotonic_ns();
     int64_t last_line = 0;
     const bool tty = isatty(STDERR_FILENO);
-    while (healthy && !shutdown_requested() && (duration_s <= 0 || monotonic_ns() - start < duration_s * 1e9)) {
-      mon.poll();
+    while (!stop && !shutdown_requested() && (duration_s <= 0 || monotonic_ns() - start < duration_s * 1e9)) {
+      view.poll(session, now_s());
       if (!check_children()) break;
-      if (mon.tripped) problem(std::string("safety: ") + state_name(mon.state) + ": " + mon.trip_text);
-      if (mon.controller_fault) problem("controller fault: " + mon.fault_text);
+      for (const auto& i : session.take_new()) {
+        std::cerr << (tty ? "\r\033[K" : "") << "talus-launch: " << short_name(i.state) << ": " << short_name(i.reason)
+                  << ": " << i.detail << "\ntalus-launch: output is zero; " << kHowToGoOn
+                  << (keys.active() ? " (or keys r, a)" : "") << "\n";
+      }
+      switch (keys.poll()) {
+        case 'a': ask(msg::OPERATOR_ARM, "talus-launch operator key"); break;
+        case 'd': ask(msg::OPERATOR_DISARM, "talus-launch operator key"); break;
+        case 'r': ask(msg::OPERATOR_RESET, "talus-launch operator key"); break;
+        case 'e':
+        case ' ': ask(msg::OPERATOR_ESTOP, "talus-launch operator key"); break;
+        case 'q': stop = true; break;
+        default: break;
+      }
       const int64_t now = monotonic_ns();
       if (now - last_line > (tty ? 250'000'000 : 2'000'000'000)) {
         last_line = now;
-        const double rms = mon.window_n ? std::sqrt(mon.window_sq / static_cast<double>(mon.window_n)) : 0.0;
-        mon.window_sq = 0;
-        mon.window_n = 0;
-        char line[256];
-        std::snprintf(line, sizeof line,
-                      "t=%6.1fs %-9s | heel error rms %6.2f mm | latency p50/p99 %.2f/%.2f ms | applied %5.2f A | strides %u | drops %lu",
-                      (now - start) * 1e-9, state_name(mon.state), rms * 1e3, mon.latency_p50_ns * 1e-6,
-                      mon.latency_p99_ns * 1e-6, mon.applied_a, mon.strides, static_cast<unsigned long>(mon.gaps));
-        std::cerr << (tty ? "\r" : "") << line << (tty ? "" : "\n") << std::flush;
+        std::string line = num("t=%6.1fs ", (now - start) * 1e-9) + short_name(session.state());
+        if (session.latched()) {
+          line += " | " + session.reason_text() + " | output 0 A | " + kHowToGoOn;
+        } else {
+          for (auto& d : view.devices()) {
+            line += std::string(" | ") + lower_name(d->id) + ": " + d->tracking.window_text() +
+                    num(", %.1f ticks/s", d->loop.window_ticks_per_s()) + ", " +
+                    count_text("missed", d->loop.missed_deadlines(), d->loop) + ", " +
+                    count_text("missing", d->loop.missing(), d->loop) + ", " +
+                    count_text("late", d->loop.answers_late(), d->loop) +
+                    num(", lat p50/p99 %.2f", d->latency_p50_ns * 1e-6) + num("/%.2f ms", d->latency_p99_ns * 1e-6) +
+                    num(", %5.2f A", d->applied_a);
+          }
+        }
+        std::cerr << (tty ? "\r\033[K" : "") << line << (tty ? "" : "\n") << std::flush;
       }
       sleep_or_shutdown(std::chrono::milliseconds(10));
     }
     if (tty) std::cerr << "\n";
 
-    if (mon.state == msg::SAFETY_STATE_ARMED) {
+    view.poll(session, now_s());
+    if (session.armed()) {
       std::string answer;
-      if (!mon.request(msg::OPERATOR_DISARM, "end of " + m.name, answer)) problem("disarm refused: " + answer);
+      if (!view.request(msg::OPERATOR_DISARM, "end of " + m.name, session, now_s(), answer)) {
+        problem("disarm refused: " + answer);
+      }
     }
     for (auto it = children.rbegin(); it != children.rend(); ++it) (*it)->stop();
 
@@ -315,24 +359,46 @@ int main(int argc, char** argv) {
     for (const auto& e : fs::recursive_directory_iterator(trial)) {
       if (e.path().extension() == ".mcap") recordings.push_back(fs::absolute(e.path()).string());
     }
-    const double rms = mon.n_err ? std::sqrt(mon.sum_sq / static_cast<double>(mon.n_err)) : NAN;
+    HealthInputs in;
+    in.session = &session;
+    in.expect_tracking = m.arm;
+    in.process_problems = process_problems;
+    for (auto& d : view.devices()) {
+      in.loops.push_back(&d->loop);
+      in.tracking.push_back(&d->tracking);
+      if (d->bridge_period_ns > 0) in.configured_rate_hz = 1e9 / static_cast<double>(d->bridge_period_ns);
+    }
+    const Verdict verdict = judge(in);
+
     std::cout << "\n== talus-launch summary: " << m.name << "\n"
               << "  trial folder      " << fs::absolute(trial).string() << "\n"
-              << "  duration          " << (monotonic_ns() - start) * 1e-9 << " s\n"
-              << "  samples seen      " << mon.n_samples << " (" << mon.gaps << " missing by sequence)\n"
-              << "  tracking (armed)  rms " << rms * 1e3 << " mm, max " << mon.max_abs * 1e3 << " mm over "
-              << mon.n_err << " samples, " << mon.strides << " strides\n"
-              << "  latency           sample->command p50 " << mon.latency_p50_ns * 1e-6 << " ms, p99 "
-              << mon.latency_p99_ns * 1e-6 << " ms\n"
-              << "  final state       " << state_name(mon.state) << "\n";
+              << "  duration          " << num("%.1f s", (monotonic_ns() - start) * 1e-9) << "\n";
+    for (auto& d : view.devices()) {
+      const LoopCounts& l = d->loop;
+      std::cout << "  " << lower_name(d->id) << " loop         " << l.ticks() << " ticks, "
+                << num("%.1f ticks/s", l.ticks_per_s())
+                << (in.configured_rate_hz > 0 ? num(" (configured %.0f)", in.configured_rate_hz) : std::string(" (lockstep)"))
+                << ", " << count_text("missed deadlines", l.missed_deadlines(), l) << ", "
+                << count_text("missing by sequence", l.missing(), l) << ", "
+                << count_text("answers late", l.answers_late(), l) << "\n";
+      for (const auto& q : d->tracking.quantities()) {
+        if (!q.n) continue;
+        std::cout << "  " << lower_name(d->id) << " tracking     " << q.name << num(" rms %.3g ", q.rms()) << q.unit
+                  << num(", max %.3g ", q.max_abs * q.scale) << q.unit << " over " << q.n << " armed samples, "
+                  << d->tracking.strides() << " strides\n";
+      }
+      std::cout << "  " << lower_name(d->id) << " latency      sample->command p50 "
+                << num("%.3f ms", d->latency_p50_ns * 1e-6) << ", p99 " << num("%.3f ms", d->latency_p99_ns * 1e-6)
+                << "\n";
+    }
+    std::cout << "  interruptions     " << session.interruptions().size() << "\n";
+    int k = 0;
+    for (const auto& i : session.interruptions()) std::cout << "    " << ++k << ". " << interruption_text(i) << "\n";
+    std::cout << "  final state       " << short_name(session.state()) << "\n";
     for (const auto& r : recordings) std::cout << "  recording         " << r << "\n";
     if (recordings.empty()) std::cout << "  recording         none" << (no_record ? " (--no-record)" : "") << "\n";
-    for (const auto& p : problems) std::cout << "  problem           " << p << "\n";
-    if (mon.n_err == 0 && m.arm && healthy) {
-      healthy = false;
-      std::cout << "  problem           no tracking data while armed\n";
-    }
-    std::cout << "  result            " << (healthy ? "healthy" : "NOT healthy") << "\n";
-    return healthy ? 0 : 1;
+    for (const auto& p : verdict.problems) std::cout << "  problem           " << p << "\n";
+    std::cout << "  result            " << (verdict.healthy ? "healthy" : "NOT healthy") << "\n";
+    return verdict.healthy ? 0 : 1;
   });
 }

@@ -14,8 +14,10 @@
 
 namespace talus {
 
-DeadlineSchedule::DeadlineSchedule(int64_t period_ns, int64_t start_ns) : period_ns_(period_ns), deadline_(start_ns) {
+DeadlineSchedule::DeadlineSchedule(int64_t period_ns, int64_t start_ns, int64_t max_catch_up)
+    : period_ns_(period_ns), deadline_(start_ns), max_catch_up_(max_catch_up) {
   if (period_ns <= 0) throw std::invalid_argument("loop period must be positive");
+  if (max_catch_up < 0) throw std::invalid_argument("loop catch-up must not be negative");
 }
 
 void DeadlineSchedule::on_wake(int64_t now_ns) {
@@ -24,10 +26,13 @@ void DeadlineSchedule::on_wake(int64_t now_ns) {
   ++stats_.cycles;
   if (late >= period_ns_) {
     ++stats_.overruns;
-    // Skip every deadline already past: running them back to back would only add latency.
+    // Within reach, the missed cycles follow at once (their deadlines are past); beyond it,
+    // every deadline already past is dropped.
     const int64_t missed = late / period_ns_;
-    stats_.skipped_periods += static_cast<uint64_t>(missed);
-    deadline_ += missed * period_ns_;
+    if (missed > max_catch_up_) {
+      stats_.skipped_periods += static_cast<uint64_t>(missed);
+      deadline_ += missed * period_ns_;
+    }
   }
   deadline_ += period_ns_;
 }
@@ -60,7 +65,8 @@ bool apply_realtime(const RealtimeSettings& s) {
   return ok;
 }
 
-PeriodicLoop::PeriodicLoop(int64_t period_ns) : schedule_(period_ns, monotonic_ns() + period_ns) {}
+PeriodicLoop::PeriodicLoop(int64_t period_ns, int64_t max_catch_up)
+    : schedule_(period_ns, monotonic_ns() + period_ns, max_catch_up) {}
 
 void PeriodicLoop::run(const std::function<bool()>& body, const std::function<bool()>& keep_running) {
   while (keep_running()) {

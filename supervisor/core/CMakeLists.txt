@@ -10,4 +10,4 @@ add_library(talus_safety STATIC
   src/state_machine.cpp
   src/supervisor.cpp)
 target_include_directories(talus_safety PUBLIC include)
-target_link_libraries(talus_safety PUBLIC talus_msgs)
+target_link_libraries(talus_safety PUBLIC talus_msgs PRIVATE talus_enum_names)

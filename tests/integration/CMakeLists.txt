@@ -27,3 +27,13 @@ if(TARGET talus_mcap_contracts)
     LABELS integration)
   add_dependencies(talus_lockstep_equivalence_test talus-sim talus-bridge talus-controller)
 endif()
+
+# The operator's trial session: e-stop, reset, re-arm three times in one launch and one recording.
+if(TARGET talus_mcap_contracts)
+  talus_add_gtest(talus_trial_session_test
+    SOURCES trial_session_test.cpp
+    LIBS talus_test_support talus_runtime talus_mcap_contracts
+    LABELS integration)
+  add_dependencies(talus_trial_session_test talus-launch talus-bridge talus-controller talus-supervisor talus-record
+    talus-arm talus-reset talus-estop)
+endif()

@@ -35,6 +35,35 @@ TEST(DeadlineSchedule, OverrunSkipsMissedDeadlines) {
   EXPECT_GT(s.next_deadline(), 3 * kMs + 200'000);
 }
 
+// Catching up: a wake-up 3 periods late is one missed deadline, and the 3 cycles it missed
+// run back to back (their deadlines are past), so no cycle is lost.
+TEST(DeadlineSchedule, CatchUpRunsTheMissedCyclesBackToBack) {
+  DeadlineSchedule s(kMs, 0, 10);
+  int64_t now = 3 * kMs + 200'000;
+  s.on_wake(now);
+  EXPECT_EQ(s.stats().overruns, 1u);
+  EXPECT_EQ(s.stats().skipped_periods, 0u);
+  EXPECT_EQ(s.next_deadline(), kMs) << "the next cycle is due already";
+  for (int i = 0; i < 3; ++i) {
+    now += 50'000;  // each catch-up cycle takes 50 us
+    EXPECT_LE(s.next_deadline(), now);
+    s.on_wake(now);
+  }
+  EXPECT_EQ(s.next_deadline(), 4 * kMs) << "caught up: back on the absolute schedule";
+  EXPECT_GT(s.next_deadline(), now);
+  EXPECT_EQ(s.stats().cycles, 4u) << "one cycle per period, none dropped";
+  EXPECT_EQ(s.stats().skipped_periods, 0u);
+}
+
+TEST(DeadlineSchedule, TooFarBehindSkipsInsteadOfBursting) {
+  DeadlineSchedule s(kMs, 0, 10);
+  s.on_wake(25 * kMs + 1);
+  EXPECT_EQ(s.stats().overruns, 1u);
+  EXPECT_EQ(s.stats().skipped_periods, 25u);
+  EXPECT_EQ(s.next_deadline(), 26 * kMs);
+  EXPECT_THROW(DeadlineSchedule(kMs, 0, -1), std::invalid_argument);
+}
+
 TEST(DeadlineSchedule, ExactlyOnePeriodLateIsAnOverrun) {
   DeadlineSchedule s(kMs, 0);
   s.on_wake(kMs);

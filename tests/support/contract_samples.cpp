@@ -70,6 +70,7 @@ void fill(msg::SensorSample& m, uint64_t n) {
   c.status_foreign(static_cast<uint32_t>(n + 11));
   c.commands_foreign(static_cast<uint32_t>(n + 12));
   c.conflict_zeroed_ticks(static_cast<uint32_t>(n + 13));
+  c.answers_late(static_cast<uint32_t>(n + 14));
   auto& ok = m.valid();
   ok.transmission(true);
   ok.spring(false);

@@ -154,6 +154,7 @@ std::vector<Column> make_columns() {
       TALUS_CSV_COLUMN("counters.status_foreign", counters().status_foreign()),
       TALUS_CSV_COLUMN("counters.commands_foreign", counters().commands_foreign()),
       TALUS_CSV_COLUMN("counters.conflict_zeroed_ticks", counters().conflict_zeroed_ticks()),
+      TALUS_CSV_COLUMN("counters.answers_late", counters().answers_late()),
       TALUS_CSV_COLUMN("valid.transmission", valid().transmission()),
       TALUS_CSV_COLUMN("valid.spring", valid().spring()),
       TALUS_CSV_COLUMN("valid.motor_current", valid().motor_current()),

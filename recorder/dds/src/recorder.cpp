@@ -24,6 +24,7 @@
 
 #include "talus/bus.hpp"
 #include "talus/clock.hpp"
+#include "talus/loop_counts.hpp"
 #include "talus/mcap/contracts.hpp"
 #include "talus/mcap/writer.hpp"
 #include "talus/process.hpp"
@@ -126,6 +127,7 @@ struct Recorder::Impl {
     // Reliable topics: each writer's samples are written in sequence order (reorder.hpp).
     bool reliable = false;
     std::map<std::array<uint8_t, 16>, Reorder> reorder;
+    LoopCounts loop;  // sensor_sample topics: the bridge's loop, as talus-launch reports it
   };
 
   Impl(const SystemConfig& sys_, RecorderOptions o)
@@ -367,6 +369,7 @@ struct Recorder::Impl {
       if (type == "talus::msg::SensorSample") {
         c::deserialize(b.data(), b.size(), sensor);
         check_sequence(t, writer, "", sensor.sequence_number());
+        t.loop.on_sample(sensor.sequence_number(), sensor.publish_time_ns(), sensor.counters());
       } else if (type == "talus::msg::ActuatorCommand") {
         c::deserialize(b.data(), b.size(), command);
         check_sequence(t, writer, "", command.sequence_number());
@@ -634,6 +637,17 @@ struct Recorder::Impl {
       m.metadata[p + "dds_lost"] = std::to_string(t->c.dds_lost);
       m.metadata[p + "sequence_restarts"] = std::to_string(t->c.sequence_restarts);
       m.metadata[p + "writers"] = std::to_string(t->rtps_last.size());
+      if (t->loop.any()) {
+        const LoopCounts& l = t->loop;
+        m.metadata[p + "ticks"] = std::to_string(l.ticks());
+        m.metadata[p + "ticks_per_s"] = std::to_string(l.ticks_per_s());
+        m.metadata[p + "missed_deadlines"] = std::to_string(l.missed_deadlines());
+        m.metadata[p + "missed_deadlines_fraction"] = std::to_string(l.fraction(l.missed_deadlines()));
+        m.metadata[p + "missing_by_sequence"] = std::to_string(l.missing());
+        m.metadata[p + "missing_by_sequence_fraction"] = std::to_string(l.fraction(l.missing()));
+        m.metadata[p + "answers_late"] = std::to_string(l.answers_late());
+        m.metadata[p + "answers_late_fraction"] = std::to_string(l.fraction(l.answers_late()));
+      }
       uint64_t late = 0;
       for (const auto& [g, r] : t->reorder) late += r.late();
       if (late) m.metadata[p + "out_of_order"] = std::to_string(late);

@@ -1,0 +1,105 @@
+#pragma once
+// The operator's trial as talus-launch follows it, from the contracts alone: the safety state
+// and every interruption (trip, e-stop) with what ended it, each device's loop counts (ticks
+// per second, missed deadlines, samples missing, answers applied late) and tracking error in
+// the device's own terms. Pure: messages and times come in, the verdict goes out; talus-launch
+// wires it to DDS, the tests drive it directly.
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "talus/loop_counts.hpp"
+#include "talus/msg.hpp"
+
+namespace talus::launch {
+
+using talus::LoopCounts;
+
+// Tracking error while armed and tracking, per tracked quantity, in display units.
+class TrackingStats {
+ public:
+  void on_state(const msg::ControllerState& s, bool armed);
+  struct Quantity {
+    const char* name = "";   // "heel error", "ankle error", "tension error"
+    const char* unit = "";   // "mm", "deg", "N"
+    double scale = 1.0;      // SI value x scale = display value
+    uint64_t n = 0;
+    double sum_sq = 0.0, max_abs = 0.0;
+    double window_sum_sq = 0.0;
+    uint64_t window_n = 0;
+    double rms() const;      // display units, NaN when n == 0
+  };
+  const std::array<Quantity, 3>& quantities() const { return q_; }  // by msg::TrackedVariable
+  uint64_t tracking_samples() const;
+  // Samples spent in each sub-law while armed (msg::SubLaw), for the cable device.
+  const std::array<uint64_t, 4>& sublaw_samples() const { return sublaw_; }
+  uint32_t strides() const { return strides_; }
+  bool fault() const { return fault_; }
+  const std::string& fault_text() const { return fault_text_; }
+  // RMS of the quantity tracked most recently, since the previous call (status line).
+  std::string window_text();
+
+ private:
+  std::array<Quantity, 3> q_{{{"heel error", "mm", 1e3},
+                              {"ankle error", "deg", 57.29577951308232},
+                              {"tension error", "N", 1.0}}};
+  std::array<uint64_t, 4> sublaw_{};
+  int last_tracked_ = 0;
+  uint32_t strides_ = 0;
+  bool fault_ = false;
+  std::string fault_text_;
+};
+
+// One stop of the trial: the system left ARMED (or started latched) and why.
+struct Interruption {
+  double at_s = 0.0;                 // seconds since the session began
+  msg::SafetyState state = msg::SAFETY_STATE_TRIPPED;
+  msg::TripReason reason = msg::TRIP_NONE;
+  std::string detail;
+  bool from_earlier_run = false;     // latched when the session began
+  double reset_at_s = -1.0;          // the operator's reset (DISARMED again), -1 while latched
+  double rearmed_at_s = -1.0;        // ARMED again after it
+  // An operator e-stop is the operator's decision, and a trip latched before this session
+  // began is not this trial's: neither is a failure of the trial (both are listed).
+  bool is_failure() const { return reason != msg::TRIP_OPERATOR_ESTOP && !from_earlier_run; }
+};
+
+class TrialSession {
+ public:
+  void on_status(const msg::SafetyStatus& s, double now_s);
+  msg::SafetyState state() const { return state_; }
+  bool have_status() const { return have_; }
+  bool latched() const { return state_ == msg::SAFETY_STATE_TRIPPED || state_ == msg::SAFETY_STATE_ESTOPPED; }
+  bool armed() const { return state_ == msg::SAFETY_STATE_ARMED; }
+  const std::string& reason_text() const { return reason_text_; }  // SafetyStatus.state_reason
+  const std::vector<Interruption>& interruptions() const { return stops_; }
+  bool ever_armed() const { return ever_armed_; }
+  // New interruptions since the previous call (each is announced once).
+  std::vector<Interruption> take_new();
+
+ private:
+  bool have_ = false, ever_armed_ = false;
+  msg::SafetyState state_ = msg::SAFETY_STATE_BOOT;
+  std::string reason_text_;
+  std::vector<Interruption> stops_;
+  std::size_t announced_ = 0;
+};
+
+// What decides `result healthy`.
+struct HealthInputs {
+  const TrialSession* session = nullptr;
+  std::vector<const LoopCounts*> loops;       // one per device
+  std::vector<const TrackingStats*> tracking;  // one per device
+  double configured_rate_hz = 0.0;             // 0: not periodic (lockstep), no rate check
+  bool expect_tracking = false;                // the manifest arms
+  std::vector<std::string> process_problems;   // exits, missing heartbeats, refused requests
+};
+struct Verdict {
+  bool healthy = true;
+  std::vector<std::string> problems;
+};
+constexpr double kRateTolerance = 0.005;  // the tick rate must be within 0.5 % of the configured rate
+Verdict judge(const HealthInputs& in);
+
+}  // namespace talus::launch

@@ -1,0 +1,192 @@
+// The operator's trial session with real processes: talus-launch (the demo manifest: recorder,
+// supervisor, bridge on sim-sea, controller) keeps everything running through e-stops; reset
+// and re-arm continue the same trial and the same recording. And a trip latched by an earlier
+// run is shown and can be reset instead of ending the launch. Timing is never asserted: waits
+// have generous bounds for a loaded CI host; the tick-rate part of the health verdict is a
+// timing property, so it is reported here, not asserted.
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <sstream>
+#include <thread>
+
+#include "child_process.hpp"
+#include "talus/bus.hpp"
+#include "talus/clock.hpp"
+#include "talus/mcap/contracts.hpp"
+#include "talus/mcap/reader.hpp"
+
+using namespace talus;
+using namespace talus::testing;
+using namespace std::chrono_literals;
+namespace fs = std::filesystem;
+
+namespace {
+
+class OperatorSession : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = "/tmp/talus-session-test-" + std::to_string(getpid()) + "-" +
+           ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    fs::copy(std::string(TALUS_SOURCE_DIR) + "/config", dir_ + "/config", fs::copy_options::recursive);
+    env_ = test_env(unique_domain_id());
+    env_["TALUS_CONFIG_DIR"] = dir_ + "/config";
+    for (const auto& [k, v] : env_) setenv(k.c_str(), v.c_str(), 1);
+    sys_ = load_system_config(std::string(TALUS_SOURCE_DIR) + "/config/talus.yaml");
+    participant_ = std::make_unique<bus::Participant>(sys_, "session-test");
+    samples_ = participant_->reader(topics::sensor_sample(msg::DEVICE_LEFT));
+    status_ = participant_->reader(topics::safety_status());
+  }
+  void TearDown() override {
+    if (HasFailure() && launch_) std::cerr << "---- talus-launch\n" << launch_->output().substr(0, 8000) << "\n";
+    launch_.reset();
+    fs::remove_all(dir_);
+  }
+
+  void start_launch(double seconds) {
+    launch_ = std::make_unique<ChildProcess>(std::vector<std::string>{bin("talus-launch"), "demo", "--duration",
+                                                                       std::to_string(seconds), "--trials-dir",
+                                                                       dir_ + "/trials"},
+                                             env_);
+  }
+
+  int cli(const std::string& tool, const std::string& reason = "session test") {
+    ChildProcess p({bin("talus-" + tool), "--operator", "tester", "--reason", reason, "--timeout", "15"}, env_);
+    const int rc = p.wait(30s);
+    if (rc != 0) std::cerr << tool << ": " << p.output();
+    return rc;
+  }
+
+  // Polls the live topics until `pred` holds or `timeout` passes.
+  bool wait_for(const std::function<bool()>& pred, std::chrono::milliseconds timeout) {
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < end) {
+      samples_->wait(10ms);
+      while (samples_->take(sample_)) {
+      }
+      while (status_->take(st_)) have_status_ = true;
+      if (pred()) return true;
+    }
+    return false;
+  }
+  bool state_is(msg::SafetyState s) { return have_status_ && st_.state() == s; }
+  bool driving() { return state_is(msg::SAFETY_STATE_ARMED) && sample_.output_gate() == msg::GATE_OPEN && sample_.applied_current_a() != 0.0; }
+
+  std::string dir_;
+  std::map<std::string, std::string> env_;
+  SystemConfig sys_;
+  std::unique_ptr<bus::Participant> participant_;
+  std::unique_ptr<bus::Reader<msg::SensorSample>> samples_;
+  std::unique_ptr<bus::Reader<msg::SafetyStatus>> status_;
+  msg::SensorSample sample_;
+  msg::SafetyStatus st_;
+  bool have_status_ = false;
+  std::unique_ptr<ChildProcess> launch_;
+};
+
+std::string recording_in(const std::string& dir) {
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    if (e.path().extension() == ".mcap") return e.path().string();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST_F(OperatorSession, ThreeEstopsResetAndRearmInOneLaunchAndOneRecording) {
+  start_launch(90);
+  ASSERT_TRUE(wait_for([&] { return driving(); }, 60s)) << "the demo never armed and drove";
+  for (int round = 1; round <= 3; ++round) {
+    SCOPED_TRACE("round " + std::to_string(round));
+    ASSERT_EQ(cli("estop", "round " + std::to_string(round)), 0);
+    ASSERT_TRUE(wait_for([&] { return state_is(msg::SAFETY_STATE_ESTOPPED) && sample_.applied_current_a() == 0.0; }, 10s))
+        << "e-stop did not zero the output";
+    std::this_thread::sleep_for(500ms);
+    ASSERT_TRUE(launch_->running()) << "the launcher ended the session on an e-stop";
+    ASSERT_TRUE(wait_for([&] { return state_is(msg::SAFETY_STATE_ESTOPPED) && sample_.applied_current_a() == 0.0; }, 2s))
+        << "output must stay zero while e-stopped";
+    ASSERT_EQ(cli("reset"), 0);
+    ASSERT_TRUE(wait_for([&] { return state_is(msg::SAFETY_STATE_DISARMED); }, 10s));
+    // Pre-arm may refuse for a moment after a reset (fresh data): retry as an operator would.
+    int rc = 1;
+    for (int attempt = 0; attempt < 10 && rc != 0; ++attempt) {
+      rc = cli("arm");
+      if (rc != 0) std::this_thread::sleep_for(500ms);
+    }
+    ASSERT_EQ(rc, 0);
+    ASSERT_TRUE(wait_for([&] { return driving(); }, 10s)) << "tracking did not resume after the re-arm";
+  }
+  launch_->signal(SIGINT);
+  const int rc = launch_->wait(60s);
+  const std::string out = launch_->output();
+  EXPECT_NE(out.find("interruptions     3"), std::string::npos) << out;
+  std::size_t listed = 0;
+  for (std::size_t p = 0; (p = out.find("(operator e-stop: not a failure)", p)) != std::string::npos; ++p) ++listed;
+  EXPECT_EQ(listed, 3u) << out;
+  EXPECT_EQ(out.find("problem           safety:"), std::string::npos) << "an operator e-stop is not a failure\n" << out;
+  // Only the tick rate (a timing property of this shared host) may keep the verdict from healthy.
+  std::istringstream lines(out);
+  for (std::string l; std::getline(lines, l);) {
+    if (l.rfind("  problem", 0) == 0 && l.find("tick rate") == std::string::npos) ADD_FAILURE() << l;
+    if (l.rfind("  problem", 0) == 0) std::cout << "note (timing, not asserted):" << l.substr(9) << "\n";
+  }
+  EXPECT_TRUE(rc == 0 || out.find("tick rate") != std::string::npos) << "exit " << rc << "\n" << out;
+
+  // One recording holds all of it, the interruptions marked.
+  const std::string file = recording_in(dir_ + "/trials");
+  ASSERT_FALSE(file.empty());
+  mcap::McapReader r(file);
+  int stops = 0, resumes = 0;
+  for (const auto& m : r.metadata()) {
+    if (m.name == "trial_interruption") {
+      ++stops;
+      EXPECT_EQ(m.metadata.at("to_state"), "ESTOPPED");
+    }
+    if (m.name == "trial_resumed") ++resumes;
+    if (m.name == "trial_end") {
+      EXPECT_EQ(m.metadata.at("interruptions"), "3");
+      // The same loop numbers as the launcher's summary.
+      for (const char* k : {"ticks", "ticks_per_s", "missed_deadlines", "missing_by_sequence", "answers_late"}) {
+        EXPECT_EQ(m.metadata.count(std::string("talus/left/sensor_sample.") + k), 1u) << k;
+      }
+    }
+  }
+  EXPECT_EQ(stops, 3);
+  EXPECT_EQ(resumes, 3) << "re-armed after each of the three resets";
+}
+
+TEST_F(OperatorSession, ATripLatchedByAnEarlierRunIsShownAndCanBeReset) {
+  // An earlier run: the supervisor alone, e-stopped, stopped while latched.
+  {
+    ChildProcess sup({bin("talus-supervisor")}, env_);
+    ASSERT_TRUE(wait_for([&] { return state_is(msg::SAFETY_STATE_DISARMED); }, 20s));
+    ASSERT_EQ(cli("estop", "earlier run"), 0);
+    ASSERT_TRUE(wait_for([&] { return state_is(msg::SAFETY_STATE_ESTOPPED); }, 10s));
+    sup.signal(SIGINT);
+    ASSERT_EQ(sup.wait(20s), 0) << sup.output();
+  }
+  have_status_ = false;
+  start_launch(90);
+  ASSERT_TRUE(wait_for([&] { return state_is(msg::SAFETY_STATE_ESTOPPED); }, 60s)) << "the latch is restored";
+  std::this_thread::sleep_for(1s);
+  ASSERT_TRUE(launch_->running()) << "the launch must stay up and let the operator reset";
+  ASSERT_TRUE(wait_for([&] { return sample_.sequence_number() > 0 && sample_.applied_current_a() == 0.0; }, 20s));
+  ASSERT_EQ(cli("reset"), 0);
+  int rc = 1;
+  for (int attempt = 0; attempt < 10 && rc != 0; ++attempt) {
+    rc = cli("arm");
+    if (rc != 0) std::this_thread::sleep_for(500ms);
+  }
+  ASSERT_EQ(rc, 0);
+  ASSERT_TRUE(wait_for([&] { return driving(); }, 10s));
+  launch_->signal(SIGINT);
+  launch_->wait(60s);
+  const std::string out = launch_->output();
+  EXPECT_NE(out.find("from an earlier run"), std::string::npos) << out;
+  EXPECT_EQ(out.find("problem           safety:"), std::string::npos) << out;
+}

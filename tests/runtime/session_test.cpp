@@ -1,0 +1,146 @@
+// The launcher's trial session (services/launch/session.hpp) and the shared loop counts
+// (talus/loop_counts.hpp), driven with contract messages.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "session.hpp"
+#include "talus/loop_counts.hpp"
+
+using namespace talus;
+using namespace talus::launch;
+
+namespace {
+
+msg::BridgeCounters counters(uint32_t overruns, uint32_t late) {
+  msg::BridgeCounters c;
+  c.overruns(overruns);
+  c.answers_late(late);
+  return c;
+}
+
+msg::SafetyStatus status(msg::SafetyState s, msg::TripReason r = msg::TRIP_NONE, const char* detail = "") {
+  msg::SafetyStatus st;
+  st.state(s);
+  if (r != msg::TRIP_NONE) {
+    msg::Trip t;
+    t.reason(r);
+    t.detail(detail);
+    st.latched_trips().push_back(t);
+  }
+  st.state_reason(detail);
+  return st;
+}
+
+}  // namespace
+
+TEST(LoopCounts, RateMissingAndLateFromTheBridgesOwnNumbers) {
+  LoopCounts l;
+  const int64_t ms = 1'000'000;
+  // 1001 samples over exactly 1 s of the bridge's stamps, 5 never seen, counters moving.
+  for (uint64_t s = 100; s <= 1100; ++s) {
+    if (s >= 500 && s < 505) continue;
+    l.on_sample(s, static_cast<int64_t>(s - 100) * ms, counters(static_cast<uint32_t>(2 + (s - 100) / 100),
+                                                          static_cast<uint32_t>((s - 100) / 50)));
+  }
+  EXPECT_EQ(l.ticks(), 1001u);
+  EXPECT_EQ(l.missing(), 5u);
+  EXPECT_NEAR(l.ticks_per_s(), 1000.0, 1e-9);
+  EXPECT_EQ(l.missed_deadlines(), 10u) << "counted from the first sample seen, not since the bridge started";
+  EXPECT_EQ(l.answers_late(), 20u);
+  EXPECT_NEAR(l.fraction(l.answers_late()), 20.0 / 1001.0, 1e-12);
+}
+
+TEST(LoopCounts, ARestartedBridgeContinuesTheTotals) {
+  LoopCounts l;
+  const int64_t ms = 1'000'000;
+  for (uint64_t s = 1; s <= 501; ++s) l.on_sample(s, static_cast<int64_t>(s) * ms, counters(3, 0));
+  // Restart: sequence starts over, counters too; 2 s later.
+  for (uint64_t s = 1; s <= 501; ++s) l.on_sample(s, 2'000 * ms + static_cast<int64_t>(s) * ms, counters(static_cast<uint32_t>(s / 100), 0));
+  EXPECT_EQ(l.ticks(), 1002u);
+  EXPECT_EQ(l.missing(), 0u);
+  EXPECT_NEAR(l.ticks_per_s(), 1000.0, 1e-9) << "the restart gap is not a slow loop";
+  EXPECT_EQ(l.missed_deadlines(), 5u);
+}
+
+TEST(TrialSession, AnEstopResetAndRearmIsListedButNotAFailure) {
+  TrialSession s;
+  s.on_status(status(msg::SAFETY_STATE_DISARMED), 0.0);
+  s.on_status(status(msg::SAFETY_STATE_ARMED), 1.0);
+  s.on_status(status(msg::SAFETY_STATE_ESTOPPED, msg::TRIP_OPERATOR_ESTOP, "estop from tester"), 5.0);
+  s.on_status(status(msg::SAFETY_STATE_ESTOPPED, msg::TRIP_OPERATOR_ESTOP, "estop from tester"), 5.1);
+  ASSERT_EQ(s.take_new().size(), 1u);
+  EXPECT_TRUE(s.take_new().empty()) << "announced once";
+  s.on_status(status(msg::SAFETY_STATE_DISARMED), 7.0);
+  s.on_status(status(msg::SAFETY_STATE_ARMED), 8.0);
+  ASSERT_EQ(s.interruptions().size(), 1u);
+  const auto& i = s.interruptions()[0];
+  EXPECT_EQ(i.reason, msg::TRIP_OPERATOR_ESTOP);
+  EXPECT_DOUBLE_EQ(i.at_s, 5.0);
+  EXPECT_DOUBLE_EQ(i.reset_at_s, 7.0);
+  EXPECT_DOUBLE_EQ(i.rearmed_at_s, 8.0);
+  EXPECT_FALSE(i.is_failure());
+
+  HealthInputs in;
+  in.session = &s;
+  EXPECT_TRUE(judge(in).healthy);
+  s.on_status(status(msg::SAFETY_STATE_TRIPPED, msg::TRIP_ANKLE_ANGLE, "ankle angle 17 deg > 15 deg"), 9.0);
+  const Verdict v = judge(in);
+  EXPECT_FALSE(v.healthy) << "a limit trip is a failure, even after a reset";
+  ASSERT_EQ(v.problems.size(), 1u);
+  EXPECT_NE(v.problems[0].find("ANKLE_ANGLE"), std::string::npos) << v.problems[0];
+}
+
+TEST(TrialSession, ATripLatchedBeforeTheSessionIsNotThisTrialsFailure) {
+  TrialSession s;
+  s.on_status(status(msg::SAFETY_STATE_TRIPPED, msg::TRIP_SAMPLE_STALE, "newest sample 120 ms old"), 0.0);
+  ASSERT_EQ(s.interruptions().size(), 1u);
+  EXPECT_TRUE(s.interruptions()[0].from_earlier_run);
+  EXPECT_TRUE(s.latched());
+  s.on_status(status(msg::SAFETY_STATE_DISARMED), 3.0);
+  EXPECT_DOUBLE_EQ(s.interruptions()[0].reset_at_s, 3.0);
+  HealthInputs in;
+  in.session = &s;
+  EXPECT_TRUE(judge(in).healthy);
+}
+
+TEST(TrialSession, TheTickRateMustBeWithinHalfAPercent) {
+  TrialSession s;
+  LoopCounts slow, ok;
+  const int64_t ms = 1'000'000;
+  for (uint64_t k = 0; k <= 973; ++k) slow.on_sample(k + 1, static_cast<int64_t>(k) * 1000 * ms / 973, counters(0, 0));
+  for (uint64_t k = 0; k <= 996; ++k) ok.on_sample(k + 1, static_cast<int64_t>(k) * 1000 * ms / 996, counters(0, 0));
+  HealthInputs in;
+  in.session = &s;
+  in.configured_rate_hz = 1000.0;
+  in.loops = {&ok};
+  EXPECT_TRUE(judge(in).healthy) << "996 /s is within 0.5 %";
+  in.loops = {&slow};
+  const Verdict v = judge(in);
+  EXPECT_FALSE(v.healthy) << "973 /s (issue 12's quiet host) is not";
+  EXPECT_NE(v.problems.at(0).find("973.0"), std::string::npos) << v.problems[0];
+}
+
+TEST(TrackingStats, ErrorInTheDevicesOwnUnitsOnlyWhileArmedAndTracking) {
+  TrackingStats t;
+  msg::ControllerState cs;
+  cs.mode(msg::MODE_TRACKING);
+  cs.tracked(msg::TRACKED_HEEL_POSITION_M);
+  cs.error(0.002);
+  t.on_state(cs, false);
+  EXPECT_EQ(t.tracking_samples(), 0u) << "disarmed: not counted";
+  t.on_state(cs, true);
+  cs.error(-0.002);
+  t.on_state(cs, true);
+  cs.tracked(msg::TRACKED_ANKLE_ANGLE_RAD);
+  cs.error(0.01);
+  t.on_state(cs, true);
+  const auto& heel = t.quantities()[msg::TRACKED_HEEL_POSITION_M];
+  EXPECT_NEAR(heel.rms(), 2.0, 1e-9) << heel.unit;
+  EXPECT_STREQ(heel.unit, "mm");
+  const auto& ankle = t.quantities()[msg::TRACKED_ANKLE_ANGLE_RAD];
+  EXPECT_NEAR(ankle.rms(), 0.01 * 180 / M_PI, 1e-9);
+  EXPECT_STREQ(ankle.unit, "deg");
+  EXPECT_TRUE(std::isnan(t.quantities()[msg::TRACKED_CABLE_TENSION_N].rms()));
+  EXPECT_NE(t.window_text().find("deg"), std::string::npos) << "the status line shows the quantity tracked last";
+}

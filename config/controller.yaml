@@ -27,6 +27,10 @@ actuator:                         # force -> current (thesis eq. 3.1)
   torque_constant_nm_per_a: 0.0302  # Maxon RE 40 148877
   current_limit_a: 5.0            # commanded current saturates here (reported in ControllerState)
 
+output:                           # every law's current command, after the law (device_controller.hpp)
+  slew_a_per_s: 5000              # |dI/dt| at most: steady tracking on sim-sea needs up to 3.5 A per 1 ms tick
+  arming_ramp_s: 0.1              # after arming |I| <= limit * t / ramp: the current never steps at arming
+
 # Gains for the realistic plant at the 1 kHz control period (docs/controllers.md sec. 7,
 # "Realistic plant at 1 kHz"; checked by tests/sim/test_realistic_1khz.cpp). The thesis values
 # (ideal 2-mass model, dt = 1e-5 s) are in the comments; to switch back set the commented values,
@@ -42,6 +46,11 @@ adaptive:
   theta_prior_period_s: 1.0       # theta_hat(0) for a 1 s stride: d_hat from the first tick. thesis: 0
   gamma: 0.0                      # adaptation off: no benefit here, >= 3e-11 drifts into a fault. thesis 1.0e-11
   blend_time_s: 0.2               # start-up blend from the measured state (no force spike)
+  # |F| the law may ask for before it is a fault. With ~168 kg reflected at the nut the law asks
+  # for tens of kN whenever the plant is far from its reference (arming while the unpowered nut
+  # falls at 0.2 m/s: up to 38.9 kN over 90 random arms, tests/arming); the actuator saturates at
+  # 427 N either way. 200 kN only catches a blow-up. thesis / library default: 2.0e4
+  force_fault_n: 2.0e5
 
 pid:                              # thesis 4.4 / Appendix C
   form: consistent                # prefactor m1/a3 (the printed a1/a3 is wrong once m1 is real). thesis: appendix_c

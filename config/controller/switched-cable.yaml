@@ -53,6 +53,8 @@ tensioning:                             # eq. 17-24: admittance (19) + u_m = k4 
   k5_a: 4.0                             # k5 [A] >= rho1 / c_e = 3.89 (eq. 34)
   k6_a_per_rad: 0.01                    # k6 >= rho2 / c_e = 0.0097 (eq. 34)
   boundary_layer_radps: 30.0            # sgn -> sat(nu / 30 rad/s)
+  slack_threshold_n: 2.0                # below this tension the cable is slack: wind it in (Talus, not IFAC 2024)
+  take_up_radps: 150.0                  # at this motor speed: 0.25 m/s of cable (r_m 20 mm, 12:1); 60 left 11 of 50 arms slack for 2 strides (tests/arming)
   rho1: 0.14                            # declared chi_m bound (eq. 22); measured envelope is 2.6x
   rho2: 0.00035                         #   larger at heel-strike transients, see docs
   effectiveness_lower_nm_per_a: 0.036   # c_e of eq. 3: Kt 40.4 mN m/A - 10 %

@@ -130,6 +130,10 @@ ControllerConfig load_controller_config(const std::string& file, const SystemCon
   c.adaptive.plant.m2_kg = c.pid.model.m2_kg = m2;
   c.adaptive.plant.k_npm = c.pid.model.k_npm = k;
   read_actuator(root.child("actuator"), c.actuator);
+  if (auto o = root.optional_child("output")) {
+    c.output.slew_a_per_s = o->required<double>("slew_a_per_s", Range<double>{1.0, 1e7});
+    c.output.arming_ramp_s = o->required<double>("arming_ramp_s", Range<double>{0.0, 10.0});
+  }
   const auto ad = root.child("adaptive");
   read_adaptive(ad, c.adaptive, c.control_period_s);
   read_pid(root.child("pid"), c.pid);

@@ -16,6 +16,12 @@ enum class ReferenceSource {
   SimTruth,  // simulated gait phase carried in SensorSample.truth: offline comparisons only
 };
 
+// Every law's current command, after the law (device_controller.hpp).
+struct OutputLimits {
+  double slew_a_per_s = 5000.0;  // |dI/dt| at most
+  double arming_ramp_s = 0.1;    // after arming, |I| <= limit * t / ramp
+};
+
 struct ControllerConfig {
   std::string file;
   DeviceConfig device;
@@ -26,6 +32,7 @@ struct ControllerConfig {
   laws::GaitReferenceParams gait_reference{};
   double arch_fsr_full_load_n = 40.0;
   laws::ForceToCurrentParams actuator{};
+  OutputLimits output{};
   double law_reflected_mass_kg = 0.0;  // model.reflected_mass_kg: added to m1 in the laws, has no weight
   adaptive::AdaptiveLawParams adaptive{};
   laws::TwoLoopPidParams pid{};

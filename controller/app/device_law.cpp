@@ -1,5 +1,6 @@
 #include "device_law.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "sea_law_runner.hpp"
@@ -20,11 +21,13 @@ class SeaDeviceLaw : public DeviceLaw {
   }
   msg::ControlLaw id() const override { return runner_->id(); }
   void reset() override {
-    runner_->reset();
+    // Unpowered at arming: zero current is F = the reflected mass's weight in the law's terms.
+    runner_->reset(cfg_.law_reflected_mass_kg * cfg_.adaptive.plant.g_mps2);
     feedback_ = {};
   }
 
-  LawOutput step(const msg::SensorSample& s, bool enabled, msg::ControllerState& st) override {
+  double current_limit_a() const override { return cfg_.actuator.current_limit_a; }
+  LawOutput step(const msg::SensorSample& s, bool enabled, const CurrentWindow& w, msg::ControllerState& st) override {
     double phase = 0, period = 0;
     const laws::HeelReference ref = reference(s, phase, period);
     const laws::SeaMeasurement m{s.transmission_position_m(), s.transmission_velocity_mps(), s.heel_position_m(),
@@ -32,6 +35,7 @@ class SeaDeviceLaw : public DeviceLaw {
     LawOutput out;
     LawStep step;
     double force_cmd_n = 0.0;
+    if (!enabled) runner_->observe(m);
     if (enabled) {
       step = runner_->step(m, ref, cfg_.control_period_s, feedback_);
       if (step.fault || !std::isfinite(step.force_n)) {
@@ -41,7 +45,7 @@ class SeaDeviceLaw : public DeviceLaw {
         // The reflected inertia in the law's m1 has no weight: take its m*g back out of the command.
         const double weightless_n = cfg_.law_reflected_mass_kg * cfg_.adaptive.plant.g_mps2;
         force_cmd_n = step.force_n - weightless_n;
-        const auto cur = laws::force_to_current(force_cmd_n, cfg_.actuator, m.v1_mps);
+        const auto cur = laws::force_to_current(force_cmd_n, cfg_.actuator, m.v1_mps, w.lo_a, w.hi_a);
         feedback_.saturated = cur.saturated;
         feedback_.applied_force_n = cur.force_applied_n + weightless_n;  // in the law's terms
         out.current_a = cur.current_a;
@@ -91,11 +95,12 @@ class SeaDeviceLaw : public DeviceLaw {
 
 class CableDeviceLaw : public DeviceLaw {
  public:
-  explicit CableDeviceLaw(const ControllerConfig& c) : law_(c.switched_cable) {}
+  explicit CableDeviceLaw(const ControllerConfig& c) : law_(c.switched_cable), limit_a_(c.switched_cable.actuator.current_limit_a) {}
   msg::ControlLaw id() const override { return msg::LAW_SWITCHED_CABLE; }
-  void reset() override { law_.reset(); }
+  void reset() override { law_.restart(); }
+  double current_limit_a() const override { return limit_a_; }
 
-  LawOutput step(const msg::SensorSample& s, bool enabled, msg::ControllerState& st) override {
+  LawOutput step(const msg::SensorSample& s, bool enabled, const CurrentWindow& w, msg::ControllerState& st) override {
     cable_law::CableLawInput in;
     in.time_s = static_cast<double>(s.hw_time_ns()) * 1e-9;
     in.ankle_angle_rad = s.ankle_angle_rad();
@@ -114,9 +119,9 @@ class CableDeviceLaw : public DeviceLaw {
       out.fault = true;
       out.fault_reason = ls.fault_reason;
     } else if (enabled) {
-      out.current_a = o.motor_current_a;
-      out.torque_nm = o.motor_torque_nm;
-      out.saturated = o.saturated;
+      out.current_a = std::clamp(o.motor_current_a, w.lo_a, w.hi_a);
+      out.torque_nm = o.motor_current_a != 0.0 ? o.motor_torque_nm * out.current_a / o.motor_current_a : 0.0;
+      out.saturated = o.saturated || out.current_a != o.motor_current_a;
     }
     st.tracked(ls.tracked == cable_law::Tracked::AnkleAngle ? msg::TRACKED_ANKLE_ANGLE_RAD : msg::TRACKED_CABLE_TENSION_N);
     st.reference(ls.reference);
@@ -137,6 +142,7 @@ class CableDeviceLaw : public DeviceLaw {
 
  private:
   cable_law::SwitchedCableLaw law_;
+  double limit_a_;
 };
 
 }  // namespace
@@ -144,27 +150,6 @@ class CableDeviceLaw : public DeviceLaw {
 std::unique_ptr<DeviceLaw> make_device_law(const ControllerConfig& cfg, msg::ControlLaw law) {
   if (law == msg::LAW_SWITCHED_CABLE) return std::make_unique<CableDeviceLaw>(cfg);
   return std::make_unique<SeaDeviceLaw>(cfg, law);
-}
-
-Answer answer_sample(DeviceLaw& law, const msg::SensorSample& s, bool enabled, bool& faulted,
-                     std::string& fault_reason, msg::ControllerState& st) {
-  st.disturbance_estimate(0.0);
-  st.adaptive_estimates().clear();  // keeps its capacity: no allocation per sample
-  st.force_command_n(0.0);
-  st.reference_blending(false);
-  Answer a;
-  a.out = law.step(s, enabled && !faulted, st);
-  if (a.out.fault && !faulted) {
-    faulted = true;
-    fault_reason = a.out.fault_reason;
-    a.newly_faulted = true;
-  }
-  a.mode = enabled && !faulted ? msg::MODE_TRACKING : msg::MODE_ZERO_OUTPUT;
-  if (faulted) {
-    a.mode = msg::MODE_FAULT;
-    a.out = LawOutput{};
-  }
-  return a;
 }
 
 void fill_answer(msg::DeviceId device, const msg::SensorSample& s, uint64_t seq, msg::ControlLaw law, const Answer& a,

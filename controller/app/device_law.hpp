@@ -19,31 +19,35 @@ struct LawOutput {
   std::string fault_reason;
 };
 
+// The current the law may command this step [A], lo <= hi (rate limit and arming ramp,
+// DeviceController); the law treats it like its saturation.
+struct CurrentWindow {
+  double lo_a = 0.0, hi_a = 0.0;
+};
+
 class DeviceLaw {
  public:
   virtual ~DeviceLaw() = default;
   virtual msg::ControlLaw id() const = 0;
   // Arming: estimates cleared, start-up blend restarts from the measured state.
   virtual void reset() = 0;
-  // Every sample, armed or not: keeps the reference (gait phase, stride estimate) current and
-  // fills the state. Returns the command when `enabled`, else zero.
-  virtual LawOutput step(const msg::SensorSample& s, bool enabled, msg::ControllerState& state) = 0;
+  // Every sample, armed or not: keeps the reference (gait phase, stride estimate) and the
+  // estimators that need no force current, and fills the state. Returns the command, within
+  // `window`, when `enabled`, else zero.
+  virtual LawOutput step(const msg::SensorSample& s, bool enabled, const CurrentWindow& window,
+                         msg::ControllerState& state) = 0;
+  // The law's own current limit [A] (the arming ramp grows to it).
+  virtual double current_limit_a() const = 0;
 };
 
 std::unique_ptr<DeviceLaw> make_device_law(const ControllerConfig& cfg, msg::ControlLaw law);
 
-// The answer to one sample, shared by talus-controller and talus-sim --rig.
+// The answer to one sample (DeviceController), shared by talus-controller and talus-sim --rig.
 struct Answer {
   LawOutput out;                                  // zero unless enabled and not faulted
   msg::ControlMode mode = msg::MODE_ZERO_OUTPUT;
   bool newly_faulted = false;                     // the law faulted on this sample
 };
-
-// Steps `law` on `s` with the fault latch: once the law faults, the output is zero
-// (MODE_FAULT) until the caller clears `faulted` (on arming). Fields of `st` that only some
-// laws fill start from their defaults.
-Answer answer_sample(DeviceLaw& law, const msg::SensorSample& s, bool enabled, bool& faulted,
-                     std::string& fault_reason, msg::ControllerState& st);
 
 // The ActuatorCommand (number `seq`) and the rest of the ControllerState answering `s`.
 void fill_answer(msg::DeviceId device, const msg::SensorSample& s, uint64_t seq, msg::ControlLaw law, const Answer& a,

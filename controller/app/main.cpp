@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "controller_config.hpp"
+#include "device_controller.hpp"
 #include "device_law.hpp"
 #include "talus/bus.hpp"
 #include "talus/clock.hpp"
@@ -23,7 +24,7 @@ class Controller {
  public:
   Controller(const ControllerConfig& cfg, const SystemConfig& sys)
       : cfg_(cfg),
-        law_(make_device_law(cfg, cfg.law)),
+        law_(cfg_, cfg.law),
         participant_(sys, "talus-controller-" + cfg.device.name),
         samples_(participant_.reader(topics::sensor_sample(cfg.device.id))),
         status_(participant_.reader(topics::safety_status())),
@@ -74,8 +75,7 @@ class Controller {
         spdlog::warn("law {} does not fit device {}", law_name(r.law()), cfg_.device.name);
         continue;
       }
-      law_ = make_device_law(cfg_, r.law());
-      fault_ = false;
+      law_.select(r.law());
       spdlog::info("law selected by {}: {}", r.operator_id(), law_name(r.law()));
     }
   }
@@ -88,10 +88,10 @@ class Controller {
       // The same sample again (a lockstep bridge re-publishes one it got no answer to): the
       // same answer again; stepping the law twice on one sample would advance its state. If
       // motion was withdrawn (or the law faulted) meanwhile, the repeat carries zero.
-      if (!motion_enabled() || fault_) {
+      if (!motion_enabled() || law_.faulted()) {
         Answer zero;  // LawOutput{}: zero current, force and torque
-        zero.mode = fault_ ? msg::MODE_FAULT : msg::MODE_ZERO_OUTPUT;
-        fill_answer(cfg_.device.id, sample_, command_msg_.sequence_number(), law_->id(), zero, fault_reason_,
+        zero.mode = law_.faulted() ? msg::MODE_FAULT : msg::MODE_ZERO_OUTPUT;
+        fill_answer(cfg_.device.id, sample_, command_msg_.sequence_number(), law_.law(), zero, law_.fault_reason(),
                     realtime_ns(), command_msg_, state_msg_);  // state_msg_ is not re-published
       }
       command_msg_.publish_time_ns(realtime_ns());
@@ -101,19 +101,18 @@ class Controller {
     const int64_t t0 = monotonic_ns();
     const bool enabled = motion_enabled();
     if (enabled && !was_enabled_) {
-      law_->reset();  // blend in from the measured state: no start-up force spike
-      fault_ = false;
-      spdlog::info("motion enabled: {} law starts from the measured state", law_name(law_->id()));
+      spdlog::info("motion enabled: {} law starts from the measured state, current ramps in over {:.0f} ms",
+                   law_name(law_.law()), cfg_.output.arming_ramp_s * 1e3);
     }
     was_enabled_ = enabled;
 
     msg::ControllerState& st = state_msg_;
-    const Answer a = answer_sample(*law_, sample_, enabled, fault_, fault_reason_, st);
-    if (a.newly_faulted) spdlog::error("law fault: {}; output forced to zero until the next arming", fault_reason_);
+    const Answer a = law_.answer(sample_, enabled, st);
+    if (a.newly_faulted) spdlog::error("law fault: {}; output forced to zero until the next arming", law_.fault_reason());
     const int64_t compute = monotonic_ns() - t0;
 
     msg::ActuatorCommand& c = command_msg_;
-    fill_answer(cfg_.device.id, sample_, ++commands_sent_, law_->id(), a, fault_reason_, realtime_ns(), c, st);
+    fill_answer(cfg_.device.id, sample_, ++commands_sent_, law_.law(), a, law_.fault_reason(), realtime_ns(), c, st);
     c.compute_time_ns(compute);
     commands_->write(c);
     latency_.record(c.publish_time_ns() - sample_.publish_time_ns());
@@ -123,14 +122,14 @@ class Controller {
 
   void maybe_heartbeat() {
     if (!heartbeat_.due()) return;  // the status text is built only when one is sent
-    const std::string text = fault_ ? "law fault: " + fault_reason_
-                                    : std::string("law ") + law_name(law_->id()) + ", compute p99 " +
+    const std::string text = law_.faulted() ? "law fault: " + law_.fault_reason()
+                                            : std::string("law ") + law_name(law_.law()) + ", compute p99 " +
                                           std::to_string(compute_.percentile(99) / 1000) + " us";
-    heartbeat_.tick(!fault_, text, commands_sent_, nullptr, &latency_);
+    heartbeat_.tick(!law_.faulted(), text, commands_sent_, nullptr, &latency_);
   }
 
   ControllerConfig cfg_;
-  std::unique_ptr<DeviceLaw> law_;
+  DeviceController law_;
   bus::Participant participant_;
   std::unique_ptr<bus::Reader<msg::SensorSample>> samples_;
   std::unique_ptr<bus::Reader<msg::SafetyStatus>> status_;
@@ -145,8 +144,7 @@ class Controller {
   msg::OperatorRequest request_msg_;
   msg::ControllerState state_msg_;
   msg::ActuatorCommand command_msg_;
-  bool armed_now_ = false, was_enabled_ = false, fault_ = false;
-  std::string fault_reason_;
+  bool armed_now_ = false, was_enabled_ = false;
   uint64_t commands_sent_ = 0;
   LatencyHistogram latency_, compute_;
 };

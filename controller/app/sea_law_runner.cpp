@@ -9,7 +9,8 @@ class AdaptiveRunner : public SeaLawRunner {
  public:
   explicit AdaptiveRunner(const adaptive::AdaptiveLawParams& p) : law_(p) {}
   msg::ControlLaw id() const override { return msg::LAW_ADAPTIVE_BACKSTEPPING; }
-  void reset() override { law_.reset(); }
+  void reset(double applied_force_n) override { law_.reset(applied_force_n); }
+  void observe(const laws::SeaMeasurement& m) override { law_.observe({m.x1_m, m.v1_mps, m.x2_m, m.v2_mps}); }
   LawStep step(const laws::SeaMeasurement& m, const laws::HeelReference& r, double, const laws::ActuatorFeedback&) override {
     const adaptive::SeaMeasurement am{m.x1_m, m.v1_mps, m.x2_m, m.v2_mps};
     const adaptive::HeelReference ar{r.z_m, r.dz_mps, r.d2z_mps2, r.d3z_mps3, r.d4z_mps4};
@@ -35,7 +36,8 @@ class PidRunner : public SeaLawRunner {
  public:
   explicit PidRunner(const laws::TwoLoopPidParams& p) : pid_(p) {}
   msg::ControlLaw id() const override { return msg::LAW_PID; }
-  void reset() override { pid_.reset(); }
+  void reset(double) override { pid_.reset(); }
+  void observe(const laws::SeaMeasurement&) override {}
   LawStep step(const laws::SeaMeasurement& m, const laws::HeelReference& r, double dt_s,
                const laws::ActuatorFeedback& fb) override {
     laws::SeaLawInput in;

@@ -27,7 +27,12 @@ class SeaLawRunner {
  public:
   virtual ~SeaLawRunner() = default;
   virtual msg::ControlLaw id() const = 0;
-  virtual void reset() = 0;   // on arming: estimates cleared, start-up blend restarts
+  // On arming: estimates cleared, start-up blend restarts from the measured state and from
+  // `applied_force_n`, the force F (law terms) the actuator applies now.
+  virtual void reset(double applied_force_n) = 0;
+  // Every sample while the law is not driving: estimators that need no force keep following the
+  // plant (the adaptive law's disturbance observer); the PID has none, its integrators wait.
+  virtual void observe(const laws::SeaMeasurement& m) = 0;
   virtual LawStep step(const laws::SeaMeasurement& m, const laws::HeelReference& r, double dt_s,
                        const laws::ActuatorFeedback& fb) = 0;
 };

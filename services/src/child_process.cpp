@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -26,9 +27,16 @@ ChildProcess::ChildProcess(std::vector<std::string> argv, std::map<std::string, 
     fd = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   }
   if (fd < 0) throw std::runtime_error("cannot open log file " + log_path_ + ": " + std::strerror(errno));
+  const pid_t parent = getpid();
   pid_ = fork();
   if (pid_ < 0) throw std::runtime_error("fork failed");
   if (pid_ == 0) {
+    // Never outlive the parent: a launcher (or test) killed with SIGKILL leaves no bridge or
+    // controller running on its own. SIGTERM lets the child stop cleanly (the bridge zeroes
+    // its output). The signal follows the forking *thread*: ChildProcess lives in the thread
+    // that supervises it. If the parent is already gone, stop now.
+    prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (getppid() != parent) _exit(0);
     dup2(fd, STDOUT_FILENO);
     dup2(fd, STDERR_FILENO);
     setpgid(0, 0);

@@ -34,6 +34,15 @@ class OperatorSession : public ::testing::Test {
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     fs::copy(std::string(TALUS_SOURCE_DIR) + "/config", dir_ + "/config", fs::copy_options::recursive);
+    // A cold winding model: the shipped fail-safe start (I2t load 1.0) needs ~9 s of cooling
+    // before the first arm, which is the supervisor's business, not this test's.
+    const std::string safety = dir_ + "/config/safety.yaml";
+    std::ifstream in(safety);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string warm = "    initial_fraction: 1.0";
+    ASSERT_NE(text.find(warm), std::string::npos);
+    text.replace(text.find(warm), warm.size(), "    initial_fraction: 0.0");
+    std::ofstream(safety) << text;
     env_ = test_env(unique_domain_id());
     env_["TALUS_CONFIG_DIR"] = dir_ + "/config";
     for (const auto& [k, v] : env_) setenv(k.c_str(), v.c_str(), 1);
@@ -59,6 +68,17 @@ class OperatorSession : public ::testing::Test {
     ChildProcess p({bin("talus-" + tool), "--operator", "tester", "--reason", reason, "--timeout", "15"}, env_);
     const int rc = p.wait(30s);
     if (rc != 0) std::cerr << tool << ": " << p.output();
+    return rc;
+  }
+
+  // Pre-arm may refuse for a while (fresh data after a reset, the ankle inside its warning band
+  // in swing): ask again as an operator would, for up to 30 s.
+  int arm() {
+    int rc = 1;
+    for (int attempt = 0; attempt < 60 && rc != 0; ++attempt) {
+      rc = cli("arm");
+      if (rc != 0) std::this_thread::sleep_for(500ms);
+    }
     return rc;
   }
 
@@ -112,13 +132,7 @@ TEST_F(OperatorSession, ThreeEstopsResetAndRearmInOneLaunchAndOneRecording) {
         << "output must stay zero while e-stopped";
     ASSERT_EQ(cli("reset"), 0);
     ASSERT_TRUE(wait_for([&] { return state_is(msg::SAFETY_STATE_DISARMED); }, 10s));
-    // Pre-arm may refuse for a moment after a reset (fresh data): retry as an operator would.
-    int rc = 1;
-    for (int attempt = 0; attempt < 10 && rc != 0; ++attempt) {
-      rc = cli("arm");
-      if (rc != 0) std::this_thread::sleep_for(500ms);
-    }
-    ASSERT_EQ(rc, 0);
+    ASSERT_EQ(arm(), 0);
     ASSERT_TRUE(wait_for([&] { return driving(); }, 10s)) << "tracking did not resume after the re-arm";
   }
   launch_->signal(SIGINT);
@@ -177,16 +191,49 @@ TEST_F(OperatorSession, ATripLatchedByAnEarlierRunIsShownAndCanBeReset) {
   ASSERT_TRUE(launch_->running()) << "the launch must stay up and let the operator reset";
   ASSERT_TRUE(wait_for([&] { return sample_.sequence_number() > 0 && sample_.applied_current_a() == 0.0; }, 20s));
   ASSERT_EQ(cli("reset"), 0);
-  int rc = 1;
-  for (int attempt = 0; attempt < 10 && rc != 0; ++attempt) {
-    rc = cli("arm");
-    if (rc != 0) std::this_thread::sleep_for(500ms);
-  }
-  ASSERT_EQ(rc, 0);
+  ASSERT_EQ(arm(), 0);
   ASSERT_TRUE(wait_for([&] { return driving(); }, 10s));
   launch_->signal(SIGINT);
   launch_->wait(60s);
   const std::string out = launch_->output();
   EXPECT_NE(out.find("from an earlier run"), std::string::npos) << out;
   EXPECT_EQ(out.find("problem           safety:"), std::string::npos) << out;
+}
+
+// Processes never outlive their launcher: kill -9 of talus-launch stops every process it
+// started (each gets SIGTERM from the kernel, PR_SET_PDEATHSIG, and stops cleanly: the bridge
+// zeroes its output first).
+TEST_F(OperatorSession, AKilledLauncherLeavesNoProcessBehind) {
+  start_launch(90);
+  ASSERT_TRUE(wait_for([&] { return driving(); }, 60s)) << "the demo never armed and drove";
+  std::vector<pid_t> children;
+  std::istringstream lines(launch_->output());
+  for (std::string l; std::getline(lines, l);) {
+    const auto p = l.find("(pid ");
+    if (l.find("talus-launch: started") != std::string::npos && p != std::string::npos) {
+      children.push_back(static_cast<pid_t>(std::stol(l.substr(p + 5))));
+    }
+  }
+  ASSERT_GE(children.size(), 4u) << launch_->output();
+  launch_->signal(SIGKILL);
+  ASSERT_EQ(launch_->wait(10s), 128 + SIGKILL);
+  auto alive = [&] {
+    int n = 0;
+    for (pid_t p : children) n += ::kill(p, 0) == 0 && fs::exists("/proc/" + std::to_string(p)) &&
+                                   [&] {
+                                     std::ifstream st("/proc/" + std::to_string(p) + "/stat");
+                                     std::string s;
+                                     std::getline(st, s);
+                                     const auto r = s.rfind(')');
+                                     return r != std::string::npos && s.size() > r + 2 && s[r + 2] != 'Z';
+                                   }();
+    return n;
+  };
+  const auto end = std::chrono::steady_clock::now() + 20s;
+  while (alive() > 0 && std::chrono::steady_clock::now() < end) std::this_thread::sleep_for(100ms);
+  EXPECT_EQ(alive(), 0) << "processes outlived their killed launcher";
+  while (samples_->take(sample_)) {
+  }
+  std::this_thread::sleep_for(500ms);
+  EXPECT_FALSE(samples_->take(sample_)) << "a bridge still publishes";
 }

@@ -133,12 +133,29 @@ AdaptiveBacksteppingLaw::AdaptiveBacksteppingLaw(const AdaptiveLawParams& p)
   reset();
 }
 
-void AdaptiveBacksteppingLaw::reset() {
+void AdaptiveBacksteppingLaw::reset(double applied_force_n) {
+  start_force_n_ = applied_force_n;
   th_ = th0_;
   tick_ = 0;
   started_ = false;
   fault_ = AdaptiveFault::None;
-  obs_.reset(0.0, zeta0_);
+  if (!observing_ || !obs_.eta().allFinite()) {
+    observing_ = false;
+    obs_.reset(0.0, zeta0_);
+  }
+}
+
+void AdaptiveBacksteppingLaw::observe(const SeaMeasurement& m) {
+  if (!std::isfinite(m.x1_m) || !std::isfinite(m.x2_m) || !std::isfinite(m.v2_mps)) {
+    observing_ = false;  // start over from the next finite sample
+    return;
+  }
+  if (!observing_) {
+    obs_.reset(m.v2_mps, zeta0_);
+    observing_ = true;
+  }
+  obs_.advance(m.v2_mps, m.x1_m - m.x2_m);
+  if (!obs_.eta().allFinite()) observing_ = false;
 }
 
 AdaptiveLawOutput AdaptiveBacksteppingLaw::faulted_output(AdaptiveFault why) {
@@ -166,18 +183,28 @@ AdaptiveLawOutput AdaptiveBacksteppingLaw::step(const SeaMeasurement& m, const H
   const VecN& l = pair_.l;
 
   if (!started_) {
-    // Observer starts at zeta = 0; the blend starts from the measured heel motion with the model's
-    // acceleration (eq. 4.2 with d = theta_hat^T zeta / a_4 = 0 at start) and jerk.
-    obs_.reset(v2, zeta0_);
+    // The observer starts at zeta0 unless it has been following the plant while disarmed
+    // (observe()). The blend starts from the measured heel motion with the model's acceleration
+    // (eq. 4.2 with a_4 d = theta_hat^T zeta) and jerk.
+    if (!observing_) obs_.reset(v2, zeta0_);
+    observing_ = true;
+    obs_.zeta(v2, zeta_);
     // Heel acceleration and jerk the law itself predicts (eq. 4.2 with a_4 d = theta_hat^T zeta and
     // d/dt (theta_hat^T zeta) = theta_hat^T Xi), so that e_2 = e_3 = 0 at the first tick.
-    Gz_.noalias() = G * zeta0_;
-    const double s_0 = th_.dot(zeta0_);
+    Gz_.noalias() = G * zeta_;
+    const double s_0 = th_.dot(zeta_);
     StartState s0;
     s0.z_m = z2;
     s0.v_mps = v2;
     s0.a_mps2 = a3 * (z1 - z2) - g + s_0;
     s0.j_mps3 = a3 * (v1 - v2) + th_.dot(Gz_) + th_.dot(l) * s_0;
+    // Snap of the motion the applied force gives: a_3 (z_t'' - z_h'') + d^2(theta_hat^T zeta)/dt^2,
+    // z_t'' from eq. 4.1 with F = start_force_n_. So u = a_3 z_t'' at the first tick is exactly
+    // that: the first force command is the force already applied, whatever the heel and nut do.
+    const double nut_acc = -g - pl.a1() * (z1 - z2) + start_force_n_ / pl.m1_kg;
+    const VecN xi0 = Gz_ + l * s_0;
+    const double h0 = th_.dot(xi0);
+    s0.s_mps4 = a3 * (nut_acc - s0.a_mps2) + th_.dot(G * xi0) + th_.dot(l) * h0;
     blend_.start(s0, p_.blend_time_s);
     started_ = true;
   }

@@ -36,11 +36,12 @@ HeelReference ReferenceBlend::apply(const HeelReference& r, double t) const {
   smoothstep9(t / T_, s);
   double inv = 1.0 / T_;
   for (int k = 1; k < 5; ++k, inv /= T_) s[k] *= inv;  // d^k/dt^k = d^k/dtau^k / T^k
-  // Start trajectory r_s = z0 + E(t/tau) c(t), c = Taylor cubic without the constant (Leibniz).
+  // Start trajectory r_s = z0 + E(t/tau) c(t), c = Taylor quartic without the constant (Leibniz).
   const double tt = t < 0.0 ? 0.0 : t;
-  const double cub[5] = {s0_.v_mps * tt + 0.5 * s0_.a_mps2 * tt * tt + s0_.j_mps3 * tt * tt * tt / 6.0,
-                         s0_.v_mps + s0_.a_mps2 * tt + 0.5 * s0_.j_mps3 * tt * tt, s0_.a_mps2 + s0_.j_mps3 * tt,
-                         s0_.j_mps3, 0.0};
+  const double t2 = tt * tt, t3 = t2 * tt, t4 = t3 * tt;
+  const double v = s0_.v_mps, a = s0_.a_mps2, j = s0_.j_mps3, sn = s0_.s_mps4;
+  const double cub[5] = {v * tt + 0.5 * a * t2 + j * t3 / 6.0 + sn * t4 / 24.0, v + a * tt + 0.5 * j * t2 + sn * t3 / 6.0,
+                         a + j * tt + 0.5 * sn * t2, j + sn * tt, sn};
   // E(y) = e^-y (1 + y + y^2/2 + y^3/6 + y^4/24), dE/dy = -e^-y y^4/24; derivatives in t.
   const double y = tt / tau_, ey = std::exp(-y), y2 = y * y, y3 = y2 * y, y4 = y3 * y;
   const double E[5] = {ey * (1 + y + y2 / 2 + y3 / 6 + y4 / 24), -ey * y4 / 24 / tau_,

@@ -64,14 +64,17 @@ double run_tensioning(const SwitchedCableParams& p, TensioningState& ts, bool en
     ts.admittance = AdmittanceState{};
     ts.theta_anchor_rad = in.motor_angle_rad;
     ts.q_anchor_rad = in.ankle_angle_rad;
+    ts.take_up_rad = 0.0;
   }
+  if (in.cable_tension_n < tp.slack_threshold_n) ts.take_up_rad += tp.take_up_radps * p.control_period_s;
   // Smooth, bounded T_d(t) (eq. 19 asks for it): ramp from the tension found at activation.
   const double ramp = ramp_s > 0.0 ? smooth_step((t - ts.onset_time_s) / ramp_s) : 1.0;
   ts.tension_desired_n = ts.tension_start_n + ramp * (target_n - ts.tension_start_n);
   ts.admittance = admittance_step(tp, ts.admittance, ts.tension_desired_n, in.cable_tension_n, p.control_period_s);
   const double n = tp.ankle_feedforward ? transmission_ratio(p.actuator) : 0.0;
-  ts.theta_d_rad = ts.theta_anchor_rad + ts.admittance.theta_rad + n * (in.ankle_angle_rad - ts.q_anchor_rad);
-  ts.theta_d_dot_radps = ts.admittance.omega_radps + n * in.ankle_velocity_radps;
+  const bool taking_up = in.cable_tension_n < tp.slack_threshold_n && tp.take_up_radps > 0.0;
+  ts.theta_d_rad = ts.theta_anchor_rad + ts.take_up_rad + ts.admittance.theta_rad + n * (in.ankle_angle_rad - ts.q_anchor_rad);
+  ts.theta_d_dot_radps = ts.admittance.omega_radps + n * in.ankle_velocity_radps + (taking_up ? tp.take_up_radps : 0.0);
   ts.terms = tensioning_control(tp, ts.theta_d_rad, ts.theta_d_dot_radps, in.motor_angle_rad,
                                 in.motor_velocity_radps);  // eq. 23
   return ts.terms.u_m_a;
@@ -123,6 +126,8 @@ CableLawOutput step(const SwitchedCableParams& p, CableLawState& s, const CableL
   }
 
   const double t = in.time_s;
+  const bool restart = s.restart;
+  s.restart = false;
   const SwitchingState prev = s.switching;
   s.switching = update_switching(p.switching, prev, in.heel_fsr_v, in.toe_fsr_v);  // eq. 4-6
   update_phase(p.phase, s.phase, s.switching.heel_strike, s.switching.sigma_p && !prev.sigma_p, t);
@@ -135,7 +140,7 @@ CableLawOutput step(const SwitchedCableParams& p, CableLawState& s, const CableL
   double i_cmd = 0.0;
   if (s.switching.sigma_p) {
     auto& ps = s.perturbation;
-    if (!prev.sigma_p) {
+    if (!prev.sigma_p || restart) {
       ps.onset_time_s = t;
       ps.onset_offset_rad = in.ankle_angle_rad - healthy.q_rad;
     }
@@ -146,7 +151,7 @@ CableLawOutput step(const SwitchedCableParams& p, CableLawState& s, const CableL
     const auto& pp = p.perturbation;
     if (pp.floor_at_pretension) i_cmd = std::max(i_cmd, holding_current_a(p.actuator, p.swing.pretension_n));
     if (pp.slack_guard_n > 0.0) {
-      if (!prev.sigma_p) ps.guard_active = false;  // a new mid-late stance starts with eq. 15
+      if (!prev.sigma_p || restart) ps.guard_active = false;  // a new mid-late stance starts with eq. 15
       const bool engage = !ps.guard_active && in.cable_tension_n < pp.slack_guard_n;
       if (engage || ps.guard_active) {
         const double i_follow = std::clamp(run_tensioning(p, s.swing, engage, p.swing.pretension_n, 0.0, in),
@@ -161,14 +166,15 @@ CableLawOutput step(const SwitchedCableParams& p, CableLawState& s, const CableL
     s.measured = in.ankle_angle_rad;
     s.error = ps.terms.e_rad;
   } else if (s.switching.sigma_m) {
-    i_cmd = run_tensioning(p, s.tensioning, !prev.sigma_m, p.tensioning.desired_tension_n, p.tensioning.tension_ramp_s, in);
+    i_cmd = run_tensioning(p, s.tensioning, !prev.sigma_m || restart, p.tensioning.desired_tension_n,
+                           p.tensioning.tension_ramp_s, in);
     s.active = SubLaw::Tensioning;
     s.tracked = Tracked::CableTension;
     s.reference = s.tensioning.tension_desired_n;
     s.measured = in.cable_tension_n;
     s.error = s.reference - in.cable_tension_n;
   } else {
-    const bool entering = previous != SubLaw::Swing || s.steps == 1;
+    const bool entering = previous != SubLaw::Swing || restart;
     i_cmd = run_tensioning(p, s.swing, entering, p.swing.pretension_n, p.swing.tension_ramp_s, in);
     i_cmd = std::clamp(i_cmd, -p.swing.current_limit_a, p.swing.current_limit_a);
     s.active = SubLaw::Swing;

@@ -14,6 +14,7 @@
 #include "bridge_config.hpp"
 #include "bridge_tick.hpp"
 #include "controller_config.hpp"
+#include "device_controller.hpp"
 #include "device_law.hpp"
 #include "talus/topics.hpp"
 
@@ -153,8 +154,7 @@ int run_rig(const RigOptions& o) {
   bridge::GateParams gp = bc.gate;
   gp.assume_armed_for_tests = true;
   bridge::OutputGate gate(bc.device.id, gp);
-  auto law = controller::make_device_law(cc, cc.law);
-  law->reset();  // as talus-controller does when motion is first enabled
+  controller::DeviceController law(cc, cc.law);  // enabled from the first tick: armed as talus-controller is
 
   const uint64_t n_ticks =
       o.ticks > 0 ? o.ticks : static_cast<uint64_t>(std::llround(o.duration_s * 1e9 / static_cast<double>(bc.period_ns)));
@@ -184,8 +184,7 @@ int run_rig(const RigOptions& o) {
   msg::ActuatorCommand c;
   msg::ControllerState st;
   bridge::GateDecision last{};
-  bool fault = false;
-  std::string fault_reason, end_reason;
+  std::string end_reason;
   double sum_e2 = 0.0, max_abs_e = 0.0, max_current = 0.0;
   uint64_t done = 0, open_ticks = 0;
   const uint64_t progress_every = std::max<uint64_t>(1, n_ticks / 10);
@@ -201,8 +200,8 @@ int run_rig(const RigOptions& o) {
     s.publish_time_ns(s.hw_time_ns());
 
     // Controller: the law answers the sample (talus-controller on_sample()), always enabled.
-    const controller::Answer a = controller::answer_sample(*law, s, true, fault, fault_reason, st);
-    controller::fill_answer(cc.device.id, s, k, law->id(), a, fault_reason, s.hw_time_ns(), c, st);
+    const controller::Answer a = law.answer(s, true, st);
+    controller::fill_answer(cc.device.id, s, k, law.law(), a, law.fault_reason(), s.hw_time_ns(), c, st);
 
     // Bridge: the answer through the OutputGate to the actuator.
     gate.on_command(bridge::command_input(c, now));
@@ -235,6 +234,8 @@ int run_rig(const RigOptions& o) {
 
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   const double rms = done > 0 ? std::sqrt(sum_e2 / static_cast<double>(done)) : 0.0;
+  const bool fault = law.faulted();
+  const std::string& fault_reason = law.fault_reason();
   const bool ok = !fault && end_reason.empty();
   if (o.as_json) {
     nlohmann::json j{{"ok", ok},

@@ -1,6 +1,8 @@
 #pragma once
 // Starts and supervises child processes (the launcher, tests): fork/exec in its own process
-// group, signals, wait with timeout, output captured to a file.
+// group, signals, wait with timeout, output captured to a file. A child never outlives its
+// parent: it gets SIGTERM when the thread that started it ends (PR_SET_PDEATHSIG), also when
+// the parent is killed with SIGKILL.
 #include <sys/types.h>
 
 #include <chrono>

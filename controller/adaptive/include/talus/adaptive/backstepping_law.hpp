@@ -100,7 +100,16 @@ class AdaptiveBacksteppingLaw {
   explicit AdaptiveBacksteppingLaw(const AdaptiveLawParams& p);
 
   // Clear estimates and faults; the next step() captures the start state and blends in again.
-  void reset();
+  // A disturbance observer that has been following the plant (observe()) keeps its state: the
+  // start then uses the disturbance as it is, not "no disturbance". `applied_force_n`: the force
+  // F of eq. 4.1 the actuator applies now (0 for an unpowered one, in the law's own terms); the
+  // start trajectory continues the motion that force gives, so the first command is that force.
+  void reset(double applied_force_n = 0.0);
+  // While the law is not driving (disarmed): only the disturbance observer (eq. 4.9-4.10, which
+  // needs no force) follows the measurements, so that at arming d_hat already balances the
+  // loads on the heel and the start-up blend begins from the heel's true acceleration and jerk
+  // instead of demanding tens of kN to "stop" an acceleration that is not there. Allocation-free.
+  void observe(const SeaMeasurement& m);
   // One control period. Allocation-free. `ref` is the raw heel reference at this tick.
   AdaptiveLawOutput step(const SeaMeasurement& m, const HeelReference& ref);
 
@@ -132,6 +141,8 @@ class AdaptiveBacksteppingLaw {
   double kappa2_ = 0.0, kappa3_ = 0.0, theta_fault_abs_ = 0.0;
   std::uint64_t tick_ = 0;
   bool started_ = false;
+  bool observing_ = false;  // obs_ follows the plant (observe() since the last fault)
+  double start_force_n_ = 0.0;
   AdaptiveFault fault_ = AdaptiveFault::None;
 };
 

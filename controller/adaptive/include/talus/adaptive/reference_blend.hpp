@@ -1,7 +1,7 @@
 #pragma once
 // Start-up blend: the law tracks r_b(t) = (1 - s) r_s(t) + s r(t), s = smoothstep9(t / T).
-// r_s(t) = z0 + E(t / tau) (v0 t + a0 t^2/2 + j0 t^3/6) with E(y) = e^-y sum_{k<=4} y^k/k!:
-// it has the measured heel position and velocity and the model's acceleration and jerk at t = 0
+// r_s(t) = z0 + E(t / tau) (v0 t + a0 t^2/2 + j0 t^3/6 + s0 t^4/24) with E(y) = e^-y sum_{k<=4} y^k/k!:
+// it has the measured heel position and velocity and the model's acceleration, jerk and snap at t = 0
 // (E - 1 has zero derivatives up to 4th order at 0), so the backstepping errors x, e_2, e_3 are
 // all zero at the first tick and the first force is the model-consistent one (no start-up
 // spike); and it settles within ~10 tau instead of running away like a plain Taylor cubic (the
@@ -12,7 +12,7 @@
 namespace talus::adaptive {
 
 struct StartState {
-  double z_m = 0.0, v_mps = 0.0, a_mps2 = 0.0, j_mps3 = 0.0;
+  double z_m = 0.0, v_mps = 0.0, a_mps2 = 0.0, j_mps3 = 0.0, s_mps4 = 0.0;  // heel position .. snap
 };
 
 // s(tau) = 126 tau^5 - 420 tau^6 + 540 tau^7 - 315 tau^8 + 70 tau^9 and d^k s/dtau^k, k = 0..4,

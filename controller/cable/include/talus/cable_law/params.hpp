@@ -76,6 +76,11 @@ struct TensioningParams {
   double k5_a = 4.0;                     // k5 [A] (>= rho1 / c_e)
   double k6_a_per_rad = 0.01;            // k6 [A per unit |psi_m|] (>= rho2 / c_e)
   double boundary_layer_radps = 30.0;    // sgn(nu) -> sat(nu / eps); 0 = discontinuous signum
+  // Slack take-up (Talus; the paper's cable starts taut): while the tension is below
+  // slack_threshold_n the motor reference winds in at take_up_radps, so a cable let out while the
+  // motor was unpowered (disarmed) is reeled in instead of staying slack. 0 = off.
+  double slack_threshold_n = 2.0;
+  double take_up_radps = 150.0;          // motor shaft [rad/s]: 0.25 m/s of cable (r_m 20 mm, 12:1)
   // Theorem 2 (eq. 34) design bounds.
   double rho1 = 0.14;                    // |chi_m| <= rho1 + rho2 |psi_m| (eq. 22), declared; see docs
   double rho2 = 0.00035;

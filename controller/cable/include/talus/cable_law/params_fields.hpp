@@ -49,6 +49,8 @@ void forEachField(P& p, V&& v) {
   v("tensioning.k5_a", t.k5_a);
   v("tensioning.k6_a_per_rad", t.k6_a_per_rad);
   v("tensioning.boundary_layer_radps", t.boundary_layer_radps);
+  v("tensioning.slack_threshold_n", t.slack_threshold_n);
+  v("tensioning.take_up_radps", t.take_up_radps);
   v("tensioning.rho1", t.rho1);
   v("tensioning.rho2", t.rho2);
   v("tensioning.effectiveness_lower_nm_per_a", t.effectiveness_lower_nm_per_a);

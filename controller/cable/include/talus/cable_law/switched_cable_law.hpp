@@ -57,6 +57,7 @@ struct TensioningState {
   AdmittanceState admittance{};      // eq. 19 state
   double theta_anchor_rad = 0.0;     // theta_m at sigma_m onset
   double q_anchor_rad = 0.0;         // q at sigma_m onset
+  double take_up_rad = 0.0;          // slack wound in since onset (TensioningParams::take_up_radps)
   double theta_d_rad = 0.0;          // eq. 17 reference
   double theta_d_dot_radps = 0.0;
   TensioningTerms terms{};
@@ -80,6 +81,7 @@ struct CableLawState {
   bool fault = false;                // latched software stop
   char fault_reason[96] = {};
   std::uint64_t steps = 0;
+  bool restart = true;               // the next step starts the active sub-law afresh (onset)
 };
 
 struct CableLawOutput {
@@ -103,6 +105,18 @@ class SwitchedCableLaw {
   explicit SwitchedCableLaw(const SwitchedCableParams& p) : p_(p), s_(initial_state(p)) {}
   CableLawOutput step(const CableLawInput& in) { return cable_law::step(p_, s_, in); }
   void reset() { s_ = initial_state(p_); }
+  // On arming: what was learnt from the measurements alone (gait phase and stride period, the
+  // switching signals) is kept; the fault latch is cleared and the active sub-law starts afresh
+  // from the measured state at the next step, as at its own onset.
+  void restart() {
+    const PhaseEstimate phase = s_.phase;
+    const SwitchingState switching = s_.switching;
+    const SubLaw active = s_.active;
+    s_ = initial_state(p_);
+    s_.phase = phase;
+    s_.switching = switching;
+    s_.active = active;
+  }
   const CableLawState& state() const { return s_; }
   const SwitchedCableParams& params() const { return p_; }
 

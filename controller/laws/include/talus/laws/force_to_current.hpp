@@ -30,6 +30,10 @@ double screw_torque_nm(double force_n, double lead_m, double efficiency);
 
 // v1_mps: nut velocity, used only when power_aware.
 CurrentCommand force_to_current(double force_n, const ForceToCurrentParams& p, double v1_mps = 0.0) noexcept;
+// The same, the current confined to [lo_a, hi_a] (within +-current_limit_a; lo_a <= hi_a): a
+// rate or ramp limit on the command counts as saturation like the limit itself.
+CurrentCommand force_to_current(double force_n, const ForceToCurrentParams& p, double v1_mps, double lo_a,
+                                double hi_a) noexcept;
 
 // Force limit equivalent to the current limit (driving branch).
 double force_limit_n(const ForceToCurrentParams& p);

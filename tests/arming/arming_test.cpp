@@ -1,0 +1,171 @@
+// Arming is safe at any moment (issue 12): the shipped laws, armed at 200 random moments of the
+// simulated gait (stance, swing, moving, resting on an end stop, with and without the ground
+// reaction), in the rig's composition (bridge backend + OutputGate + DeviceController, no DDS):
+// no law fault; the commanded current never steps by more than the configured slew and stays
+// inside the arming ramp; tracking converges within one stride.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+#include "bridge_config.hpp"
+#include "bridge_tick.hpp"
+#include "controller_config.hpp"
+#include "device_controller.hpp"
+
+using namespace talus;
+
+namespace {
+
+struct Setup {
+  const char* name;
+  const char* law;       // controller.yaml law override
+  bool cable;            // sim-cable backend, cable device
+  bool disturbance;      // sim-sea ground reaction on
+  int arms;              // random arming moments
+};
+
+struct Stats {
+  double sum_sq[3] = {0, 0, 0};
+  uint64_t n[3] = {0, 0, 0};
+  void add(const msg::ControllerState& st) {
+    const int k = static_cast<int>(st.tracked());
+    if (k < 0 || k > 2 || !std::isfinite(st.error())) return;
+    sum_sq[k] += st.error() * st.error();
+    ++n[k];
+  }
+  double rms(int k) const { return n[k] ? std::sqrt(sum_sq[k] / static_cast<double>(n[k])) : 0.0; }
+};
+
+// One device's software, ticked offline: what talus-bridge and talus-controller do per sample.
+class Rig {
+ public:
+  explicit Rig(const Setup& s, unsigned seed) {
+    const std::string dir = std::string(TALUS_SOURCE_DIR) + "/config";
+    SystemConfig sys = load_system_config(dir + "/talus.yaml");
+    if (s.cable) sys.devices.front().kind = msg::DEVICE_KIND_CABLE;
+    bc_ = bridge::load_bridge_config(dir + "/bridge.yaml", sys, "", s.cable ? "sim-cable" : "sim-sea");
+    bc_.sim_sea.world.sim.sensors.seed = seed;
+    bc_.sim_cable.seed = seed;
+    if (!s.disturbance) bc_.sim_sea.world.disturbance_on = false;
+    cc_ = controller::load_controller_config(dir + "/controller.yaml", sys, "", s.law);
+    backend_ = bridge::make_backend(bc_);
+    bridge::GateParams gp = bc_.gate;
+    gp.assume_armed_for_tests = true;  // the supervisor's verdict is the test's `enabled`
+    gate_ = std::make_unique<bridge::OutputGate>(bc_.device.id, gp);
+    law_ = std::make_unique<controller::DeviceController>(cc_, cc_.law);
+  }
+
+  // One tick; returns the command's current.
+  double tick(bool enabled) {
+    ++k_;
+    EXPECT_TRUE(backend_->read(s_));
+    const int64_t now = static_cast<int64_t>(k_) * bc_.period_ns;
+    bridge::stamp_sample(s_, bc_.device.id, k_, last_, *gate_, *backend_, 0);
+    const controller::Answer a = law_->answer(s_, enabled, st_);
+    if (a.newly_faulted) fault_ = law_->fault_reason();
+    controller::fill_answer(cc_.device.id, s_, k_, law_->law(), a, law_->fault_reason(), s_.hw_time_ns(), c_, st_);
+    gate_->on_command(bridge::command_input(c_, now));
+    last_ = gate_->decide(now, k_, s_.hw_estop_active());
+    backend_->write(bridge::ActuatorFrame{last_.current_a, last_.gate == msg::GATE_OPEN});
+    return c_.motor_current_a();
+  }
+
+  const msg::SensorSample& sample() const { return s_; }
+  const msg::ControllerState& state() const { return st_; }
+  const controller::ControllerConfig& cc() const { return cc_; }
+  double period_s() const { return static_cast<double>(bc_.period_ns) * 1e-9; }
+  double limit_a() const { return cc_.device.kind == msg::DEVICE_KIND_CABLE ? cc_.switched_cable.actuator.current_limit_a
+                                                                          : cc_.actuator.current_limit_a; }
+  const std::string& fault() const { return fault_; }
+  double stride_s() const {
+    return s_.truth().stride_period_s() > 0 ? s_.truth().stride_period_s() : 1.1;
+  }
+
+ private:
+  bridge::BridgeConfig bc_;
+  controller::ControllerConfig cc_;
+  std::unique_ptr<bridge::Backend> backend_;
+  std::unique_ptr<bridge::OutputGate> gate_;
+  std::unique_ptr<controller::DeviceController> law_;
+  msg::SensorSample s_;
+  msg::ActuatorCommand c_;
+  msg::ControllerState st_;
+  bridge::GateDecision last_{};
+  uint64_t k_ = 0;
+  std::string fault_;
+};
+
+// Tracking error of a run armed at the start, strides 3..6: what "converged" means here.
+Stats steady(const Setup& s) {
+  Rig rig(s, 1);
+  Stats st;
+  const auto n = static_cast<uint64_t>(6.0 * 1.2 / rig.period_s());
+  for (uint64_t k = 0; k < n; ++k) {
+    rig.tick(true);
+    if (static_cast<double>(k) * rig.period_s() > 2.5) st.add(rig.state());
+  }
+  EXPECT_EQ(rig.fault(), "") << s.name << ": armed from the start";
+  return st;
+}
+
+void arm_at_random_moments(const Setup& s) {
+  const Stats ref = steady(s);
+  Rig rig(s, 7);
+  std::mt19937 rng(42);
+  std::uniform_real_distribution<double> pause(0.3, 1.7);
+  const double dt = rig.period_s();
+  const double step_max = rig.cc().output.slew_a_per_s * dt;
+  const double ramp = rig.cc().output.arming_ramp_s;
+  int worse = 0;
+  double worst_ratio = 0.0, max_step = 0.0, max_abs = 0.0, max_force = 0.0, max_tension = 0.0;
+  for (int arm = 0; arm < s.arms; ++arm) {
+    // Disarmed for a random while: the unpowered plant moves, falls, rests on a stop.
+    const auto idle = static_cast<uint64_t>(pause(rng) / dt);
+    for (uint64_t k = 0; k < idle; ++k) rig.tick(false);
+    const double phase = rig.sample().truth().gait_phase();
+    const double stride = rig.stride_s();
+    const auto after = static_cast<uint64_t>(2.0 * stride / dt);
+    double prev = 0.0;
+    Stats second;
+    for (uint64_t k = 1; k <= after; ++k) {
+      const double i = rig.tick(true);
+      const double t = static_cast<double>(k) * dt;
+      ASSERT_EQ(rig.fault(), "") << s.name << " arm " << arm << " at phase " << phase << ": fault " << k << " ticks after arming";
+      ASSERT_LE(std::fabs(i - prev), step_max + 1e-9) << s.name << " arm " << arm << ": current step at +" << k;
+      if (t <= ramp) ASSERT_LE(std::fabs(i), rig.limit_a() * t / ramp + 1e-9) << s.name << " arm " << arm << ": outside the ramp at +" << k;
+      ASSERT_LE(std::fabs(i), rig.limit_a() + 1e-9);
+      max_step = std::max(max_step, std::fabs(i - prev));
+      max_abs = std::max(max_abs, std::fabs(i));
+      max_force = std::max(max_force, std::fabs(rig.state().force_command_n()));
+      max_tension = std::max(max_tension, rig.sample().cable_tension_n());
+      prev = i;
+      if (t > stride) second.add(rig.state());
+    }
+    // Converged within one stride: the second stride after arming tracks as well as steady
+    // state does (30 % margin, per tracked quantity; the cable law tracks angle and tension).
+    for (int q = 0; q < 3; ++q) {
+      if (!second.n[q] || !ref.n[q]) continue;
+      const double ratio = second.rms(q) / ref.rms(q);
+      worst_ratio = std::max(worst_ratio, ratio);
+      if (ratio > 1.3) {
+        ++worse;
+        ADD_FAILURE() << s.name << " arm " << arm << " at phase " << phase << ": second-stride RMS " << second.rms(q)
+                      << " vs steady " << ref.rms(q) << " (quantity " << q << ")";
+      }
+    }
+  }
+  std::printf("%-28s %3d arms: no fault, max |dI| %.3f A per tick (limit %.3f), max |I| %.2f A, "
+              "max |F| asked %.0f N, max cable tension %.0f N, second stride / steady RMS <= %.2f\n",
+              s.name, s.arms, max_step, step_max, max_abs, max_force, max_tension, worst_ratio);
+  EXPECT_EQ(worse, 0);
+}
+
+}  // namespace
+
+TEST(ArmingAtAnyMoment, AdaptiveWithTheGroundReaction) { arm_at_random_moments({"adaptive, disturbance", "adaptive", false, true, 60}); }
+TEST(ArmingAtAnyMoment, AdaptiveWithoutIt) { arm_at_random_moments({"adaptive, no disturbance", "adaptive", false, false, 30}); }
+TEST(ArmingAtAnyMoment, PidWithTheGroundReaction) { arm_at_random_moments({"pid, disturbance", "pid", false, true, 40}); }
+TEST(ArmingAtAnyMoment, PidWithoutIt) { arm_at_random_moments({"pid, no disturbance", "pid", false, false, 20}); }
+TEST(ArmingAtAnyMoment, SwitchedCableLaw) { arm_at_random_moments({"switched-cable, sim-cable", "switched-cable", true, true, 50}); }

@@ -10,6 +10,10 @@ processes:
     record: true          # dropped by --no-record
   - name: supervisor
     program: talus-supervisor
+  - name: dashboard       # the operator's page; talus-launch prints its URL
+    program: talus-dashboard
+    args: ["--trials-dir", "${TRIAL_DIR}/.."]
+    optional: true
   - name: bridge-left
     program: talus-bridge
     args: ["--device", "left"]

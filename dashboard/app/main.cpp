@@ -475,10 +475,20 @@ class Dashboard : public Handler {
       c->send({FrameKind::Control, "", shared(dump(json{{"op", "advertise"}, {"channels", channels}}))});
       return;
     }
-    std::string snapshot, status;
+    // One rendering shared by every page that connects within 200 ms (a hundred at once).
+    const int64_t now = monotonic_ns();
+    if (!snapshot_ || now - snapshot_ns_ > 200'000'000) {
+      LiveModel::Snapshot snap;
+      {
+        std::lock_guard<std::mutex> lk(model_mutex_);
+        snap = model_.snapshot();
+      }
+      snapshot_ = shared(LiveModel::render(snap));
+      snapshot_ns_ = now;
+    }
+    std::string status;
     {
       std::lock_guard<std::mutex> lk(model_mutex_);
-      snapshot = model_.snapshot_frame(monotonic_ns());
       status = model_.status_frame();
     }
     c->send({FrameKind::Control, "", shared(dump(json{{"t", "hello"},
@@ -487,7 +497,7 @@ class Dashboard : public Handler {
                                                       {"client", c->id()},
                                                       {"window_s", cfg_.plot_window_s},
                                                       {"stale_ms", cfg_.health_stale_ms}}))});
-    c->send({FrameKind::Control, "", shared(snapshot)});
+    c->send({FrameKind::Control, "", snapshot_});
     if (!status.empty()) c->send({FrameKind::Keyed, "status", shared(status)});
   }
 
@@ -784,7 +794,9 @@ class Dashboard : public Handler {
       events = model_.take_event_frames();
     }
     if (frame_due) {
-      last_frame_ns_ = now;
+      // On a fixed grid (not "now"): the 5 ms tick would otherwise stretch every period.
+      const int64_t period = static_cast<int64_t>(1e9 / cfg_.frame_hz);
+      last_frame_ns_ = std::max(last_frame_ns_ + period, now - period);
       if (!plot.empty()) broadcast({FrameKind::Droppable, "", shared(std::move(plot))});
     }
     for (auto& e : events) broadcast({FrameKind::Control, "", shared(std::move(e))});
@@ -792,6 +804,8 @@ class Dashboard : public Handler {
     if (slow_due) {
       last_slow_ns_ = now;
       broadcast({FrameKind::Keyed, "health", shared(std::move(health))});
+      // 10 Hz like every process; the URL is in the status text (talus-launch prints it).
+      dds_.publish_heartbeat(url_, true, dds_.samples(), std::to_string(clients_.size()) + " clients");
       for (auto& [id, w] : clients_) {
         auto c = w.lock();
         if (!c || c->foxglove() || c->dropped() == c->last_drop_reported) continue;
@@ -802,8 +816,6 @@ class Dashboard : public Handler {
     if (now - last_second_ns_ >= 1'000'000'000) {
       last_second_ns_ = now;
       if (server_) server_->check_stalls();
-      dds_.publish_heartbeat(url_, true, dds_.samples(),
-                             std::to_string(clients_.size()) + " clients");
     }
     timer_.expires_after(std::chrono::milliseconds(5));
     timer_.async_wait([this](const boost::system::error_code& ec) {
@@ -831,6 +843,8 @@ class Dashboard : public Handler {
   std::vector<msg::OperatorResponse> responses_;
   std::shared_ptr<Trial> trial_;
   std::string trial_path_;
+  std::shared_ptr<const std::string> snapshot_;
+  int64_t snapshot_ns_ = 0;
   int64_t last_frame_ns_ = 0, last_slow_ns_ = 0, last_second_ns_ = 0;
   uint64_t ticks_ = 0;
 };

@@ -1,6 +1,8 @@
 // talus-launch: starts the processes of a manifest (config/launch/<name>.yaml), waits until
 // they are alive, asks the supervisor to arm, shows a live status line, and at the end
 // disarms, stops everything and prints a summary. Exit 0 only when the run was healthy.
+#include <set>
+
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
@@ -69,6 +71,15 @@ struct Monitor {
       if (hb.role() == msg::ROLE_CONTROLLER) {
         latency_p50_ns = hb.loop().latency_p50_ns();
         latency_p99_ns = hb.loop().latency_p99_ns();
+      }
+      // The dashboard names its page in its heartbeat ("http://host:port/ ..."): wherever the
+      // manifest placed it, the operator learns where to point a browser.
+      if (hb.role() == msg::ROLE_DASHBOARD) {
+        const std::string text = hb.status_text().c_str();
+        const std::string url = text.substr(0, text.find(' '));
+        if (url.rfind("http", 0) == 0 && dashboard_urls.insert(url).second) {
+          std::cerr << "\ntalus-launch: dashboard at " << url << " (on " << hb.host().c_str() << ")\n";
+        }
       }
     }
     msg::SafetyStatus st;
@@ -157,6 +168,7 @@ struct Monitor {
   msg::OutputGate gate = msg::GATE_NO_COMMAND;
   double applied_a = 0;
   uint64_t request_id = static_cast<uint64_t>(getpid()) << 32;
+  std::set<std::string> dashboard_urls;
 };
 
 std::string resolve_manifest(const CommonOptions& common, const std::string& name) {
@@ -326,6 +338,7 @@ int main(int argc, char** argv) {
               << mon.latency_p99_ns * 1e-6 << " ms\n"
               << "  final state       " << state_name(mon.state) << "\n";
     for (const auto& r : recordings) std::cout << "  recording         " << r << "\n";
+    for (const auto& u : mon.dashboard_urls) std::cout << "  dashboard         " << u << "\n";
     if (recordings.empty()) std::cout << "  recording         none" << (no_record ? " (--no-record)" : "") << "\n";
     for (const auto& p : problems) std::cout << "  problem           " << p << "\n";
     if (mon.n_err == 0 && m.arm && healthy) {

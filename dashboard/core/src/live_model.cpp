@@ -332,24 +332,35 @@ std::vector<std::string> LiveModel::take_event_frames() {
   return out;
 }
 
-std::string LiveModel::snapshot_frame(int64_t now_mono_ns) const {
-  (void)now_mono_ns;
-  json events = json::array();
-  for (const auto& e : events_) events.push_back(json::parse(e, nullptr, false));
-  json plots = json::object();
+LiveModel::Snapshot LiveModel::snapshot() const {
+  Snapshot out;
+  out.column_s = static_cast<double>(p_.column_ns) * 1e-9;
+  out.window_s = static_cast<double>(p_.column_ns * static_cast<int64_t>(p_.window_columns)) * 1e-9;
+  out.events.assign(events_.begin(), events_.end());
   for (std::size_t k = 0; k < devices_.size(); ++k) {
-    const auto& dv = devices_[k];
-    if (!dv.seen) continue;
+    out.seen[k] = devices_[k].seen;
+    for (std::size_t i = 0; i < S_COUNT; ++i) {
+      out.history[k][i].assign(devices_[k].history[i].begin(), devices_[k].history[i].end());
+    }
+  }
+  return out;
+}
+
+std::string LiveModel::render(const Snapshot& s) {
+  json events = json::array();
+  for (const auto& e : s.events) events.push_back(json::parse(e, nullptr, false));
+  json plots = json::object();
+  for (std::size_t k = 0; k < s.history.size(); ++k) {
+    if (!s.seen[k]) continue;
     json series = json::object();
     for (std::size_t i = 0; i < S_COUNT; ++i) {
-      if (dv.history[i].empty()) continue;
-      series[series_name(i)] = columns_json(std::vector<Column>(dv.history[i].begin(), dv.history[i].end()));
+      if (!s.history[k][i].empty()) series[series_name(i)] = columns_json(s.history[k][i]);
     }
     plots[k == 0 ? "left" : "right"] = std::move(series);
   }
   return json{{"t", "snapshot"},
-              {"column_s", static_cast<double>(p_.column_ns) * 1e-9},
-              {"window_s", static_cast<double>(p_.column_ns * static_cast<int64_t>(p_.window_columns)) * 1e-9},
+              {"column_s", s.column_s},
+              {"window_s", s.window_s},
               {"events", std::move(events)},
               {"plots", std::move(plots)}}
       .dump(-1, ' ', false, json::error_handler_t::replace);

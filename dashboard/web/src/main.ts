@@ -151,15 +151,16 @@ function limitPlugin(get: () => { y: number; label: string }[]) {
       draw: [(u: uPlot) => {
         const ctx = u.ctx;
         ctx.save();
-        for (const l of get()) {
-          if (!isFinite(l.y)) continue;
+        get().forEach((l, i) => {
+          if (!isFinite(l.y)) return;
           const y = u.valToPos(l.y, "y", true);
-          if (y < u.bbox.top || y > u.bbox.top + u.bbox.height) continue;
+          if (y < u.bbox.top || y > u.bbox.top + u.bbox.height) return;
           ctx.strokeStyle = "#ea580c"; ctx.setLineDash([8, 5]); ctx.lineWidth = 1.5 * devicePixelRatio;
           ctx.beginPath(); ctx.moveTo(u.bbox.left, y); ctx.lineTo(u.bbox.left + u.bbox.width, y); ctx.stroke();
           ctx.fillStyle = "#ea580c"; ctx.font = `${11 * devicePixelRatio}px sans-serif`;
-          ctx.fillText(`${l.label} ${fmt(l.y)}`, u.bbox.left + 4, y - 3);
-        }
+          // Labels side by side, so limits close together stay readable.
+          ctx.fillText(`${l.label} ${fmt(l.y)}`, u.bbox.left + (4 + (i % 6) * 120) * devicePixelRatio, y - 3);
+        });
         ctx.restore();
       }],
     },
@@ -200,6 +201,11 @@ function buildPlots(devices: string[]) {
       host.append(el);
       let defs = def.series;
       if (def.key === "elastic") defs = defs.filter((s) => (info.kind === "cable") === (s.name === "cable_tension_n"));
+      const legend = document.createElement("span");
+      legend.className = "legend";
+      legend.innerHTML = defs.map((s) => `<span><i style="background:${s.color}"></i>${esc(s.label)} (min/max band)</span>`).join("") +
+        (def.key === "gait" ? "" : `<span><i class="limit"></i>limits</span>`);
+      h.append(legend);
       const tr = unitOf(info.tracked);
       const names = defs.map((s) => ({ name: s.name, scale: def.key === "tracking" ? tr.scale : s.scale }));
       const series: uPlot.Series[] = [{}];
@@ -212,8 +218,17 @@ function buildPlots(devices: string[]) {
       const inst: PlotInst = { def, dev, el, limits: [], names, u: null as any };
       const opts: uPlot.Options = {
         width, height: 170, series, bands,
-        scales: { x: { time: true } },
-        legend: { show: true, live: false },
+        scales: {
+          x: { time: true },
+          // The limits stay in view: a trace is always seen against its limit lines.
+          y: { range: (_u, lo, hi) => {
+            for (const l of inst.limits) { if (isFinite(l.y)) { lo = Math.min(lo, l.y); hi = Math.max(hi, l.y); } }
+            if (!isFinite(lo) || !isFinite(hi)) return [0, 1];
+            const pad = (hi - lo) * 0.05 || 1;
+            return [lo - pad, hi + pad];
+          } },
+        },
+        legend: { show: false },
         cursor: { drag: { x: true, y: false } },
         plugins: [limitPlugin(() => inst.limits)],
         hooks: { setSelect: [(u) => { if (mode === "review" && u.select.width > 5) zoomTo(u.posToVal(u.select.left, "x"), u.posToVal(u.select.left + u.select.width, "x")); }] },
@@ -232,9 +247,12 @@ function updateLimits() {
   for (const p of plots) p.limits = p.def.limits(status.limits, devInfo(p.dev));
 }
 
+// Drawing takes at most half of the page's time: on a starved machine the plots slow down,
+// the E-STOP acknowledgement and the banner do not wait behind them.
+let nextDrawAt = 0;
 function draw() {
   requestAnimationFrame(draw);
-  if (!dirty) return;
+  if (!dirty || performance.now() < nextDrawAt) return;
   dirty = false;
   const now = performance.now();
   for (const p of plots) {
@@ -244,6 +262,7 @@ function draw() {
   }
   stats.draws++;
   stats.lastDraw = performance.now() - now;
+  nextDrawAt = performance.now() + stats.lastDraw;
 }
 requestAnimationFrame(draw);
 
@@ -392,7 +411,8 @@ function renderHealth() {
     const alive = age <= staleMs;
     const cls = !alive ? "dead" : r.healthy ? "" : "unhealthy";
     const what = r.role === "recorder" ? `${r.overruns} dropped` : `${r.overruns}`;
-    return `<tr class="${cls}" data-role="${esc(r.role)}" data-alive="${alive}" title="${esc(r.status)}"><td>${esc(r.role)} ${esc(r.instance)}<br><span class="muted">${esc(r.host)} pid ${r.pid}</span></td><td>${alive ? age.toFixed(0) + " ms" : "LOST " + (age / 1000).toFixed(1) + " s"}</td><td>${r.heartbeat_hz.toFixed(1)}</td><td>${r.tick_hz.toFixed(0)}</td><td>${us(r.latency_p50_us)}</td><td>${us(r.latency_p99_us)}</td><td>${what}</td></tr>`;
+    const lat = (v: number) => (v > 0 ? us(v) : "-");
+    return `<tr class="${cls}" data-role="${esc(r.role)}" data-alive="${alive}" title="${esc(r.status)}"><td>${esc(r.role)} ${esc(r.instance)}<br><span class="muted">${esc(r.host)} pid ${r.pid}</span></td><td>${alive ? age.toFixed(0) + " ms" : "LOST " + (age / 1000).toFixed(1) + " s"}</td><td>${r.heartbeat_hz.toFixed(1)}</td><td>${r.tick_hz.toFixed(0)}</td><td>${lat(r.latency_p50_us)}</td><td>${lat(r.latency_p99_us)}</td><td>${what}</td></tr>`;
   }).join("");
   const rec = healthRows.find((r) => r.role === "recorder");
   const t = [["trial folder", trialDir || "-"], ["recorder", rec ? rec.status : "not running"]];
@@ -417,8 +437,8 @@ function ackText(m: Json) {
 }
 
 function estop() {
-  const t0 = performance.now();
-  (window as any).talus.lastEstop = { t_click_ms: performance.timeOrigin + t0 };
+  // Wall clock: the test compares it with the host's CLOCK_REALTIME.
+  (window as any).talus.lastEstop = { t_click_ms: Date.now(), state_at_click: status?.state, applied_at_click: (window as any).talus.applied };
   const a = $("ack");
   a.className = ""; a.textContent = "E-STOP sending…";
   send("estop", token ? { token, reason: "dashboard E-STOP button" } : { reason: "dashboard E-STOP button" }, (m) => {

@@ -60,9 +60,19 @@ class LiveModel {
   std::string health_frame(int64_t now_mono_ns);
   // {"t":"event",...} frames that arrived since the last call.
   std::vector<std::string> take_event_frames();
-  // Everything a newly connected page needs: status, event history, the last window of plot
-  // columns, devices seen. {"t":"snapshot",...}
-  std::string snapshot_frame(int64_t now_mono_ns) const;
+  // Everything a newly connected page needs: event history, the last window of plot columns.
+  // snapshot() copies it (cheap, under the process's mutex); render() turns the copy into
+  // {"t":"snapshot",...} outside the mutex, so a hundred connecting pages never hold up the
+  // DDS thread.
+  struct Snapshot {
+    double column_s = 0, window_s = 0;
+    std::vector<std::string> events;
+    std::array<bool, 2> seen{};
+    std::array<std::array<std::vector<Column>, S_COUNT>, 2> history;
+  };
+  Snapshot snapshot() const;
+  static std::string render(const Snapshot& s);
+  std::string snapshot_frame(int64_t now_mono_ns) const { (void)now_mono_ns; return render(snapshot()); }
 
   bool have_status() const { return have_status_; }
   msg::SafetyState state() const { return status_.state(); }

@@ -418,6 +418,7 @@ TEST(Trials, OnlyRecordingsInsideTheTrialsFolderResolve) {
   const auto list = list_trials(dir.string());
   ASSERT_EQ(list.size(), 1u);
   EXPECT_EQ(list[0].path, "2026-a-demo/demo.mcap");
+  EXPECT_NEAR(static_cast<double>(list[0].mtime_s), static_cast<double>(time(nullptr)), 600.0);  // Unix seconds
   EXPECT_FALSE(resolve_trial(dir.string(), "2026-a-demo/demo.mcap").empty());
   EXPECT_TRUE(resolve_trial(dir.string(), "../outside.mcap").empty());
   EXPECT_TRUE(resolve_trial(dir.string(), (fs::temp_directory_path() / "outside.mcap").string()).empty());

@@ -1,5 +1,7 @@
 #include "talus/dashboard/trial.hpp"
 
+#include <sys/stat.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -33,8 +35,8 @@ std::vector<TrialFile> list_trials(const std::string& root, std::size_t max_file
     TrialFile f;
     f.path = fs::relative(e.path(), root, ec).generic_string();
     f.bytes = e.file_size(ec);
-    const auto mt = fs::last_write_time(e.path(), ec);
-    f.mtime_s = std::chrono::duration_cast<std::chrono::seconds>(mt.time_since_epoch()).count();
+    struct stat st {};
+    f.mtime_s = ::stat(e.path().c_str(), &st) == 0 ? static_cast<int64_t>(st.st_mtime) : 0;  // Unix time
     out.push_back(f);
     if (out.size() >= 4 * max_files) break;
   }

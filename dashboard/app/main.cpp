@@ -725,6 +725,10 @@ class Dashboard : public Handler {
         for (const auto& m : raw_) {
           for (const auto& [sub, ch] : c->subscriptions) {
             if (ch != m.channel + 1) continue;
+            if (c->congested()) {  // it does not read: do not even build the frame
+              c->skipped(1);
+              continue;
+            }
             std::string b(13 + m.bytes->size(), '\0');
             b[0] = 0x01;
             for (int k = 0; k < 4; ++k) b[1 + k] = static_cast<char>((sub >> (8 * k)) & 0xff);

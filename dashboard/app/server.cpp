@@ -230,7 +230,9 @@ class WsSession : public Client, public std::enable_shared_from_this<WsSession<S
     finish();
   }
 
-  uint64_t dropped() const override { return queue_.dropped(); }
+  uint64_t dropped() const override { return queue_.dropped() + skipped_; }
+  bool congested() const override { return queue_.size() >= srv_->opts.queue_frames; }
+  void skipped(uint64_t n) override { skipped_ += n; }
   std::size_t queued() const override { return queue_.size(); }
 
   bool stalled(std::chrono::steady_clock::time_point now) const {
@@ -298,6 +300,7 @@ class WsSession : public Client, public std::enable_shared_from_this<WsSession<S
   FrameQueue queue_;
   Frame current_;
   bool writing_ = false, closed_ = false, opened_ = false, finished_ = false;
+  uint64_t skipped_ = 0;
   std::chrono::steady_clock::time_point write_started_;
 };
 

@@ -42,6 +42,10 @@ class Client {
   virtual void send(Frame f) = 0;
   virtual void close(const std::string& why) = 0;
   virtual uint64_t dropped() const = 0;
+  // The queue is full: a droppable frame would only push out another one. The caller may skip
+  // building it and count it with skipped() instead.
+  virtual bool congested() const = 0;
+  virtual void skipped(uint64_t n) = 0;
   virtual std::size_t queued() const = 0;
   // Per-client state the process keeps (Foxglove subscriptions, the page's session token).
   std::map<uint32_t, uint32_t> subscriptions;  // Foxglove: subscription id -> channel id

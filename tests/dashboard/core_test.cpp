@@ -115,6 +115,19 @@ TEST(FrameQueue, ASlowClientLosesPlotFramesNotControlFrames) {
   EXPECT_EQ(*q.pop().data, "plot7");
 }
 
+TEST(FrameQueue, AcknowledgementsGoAheadOfQueuedPlotFramesInTheirOwnOrder) {
+  FrameQueue q(16, 1 << 20);
+  q.push(frame(FrameKind::Droppable, "plot1"));
+  q.push(frame(FrameKind::Control, "event1"));
+  q.push(frame(FrameKind::Droppable, "plot2"));
+  q.push(frame(FrameKind::Droppable, "plot3"));
+  q.push(frame(FrameKind::Control, "ack-estop"));
+  q.push(frame(FrameKind::Keyed, "status", "status"));
+  std::vector<std::string> order;
+  while (!q.empty()) order.push_back(*q.pop().data);
+  EXPECT_EQ(order, (std::vector<std::string>{"event1", "ack-estop", "status", "plot1", "plot2", "plot3"}));
+}
+
 TEST(FrameQueue, KeyedFramesReplaceTheQueuedOneWithTheSameKey) {
   FrameQueue q(8, 1 << 20);
   q.push(frame(FrameKind::Keyed, "status DISARMED", "status"));

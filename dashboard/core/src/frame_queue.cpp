@@ -1,5 +1,6 @@
 #include "talus/dashboard/frame_queue.hpp"
 
+#include <iterator>
 #include <stdexcept>
 
 namespace talus::dashboard {
@@ -56,7 +57,15 @@ FrameQueue::Push FrameQueue::push(Frame f) {
     dropped_one = true;
   }
   bytes_ += n;
-  q_.push_back(std::move(f));
+  if (f.kind == FrameKind::Droppable) {
+    q_.push_back(std::move(f));
+  } else {
+    // Acknowledgements, events and status go ahead of queued plot frames (in their own order):
+    // an E-STOP's answer never waits behind pictures.
+    auto it = q_.end();
+    while (it != q_.begin() && std::prev(it)->kind == FrameKind::Droppable) --it;
+    q_.insert(it, std::move(f));
+  }
   return dropped_one ? Push::DroppedOldest : Push::Queued;
 }
 

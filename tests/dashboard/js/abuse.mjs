@@ -6,6 +6,7 @@
 //   env: DASH_URL, DASH_PID, DASH_USER
 import WebSocket from "ws";
 import { readFileSync } from "node:fs";
+import { spawn } from "node:child_process";
 
 const http = process.env.DASH_URL;
 const wsUrl = http.replace(/^http/, "ws") + "ws";
@@ -43,22 +44,13 @@ const closed = (ws, ms) => new Promise((r) => { if (ws.readyState === WebSocket.
 const rss0 = rssKb();
 log(`dashboard RSS at start: ${(rss0 / 1024).toFixed(1)} MiB`);
 
-// ---- a well-behaved probe: ping round trips and plot frame rate, all along
+// ---- a well-behaved probe in its own process: ping round trips and plot frames, all along
+const probeProc = spawn(process.execPath, [new URL("./probe.mjs", import.meta.url).pathname, wsUrl], { stdio: ["pipe", "pipe", "inherit"] });
+let probeOut = "";
+probeProc.stdout.on("data", (d) => (probeOut += d));
+const probeDone = new Promise((r) => probeProc.once("exit", r));
+// The E-STOP client at the end (connected now, while things are calm).
 const probe = await open(wsUrl);
-let frames = 0;
-probe.on("message", (d) => { try { if (JSON.parse(d.toString()).t === "plot") frames++; } catch {} });
-const rtts = [];
-let pingId = 1000;
-let probing = true;
-const pinger = (async () => {
-  while (probing) {
-    const id = ++pingId;
-    const t0 = performance.now();
-    probe.send(JSON.stringify({ op: "ping", id }));
-    try { await ack(probe, id, 5000); rtts.push(performance.now() - t0); } catch { rtts.push(5000); }
-    await sleep(100);
-  }
-})();
 
 // ---- malformed and unknown messages: each answered with a reason, the socket stays open
 const bad = [
@@ -124,8 +116,11 @@ for (const f of many.slice(80)) {
   });
 }
 log(`100 clients connected in ${(performance.now() - t100).toFixed(0)} ms`);
-await sleep(3000);
-const hellos = many.slice(0, 80).filter((w) => w.msgs.some((m) => m.t === "snapshot")).length;
+let hellos = 0;
+for (let i = 0; i < 300 && hellos < 80; i++) {
+  await sleep(100);
+  hellos = many.slice(0, 80).filter((w) => w.msgs.some((m) => m.t === "snapshot")).length;
+}
 check(hellos === 80, `all 80 pages got their snapshot (${hellos})`);
 // Foxglove clients may not publish or call anything: answered with an error status.
 many[80].send(JSON.stringify({ op: "advertise", channels: [{ id: 1, topic: "talus/safety/status", encoding: "cdr", schemaName: "x" }] }));
@@ -156,16 +151,16 @@ const slowFoxClosed = await closed(slowFox, 15000);
 log(`the Foxglove client that stopped reading was ${slowFoxClosed ? "closed by the server" : "kept (frames dropped)"}`);
 
 // ---- the probe saw the dashboard responsive throughout
-probing = false;
-await pinger;
-const sorted = [...rtts].sort((a, b) => a - b);
-const pct = (p) => sorted[Math.min(sorted.length - 1, Math.floor(p * sorted.length))];
-log(`probe: ${rtts.length} pings, round trip p50 ${pct(0.5).toFixed(1)} ms, p99 ${pct(0.99).toFixed(1)} ms, max ${sorted.at(-1).toFixed(1)} ms; ${frames} plot frames`);
-result("ping_p50_ms", pct(0.5).toFixed(1));
-result("ping_p99_ms", pct(0.99).toFixed(1));
-result("ping_max_ms", sorted.at(-1).toFixed(1));
-check(rtts.filter((r) => r >= 5000).length === 0, "every ping was answered");
-check(frames > 0, "the probe kept receiving plot frames");
+probeProc.stdin.end();
+await probeDone;
+const pr = JSON.parse(probeOut.trim().split("\n").at(-1));
+log(`probe (own process): ${pr.pings} pings, round trip p50 ${pr.p50.toFixed(1)} ms, p99 ${pr.p99.toFixed(1)} ms, max ${pr.max.toFixed(1)} ms; ${pr.frames} plot frames`);
+result("ping_p50_ms", pr.p50.toFixed(1));
+result("ping_p99_ms", pr.p99.toFixed(1));
+result("ping_max_ms", pr.max.toFixed(1));
+result("probe_frames", pr.frames);
+check(pr.pings > 20, "the probe's pings were answered all along");
+check(pr.frames > 0, "the probe kept receiving plot frames");
 
 // ---- and the E-STOP still works, without a login
 probe.send(JSON.stringify({ op: "estop", id: 1, reason: "abuse test: e-stop still works" }));

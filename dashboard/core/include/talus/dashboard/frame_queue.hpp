@@ -7,6 +7,7 @@
 //     same key: only the newest one matters.
 //   - Other frames (acknowledgements, events) are never dropped: when they do not fit, push()
 //     says Overflow and the caller closes that client (it can reconnect and get the state anew).
+//   - Keyed and other frames go ahead of the queued droppable ones (in their own order).
 // Pure (no sockets, no locks): one per client, used from the server's I/O thread.
 #include <cstddef>
 #include <cstdint>

@@ -197,7 +197,7 @@ class WsSession : public Client, public std::enable_shared_from_this<WsSession<S
     beast::get_lowest_layer(ws_).expires_never();
     websocket::stream_base::timeout t = websocket::stream_base::timeout::suggested(beast::role_type::server);
     t.handshake_timeout = std::chrono::seconds(10);
-    t.idle_timeout = std::chrono::seconds(30);  // pings a silent client, closes a dead one
+    t.idle_timeout = std::chrono::seconds(60);  // pings a silent client (at 30 s), closes a dead one
     t.keep_alive_pings = true;
     ws_.set_option(t);
     ws_.read_message_max(srv_->opts.max_message_bytes);

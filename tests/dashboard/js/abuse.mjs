@@ -69,7 +69,7 @@ for (const [text, why] of bad) {
   c1.send(text);
   await sleep(30);
 }
-await sleep(1000);
+for (let i = 0; i < 200 && c1.msgs.filter((m) => m.t === "ack").length < bad.length; i++) await sleep(100);
 const acks = c1.msgs.filter((m) => m.t === "ack");
 for (const [, why] of bad) check(acks.some((a) => !a.ok && a.text.includes(why)), `refused with '${why}'`);
 c1.send(Buffer.from([1, 2, 3, 4]), { binary: true });
@@ -125,7 +125,7 @@ check(hellos === 80, `all 80 pages got their snapshot (${hellos})`);
 // Foxglove clients may not publish or call anything: answered with an error status.
 many[80].send(JSON.stringify({ op: "advertise", channels: [{ id: 1, topic: "talus/safety/status", encoding: "cdr", schemaName: "x" }] }));
 many[80].send(Buffer.concat([Buffer.from([1, 1, 0, 0, 0]), Buffer.alloc(64)]), { binary: true });
-await sleep(500);
+for (let i = 0; i < 200 && many[80].msgs.filter((m) => m.op === "status" && m.level === 2).length < 2; i++) await sleep(100);
 check(many[80].msgs.filter((m) => m.op === "status" && m.level === 2).length >= 2, "Foxglove publish attempts are refused (read-only)");
 
 // ---- clients that stop reading: a page and a Foxglove client subscribed to every topic

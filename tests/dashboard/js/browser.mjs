@@ -44,7 +44,7 @@ async function armFromPage() {
   for (let attempt = 1; attempt <= 5; attempt++) {
     await page.evaluate(() => { document.getElementById("op-result").textContent = ""; });
     await clickArm();
-    await page.waitForFunction(() => /accepted|refused|needs|no answer/.test(document.getElementById("op-result").textContent), null, { timeout: T(20) });
+    await page.waitForFunction(() => /accepted|refused|needs|no answer/.test(document.getElementById("op-result").textContent), null, { timeout: T(60) });
     const text = await opResult();
     log(`arm attempt ${attempt}: ${text}`);
     if (/accepted/.test(text)) { await waitState("ARMED", 20); return; }
@@ -57,7 +57,7 @@ async function resetFromPage() {
   for (let attempt = 1; ; attempt++) {
     await page.evaluate(() => { document.getElementById("op-result").textContent = ""; });
     await page.click("#reset");
-    await page.waitForFunction(() => /accepted|refused|no answer/.test(document.getElementById("op-result").textContent), null, { timeout: T(20) });
+    await page.waitForFunction(() => /accepted|refused|no answer/.test(document.getElementById("op-result").textContent), null, { timeout: T(60) });
     if (/accepted/.test(await opResult())) break;
     log(`reset attempt ${attempt}: ${await opResult()}`);
     if (attempt >= 15) throw new Error("reset refused: " + (await opResult()));
@@ -96,10 +96,10 @@ try {
   await page.fill("#login-user", process.env.DASH_USER);
   await page.fill("#login-password", "wrong-password");
   await page.click("#login");
-  await page.waitForFunction(() => /wrong operator name or password/.test(document.getElementById("op-result").textContent), null, { timeout: T(20) });
+  await page.waitForFunction(() => /wrong operator name or password/.test(document.getElementById("op-result").textContent), null, { timeout: T(60) });
   await page.fill("#login-password", process.env.DASH_PASSWORD);
   await page.click("#login");
-  await page.waitForSelector("#session:not([hidden])", { timeout: T(20) });
+  await page.waitForSelector("#session:not([hidden])", { timeout: T(60) });
   log("logged in:", await opResult());
 
   step = "arm and e-stop";

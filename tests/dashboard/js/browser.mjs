@@ -75,9 +75,11 @@ try {
   await page.goto(url, { timeout: T(30) });
   await waitState("DISARMED", 60);
   await page.waitForFunction(() => document.querySelectorAll("#plots .plot").length >= 4 && window.talus.stats.draws > 3, null, { timeout: T(30) });
-  for (const role of ["bridge", "controller", "supervisor"]) {
-    await page.waitForSelector(`#health tr[data-role="${role}"][data-alive="true"]`, { timeout: T(30) });
-  }
+  // The health table is re-rendered at 10 Hz: ask the DOM (waitForSelector's visibility
+  // checks race with the re-rendering on a starved host).
+  const healthRow = (role, alive) => page.waitForFunction(([r, a]) => !!document.querySelector(`#health tr[data-role="${r}"][data-alive="${a}"]`),
+    [role, alive], { timeout: T(60) });
+  for (const role of ["bridge", "controller", "supervisor"]) await healthRow(role, "true");
   await page.waitForTimeout(2500);
   const fps = await page.evaluate(() => window.talus.stats.lastFps);
   result("plot_fps", fps.toFixed(1));
@@ -164,7 +166,7 @@ try {
   await page.waitForTimeout(500);
   killAt = Date.now();
   process.kill(pid, "SIGKILL");
-  await page.waitForSelector('#health tr[data-role="controller"][data-alive="false"]', { timeout: T(10) });
+  await healthRow("controller", "false");
   const redMs = Date.now() - killAt;
   await waitState("TRIPPED", 20);
   const trippedMs = Date.now() - killAt;

@@ -438,7 +438,7 @@ function ackText(m: Json) {
 
 function estop() {
   // Wall clock: the test compares it with the host's CLOCK_REALTIME.
-  (window as any).talus.lastEstop = { t_click_ms: Date.now(), state_at_click: status?.state, applied_at_click: (window as any).talus.applied };
+  (window as any).talus.lastEstop = { t_click_ms: Date.now(), state_at_click: status?.state, gate_at_click: status?.devices?.left?.gate, applied_at_click: (window as any).talus.applied };
   const a = $("ack");
   a.className = ""; a.textContent = "E-STOP sending…";
   send("estop", token ? { token, reason: "dashboard E-STOP button" } : { reason: "dashboard E-STOP button" }, (m) => {

@@ -37,7 +37,7 @@ async function waitState(s, secs = 30) {
 async function opResult() { return (await page.textContent("#op-result")) || ""; }
 async function clickArm() {
   await page.click("#arm");
-  await page.waitForSelector("dialog#confirm[open]", { timeout: T(5) });
+  await page.waitForFunction(() => document.getElementById("confirm").open, null, { timeout: T(60) });
   await page.click("#confirm-ok");
 }
 async function armFromPage() {
@@ -68,6 +68,9 @@ async function resetFromPage() {
 
 try {
   page = ctx.pages()[0] ?? (await ctx.newPage());
+  // Generous for a starved host: Playwright's actionability checks (visible, stable) of an
+  // element on a page that gets little CPU can take many seconds.
+  page.setDefaultTimeout(T(60));
   page.on("console", (m) => { if (m.type() === "error") log("page console error:", m.text()); });
   page.on("pageerror", (e) => log("page error:", e.message));
 
@@ -113,18 +116,19 @@ try {
     await page.waitForFunction(() => window.talus.applied && window.talus.applied.left !== 0, null, { timeout: T(15) }).catch(() => {});
     await page.waitForTimeout(2500);  // the plots show the motion
     if (attempt === 1) await shot("02-armed.png");
-    const ready = await page.evaluate(() => document.getElementById("banner").dataset.state === "ARMED" && window.talus.applied.left !== 0);
+    // The bridge's gate OPEN: it applies the controller's current (which may pass through 0 A).
+    const ready = await page.evaluate(() => document.getElementById("banner").dataset.state === "ARMED" && window.talus.status.devices.left.gate === "OPEN");
     if (ready) {
       step = "e-stop";
       await page.click("#estop");
       const at = await page.evaluate(() => window.talus.lastEstop);
-      if (at.state_at_click === "ARMED" && at.applied_at_click?.left !== 0) { clickMs = at.t_click_ms; break; }
-      log(`attempt ${attempt}: the click found ${at.state_at_click} (applied ${at.applied_at_click?.left} A)`);
+      if (at.state_at_click === "ARMED" && at.gate_at_click === "OPEN") { clickMs = at.t_click_ms; break; }
+      log(`attempt ${attempt}: the click found ${at.state_at_click} (gate ${at.gate_at_click})`);
     } else {
       log(`attempt ${attempt}: not armed and driving before the e-stop (${await state()}: ${await page.textContent("#latched")})`);
     }
     if (attempt >= 4) throw new Error("the system never stayed armed long enough to be e-stopped");
-    await resetFromPage();
+    if ((await state()) !== "ARMED") await resetFromPage();
   }
   result("estop_click_ms", clickMs.toFixed(3));
   await page.waitForFunction(() => window.talus.lastEstop.ack, null, { timeout: T(10) });

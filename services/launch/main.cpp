@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <set>
 
 #include "keys.hpp"
 #include "manifest.hpp"
@@ -85,6 +86,15 @@ class SystemView {
         }
         if (hb.role() == msg::ROLE_BRIDGE) d->bridge_period_ns = hb.loop().period_ns();
       }
+      // The dashboard names its page in its heartbeat ("http://host:port/ ..."): wherever the
+      // manifest placed it, the operator learns where to point a browser.
+      if (hb.role() == msg::ROLE_DASHBOARD) {
+        const std::string text = hb.status_text().c_str();
+        const std::string url = text.substr(0, text.find(' '));
+        if (url.rfind("http", 0) == 0 && dashboard_urls_.insert(url).second) {
+          std::cerr << "\ntalus-launch: dashboard at " << url << " (on " << hb.host().c_str() << ")\n";
+        }
+      }
     }
     msg::SafetyStatus st;
     while (status_->take(st)) session.on_status(st, now_s);
@@ -133,6 +143,7 @@ class SystemView {
   }
 
   std::vector<std::unique_ptr<DeviceView>>& devices() { return devices_; }
+  const std::set<std::string>& dashboard_urls() const { return dashboard_urls_; }
 
  private:
   std::unique_ptr<bus::Reader<msg::Heartbeat>> heartbeats_;
@@ -141,6 +152,7 @@ class SystemView {
   std::unique_ptr<bus::Writer<msg::OperatorRequest>> requests_;
   std::vector<std::unique_ptr<DeviceView>> devices_;
   std::map<std::string, int64_t> last_heartbeat_;
+  std::set<std::string> dashboard_urls_;
   std::string origin_;
   uint64_t request_id_ = static_cast<uint64_t>(getpid()) << 32;
 };
@@ -396,6 +408,7 @@ int main(int argc, char** argv) {
     for (const auto& i : session.interruptions()) std::cout << "    " << ++k << ". " << interruption_text(i) << "\n";
     std::cout << "  final state       " << short_name(session.state()) << "\n";
     for (const auto& r : recordings) std::cout << "  recording         " << r << "\n";
+    for (const auto& u : view.dashboard_urls()) std::cout << "  dashboard         " << u << "\n";
     if (recordings.empty()) std::cout << "  recording         none" << (no_record ? " (--no-record)" : "") << "\n";
     for (const auto& p : verdict.problems) std::cout << "  problem           " << p << "\n";
     std::cout << "  result            " << (verdict.healthy ? "healthy" : "NOT healthy") << "\n";

@@ -73,14 +73,16 @@ class OperatorSession : public ::testing::Test {
 
   // Pre-arm may refuse for a while (fresh data after a reset, the ankle inside its warning band
   // in swing): ask again as an operator would, for up to 30 s.
-  int arm() {
+  int until_accepted(const std::string& tool) {
     int rc = 1;
     for (int attempt = 0; attempt < 60 && rc != 0; ++attempt) {
-      rc = cli("arm");
+      rc = cli(tool);
       if (rc != 0) std::this_thread::sleep_for(500ms);
     }
     return rc;
   }
+  int arm() { return until_accepted("arm"); }
+  int reset() { return until_accepted("reset"); }
 
   // Polls the live topics until `pred` holds or `timeout` passes.
   bool wait_for(const std::function<bool()>& pred, std::chrono::milliseconds timeout) {
@@ -130,7 +132,7 @@ TEST_F(OperatorSession, ThreeEstopsResetAndRearmInOneLaunchAndOneRecording) {
     ASSERT_TRUE(launch_->running()) << "the launcher ended the session on an e-stop";
     ASSERT_TRUE(wait_for([&] { return state_is(msg::SAFETY_STATE_ESTOPPED) && sample_.applied_current_a() == 0.0; }, 2s))
         << "output must stay zero while e-stopped";
-    ASSERT_EQ(cli("reset"), 0);
+    ASSERT_EQ(reset(), 0);
     ASSERT_TRUE(wait_for([&] { return state_is(msg::SAFETY_STATE_DISARMED); }, 10s));
     ASSERT_EQ(arm(), 0);
     ASSERT_TRUE(wait_for([&] { return driving(); }, 10s)) << "tracking did not resume after the re-arm";
@@ -190,7 +192,7 @@ TEST_F(OperatorSession, ATripLatchedByAnEarlierRunIsShownAndCanBeReset) {
   std::this_thread::sleep_for(1s);
   ASSERT_TRUE(launch_->running()) << "the launch must stay up and let the operator reset";
   ASSERT_TRUE(wait_for([&] { return sample_.sequence_number() > 0 && sample_.applied_current_a() == 0.0; }, 20s));
-  ASSERT_EQ(cli("reset"), 0);
+  ASSERT_EQ(reset(), 0);
   ASSERT_EQ(arm(), 0);
   ASSERT_TRUE(wait_for([&] { return driving(); }, 10s));
   launch_->signal(SIGINT);

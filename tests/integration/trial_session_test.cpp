@@ -73,9 +73,15 @@ class OperatorSession : public ::testing::Test {
 
   // Pre-arm may refuse for a while (fresh data after a reset, the ankle inside its warning band
   // in swing): ask again as an operator would, for up to 30 s.
+  // Gives up at once when the launcher has ended (nothing left to answer), and reports why.
   int until_accepted(const std::string& tool) {
     int rc = 1;
-    for (int attempt = 0; attempt < 60 && rc != 0; ++attempt) {
+    const auto end = std::chrono::steady_clock::now() + 60s;
+    while (rc != 0 && std::chrono::steady_clock::now() < end) {
+      if (launch_ && !launch_->running()) {
+        ADD_FAILURE() << tool << ": talus-launch ended (exit " << launch_->exit_code() << ")\n" << launch_->output();
+        return rc;
+      }
       rc = cli(tool);
       if (rc != 0) std::this_thread::sleep_for(500ms);
     }

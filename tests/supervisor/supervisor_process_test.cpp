@@ -908,27 +908,38 @@ TEST_F(RepeatedArming, TwentyArmingsAtRandomMomentsOverDds) {
   const double slew_step_a = 5000.0 * 1e-3, ramp_s = 0.1, limit_a = 5.0;  // config/controller.yaml output:, actuator:
   msg::ControllerState st;
   double prev_i = 0.0;
-  bool tracking = false;
-  uint64_t since_arm = 0, faults = 0, steps_over = 0, ramp_over = 0, states_seen = 0;
+  bool tracking = false, arm_seen = false;
+  // This reader may miss a state on a loaded host: steps are compared between consecutive
+  // answers only and time since arming counts controller steps (sequence numbers).
+  uint64_t prev_seq = 0, arm_seq = 0, faults = 0, steps_over = 0, ramp_over = 0, states_seen = 0, gaps = 0;
   double sum_sq = 0.0;
   uint64_t n_sq = 0;
+  std::string over_text;
   auto drain = [&](double from_s, double to_s) {  // window of seconds since arming for the RMS
     while (states->take(st)) {
       ++states_seen;
       if (st.mode() == msg::MODE_FAULT) ++faults;
       const bool now_tracking = st.mode() == msg::MODE_TRACKING;
-      if (now_tracking && !tracking) since_arm = 0;
+      const bool consecutive = prev_seq != 0 && st.sequence_number() == prev_seq + 1;
+      if (prev_seq != 0 && !consecutive) ++gaps;
+      if (now_tracking && !tracking) {
+        arm_seq = st.sequence_number() - 1;
+        arm_seen = consecutive;  // else the first armed answers were missed: no ramp check
+      }
       if (now_tracking) {
-        ++since_arm;
-        const double i = st.current_command_a(), t = static_cast<double>(since_arm) * 1e-3;
-        if (std::fabs(i - prev_i) > slew_step_a + 1e-9) ++steps_over;
-        if (t <= ramp_s && std::fabs(i) > limit_a * t / ramp_s + 1e-9) ++ramp_over;
+        const double i = st.current_command_a(), t = static_cast<double>(st.sequence_number() - arm_seq) * 1e-3;
+        if (consecutive && std::fabs(i - prev_i) > slew_step_a + 1e-9 && ++steps_over <= 5) {
+          over_text += " state " + std::to_string(st.sequence_number()) + ": " + std::to_string(prev_i) + " -> " +
+                       std::to_string(i) + " A at t=" + std::to_string(t) + " s;";
+        }
+        if (arm_seen && t <= ramp_s && std::fabs(i) > limit_a * t / ramp_s + 1e-9) ++ramp_over;
         if (t > from_s && t <= to_s && std::isfinite(st.error())) {
           sum_sq += st.error() * st.error();
           ++n_sq;
         }
       }
       prev_i = now_tracking ? st.current_command_a() : 0.0;
+      prev_seq = st.sequence_number();
       tracking = now_tracking;
     }
   };
@@ -949,7 +960,7 @@ TEST_F(RepeatedArming, TwentyArmingsAtRandomMomentsOverDds) {
   ASSERT_NO_FATAL_FAILURE(arm());
   run_for(8s, 4.0, 8.0);
   const double steady = rms();
-  ASSERT_TRUE(std::isfinite(steady)) << states_seen << " states seen, " << since_arm << " tracking since the arm; mode " << st.mode();
+  ASSERT_TRUE(std::isfinite(steady)) << states_seen << " states seen; mode " << st.mode();
   std::mt19937 rng(12);
   std::uniform_int_distribution<int> idle_ms(300, 1500);
   std::vector<double> second;
@@ -967,9 +978,9 @@ TEST_F(RepeatedArming, TwentyArmingsAtRandomMomentsOverDds) {
     worse += !(r <= 1.5 * steady);
   }
   std::cout << "steady heel error RMS " << steady * 1e3 << " mm; second stride after each of 20 armings [mm]:" << list
-            << "; " << states_seen << " controller states\n";
+            << "; " << states_seen << " controller states, " << gaps << " gaps in this reader\n";
   EXPECT_EQ(faults, 0u);
-  EXPECT_EQ(steps_over, 0u) << "current steps beyond the slew";
+  EXPECT_EQ(steps_over, 0u) << "current steps beyond the slew:" << over_text;
   EXPECT_EQ(ramp_over, 0u) << "current outside the arming ramp";
   EXPECT_EQ(worse, 0) << "tracking had not converged one stride after arming";
 }

@@ -34,6 +34,12 @@ timing:
   liveliness_hold_ms: 2000    # a lost DDS liveliness (heartbeat writers, 1 s lease) blocks arm/reset this long
   operator_request_max_age_ms: 2000  # ARM / RESET requests older than this are refused (never ESTOP / DISARM)
 
+operator_requests:
+  # Where ARM, RESET and SELECT_LAW may come from: this-host (this machine's addresses and
+  # loopback) and/or IPv4 networks a.b.c.d/n, judged by the addresses the requester's DDS
+  # participant announces (docs/security.md). ESTOP and DISARM are accepted from anyone.
+  allowed_origins: [this-host]
+
 # Thesis orthosis (Kirtas 2018): ball screw + spring, heel position measured.
 series_elastic:
   ankle_angle_min_deg: -25.0  # thesis §3.2: sagittal range of the prototype -25 ... 15 deg

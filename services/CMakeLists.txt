@@ -5,7 +5,8 @@
 add_library(talus_core STATIC
   src/config.cpp
   src/histogram.cpp
-  src/loop.cpp)
+  src/loop.cpp
+  src/origin.cpp)
 target_include_directories(talus_core PUBLIC include)
 target_link_libraries(talus_core PUBLIC yaml-cpp spdlog::spdlog Threads::Threads)
 

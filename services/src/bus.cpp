@@ -8,6 +8,7 @@
 #include <SafetyStatusTypeObject.h>
 #include <SensorSampleTypeObject.h>
 
+#include <algorithm>
 #include <cstring>
 #include <fstream>
 
@@ -111,7 +112,9 @@ Participant::Participant(const SystemConfig& sys, const std::string& name) : dom
   qos.name(name);
   receive_buffer_shortfall_ =
       udp_receive_buffer_shortfall(sys.dds_profiles, requested_udp_receive_buffer(qos), kernel_receive_buffer_max());
-  participant_ = factory->create_participant(sys.domain_id, qos);
+  // The listener only hears participant discovery (StatusMask none: no data or status events
+  // are routed to it).
+  participant_ = factory->create_participant(sys.domain_id, qos, &peers_, fdds::StatusMask::none());
   if (!participant_) throw DdsError("cannot create a DDS participant on domain " + std::to_string(sys.domain_id));
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
@@ -123,6 +126,52 @@ Participant::~Participant() {
   // Endpoints are owned by their Writer/Reader objects, which must be gone by now.
   participant_->delete_contained_entities();
   fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+void Participant::PeerListener::on_participant_discovery(fdds::DomainParticipant*,
+                                                         eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) {
+  using Info = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
+  std::array<uint8_t, 12> key{};
+  std::memcpy(key.data(), info.info.m_guid.guidPrefix.value, 12);
+  std::lock_guard<std::mutex> lock(m_);
+  if (info.status == Info::REMOVED_PARTICIPANT || info.status == Info::DROPPED_PARTICIPANT) {
+    peers_.erase(key);
+    return;
+  }
+  PeerInfo p;
+  p.name = info.info.m_participantName.to_string();
+  auto add = [&](const eprosima::fastrtps::rtps::Locator_t& l) {
+    if (l.kind == LOCATOR_KIND_SHM) p.shared_memory = true;
+    if (l.kind != LOCATOR_KIND_UDPv4) return;
+    const uint32_t a = (uint32_t{l.address[12]} << 24) | (uint32_t{l.address[13]} << 16) |
+                       (uint32_t{l.address[14]} << 8) | uint32_t{l.address[15]};
+    if (std::find(p.ipv4.begin(), p.ipv4.end(), a) == p.ipv4.end()) p.ipv4.push_back(a);
+  };
+  for (const auto& l : info.info.metatraffic_locators.unicast) add(l);
+  for (const auto& l : info.info.default_locators.unicast) add(l);
+  peers_[key] = std::move(p);
+}
+
+bool Participant::PeerListener::find(const WriterId& w, PeerInfo& out) const {
+  std::array<uint8_t, 12> key{};
+  std::memcpy(key.data(), w.bytes.data(), 12);
+  std::lock_guard<std::mutex> lock(m_);
+  const auto it = peers_.find(key);
+  if (it == peers_.end()) return false;
+  out = it->second;
+  return true;
+}
+
+bool Participant::peer_of(const WriterId& writer, PeerInfo& out) const {
+  // This process's own writers (the launcher's or a tool's requests and the supervisor in one
+  // process: tests) are not "discovered": they are this host.
+  const auto* g = participant_->guid().guidPrefix.value;
+  if (std::memcmp(g, writer.bytes.data(), 12) == 0) {
+    out.name = "(this process)";
+    out.ipv4 = {0x7f000001u};
+    return true;
+  }
+  return peers_.find(writer, out);
 }
 
 void Participant::register_type_support(fdds::TypeSupport ts) {

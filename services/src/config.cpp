@@ -262,6 +262,33 @@ std::vector<double> ConfigNode::required_list(const std::string& key, std::size_
   return out;
 }
 
+std::vector<std::string> ConfigNode::required_string_list(const std::string& key, std::size_t min_len,
+                                                         std::size_t max_len,
+                                                         const std::function<void(const std::string&)>& check) const {
+  const YAML::Node v = value_node(key);
+  if (!v.IsSequence()) fail(key, "expected a list of strings, got " + scalar_text(v));
+  if (v.size() < min_len || v.size() > max_len) {
+    fail(key, "expected " + (min_len == max_len ? std::to_string(min_len) : std::to_string(min_len) + " to " + std::to_string(max_len)) +
+                  " entries, got " + std::to_string(v.size()));
+  }
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const std::string item = key + "[" + std::to_string(i) + "]";
+    if (!v[i].IsScalar() || v[i].Scalar().empty()) {
+      throw ConfigError(file_ + ":" + mark_text(v[i].Mark()) + ": " + key_path(item) + ": expected a non-empty string");
+    }
+    if (check) {
+      try {
+        check(v[i].Scalar());
+      } catch (const std::invalid_argument& e) {
+        throw ConfigError(file_ + ":" + mark_text(v[i].Mark()) + ": " + key_path(item) + ": " + e.what());
+      }
+    }
+    out.push_back(v[i].Scalar());
+  }
+  return out;
+}
+
 ConfigNode ConfigNode::child(const std::string& key) const {
   const YAML::Node v = value_node(key);
   if (!v.IsMap()) fail(key, "expected a mapping, got " + scalar_text(v));

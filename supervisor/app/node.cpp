@@ -9,6 +9,7 @@
 #include <spdlog/spdlog.h>
 
 #include "talus/clock.hpp"
+#include "talus/origin.hpp"
 #include "talus/process.hpp"
 #include "talus/safety/names.hpp"
 
@@ -62,6 +63,7 @@ struct SupervisorNode::Impl {
   std::deque<msg::OperatorResponse> answered;  // bounded at kDedupDepth
   std::vector<msg::Trip> trip_pool;
   std::string host = hostname();
+  std::vector<uint32_t> local_addresses = local_ipv4_addresses();
   uint32_t pid = static_cast<uint32_t>(getpid());
 
   Impl(const SystemConfig& s, const SafetyConfig& c, EventLog& l)
@@ -338,8 +340,36 @@ struct SupervisorNode::Impl {
     return false;
   }
 
-  void handle_request(const msg::OperatorRequest& r) {
+  // ARM, RESET and SELECT_LAW only from an allowed origin (safety.yaml operator_requests):
+  // empty when allowed, else why not. ESTOP and DISARM make things safer: accepted from anyone.
+  std::string origin_refusal(const msg::OperatorRequest& r, const WriterId& writer) {
+    if (r.command() == msg::OPERATOR_ESTOP || r.command() == msg::OPERATOR_DISARM) return {};
+    bus::PeerInfo peer;
+    if (!participant.peer_of(writer, peer)) {
+      return std::string(safety::command_name(r.command())) + " refused: the requesting participant is not (yet) known";
+    }
+    if (origin_allowed(cfg.operator_origins, peer.ipv4, local_addresses, peer.shared_memory)) return {};
+    local_addresses = local_ipv4_addresses();  // interfaces may have changed since the start
+    if (origin_allowed(cfg.operator_origins, peer.ipv4, local_addresses, peer.shared_memory)) return {};
+    std::string at;
+    for (uint32_t a : peer.ipv4) at += (at.empty() ? "" : ",") + ipv4_text(a);
+    std::string rules;
+    for (const auto& x : cfg.operator_origins.rules) rules += (rules.empty() ? "" : ",") + x;
+    return std::string(safety::command_name(r.command())) + " refused: origin " + (at.empty() ? "(no IPv4)" : at) +
+           " not in allowed_origins [" + rules + "]";
+  }
+
+  void handle_request(const msg::OperatorRequest& r, const WriterId& writer) {
     if (retransmission(r)) return;
+    if (const std::string why = origin_refusal(r, writer); !why.empty()) {
+      json rec = record("request");
+      rec["request"] = request_json(r);
+      rec["accepted"] = false;
+      rec["response"] = why;
+      write_log(rec);
+      respond(r, false, sup.state(), why);
+      return;
+    }
     evaluate_and_handle(false);  // decide on the freshest conditions
     safety::OperatorInput in;
     in.command = r.command();
@@ -422,7 +452,8 @@ struct SupervisorNode::Impl {
   }
 
   void drain_requests() {
-    while (requests->take(request)) handle_request(request);
+    bus::SampleMeta meta;
+    while (requests->take(request, &meta)) handle_request(request, meta.writer);
   }
 
   // ------------------------------------------------------------ heartbeat, loop

@@ -116,6 +116,9 @@ SafetyConfig read(const ConfigNode& root, const std::string& file, const SystemC
   read_timing(root.child("timing"), p.timing);
   p.series_elastic = read_series_elastic(root.child("series_elastic"));
   p.cable = read_cable(root.child("cable"));
+  const auto req = root.child("operator_requests");
+  c.operator_origins = parse_origin_policy(req.required_string_list(
+      "allowed_origins", 1, 64, [](const std::string& r) { parse_origin_policy({r}); }));
   root.finish();
   try {
     safety::validate(p);

@@ -4,6 +4,7 @@
 
 #include "talus/config.hpp"
 #include "talus/loop.hpp"
+#include "talus/origin.hpp"
 #include "talus/safety/params.hpp"
 #include "talus/system_config.hpp"
 
@@ -17,6 +18,8 @@ struct SafetyConfig {
   RealtimeSettings realtime{};     // applied where permitted (the verdict is on the reaction path)
   // After an unclean end of the previous run, join DDS only once its participant has expired.
   int64_t restart_delay_ns = 3'500'000'000;
+  // Where ARM, RESET and SELECT_LAW requests may come from (ESTOP and DISARM: anywhere).
+  OriginPolicy operator_origins = parse_origin_policy({"this-host"});
 };
 
 // Reads and validates `file` against the devices of `sys`. Throws config::ConfigError.

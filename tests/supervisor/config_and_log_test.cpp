@@ -133,6 +133,24 @@ TEST(SafetyConfig, ErrorsNameFileLineAndKey) {
               HasSubstr("event_log: must name a file"));
 }
 
+TEST(SafetyConfig, OperatorOriginsAreRequiredAndChecked) {
+  const SafetyConfig c = load_safety_config(src("config/safety.yaml"), system_config());
+  EXPECT_TRUE(c.operator_origins.this_host) << "the shipped file: requests from this machine only";
+  EXPECT_TRUE(c.operator_origins.networks.empty());
+  EXPECT_THAT(error_of(edited("  allowed_origins: [this-host]", "  allowed_origins: [this-host, 10.1.2.0/33]")),
+              MatchesRegex("safety.yaml:[0-9]+:[0-9]+: operator_requests.allowed_origins\\[1\\]: '10.1.2.0/33': the prefix length must be 0..32"));
+  EXPECT_THAT(error_of(edited("  allowed_origins: [this-host]", "  allowed_origins: []")),
+              MatchesRegex("safety.yaml:[0-9]+:[0-9]+: operator_requests.allowed_origins: expected 1 to 64 entries, got 0"));
+  EXPECT_THAT(error_of(edited("  allowed_origins: [this-host]", "  allowed_origins: this-host")),
+              HasSubstr("operator_requests.allowed_origins: expected a list of strings"));
+  EXPECT_THAT(error_of(edited("  allowed_origins: [this-host]", "  allowed_origin: [this-host]")),
+              HasSubstr("missing required key 'allowed_origins'"));
+  const SafetyConfig lab = load_safety_config_string(
+      edited("  allowed_origins: [this-host]", "  allowed_origins: [192.168.10.0/24]"), "safety.yaml", system_config());
+  EXPECT_FALSE(lab.operator_origins.this_host);
+  ASSERT_EQ(lab.operator_origins.networks.size(), 1u);
+}
+
 TEST(SafetyConfig, EveryDeviceNeedsItsBridge) {
   const std::string text = edited(
       "    - role: bridge            # one per device of talus.yaml (checked)\n      instance: left\n", "");

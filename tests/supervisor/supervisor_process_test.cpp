@@ -101,6 +101,7 @@ class SupervisorSystem : public ::testing::Test {
     std::string safety = read_file(cfg_dir_ + "/safety.yaml");
     replace_in(safety, "ankle_angle_min_deg: -25.0  #", "ankle_angle_min_deg: " + std::to_string(ankle_min_deg_) + "  #");
     replace_in(safety, "    initial_fraction: 1.0", "    initial_fraction: 0.0");
+    if (!allowed_origins_.empty()) replace_in(safety, "  allowed_origins: [this-host]", "  allowed_origins: " + allowed_origins_);
     replace_in(safety, "  sample_stale_ms: 100 ", "  sample_stale_ms: 400 ");
     replace_in(safety, "  command_stale_ms: 100 ", "  command_stale_ms: 400 ");
     replace_in(safety, "  command_max_age_samples: 100 ", "  command_max_age_samples: 400 ");
@@ -369,6 +370,7 @@ class SupervisorSystem : public ::testing::Test {
   }
 
   double ankle_min_deg_ = kTestAnkleMinDeg;  // set before SetUp()
+  std::string allowed_origins_;               // safety.yaml operator_requests (set before SetUp; empty: shipped)
   int domain_ = 0;
   std::string tag_, estop_file_, cfg_dir_, event_log_;
   std::map<std::string, std::string> env_;
@@ -882,6 +884,42 @@ TEST_F(SupervisorSystem, AForgedSafetyStatusNeverMovesTheOrthosis) {
     }
   }
   ASSERT_NO_FATAL_FAILURE(recover());
+}
+
+// ---------------------------------------------------------------- request origins (issue 17)
+
+namespace {
+class ForeignOrigins : public SupervisorSystem {
+ protected:
+  void SetUp() override {
+    allowed_origins_ = "[192.0.2.0/24]";  // TEST-NET-1: never this machine
+    SupervisorSystem::SetUp();
+  }
+};
+}  // namespace
+
+// Operator requests from a machine the config does not list: ARM and RESET are refused with
+// the origin and the rule named, and the refusal is in the event log; ESTOP and DISARM make
+// things safer and are accepted from anyone.
+TEST_F(ForeignOrigins, ArmAndResetAreRefusedEstopIsNot) {
+  start_all();
+  ASSERT_NO_FATAL_FAILURE(wait_ready());
+  const auto a = cli("arm", {"--reason", "from the wrong machine"});
+  EXPECT_EQ(a.rc, 3) << a.out;
+  EXPECT_THAT(a.out, HasSubstr("ARM refused: origin "));
+  EXPECT_THAT(a.out, HasSubstr("not in allowed_origins [192.0.2.0/24]"));
+  EXPECT_EQ(status().state(), msg::SAFETY_STATE_DISARMED);
+  expect_zero_output("after a refused arm");
+  const auto e = cli("estop", {"--reason", "anyone may stop"});
+  EXPECT_EQ(e.rc, 0) << e.out;
+  ASSERT_TRUE(wait_state(msg::SAFETY_STATE_ESTOPPED));
+  const auto r = cli("reset");
+  EXPECT_EQ(r.rc, 3) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("RESET refused: origin "));
+  EXPECT_EQ(status().state(), msg::SAFETY_STATE_ESTOPPED);
+  const std::string log = read_file(event_log_);
+  EXPECT_THAT(log, HasSubstr("not in allowed_origins [192.0.2.0/24]"));
+  EXPECT_THAT(log, HasSubstr("from the wrong machine")) << "the refused request is logged with its reason";
 }
 
 // ---------------------------------------------------------------- arming at any moment (issue 12)

@@ -10,9 +10,11 @@
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <fastdds/dds/core/condition/WaitSet.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
@@ -59,6 +61,13 @@ struct SampleMeta {
 };
 
 class Participant;
+
+// Another participant as discovery announced it (its own claim, see talus/origin.hpp).
+struct PeerInfo {
+  std::string name;
+  std::vector<uint32_t> ipv4;  // announced unicast IPv4 addresses (metatraffic and user), host order
+  bool shared_memory = false;  // announces a shared-memory locator (a process on this host)
+};
 
 // net.core.rmem_max [bytes]: Linux caps every socket's receive buffer at it; 0 if unreadable.
 uint64_t kernel_receive_buffer_max();
@@ -165,6 +174,9 @@ class Participant {
   // best-effort subscriber descheduled for longer than the buffer holds loses samples.
   const std::string& receive_buffer_shortfall() const { return receive_buffer_shortfall_; }
 
+  // The participant `writer` belongs to, as discovered; false if it is not (or no longer) known.
+  bool peer_of(const WriterId& writer, PeerInfo& out) const;
+
   // Registers a type (once per name). Every type of every Talus process goes through here,
   // also raw byte types (recorder, replay), so that none announces XTypes TypeInformation
   // (see bus.cpp: other vendors reject Fast DDS 2.9's encoding of it).
@@ -178,6 +190,17 @@ class Participant {
   fdds::Subscriber* subscriber() { return subscriber_; }
 
  private:
+  class PeerListener : public fdds::DomainParticipantListener {
+   public:
+    void on_participant_discovery(fdds::DomainParticipant*, eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
+    bool find(const WriterId& w, PeerInfo& out) const;
+
+   private:
+    mutable std::mutex m_;
+    std::map<std::array<uint8_t, 12>, PeerInfo> peers_;
+  };
+
+  PeerListener peers_;  // declared before participant_: outlives it
   int domain_id_;
   std::string receive_buffer_shortfall_;
   fdds::DomainParticipant* participant_ = nullptr;

@@ -59,6 +59,12 @@ class ConfigNode {
   std::vector<double> required_list(const std::string& key, std::size_t min_len, std::size_t max_len,
                                     Range<double> range = {}) const;
 
+  // A list of non-empty strings; `check` may throw std::invalid_argument for an item, which
+  // becomes an error naming that item's file:line.
+  std::vector<std::string> required_string_list(
+      const std::string& key, std::size_t min_len, std::size_t max_len,
+      const std::function<void(const std::string&)>& check = {}) const;
+
   ConfigNode child(const std::string& key) const;                  // required mapping
   std::optional<ConfigNode> optional_child(const std::string& key) const;
   std::vector<ConfigNode> child_list(const std::string& key) const;  // list of mappings

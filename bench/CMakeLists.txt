@@ -1,5 +1,5 @@
 # bench/: programs that measure and print numbers (never pass/fail on timing).
-foreach(part reaction record pingpong)
+foreach(part reaction record pingpong laws system)
   if(part STREQUAL "record" AND TARGET talus-record-bench)
     continue()  # already added by recorder/
   endif()

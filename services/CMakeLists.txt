@@ -6,9 +6,10 @@ add_library(talus_core STATIC
   src/config.cpp
   src/histogram.cpp
   src/loop.cpp
-  src/origin.cpp)
+  src/origin.cpp
+  src/run_stats.cpp)
 target_include_directories(talus_core PUBLIC include)
-target_link_libraries(talus_core PUBLIC yaml-cpp spdlog::spdlog Threads::Threads)
+target_link_libraries(talus_core PUBLIC yaml-cpp spdlog::spdlog nlohmann_json::nlohmann_json Threads::Threads)
 
 add_library(talus_runtime STATIC
   src/system_config.cpp

@@ -10,8 +10,10 @@
 #include "bridge_tick.hpp"
 #include "talus/clock.hpp"
 #include "talus/heartbeat.hpp"
+#include "talus/log_throttle.hpp"
 #include "talus/bus.hpp"
 #include "talus/process.hpp"
+#include "talus/run_stats.hpp"
 
 using namespace talus;
 using namespace talus::bridge;
@@ -95,8 +97,12 @@ class Bridge {
     if (cfg_.lockstep && !complete()) ++lockstep_timeouts_;
     const GateDecision d = gate_.decide(monotonic_ns(), seq_, sample_.hw_estop_active());
     backend_->write(ActuatorFrame{d.current_a, d.gate == msg::GATE_OPEN});
-    if (d.gate != last_.gate) {
-      spdlog::info("output gate: {} -> {}", gate_name(last_.gate), gate_name(d.gate));
+    if (d.gate != last_.gate && gate_log_.allow(monotonic_ns())) {
+      if (const uint64_t more = gate_log_.take_suppressed()) {
+        spdlog::info("output gate: {} -> {} ({} more changes not logged)", gate_name(last_.gate), gate_name(d.gate), more);
+      } else {
+        spdlog::info("output gate: {} -> {}", gate_name(last_.gate), gate_name(d.gate));
+      }
     }
     last_ = d;
     maybe_heartbeat();
@@ -108,10 +114,12 @@ class Bridge {
     loop_ = &loop;
     loop.run(
         [this, &loop] {
+          if (stats_from_ns_ > 0 && monotonic_ns() >= stats_from_ns_) restart_stats(loop);
           overruns_ = loop.stats().overruns;
           return tick() && !duration_over();
         },
         [] { return !shutdown_requested(); });
+    final_loop_ = loop.stats();
     loop_ = nullptr;
   }
 
@@ -154,6 +162,46 @@ class Bridge {
                    "controller; {} ticks zeroed while a second writer was matched",
                    c.status_foreign(), c.commands_foreign(), c.conflict_zeroed_ticks());
     }
+  }
+
+  // --stats-after: the numbers of --stats-json count from then on (start-up and discovery
+  // excluded). Loop statistics restart; sample counts are taken as differences.
+  void set_stats_after(double s) { stats_from_ns_ = s > 0 ? monotonic_ns() + static_cast<int64_t>(s * 1e9) : 0; }
+  void restart_stats(PeriodicLoop& loop) {
+    stats_from_ns_ = 0;
+    loop.reset_stats();
+    latency_.reset();
+    stats_start_ns_ = monotonic_ns();
+    stats_start_seq_ = seq_;
+    stats_start_late_ = gate_.counters().answers_late();
+  }
+
+  // The run's numbers for ./talus bench: closed loop (publish of sample k -> receipt of the
+  // command answering k, bridge clock), tick jitter and deadlines, answers late.
+  nlohmann::json run_stats() const {
+    const auto& c = gate_.counters();
+    const int64_t from = stats_start_ns_ > 0 ? stats_start_ns_ : start_ns_;
+    const double elapsed_s = static_cast<double>(monotonic_ns() - from) * 1e-9;
+    const uint64_t ticks = seq_ - stats_start_seq_;
+    return {{"process", "talus-bridge"},
+            {"device", cfg_.device.name},
+            {"backend", backend_->name()},
+            {"period_ns", cfg_.period_ns},
+            {"lockstep", cfg_.lockstep},
+            {"realtime", {{"sched_fifo", cfg_.realtime.enabled},
+                          {"priority", cfg_.realtime.priority},
+                          {"cpu", cfg_.realtime.cpu},
+                          {"lock_memory", cfg_.realtime.lock_memory},
+                          {"applied", realtime_applied_}}},
+            {"elapsed_s", elapsed_s},
+            {"ticks", ticks},
+            {"ticks_per_s", elapsed_s > 0 ? static_cast<double>(ticks) / elapsed_s : 0.0},
+            {"deadline_misses", final_loop_.overruns},
+            {"skipped_periods", final_loop_.skipped_periods},
+            {"answers_late", c.answers_late() - stats_start_late_},
+            {"commands_applied", c.commands_applied()},
+            {"closed_loop", histogram_json(latency_)},
+            {"tick_jitter", histogram_json(final_loop_.jitter)}};
   }
 
   void set_limits(double duration_s, uint64_t max_ticks) {
@@ -217,12 +265,21 @@ class Bridge {
   msg::ActuatorCommand command_;
   msg::SafetyStatus status_;
   GateDecision last_{};
+  LogThrottle gate_log_{1'000'000'000, 5};  // gate changes: 5 lines per second at most
   uint64_t seq_ = 0;
   uint64_t verdict_seq_ = 0;  // newest sample the supervisor's status covers
   uint64_t overruns_ = 0;
   int64_t answer_time_ = 0;
   LatencyHistogram latency_;
   PeriodicLoop* loop_ = nullptr;
+  LoopStats final_loop_{};  // the periodic loop's statistics once it ended
+  int64_t stats_from_ns_ = 0, stats_start_ns_ = 0;
+  uint64_t stats_start_seq_ = 0, stats_start_late_ = 0;
+
+ public:
+  bool realtime_applied_ = false;
+
+ private:
   uint64_t lockstep_timeouts_ = 0;
   uint64_t lockstep_resends_ = 0;
   double duration_s_ = 0;
@@ -241,6 +298,8 @@ int main(int argc, char** argv) {
   double duration_s = 0;
   uint64_t ticks = 0;
   bool lockstep = false;
+  std::string stats_json;
+  double stats_after_s = 0;
   app.add_option("--config", config_file, "bridge configuration (default: <config-dir>/bridge.yaml)");
   app.add_option("--device", device, "device name from talus.yaml (default: bridge.yaml's)");
   app.add_option("--backend", backend, "sim-sea | sim-cable | replay | udp (default: bridge.yaml's)")
@@ -248,19 +307,24 @@ int main(int argc, char** argv) {
   app.add_flag("--lockstep", lockstep, "advance only when the answer to the previous sample arrived");
   app.add_option("--duration", duration_s, "stop after this many seconds (wall clock)");
   app.add_option("--ticks", ticks, "stop after this many samples");
+  app.add_option("--stats-json", stats_json, "write the run's loop and latency numbers to this file at exit");
+  app.add_option("--stats-after", stats_after_s, "--stats-json counts from this many seconds after the start");
   return run_cli("talus-bridge", app, argc, argv, [&]() -> int {
     const SystemConfig sys = load_system(common, "talus-bridge");
     BridgeConfig cfg = load_bridge_config(config_path(common, config_file, "bridge.yaml"), sys, device, backend);
     if (lockstep) cfg.lockstep = true;
-    apply_realtime(cfg.realtime);
+    const bool realtime_applied = apply_realtime(cfg.realtime);
     Bridge bridge(cfg, sys);
+    bridge.realtime_applied_ = realtime_applied;
     bridge.set_limits(duration_s, ticks);
+    bridge.set_stats_after(stats_after_s);
     spdlog::info("device {} backend {} at {:.0f} Hz, {} mode", cfg.device.name, cfg.backend, 1e9 / cfg.period_ns,
                  cfg.lockstep ? "lockstep" : bridge.device_paced() ? "device-paced" : "realtime");
     if (cfg.lockstep) bridge.run_lockstep();
     else if (bridge.device_paced()) bridge.run_device_paced();
     else bridge.run_realtime();
     bridge.stop();
+    if (!stats_json.empty()) write_json_file(stats_json, bridge.run_stats());
     return 0;
   });
 }

@@ -158,7 +158,7 @@ class SystemView {
 };
 
 std::string resolve_manifest(const CommonOptions& common, const std::string& name) {
-  if (fs::exists(name)) return name;
+  if (fs::is_regular_file(name)) return name;  // a file; a folder of that name is not a manifest
   return config_path(common, "", "launch/" + name + ".yaml");
 }
 

@@ -248,6 +248,7 @@ ReaderBase::ReaderBase(Participant& p, const std::string& topic, const std::stri
   if (!reader_) throw DdsError("cannot create a reader for " + topic + " with profile '" + profile + "'");
   reader_->get_statuscondition().set_enabled_statuses(fdds::StatusMask::data_available());
   waitset_.attach_condition(reader_->get_statuscondition());
+  active_.reserve(4);  // one condition is attached
 }
 
 ReaderBase::~ReaderBase() {
@@ -263,7 +264,7 @@ ReaderBase::~ReaderBase() {
 // on it (a second controller started by mistake aborted talus-bridge). Every caller drains
 // with take() afterwards, so an early or spurious wake-up costs one empty take.
 bool ReaderBase::wait(std::chrono::nanoseconds timeout) {
-  fdds::ConditionSeq active;
+  fdds::ConditionSeq& active = active_;
   const auto secs = std::chrono::duration_cast<std::chrono::seconds>(timeout);
   const eprosima::fastrtps::Duration_t d(static_cast<int32_t>(secs.count()),
                                          static_cast<uint32_t>((timeout - secs).count()));

@@ -112,3 +112,21 @@ TEST(PeriodicLoop, RunsAndStops) {
   EXPECT_EQ(n, 20);
   EXPECT_EQ(loop.stats().cycles, 20u);
 }
+
+// ---------------------------------------------------------------- LogThrottle
+
+#include "talus/log_throttle.hpp"
+
+TEST(LogThrottle, LetsABurstThroughPerWindowAndCountsTheRest) {
+  talus::LogThrottle t(1'000'000'000, 3);
+  int allowed = 0;
+  for (int k = 0; k < 1000; ++k) allowed += t.allow(1'000'000LL * k);  // 1000 changes in 1 s
+  EXPECT_EQ(allowed, 3);
+  EXPECT_EQ(t.suppressed_total(), 997u);
+  EXPECT_TRUE(t.allow(1'000'000'000));  // the next window
+  EXPECT_EQ(t.take_suppressed(), 997u) << "the next allowed line reports what was not logged";
+  EXPECT_EQ(t.take_suppressed(), 0u);
+  EXPECT_TRUE(t.allow(1'500'000'000));
+  EXPECT_TRUE(t.allow(1'600'000'000));
+  EXPECT_FALSE(t.allow(1'700'000'000));
+}

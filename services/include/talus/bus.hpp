@@ -135,6 +135,7 @@ class ReaderBase : public fdds::DataReaderListener {
   std::string topic_name_;
   fdds::DataReader* reader_ = nullptr;
   fdds::WaitSet waitset_;
+  fdds::ConditionSeq active_;  // wait()'s result, reused: no allocation per call
   EndpointStatus status_;
   mutable std::mutex matched_mutex_;
   MatchedWriters matched_;

@@ -58,6 +58,8 @@ class PeriodicLoop {
   // Runs `body` once per period until it returns false or `keep_running()` is false.
   void run(const std::function<bool()>& body, const std::function<bool()>& keep_running);
   const LoopStats& stats() const { return schedule_.stats(); }
+  // Starts the statistics afresh (after a warm-up); the schedule goes on unchanged.
+  void reset_stats() { schedule_.stats() = LoopStats{}; }
   int64_t period_ns() const { return schedule_.period_ns(); }
 
  private:

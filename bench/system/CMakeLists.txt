@@ -1,0 +1,10 @@
+# talus-bench: the whole bench (./talus bench [--quick] [--json]).
+add_executable(talus-bench bench_main.cpp)
+target_link_libraries(talus-bench PRIVATE talus_runtime nlohmann_json::nlohmann_json)
+add_dependencies(talus-bench talus-bench-pingpong talus-launch talus-bridge talus-controller talus-supervisor)
+if(TARGET talus-bench-laws)
+  add_dependencies(talus-bench talus-bench-laws)
+endif()
+if(TARGET talus-record)
+  add_dependencies(talus-bench talus-record)
+endif()

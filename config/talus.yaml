@@ -16,3 +16,11 @@ log_level: info
 devices:
   - name: left
     kind: series_elastic
+
+# DDS Security (docs/security.md): authentication (PKI-DH), access control per process identity,
+# AES-GCM encryption. Off for the demo on one machine. `dir` (relative to this file) is what
+# `./talus security init DIR` created; check it with `./talus security check`.
+# TALUS_SECURITY=on|off and TALUS_SECURITY_DIR override these; a launch manifest's `security:` too.
+security:
+  enabled: false
+  dir: security

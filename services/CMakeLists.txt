@@ -17,6 +17,8 @@ add_library(talus_runtime STATIC
   src/heartbeat.cpp
   src/loop_counts.cpp
   src/topics.cpp
+  src/security_policy.cpp
+  src/dds_security.cpp
   src/bus.cpp)
 target_include_directories(talus_runtime PUBLIC include)
 target_link_libraries(talus_runtime PUBLIC talus_core talus_msgs fastrtps CLI11::CLI11)
@@ -24,3 +26,4 @@ target_compile_definitions(talus_runtime PRIVATE TALUS_DEFAULT_CONFIG_DIR="${TAL
 
 # Programs built on the runtime.
 add_subdirectory(launch)
+add_subdirectory(security)

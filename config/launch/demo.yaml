@@ -23,3 +23,4 @@ processes:
 # Processes whose heartbeat must be seen before the launcher asks to arm.
 require_heartbeats: [supervisor, bridge, controller]
 arm: true                 # the launcher sends OPERATOR_ARM once everything is up
+security: false           # DDS Security (docs/security.md); off for the demo on one machine

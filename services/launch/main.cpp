@@ -199,8 +199,10 @@ int main(int argc, char** argv) {
       "in the same recording. Exit code 0 only when nothing tripped on a limit or fault (an operator e-stop is\n"
       "not a failure), the tick rate was within 0.5 % of the configured one, and (when it arms) it tracked.");
   return run_cli("talus-launch", app, argc, argv, [&]() -> int {
-    const SystemConfig sys = load_system(common, "talus-launch");
+    SystemConfig sys = load_system(common, "talus-launch");
     const Manifest m = load_manifest(resolve_manifest(common, manifest_name));
+    // The manifest's switch wins over talus.yaml, for the launcher and every child alike.
+    if (m.security) sys.security.enabled = *m.security;
     const fs::path bin_dir = fs::canonical("/proc/self/exe").parent_path();
 
     // Everything is checked before anything starts.
@@ -232,6 +234,8 @@ int main(int argc, char** argv) {
     std::map<std::string, std::string> env = {{"TALUS_DOMAIN_ID", std::to_string(sys.domain_id)},
                                               {"TALUS_TRIAL_DIR", fs::absolute(trial).string()}};
     if (const char* d = getenv("TALUS_CONFIG_DIR")) env["TALUS_CONFIG_DIR"] = d;
+    env["TALUS_SECURITY"] = sys.security.enabled ? "on" : "off";
+    env["TALUS_SECURITY_DIR"] = sys.security.dir;
     std::vector<std::unique_ptr<ChildProcess>> children;
     for (const auto& p : to_start) {
       std::vector<std::string> argv{(bin_dir / p.program).string()};

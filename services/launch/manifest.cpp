@@ -45,6 +45,7 @@ Manifest load_manifest(const std::string& file) {
     }
   }
   m.arm = root.optional<bool>("arm", false);
+  if (root.has("security")) m.security = root.required<bool>("security");
   root.finish();
   return m;
 }

@@ -1,5 +1,6 @@
 #pragma once
 // Launch manifests (config/launch/*.yaml): which Talus processes to start, with which args.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,7 @@ struct Manifest {
   std::vector<ProcessSpec> processes;
   std::vector<std::string> require_heartbeats;  // bridge | controller | supervisor | recorder
   bool arm = false;
+  std::optional<bool> security;   // DDS Security for this run; unset: security.enabled of talus.yaml
 };
 
 Manifest load_manifest(const std::string& file);

@@ -18,6 +18,7 @@
 #include <spdlog/spdlog.h>
 
 #include "talus/clock.hpp"
+#include "talus/dds_security.hpp"
 
 namespace talus::bus {
 namespace {
@@ -110,12 +111,25 @@ Participant::Participant(const SystemConfig& sys, const std::string& name) : dom
     throw DdsError(sys.dds_profiles + ": no participant profile '" + sys.participant_profile + "'");
   }
   qos.name(name);
+  // Security first: a missing certificate is a configuration error before any DDS activity.
+  const std::string identity = security::resolve_identity(sys.security, name);
+  if (sys.security.enabled) {
+    security::apply(qos, sys.security, identity);
+    spdlog::info("DDS security on: participant '{}' runs as identity '{}' ({}): authenticated, access-controlled, encrypted",
+                 name, identity, sys.security.dir);
+  } else {
+    spdlog::info("DDS security off: participant '{}' is unauthenticated and unencrypted (security.enabled in {})", name,
+                 sys.file);
+  }
   receive_buffer_shortfall_ =
       udp_receive_buffer_shortfall(sys.dds_profiles, requested_udp_receive_buffer(qos), kernel_receive_buffer_max());
   // The listener only hears participant discovery (StatusMask none: no data or status events
   // are routed to it).
   participant_ = factory->create_participant(sys.domain_id, qos, &peers_, fdds::StatusMask::none());
-  if (!participant_) throw DdsError("cannot create a DDS participant on domain " + std::to_string(sys.domain_id));
+  if (!participant_) {
+    throw DdsError("cannot create a DDS participant on domain " + std::to_string(sys.domain_id) +
+                   (sys.security.enabled ? " with DDS security as '" + identity + "' (see the Fast DDS SECURITY error above; ./talus security check " + sys.security.dir + ")" : ""));
+  }
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   if (!publisher_ || !subscriber_) throw DdsError("cannot create DDS publisher/subscriber");
@@ -150,6 +164,25 @@ void Participant::PeerListener::on_participant_discovery(fdds::DomainParticipant
   for (const auto& l : info.info.metatraffic_locators.unicast) add(l);
   for (const auto& l : info.info.default_locators.unicast) add(l);
   peers_[key] = std::move(p);
+}
+
+// Under DDS Security: a participant that failed authentication or whose permissions did not
+// verify. Logged once per participant (Fast DDS retries the handshake).
+void Participant::PeerListener::onParticipantAuthentication(fdds::DomainParticipant*,
+                                                             eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) {
+  using Info = eprosima::fastrtps::rtps::ParticipantAuthenticationInfo;
+  std::array<uint8_t, 12> key{};
+  std::memcpy(key.data(), info.guid.guidPrefix.value, 12);
+  std::lock_guard<std::mutex> lock(m_);
+  if (info.status == Info::AUTHORIZED_PARTICIPANT) {
+    refused_.erase(key);
+    return;
+  }
+  if (!refused_.insert(key).second) return;
+  std::string guid;
+  for (const uint8_t b : key) guid += fmt::format("{:02x}", b);
+  spdlog::warn("DDS security: refused participant {} (authentication or permissions failed; it can neither read nor write here)",
+               guid);
 }
 
 bool Participant::PeerListener::find(const WriterId& w, PeerInfo& out) const {

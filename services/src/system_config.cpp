@@ -56,7 +56,24 @@ SystemConfig load_system_config(const std::string& file, int domain_override) {
     dc.kind = kind == "cable" ? msg::DEVICE_KIND_CABLE : msg::DEVICE_KIND_SERIES_ELASTIC;
     s.devices.push_back(dc);
   }
+  s.security.dir = (fs::path(s.config_dir) / "security").string();
+  if (root.has("security")) {
+    const ConfigNode sec = root.child("security");
+    s.security.enabled = sec.required<bool>("enabled");
+    fs::path dir(sec.optional<std::string>("dir", "security"));
+    if (dir.is_relative()) dir = fs::path(s.config_dir) / dir;
+    s.security.dir = dir.lexically_normal().string();
+    sec.finish();
+  }
   root.finish();
+
+  if (const char* env = std::getenv("TALUS_SECURITY"); env && *env) {
+    const std::string v = env;
+    if (v != "on" && v != "off") throw ConfigError("environment TALUS_SECURITY: '" + v + "' is not on or off");
+    s.security.enabled = v == "on";
+  }
+  if (const char* env = std::getenv("TALUS_SECURITY_DIR"); env && *env) s.security.dir = fs::absolute(env).lexically_normal().string();
+  if (const char* env = std::getenv("TALUS_SECURITY_IDENTITY"); env && *env) s.security.identity = env;
 
   if (const char* env = std::getenv("TALUS_DOMAIN_ID"); env && *env) {
     char* end = nullptr;

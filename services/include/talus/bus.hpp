@@ -1,6 +1,7 @@
 #pragma once
 // Typed publish/subscribe over Fast DDS, with QoS taken only from the XML profiles
 // (config/fastdds_profiles.xml) by topic class. One Participant per process.
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -193,10 +194,13 @@ class Participant {
   class PeerListener : public fdds::DomainParticipantListener {
    public:
     void on_participant_discovery(fdds::DomainParticipant*, eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
+    void onParticipantAuthentication(fdds::DomainParticipant*,
+                                     eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override;
     bool find(const WriterId& w, PeerInfo& out) const;
 
    private:
     mutable std::mutex m_;
+    std::set<std::array<uint8_t, 12>> refused_;
     std::map<std::array<uint8_t, 12>, PeerInfo> peers_;
   };
 

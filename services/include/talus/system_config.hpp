@@ -14,6 +14,13 @@ struct DeviceConfig {
   msg::DeviceKind kind;
 };
 
+// DDS Security (docs/security.md): one switch. `dir` holds what `./talus security init` made.
+struct SecurityConfig {
+  bool enabled = false;        // security.enabled; TALUS_SECURITY=on|off overrides
+  std::string dir;             // absolute; security.dir (relative to talus.yaml); TALUS_SECURITY_DIR overrides
+  std::string identity;        // TALUS_SECURITY_IDENTITY; empty: derived from the process (security_policy.hpp)
+};
+
 struct SystemConfig {
   std::string file;            // where this came from
   std::string config_dir;      // folder of talus.yaml; relative paths resolve against it
@@ -22,6 +29,7 @@ struct SystemConfig {
   std::string participant_profile;
   std::string log_level;
   std::vector<DeviceConfig> devices;
+  SecurityConfig security;
 
   const DeviceConfig* device(const std::string& name) const;
 };

@@ -47,13 +47,13 @@ void apply(eprosima::fastdds::dds::DomainParticipantQos& qos, const SecurityConf
   auto& props = qos.properties().properties();
   auto set = [&props](const std::string& k, const std::string& v) { props.emplace_back(k, v); };
   set("dds.sec.auth.plugin", "builtin.PKI-DH");
-  set("dds.sec.auth.builtin.PKI-DH.identity_ca", "file:" + f.identity_ca);
-  set("dds.sec.auth.builtin.PKI-DH.identity_certificate", "file:" + f.certificate);
-  set("dds.sec.auth.builtin.PKI-DH.private_key", "file:" + f.private_key);
+  set("dds.sec.auth.builtin.PKI-DH.identity_ca", "file://" + f.identity_ca);
+  set("dds.sec.auth.builtin.PKI-DH.identity_certificate", "file://" + f.certificate);
+  set("dds.sec.auth.builtin.PKI-DH.private_key", "file://" + f.private_key);
   set("dds.sec.access.plugin", "builtin.Access-Permissions");
-  set("dds.sec.access.builtin.Access-Permissions.permissions_ca", "file:" + f.permissions_ca);
-  set("dds.sec.access.builtin.Access-Permissions.governance", "file:" + f.governance);
-  set("dds.sec.access.builtin.Access-Permissions.permissions", "file:" + f.permissions);
+  set("dds.sec.access.builtin.Access-Permissions.permissions_ca", "file://" + f.permissions_ca);
+  set("dds.sec.access.builtin.Access-Permissions.governance", "file://" + f.governance);
+  set("dds.sec.access.builtin.Access-Permissions.permissions", "file://" + f.permissions);
   set("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
 }
 

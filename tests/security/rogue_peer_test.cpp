@@ -322,7 +322,9 @@ class SecuredSystem : public ::testing::Test {
       EXPECT_GT(seen, 500u) << "the bridge stopped publishing";
       EXPECT_EQ(rogue_current, 0u) << "the rogue's current was applied";
       EXPECT_EQ(moved_while_disarmed, 0u) << "output while disarmed";
-      if (armed) EXPECT_TRUE(last_sample_.output_gate() == msg::GATE_OPEN) << "the rogue disturbed the armed system";
+      if (armed) {
+        EXPECT_EQ(last_sample_.output_gate(), msg::GATE_OPEN) << "the rogue disturbed the armed system";
+      }
     }
   }
 
@@ -352,7 +354,7 @@ class SecuredSystem : public ::testing::Test {
 }  // namespace
 
 TEST_F(SecuredSystem, EveryProcessSaysItRunsSecured) {
-  ASSERT_TRUE(wait_until([&] { return have_status_ && latest_seq() > 100; }, 30s)) << "no secured samples and status";
+  ASSERT_TRUE(wait_until([&] { return have_status_ && last_sample_.sequence_number() > 100; }, 30s)) << "no secured samples and status";
   EXPECT_THAT(bridge_->output(), HasSubstr("DDS security on: participant 'talus-bridge-left' runs as identity 'bridge-left'"));
   EXPECT_THAT(supervisor_->output(), HasSubstr("runs as identity 'supervisor'"));
   EXPECT_THAT(controller_->output(), HasSubstr("runs as identity 'controller-left'"));

@@ -2,7 +2,8 @@ cmake_minimum_required(VERSION 3.22)
 project(talus VERSION 0.1.0 LANGUAGES CXX)
 
 # Talus: DDS-based distributed real-time control for active ankle-foot orthoses.
-# Layout: idl/ (contracts) -> services/ (runtime library every process uses)
+# Layout: trialfile/ (recorded trials as files, no DDS), idl/ (contracts)
+#         -> services/ (runtime library every process uses)
 #         -> hardware_bridge/, controller/, supervisor/ (processes and their libraries).
 
 set(CMAKE_CXX_STANDARD 17)
@@ -50,6 +51,7 @@ if(TALUS_BUILD_TESTS)
   include(TalusTesting)
 endif()
 
+add_subdirectory(trialfile)
 add_subdirectory(idl)
 add_subdirectory(services)
 add_subdirectory(hardware_bridge)

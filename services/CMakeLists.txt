@@ -1,7 +1,8 @@
 # services/: the runtime every Talus process links.
 #   talus_core     - YAML configuration, clocks, periodic loop, histograms (no DDS)
 #   talus_runtime  - contracts, topic names, typed DDS endpoints from the XML profiles,
-#                    system configuration, process bootstrap (flags, logging, signals)
+#                    system configuration, process bootstrap (flags, logging, signals),
+#                    contracts as on the wire (talus/wire.hpp)
 add_library(talus_core STATIC
   src/config.cpp
   src/histogram.cpp
@@ -15,6 +16,7 @@ add_library(talus_runtime STATIC
   src/child_process.cpp
   src/heartbeat.cpp
   src/topics.cpp
+  src/wire.cpp
   src/bus.cpp)
 target_include_directories(talus_runtime PUBLIC include)
 target_link_libraries(talus_runtime PUBLIC talus_core talus_msgs fastrtps CLI11::CLI11)

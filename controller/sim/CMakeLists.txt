@@ -20,6 +20,4 @@ endif()
 # the core above stays free of them.
 add_executable(talus-sim src/main.cpp src/rig.cpp)
 target_link_libraries(talus-sim PRIVATE talus_sim_core CLI11::CLI11 nlohmann_json::nlohmann_json
-                      talus_bridge_core talus_controller_core
-                      $<TARGET_NAME_IF_EXISTS:talus_mcap_contracts>)
-target_compile_definitions(talus-sim PRIVATE $<$<TARGET_EXISTS:talus_mcap_contracts>:TALUS_SIM_HAVE_MCAP>)
+                      talus_bridge_core talus_controller_core talus_trialfile)

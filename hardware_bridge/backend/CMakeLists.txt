@@ -8,7 +8,5 @@ add_library(talus_backend STATIC
   src/replay_backend.cpp)
 target_include_directories(talus_backend PUBLIC include)
 target_link_libraries(talus_backend PUBLIC talus_msgs talus_world talus_cable_plant talus_core)
-# The replay backend reads MCAP when the recorder's contracts library is in the build
-# (generator expressions: decided after every folder is configured, whatever their order).
-target_link_libraries(talus_backend PRIVATE $<TARGET_NAME_IF_EXISTS:talus_mcap_contracts>)
-target_compile_definitions(talus_backend PRIVATE $<$<TARGET_EXISTS:talus_mcap_contracts>:TALUS_BRIDGE_HAVE_MCAP>)
+# The replay backend reads MCAP with talus_trialfile.
+target_link_libraries(talus_backend PRIVATE talus_trialfile talus_runtime)

@@ -23,9 +23,7 @@ add_dependencies(talus_replay_process_test talus-bridge)
 if(TARGET talus-record)  # record -> replay round trip through the real programs
   add_dependencies(talus_replay_process_test talus-record)
 endif()
-if(TARGET talus_mcap_contracts)  # MCAP replay: once the recorder is part of the build
-  talus_add_gtest(talus_replay_mcap_test SOURCES replay_mcap_test.cpp LIBS talus_backend talus_mcap_contracts LABELS unit)
-endif()
+talus_add_gtest(talus_replay_mcap_test SOURCES replay_mcap_test.cpp LIBS talus_backend talus_trialfile talus_runtime LABELS unit)
 talus_add_gtest(talus_udp_config_test
   SOURCES udp_config_test.cpp
   LIBS talus_test_support talus_runtime

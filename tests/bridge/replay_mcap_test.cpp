@@ -10,6 +10,7 @@
 #include "replay_support.hpp"
 #include "talus/config.hpp"
 #include "talus/mcap/contracts.hpp"
+#include "talus/wire.hpp"
 #include "talus/mcap/sink.hpp"
 #include "talus/mcap/writer.hpp"
 #include "talus/topics.hpp"
@@ -27,21 +28,21 @@ void write_mcap(const std::string& path, const std::vector<msg::SensorSample>& l
   mcap::WriterOptions wo;
   wo.chunk_size = chunk_size;
   mcap::McapWriter w(std::make_unique<mcap::FileSink>(path, true), wo);
-  const auto* schema = contracts::find(contracts::type_name<msg::SensorSample>());
+  const auto* schema = contracts::find(talus::wire::type_name<msg::SensorSample>());
   ASSERT_NE(schema, nullptr);
   const uint16_t sid = w.add_schema(schema->type_name, contracts::kSchemaEncoding, schema->idl);
   const uint16_t lc = w.add_channel(sid, topics::sensor_sample(msg::DEVICE_LEFT).name, contracts::kMessageEncoding);
   const uint16_t rc = w.add_channel(sid, topics::sensor_sample(msg::DEVICE_RIGHT).name, contracts::kMessageEncoding);
   uint32_t seq = 0;
   for (std::size_t i = 0; i < left.size(); ++i) {
-    const auto bytes = contracts::serialize(left[i]);
+    const auto bytes = talus::wire::serialize(left[i]);
     const uint64_t t = 1'000'000'000ull + 1'000'000ull * i;
     w.write(lc, seq++, t, t, bytes.data(), bytes.size());
     if (i < right_count) {
       msg::SensorSample decoy = left[i];
       decoy.device_id(msg::DEVICE_RIGHT);
       decoy.heel_position_m(99.0);
-      const auto d = contracts::serialize(decoy);
+      const auto d = talus::wire::serialize(decoy);
       w.write(rc, seq++, t, t, d.data(), d.size());
     }
   }

@@ -20,10 +20,8 @@ talus_add_gtest(talus_two_writers_test
   LABELS integration)
 
 # Distributed lockstep run == talus-sim --rig (thesis issue: "the same heel trajectory to 1e-9 m").
-if(TARGET talus_mcap_contracts)
-  talus_add_gtest(talus_lockstep_equivalence_test
-    SOURCES lockstep_equivalence_test.cpp
-    LIBS talus_test_support talus_runtime talus_mcap_contracts
-    LABELS integration)
-  add_dependencies(talus_lockstep_equivalence_test talus-sim talus-bridge talus-controller)
-endif()
+talus_add_gtest(talus_lockstep_equivalence_test
+  SOURCES lockstep_equivalence_test.cpp
+  LIBS talus_test_support talus_runtime talus_trialfile
+  LABELS integration)
+add_dependencies(talus_lockstep_equivalence_test talus-sim talus-bridge talus-controller)

@@ -17,6 +17,7 @@
 #include "child_process.hpp"
 #include "talus/bus.hpp"
 #include "talus/mcap/contracts.hpp"
+#include "talus/wire.hpp"
 #include "talus/mcap/reader.hpp"
 
 using namespace std::chrono_literals;
@@ -81,7 +82,7 @@ class LockstepEquivalence : public ::testing::TestWithParam<std::string> {
     mcap::MessageView m;
     msg::SensorSample s;
     while (cursor.next(m)) {
-      mcap::contracts::decode(m, s);
+      talus::wire::decode(m, s);
       out[s.sequence_number()] = {s.truth().heel_position_m(), s.applied_current_a(), s.output_gate()};
     }
     return out;

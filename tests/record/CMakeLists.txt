@@ -1,8 +1,8 @@
-# tests/record: talus_mcap (format, CRCs, recovery, IDL/CDR decoding), the recorder, replay and
+# tests/record: talus_trialfile (format, CRCs, recovery, IDL/CDR decoding), the recorder, replay and
 # export as real processes over real DDS, the independent node readers, and a bounded fuzz run.
 add_library(talus_record_test_support STATIC expected_json_lib.cpp mcap_test_files.cpp)
 target_include_directories(talus_record_test_support PUBLIC .)
-target_link_libraries(talus_record_test_support PUBLIC talus_test_support talus_mcap_contracts nlohmann_json::nlohmann_json)
+target_link_libraries(talus_record_test_support PUBLIC talus_test_support talus_trialfile nlohmann_json::nlohmann_json)
 
 add_executable(talus-record-expected expected_main.cpp)
 target_link_libraries(talus-record-expected PRIVATE talus_record_test_support CLI11::CLI11)

@@ -7,6 +7,7 @@
 #include "expected_json.hpp"
 #include "talus/mcap/cdr.hpp"
 #include "talus/mcap/contracts.hpp"
+#include "talus/wire.hpp"
 #include "talus/mcap/idl.hpp"
 #include "talus/mcap/table.hpp"
 
@@ -44,13 +45,13 @@ std::string mismatch(const json& got, const json& want, const std::string& path)
 
 template <typename T>
 void check_contract(uint64_t n) {
-  const std::string type = contracts::type_name<T>();
+  const std::string type = talus::wire::type_name<T>();
   const auto* cs = contracts::find(type);
   ASSERT_NE(cs, nullptr) << type;
   const idl::Schema schema = idl::Schema::parse(cs->idl, type);
   T m;
   talus::testing::fill(m, n);
-  const auto bytes = contracts::serialize(m);
+  const auto bytes = talus::wire::serialize(m);
   cdr::DecodeOptions o;
   o.enums_as_names = false;
   o.require_full = true;
@@ -119,7 +120,7 @@ TEST(CdrDecoder, BadPayloadsNameTheFieldAndOffset) {
   const auto schema = idl::Schema::parse(cs->idl, "s");
   msg::SafetyStatus m;
   talus::testing::fill(m, 3);
-  auto b = contracts::serialize(m);
+  auto b = talus::wire::serialize(m);
   const auto& root = schema.root("talus::msg::SafetyStatus");
   const auto truncated = std::vector<uint8_t>(b.begin(), b.begin() + 100);
   EXPECT_NE(error_of([&] { cdr::decode(root, truncated.data(), truncated.size()); }).find("truncated payload"),
@@ -136,7 +137,7 @@ TEST(CdrDecoder, BadPayloadsNameTheFieldAndOffset) {
             std::string::npos);
   // The typed path refuses the same bytes with a reason, never a crash.
   msg::SafetyStatus out;
-  EXPECT_THROW(contracts::deserialize(truncated.data(), truncated.size(), out), contracts::DecodeError);
+  EXPECT_THROW(talus::wire::deserialize(truncated.data(), truncated.size(), out), talus::wire::DecodeError);
 }
 
 TEST(IdlParser, WrongSchemasGiveLineAndColumn) {
@@ -189,7 +190,7 @@ TEST(TableLayout, FlattensWithDottedNamesUnitsAndBoundedSequences) {
   EXPECT_EQ(col("evaluated_sample_sequence_number[1]").type, "uint64");
   msg::SafetyStatus m;
   talus::testing::fill(m, 9);
-  const auto b = contracts::serialize(m);
+  const auto b = talus::wire::serialize(m);
   std::vector<std::string> cells;
   t.row(cdr::decode(schema.root("talus::msg::SafetyStatus"), b.data(), b.size()), cells);
   ASSERT_EQ(cells.size(), cols.size());

@@ -9,6 +9,7 @@
 #include "contract_samples.hpp"
 #include "mcap_test_files.hpp"
 #include "talus/mcap/contracts.hpp"
+#include "talus/wire.hpp"
 #include "talus/mcap/crc32.hpp"
 #include "talus/mcap/reader.hpp"
 
@@ -99,7 +100,7 @@ TEST(McapWriter, EveryCompressionRoundTripsAndValidates) {
     uint64_t n = 0;
     while (cur.next(m)) {
       msg::SafetyStatus got, want;
-      contracts::decode(m, got);
+      talus::wire::decode(m, got);
       talus::testing::fill(want, ++n);
       EXPECT_TRUE(got == want) << "SafetyStatus " << n;
     }
@@ -246,7 +247,7 @@ TEST(McapRecover, RewritesATruncatedFileCompleteAndIndexed) {
   uint64_t n = 0;
   while (c.next(m)) {
     msg::SensorSample got, want;
-    contracts::decode(m, got);
+    talus::wire::decode(m, got);
     talus::testing::fill(want, ++n);
     EXPECT_TRUE(got == want);
   }

@@ -2,6 +2,7 @@
 
 #include "contract_samples.hpp"
 #include "talus/mcap/contracts.hpp"
+#include "talus/wire.hpp"
 
 namespace talus::testing {
 
@@ -27,7 +28,7 @@ TestFile contract_file(mcap::Compression c, int rounds, std::size_t chunk_size) 
   const uint16_t rs = channel("talus::msg::OperatorResponse", "talus/operator/response");
   w.write_metadata({"trial", {{"subject_id", "S-test"}}});
   auto put = [&](uint16_t ch, const auto& m, uint64_t n) {
-    const auto b = k::serialize(m);
+    const auto b = wire::serialize(m);
     w.write(ch, static_cast<uint32_t>(n), 1'000'000'000ull * 1000 + n * 1000, 1'000'000'000ull * 1000 + n * 1000 - 7,
             b.data(), b.size());
     ++f.messages;

@@ -17,6 +17,7 @@
 #include "talus/bus.hpp"
 #include "talus/clock.hpp"
 #include "talus/mcap/contracts.hpp"
+#include "talus/wire.hpp"
 #include "talus/mcap/reader.hpp"
 #include "talus/mcap/writer.hpp"
 #include "talus/system_config.hpp"
@@ -60,7 +61,7 @@ std::map<std::string, uint64_t> compare_with_contract_samples(mcap::McapReader& 
   auto cur = r.messages();
   mcap::MessageView m;
   auto same = [&](auto got) {
-    mcap::contracts::decode(m, got);
+    talus::wire::decode(m, got);
     decltype(got) want;
     fill(want, index_of(got));
     EXPECT_TRUE(got == want) << m.channel->topic << " #" << index_of(got) << " differs from what was published";
@@ -82,7 +83,7 @@ std::map<std::string, uint64_t> compare_with_contract_samples(mcap::McapReader& 
     else if (t == "talus::msg::OperatorResponse") same(msg::OperatorResponse{});
     else if (t == "talus::msg::Heartbeat") {
       msg::Heartbeat hb;
-      mcap::contracts::decode(m, hb);
+      talus::wire::decode(m, hb);
       if (hb.role() == msg::ROLE_RECORDER) {
         ++per_topic["(recorder heartbeat)"];
         continue;
@@ -378,7 +379,7 @@ TEST(Record, BlackBoxWritesTheSecondsAroundATrip) {
   uint64_t n = 0, first = 0, last = 0, prev = 0, gaps = 0;
   while (cur.next(m)) {
     msg::SensorSample got;
-    mcap::contracts::decode(m, got);
+    talus::wire::decode(m, got);
     if (!n) first = m.header.log_time;
     if (n && got.sequence_number() != prev + 1) ++gaps;
     prev = got.sequence_number();
@@ -504,7 +505,7 @@ TEST(Tools, BadFilesGiveClearErrorsNeverACrash) {
     for (uint64_t n = 1; n <= 100; ++n) {
       msg::ActuatorCommand m;
       fill(m, n);
-      const auto p = mcap::contracts::serialize(m);
+      const auto p = talus::wire::serialize(m);
       w.write(c, static_cast<uint32_t>(n), n, n, p.data(), p.size());
     }
     w.close();

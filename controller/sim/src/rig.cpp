@@ -15,13 +15,11 @@
 #include "bridge_tick.hpp"
 #include "controller_config.hpp"
 #include "device_law.hpp"
-#include "talus/topics.hpp"
-
-#ifdef TALUS_SIM_HAVE_MCAP
 #include "talus/mcap/contracts.hpp"
 #include "talus/mcap/sink.hpp"
 #include "talus/mcap/writer.hpp"
-#endif
+#include "talus/topics.hpp"
+#include "talus/wire.hpp"
 
 namespace talus::simrun {
 namespace {
@@ -43,7 +41,6 @@ class RigRecording {
   RigRecording(const std::string& path, const std::vector<std::pair<std::string, std::string>>& config_files,
                const std::map<std::string, std::string>& trial)
       : path_(path), part_(path + ".part") {
-#ifdef TALUS_SIM_HAVE_MCAP
     if (path.empty()) return;
     if (fs::exists(path)) throw std::runtime_error(path + ": exists; talus-sim does not overwrite recordings");
     mcap::WriterOptions wo;
@@ -65,66 +62,46 @@ class RigRecording {
     c.name = "config";
     for (const auto& [key, file] : config_files) c.metadata[key] = read_text(file);
     writer_->write_metadata(c);
-#else
-    if (!path.empty()) throw std::runtime_error("--mcap: this build has no recorder (talus_mcap)");
-    (void)config_files;
-    (void)trial;
-#endif
   }
 
   template <typename T>
   int channel(const Topic<T>& topic) {
-#ifdef TALUS_SIM_HAVE_MCAP
     if (!writer_) return -1;
-    const std::string type = mcap::contracts::type_name<T>();
+    const std::string type = wire::type_name<T>();
     const auto* schema = mcap::contracts::find(type);
     const uint16_t sid = writer_->add_schema(type, mcap::contracts::kSchemaEncoding, schema ? schema->idl : "");
     mcap::KeyValues md;
     md["talus_qos_class"] = qos_class_name(topic.qos);
     md["topic_type"] = type;
     return writer_->add_channel(sid, topic.name, mcap::contracts::kMessageEncoding, md);
-#else
-    (void)topic;
-    return -1;
-#endif
   }
 
   template <typename T>
   void write(int channel, uint32_t seq, uint64_t time_ns, const T& m) {
-#ifdef TALUS_SIM_HAVE_MCAP
     if (channel < 0) return;
-    const auto bytes = mcap::contracts::serialize(m);
+    const auto bytes = wire::serialize(m);
     writer_->write(static_cast<uint16_t>(channel), seq, time_ns, time_ns, bytes.data(), bytes.size());
-#else
-    (void)channel, (void)seq, (void)time_ns, (void)m;
-#endif
   }
 
   void close() {
-#ifdef TALUS_SIM_HAVE_MCAP
     if (!writer_) return;
     writer_->close();
     if (const auto e = writer_->error()) throw std::runtime_error(*e);
     fs::rename(part_, path_);
     writer_.reset();
-#endif
   }
 
   ~RigRecording() {
-#ifdef TALUS_SIM_HAVE_MCAP
     if (writer_) {
       writer_.reset();
       std::error_code ec;
       fs::remove(part_, ec);
     }
-#endif
   }
 
  private:
   std::string path_, part_;
-#ifdef TALUS_SIM_HAVE_MCAP
   std::unique_ptr<mcap::McapWriter> writer_;
-#endif
 };
 
 std::string file_or(const std::string& explicit_file, const std::string& dir, const char* name) {

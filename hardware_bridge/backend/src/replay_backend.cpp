@@ -14,11 +14,9 @@
 #include <type_traits>
 
 #include "talus/config.hpp"
-#ifdef TALUS_BRIDGE_HAVE_MCAP
-#include "talus/mcap/contracts.hpp"
 #include "talus/mcap/reader.hpp"
 #include "talus/topics.hpp"
-#endif
+#include "talus/wire.hpp"
 
 namespace talus::bridge {
 namespace replay {
@@ -285,7 +283,6 @@ std::vector<msg::SensorSample> read_csv(const std::string& file) {
   return samples;
 }
 
-#ifdef TALUS_BRIDGE_HAVE_MCAP
 bool mcap_supported() { return true; }
 
 std::vector<msg::SensorSample> read_mcap(const std::string& file, msg::DeviceId device) {
@@ -309,8 +306,8 @@ std::vector<msg::SensorSample> read_mcap(const std::string& file, msg::DeviceId 
     msg::SensorSample s;
     while (cursor.next(m)) {
       try {
-        mcap::contracts::decode(m, s);
-      } catch (const mcap::contracts::DecodeError& e) {
+        wire::decode(m, s);
+      } catch (const wire::DecodeError& e) {
         throw config::ConfigError(file + ": message " + std::to_string(samples.size() + 1) + " on " + topic +
                                   " (log time " + std::to_string(m.header.log_time) + "): " + e.what());
       }
@@ -324,14 +321,6 @@ std::vector<msg::SensorSample> read_mcap(const std::string& file, msg::DeviceId 
   }
   return samples;
 }
-#else
-bool mcap_supported() { return false; }
-
-std::vector<msg::SensorSample> read_mcap(const std::string& file, msg::DeviceId) {
-  throw config::ConfigError(file + ": this build has no MCAP support (the recorder's talus_mcap_contracts library "
-                                   "was not built); replay a CSV export instead (docs/backends/replay.md)");
-}
-#endif
 
 int64_t median_period_ns(const std::vector<msg::SensorSample>& samples) {
   if (samples.size() < 2) return 0;

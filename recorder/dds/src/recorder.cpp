@@ -29,6 +29,7 @@
 #include "talus/process.hpp"
 #include "talus/record/raw_type.hpp"
 #include "talus/topics.hpp"
+#include "talus/wire.hpp"
 
 namespace talus::record {
 
@@ -350,7 +351,7 @@ struct Recorder::Impl {
 
   // Contract-level checks: sequence numbers, black-box triggers, operator events.
   void inspect(TopicState& t, const std::array<uint8_t, 16>& writer, const std::vector<uint8_t>& b, int64_t log) {
-    namespace c = mcap::contracts;
+    namespace c = wire;
     try {
       const std::string& type = t.info.type_name;
       if (type == "talus::msg::SensorSample") {
@@ -526,7 +527,7 @@ struct Recorder::Impl {
     hb.loop().cycles(n);
     hb.loop().overruns(dropped_total());
     RawSample s;
-    s.bytes = mcap::contracts::serialize(hb);
+    s.bytes = wire::serialize(hb);
     heartbeat_writer->write(&s);
   }
 

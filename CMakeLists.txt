@@ -37,6 +37,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(ZLIB REQUIRED)
 
 # Where processes look for config/ when neither --config nor TALUS_CONFIG_DIR says otherwise.
 set(TALUS_DEFAULT_CONFIG_DIR "${CMAKE_CURRENT_SOURCE_DIR}/config")
@@ -64,3 +65,9 @@ if(TALUS_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 add_subdirectory(bench)
+
+# The libraries below the processes are pure C++: no DDS (docs/ARCHITECTURE.md, "Libraries").
+include(TalusDdsFree)
+talus_check_dds_free(talus_core talus_contracts talus_trialfile talus_gait talus_plant talus_world
+                     talus_cable_plant talus_backend talus_laws talus_adaptive talus_cable_law
+                     talus_controller_core talus_sim_core talus_safety)

@@ -7,6 +7,8 @@ follow_supervisor: true           # zero output unless SafetyStatus is ARMED. fa
 reference:
   source: fsr                     # fsr: heel strike from the arch FSR, stride estimate (thesis 6.2)
                                   # sim-truth: simulated gait phase from the sample (offline comparisons only)
+                                  # step: a position step (reference.step: base_m, amplitude_m, step_time_s; bench tests)
+                                  # every key with units and bounds: controller/laws params_fields.hpp (the same in talus-sim's run files)
   initial_period_s: 1.0           # stride period guess until two heel strikes were seen
   arch_fsr_full_load_n: 40.0      # FSR force counted as full arch load
   strike_on_load: 0.30            # normalised load for contact, with hysteresis

@@ -1,6 +1,8 @@
-# The contracts: fastddsgen runs at build time, output stays in the build tree.
+# The contracts, from the IDL files at build time (output stays in the build tree):
+#   talus_contracts  the types as plain C++ without DDS (talus/contracts.hpp; talus-idl-cpp)
+#   talus_msgs       their DDS type support (fastddsgen PubSubTypes + TypeObjects, fastcdr)
 include(TalusIdl)
-talus_idl_library(talus_msgs
+talus_idl_library(talus_msgs talus_contracts
   Common.idl
   SensorSample.idl
   ActuatorCommand.idl

@@ -1,8 +1,10 @@
 # trialfile/: recorded trials as files, without DDS. Used by the recorder (recorder/), the
 # bridge's replay backend, talus-sim --rig and the tests.
 #   talus_trialfile   MCAP writer, reader, validation, recovery of truncated files; OMG IDL subset
-#                     parser, CDR decoder, table flattening (CSV columns); the Talus contracts as
-#                     omgidl schemas (IDL text with Common.idl inlined, generated from idl/)
+#                     parser, CDR decoder, table flattening and its inverse (CSV columns); the Talus
+#                     contracts as omgidl schemas (IDL text with Common.idl inlined, generated from
+#                     idl/); one topic of a recording (MCAP or CSV) as contract types, by their
+#                     field walk (talus/trialfile/recording_source.hpp)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
@@ -16,7 +18,8 @@ set(TALUS_MCAP_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/src/reader.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/idl.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/cdr.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/src/table.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/table.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/table_reader.cpp)
 set(TALUS_MCAP_SOURCES ${TALUS_MCAP_SOURCES} CACHE INTERNAL "talus_trialfile's format sources (for the fuzz target)")
 
 # --- omgidl schemas of the contracts, generated from idl/ at configure time -------------
@@ -56,13 +59,18 @@ endif()
 add_library(talus_trialfile STATIC
   ${TALUS_MCAP_SOURCES}
   src/contracts.cpp
+  src/recording_source.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/idl_texts.cpp)
 target_include_directories(talus_trialfile PUBLIC include)
 target_link_libraries(talus_trialfile PUBLIC nlohmann_json::nlohmann_json Threads::Threads
-                                      PRIVATE PkgConfig::ZSTD PkgConfig::LZ4)
+                                      PRIVATE PkgConfig::ZSTD PkgConfig::LZ4 ZLIB::ZLIB)
 set_source_files_properties(src/contracts.cpp PROPERTIES COMPILE_DEFINITIONS
   "TALUS_VERSION=\"${PROJECT_VERSION}\";TALUS_GIT_DESCRIBE=\"${TALUS_GIT_DESCRIBE}\"")
 
 # libFuzzer target for the reader, the IDL parser and the CDR decoder (needs clang; optional).
 include(${CMAKE_CURRENT_SOURCE_DIR}/fuzz/TalusMcapFuzz.cmake)
 
+# Build tool: the contract types of idl/ as plain C++ (run by idl/CMakeLists.txt).
+add_executable(talus-idl-cpp tools/idl_cpp.cpp)
+target_link_libraries(talus-idl-cpp PRIVATE talus_trialfile)
+set_target_properties(talus-idl-cpp PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

@@ -1,19 +1,49 @@
 #pragma once
-// config/controller.yaml, validated before anything starts.
+// config/controller.yaml, validated before anything starts: one parameter struct per law
+// (talus_adaptive's AdaptiveLawParams, talus_laws' TwoLoopPidParams, ...), each loaded through its
+// forEachField visitor (talus/config_fields.hpp). talus-sim reads the same sections with the same
+// code (read_law_sections) from its run files and from controller.yaml.
 #include <string>
 
 #include "talus/adaptive/backstepping_law.hpp"
 #include "talus/cable_law/params.hpp"
+#include "talus/config.hpp"
+#include "talus/contracts.hpp"
 #include "talus/laws/force_to_current.hpp"
 #include "talus/laws/gait_reference.hpp"
+#include "talus/laws/step_reference.hpp"
 #include "talus/laws/two_loop_pid.hpp"
 #include "talus/system_config.hpp"
 
 namespace talus::controller {
 
+// Where the heel reference comes from (`reference.source`).
 enum class ReferenceSource {
   Fsr,       // heel strike from the arch FSR + stride estimate (thesis Sec. 6.2): works on hardware
-  SimTruth,  // simulated gait phase carried in SensorSample.truth: offline comparisons only
+  SimTruth,  // simulated gait phase carried in SensorSample.truth: offline comparisons (Table 7.1)
+  Step,      // a position step at reference.step (Table 7.2): bench tests
+};
+const char* to_string(ReferenceSource s);
+bool parse(const char* s, ReferenceSource& out);
+
+struct ReferenceConfig {
+  ReferenceSource source = ReferenceSource::Fsr;
+  laws::GaitReferenceParams gait{};     // fsr
+  double arch_fsr_full_load_n = 40.0;   // fsr: FSR force counted as full arch load
+  bool printed_derivatives = false;     // sim-truth: Appendix C's derivative formulas (docs/controllers.md)
+  laws::StepReferenceParams step{};     // step
+};
+
+// The series-elastic model both laws are designed on (thesis eq. 4.1-4.2). On the realistic
+// plant the transmission mass the laws see includes the motor/screw inertia reflected at the nut
+// (docs/controllers.md, "Realistic plant at 1 kHz"): added to m1, but weightless.
+struct LawModel {
+  laws::SeaModel plant{};          // m1 (has weight), m2, k, g
+  double reflected_mass_kg = 0.0;  // thesis: 0
+  // The model the laws are designed on: m1 + the reflected mass.
+  laws::SeaModel design() const;
+  // The weight the reflected mass does not have: taken back out of the force command.
+  double weightless_force_n() const { return reflected_mass_kg * plant.g_mps2; }
 };
 
 struct ControllerConfig {
@@ -22,20 +52,28 @@ struct ControllerConfig {
   msg::ControlLaw law = msg::LAW_ADAPTIVE_BACKSTEPPING;
   bool follow_supervisor = true;     // false: TEST ONLY, run without an ARMED status
   double control_period_s = 1e-3;
-  ReferenceSource reference = ReferenceSource::Fsr;
-  laws::GaitReferenceParams gait_reference{};
-  double arch_fsr_full_load_n = 40.0;
+  ReferenceConfig reference{};
+  LawModel model{};
   laws::ForceToCurrentParams actuator{};
-  double law_reflected_mass_kg = 0.0;  // model.reflected_mass_kg: added to m1 in the laws, has no weight
-  adaptive::AdaptiveLawParams adaptive{};
-  laws::TwoLoopPidParams pid{};
+  adaptive::AdaptiveLawParams adaptive{};  // plant and dt_s: from model and control_period_s (adaptive_params())
+  laws::TwoLoopPidParams pid{};             // model: from model (pid_params())
   cable_law::SwitchedCableParams switched_cable{};
 };
+
+// The laws' parameters as the laws are built from them: with the design model and the period.
+adaptive::AdaptiveLawParams adaptive_params(const ControllerConfig& c);
+laws::TwoLoopPidParams pid_params(const ControllerConfig& c);
+
+// The sections of the series-elastic laws in `root` onto `c`: law, control_period_s, reference,
+// model, actuator, adaptive, pid. A key present overwrites, an absent one keeps c's value; every
+// key is checked against its bounds, errors name file:line:key. Unknown keys are left to the
+// caller's finish(). Shared by config/controller.yaml and talus-sim (run files, --controller-config).
+void read_law_sections(const config::ConfigNode& root, ControllerConfig& c);
 
 ControllerConfig load_controller_config(const std::string& file, const SystemConfig& sys, const std::string& device_override,
                                         const std::string& law_override);
 
-msg::ControlLaw parse_law(const std::string& name);
-const char* law_name(msg::ControlLaw law);
+msg::ControlLaw parse_law(const std::string& name);  // LAW_NONE if unknown
+const char* law_name(msg::ControlLaw law);           // "adaptive", "pid", "switched-cable", "none"
 
 }  // namespace talus::controller

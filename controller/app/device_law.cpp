@@ -7,6 +7,7 @@
 #include "talus/gait/ankle_reference.hpp"
 #include "talus/laws/force_to_current.hpp"
 #include "talus/laws/gait_reference.hpp"
+#include "talus/laws/step_reference.hpp"
 #include "talus/sim/sensors.hpp"
 
 namespace talus::controller {
@@ -15,8 +16,8 @@ namespace {
 class SeaDeviceLaw : public DeviceLaw {
  public:
   SeaDeviceLaw(const ControllerConfig& c, msg::ControlLaw law)
-      : cfg_(c), runner_(law == msg::LAW_PID ? make_pid_runner(c.pid) : make_adaptive_runner(c.adaptive)) {
-    laws::gait_reference_reset(cfg_.gait_reference, gait_);
+      : cfg_(c), runner_(law == msg::LAW_PID ? make_pid_runner(pid_params(c)) : make_adaptive_runner(adaptive_params(c))) {
+    laws::gait_reference_reset(cfg_.reference.gait, gait_);
   }
   msg::ControlLaw id() const override { return runner_->id(); }
   void reset() override {
@@ -39,7 +40,7 @@ class SeaDeviceLaw : public DeviceLaw {
         out.fault_reason = step.fault ? step.fault_reason : "non-finite force";
       } else {
         // The reflected inertia in the law's m1 has no weight: take its m*g back out of the command.
-        const double weightless_n = cfg_.law_reflected_mass_kg * cfg_.adaptive.plant.g_mps2;
+        const double weightless_n = cfg_.model.weightless_force_n();
         force_cmd_n = step.force_n - weightless_n;
         const auto cur = laws::force_to_current(force_cmd_n, cfg_.actuator, m.v1_mps);
         feedback_.saturated = cur.saturated;
@@ -49,6 +50,7 @@ class SeaDeviceLaw : public DeviceLaw {
         out.saturated = cur.saturated;
       }
     }
+    out.reference = ref;
     st.tracked(msg::TRACKED_HEEL_POSITION_M);
     st.reference(ref.z_m);
     st.measured(m.x2_m);
@@ -67,14 +69,17 @@ class SeaDeviceLaw : public DeviceLaw {
 
  private:
   laws::HeelReference reference(const msg::SensorSample& s, double& phase, double& period) {
-    if (cfg_.reference == ReferenceSource::SimTruth) {
+    const auto& r = cfg_.reference;
+    const double t_s = static_cast<double>(s.hw_time_ns()) * 1e-9;
+    if (r.source == ReferenceSource::SimTruth) {
       phase = s.truth().gait_phase();
       period = s.truth().stride_period_s();
-      return gait::heel_reference(phase, period, cfg_.gait_reference.lever_arm_m);
+      return r.printed_derivatives ? gait::heel_reference_thesis_printed(phase)
+                                   : gait::heel_reference(phase, period, r.gait.lever_arm_m);
     }
-    const double load = fsr_.forceFromVoltage(s.arch_fsr_v()) / cfg_.arch_fsr_full_load_n;
-    const double t_s = static_cast<double>(s.hw_time_ns()) * 1e-9;
-    const auto o = laws::gait_reference_step(cfg_.gait_reference, gait_, t_s, std::min(1.0, load));
+    if (r.source == ReferenceSource::Step) return laws::step_reference(r.step, t_s);
+    const double load = fsr_.forceFromVoltage(s.arch_fsr_v()) / r.arch_fsr_full_load_n;
+    const auto o = laws::gait_reference_step(r.gait, gait_, t_s, std::min(1.0, load));
     phase = o.phase;
     period = o.period_s;
     strides_ = static_cast<uint32_t>(o.strikes);

@@ -6,7 +6,8 @@
 #include <string>
 
 #include "controller_config.hpp"
-#include "talus/msg.hpp"
+#include "talus/contracts.hpp"
+#include "talus/laws/sea_law.hpp"
 
 namespace talus::controller {
 
@@ -17,6 +18,7 @@ struct LawOutput {
   bool saturated = false;
   bool fault = false;
   std::string fault_reason;
+  laws::HeelReference reference{};  // series-elastic: the heel reference of this sample
 };
 
 class DeviceLaw {

@@ -8,7 +8,7 @@
 
 #include "talus/adaptive/backstepping_law.hpp"
 #include "talus/laws/two_loop_pid.hpp"
-#include "talus/msg.hpp"
+#include "talus/contracts.hpp"
 
 namespace talus::controller {
 

@@ -1,23 +1,15 @@
 # talus-sim: closed-loop simulation (plant + law in one process, no DDS). The core is a static
-# library so tests/sim can run the same code in-process.
+# library so tests/sim can run the same code in-process. It composes what the rig runs: the
+# simulated orthosis of talus_world (through the sim-sea backend's sample filling) and
+# talus-controller's law (talus_controller_core).
 add_library(talus_sim_core STATIC
   src/run.cpp
-  src/tables.cpp
-  src/config_yaml.cpp)
+  src/run_config.cpp
+  src/tables.cpp)
 target_include_directories(talus_sim_core PUBLIC include)
-target_link_libraries(talus_sim_core PUBLIC talus_laws talus_gait PRIVATE yaml-cpp Threads::Threads)
-# Other areas' libraries are used when they exist in this tree.
-if(TARGET talus_plant)
-  target_link_libraries(talus_sim_core PRIVATE talus_plant)
-  target_compile_definitions(talus_sim_core PUBLIC TALUS_SIM_HAVE_PLANT=1)
-endif()
-if(TARGET talus_adaptive)
-  target_link_libraries(talus_sim_core PRIVATE talus_adaptive)
-  target_compile_definitions(talus_sim_core PUBLIC TALUS_SIM_HAVE_ADAPTIVE=1)
-endif()
+target_link_libraries(talus_sim_core PUBLIC talus_controller_core talus_world talus_backend PRIVATE Threads::Threads)
 
-# --rig links the bridge's and the controller's own libraries (their processes' code minus DDS);
-# the core above stays free of them.
+# --rig links the bridge's own library too (its process's code minus the DDS entities).
 add_executable(talus-sim src/main.cpp src/rig.cpp)
 target_link_libraries(talus-sim PRIVATE talus_sim_core CLI11::CLI11 nlohmann_json::nlohmann_json
-                      talus_bridge_core talus_controller_core talus_trialfile)
+                      talus_bridge_core talus_trialfile talus_runtime)

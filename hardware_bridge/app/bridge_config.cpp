@@ -11,6 +11,7 @@
 #include "talus/gait/gait_clock.hpp"
 #include "talus/process.hpp"
 #include "talus/sim/sea_params_fields.hpp"
+#include "talus/topics.hpp"
 
 namespace talus::bridge {
 namespace {
@@ -139,7 +140,7 @@ void read_replay(const ConfigNode& n, BridgeConfig& c) {
   r.loop = n.optional<bool>("loop", false);
   r.period_ns = c.period_ns;
   r.device_kind = c.device.kind;
-  r.device_id = c.device.id;
+  r.topic = topics::sensor_sample(c.device.id).name;
   if (c.backend != "replay") return;
   if (r.file.empty()) n.fail("file", "backend replay needs a recording (.csv or .mcap)");
   fs::path p(r.file);

@@ -7,6 +7,6 @@ add_library(talus_backend STATIC
   src/udp_backend.cpp
   src/replay_backend.cpp)
 target_include_directories(talus_backend PUBLIC include)
-target_link_libraries(talus_backend PUBLIC talus_msgs talus_world talus_cable_plant talus_core)
-# The replay backend reads MCAP with talus_trialfile.
-target_link_libraries(talus_backend PRIVATE talus_trialfile talus_runtime)
+# No DDS: contract types, the simulated worlds, recorded trials (replay) and the YAML/config core.
+target_link_libraries(talus_backend PUBLIC talus_contracts talus_world talus_cable_plant talus_trialfile talus_core
+                                    PRIVATE ZLIB::ZLIB)

@@ -1,5 +1,5 @@
 # talus_safety: the supervisor's limits, condition checks and state machine. Pure C++ on
-# explicit state (no DDS entities; it only uses the contract value types of talus_msgs).
+# explicit state, no DDS (the contract types of talus_contracts).
 add_library(talus_safety STATIC
   src/ankle.cpp
   src/names.cpp
@@ -10,4 +10,4 @@ add_library(talus_safety STATIC
   src/state_machine.cpp
   src/supervisor.cpp)
 target_include_directories(talus_safety PUBLIC include)
-target_link_libraries(talus_safety PUBLIC talus_msgs)
+target_link_libraries(talus_safety PUBLIC talus_contracts)

@@ -63,7 +63,7 @@ TEST_F(ReplayTest, CsvRoundTripKeepsEveryFieldExactly) {
   const auto trial = recorded_trial(300);
   const std::string path = dir_ + "/trial.csv";
   talus::testing::write_csv(path, trial);
-  const auto back = replay::read_csv(path);
+  const auto back = replay::read_samples(*replay::open(path, ""));
   ASSERT_EQ(back.size(), trial.size());
   for (std::size_t i = 0; i < trial.size(); ++i) ASSERT_EQ(back[i], trial[i]) << "sample " << i;
 }
@@ -95,9 +95,7 @@ TEST_F(ReplayTest, ColumnsAreExactlyTheIdlMemberPaths) {
     }
   };
   walk("SensorSample", "");
-  std::vector<std::string> columns;
-  for (const auto& c : replay::sample_columns()) columns.push_back(c.name);
-  EXPECT_EQ(columns, paths);
+  EXPECT_EQ(trialfile::table_columns(msg::SensorSample::kTypeName), paths);
 }
 
 TEST_F(ReplayTest, ReplaysInOrderThenEnds) {

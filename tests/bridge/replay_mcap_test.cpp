@@ -1,4 +1,4 @@
-// The replay backend on MCAP recordings (built only with the recorder's talus_mcap_contracts):
+// The replay backend on MCAP recordings:
 // a file written the way talus-record writes it is replayed field for field.
 #include <gtest/gtest.h>
 
@@ -60,7 +60,7 @@ class ReplayMcap : public ::testing::Test {
   ReplayOptions options(const std::string& path) const {
     ReplayOptions o;
     o.file = path;
-    o.device_id = msg::DEVICE_LEFT;
+    o.topic = topics::sensor_sample(msg::DEVICE_LEFT).name;
     o.device_kind = msg::DEVICE_KIND_SERIES_ELASTIC;
     return o;
   }
@@ -70,7 +70,6 @@ class ReplayMcap : public ::testing::Test {
 }  // namespace
 
 TEST_F(ReplayMcap, ReplaysTheDevicesTopicFieldForField) {
-  ASSERT_TRUE(replay::mcap_supported());
   const auto trial = talus::testing::recorded_trial(300);
   const std::string path = dir_ + "/trial.mcap";
   write_mcap(path, trial, 100);
@@ -105,7 +104,7 @@ TEST_F(ReplayMcap, MissingChannelOrDamagedFileIsNamed) {
   const std::string path = dir_ + "/trial.mcap";
   write_mcap(path, trial, 0);
   auto o = options(path);
-  o.device_id = msg::DEVICE_RIGHT;  // the right channel exists but is empty
+  o.topic = topics::sensor_sample(msg::DEVICE_RIGHT).name;  // the right channel exists but is empty
   try {
     ReplayBackend b(o);
     FAIL();

@@ -188,8 +188,8 @@ TEST_F(ReplayProcess, BadRecordingsStopTheBridgeWithFileAndLine) {
 // The regression workflow itself: talus-record records a live sim-sea bridge, and the bridge
 // replays that MCAP file; every replayed sample carries what was recorded.
 TEST_F(ReplayProcess, TrialRecordedByTalusRecordReplaysFieldForField) {
-  if (!bridge::replay::mcap_supported() || !std::filesystem::exists(bin("talus-record"))) {
-    GTEST_SKIP() << "this build has no MCAP support (recorder/ not built)";
+  if (!std::filesystem::exists(bin("talus-record"))) {
+    GTEST_SKIP() << "this build has no recorder (recorder/ left out)";
   }
   const std::string mcap = dir_ + "/live.mcap";
   ChildProcess recorder({bin("talus-record"), "--config-dir", dir_, "-o", mcap}, env_);
@@ -204,7 +204,8 @@ TEST_F(ReplayProcess, TrialRecordedByTalusRecordReplaysFieldForField) {
   ASSERT_EQ(live.wait(60'000ms), 0) << live.output();
   std::this_thread::sleep_for(300ms);
   ASSERT_EQ(recorder.stop(), 0) << recorder.output();
-  const auto recorded = bridge::replay::read_mcap(mcap, msg::DEVICE_LEFT);
+  const auto recorded =
+      bridge::replay::read_samples(*bridge::replay::open(mcap, topics::sensor_sample(msg::DEVICE_LEFT).name));
   ASSERT_GT(recorded.size(), 100u) << recorder.output();
 
   msg::SensorSample stale;

@@ -34,8 +34,7 @@ inline std::vector<msg::SensorSample> recorded_trial(std::size_t n) {
 inline void write_csv(const std::string& path, const std::vector<msg::SensorSample>& samples) {
   std::ofstream f(path);
   f << "# test trial\n";
-  bridge::replay::write_csv_header(f);
-  for (const auto& s : samples) bridge::replay::write_csv_row(f, s);
+  trialfile::write_csv(f, samples);
 }
 
 // True if `got` carries what `want` recorded: measurement, raw, validity, e-stop, hardware

@@ -10,7 +10,7 @@ add_executable(talus-mcap-seeds fuzz_seeds.cpp)
 target_link_libraries(talus-mcap-seeds PRIVATE talus_record_test_support)
 
 talus_add_gtest(talus_mcap_test
-  SOURCES mcap_format_test.cpp mcap_decode_test.cpp
+  SOURCES mcap_format_test.cpp mcap_decode_test.cpp contract_types_test.cpp
   LIBS talus_record_test_support
   LABELS unit)
 

@@ -24,13 +24,10 @@ Proc sh(const std::string& args) {
   const int st = p ? pclose(p) : -1;
   return {WEXITSTATUS(st), out};
 }
-const char* plant_flag() {
-  return talus::simrun::plant_available(talus::simrun::PlantKind::kThesis) ? "" : "--plant euler";
-}
 }  // namespace
 
 TEST(SimCli, TableJsonHasThePromisedShape) {
-  const auto r = sh(std::string("--table 6.1 --json --cases 1,3 --quiet ") + plant_flag());
+  const auto r = sh("--table 6.1 --json --cases 1,3 --quiet");
   ASSERT_EQ(r.status, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j["cases"].size(), 2u);
@@ -43,12 +40,8 @@ TEST(SimCli, TableJsonHasThePromisedShape) {
   EXPECT_NEAR(c["pid"]["norminf_m"].get<double>(), 0.018, 0.001);
   EXPECT_EQ(c["thesis"]["adaptive"]["norminf_m"], 0.007);
   EXPECT_EQ(c["thesis"]["pid"]["norm2"], 1.23);
-  if (talus::simrun::law_available(talus::simrun::Law::kAdaptive)) {
-    EXPECT_NEAR(c["adaptive"]["norminf_m"].get<double>(), 0.007, 0.00105);
-    EXPECT_GT(c["ratio_pid_over_adaptive"]["norminf"].get<double>(), 1.8);
-  } else {
-    EXPECT_TRUE(c["adaptive"].is_null());
-  }
+  EXPECT_NEAR(c["adaptive"]["norminf_m"].get<double>(), 0.007, 0.00105);
+  EXPECT_GT(c["ratio_pid_over_adaptive"]["norminf"].get<double>(), 1.8);
   EXPECT_EQ(j["cases"][1]["stride_s"], 0.7);
 }
 

@@ -5,20 +5,21 @@
 #include "sim_test_util.hpp"
 
 using namespace talus::simrun;
+namespace msg = talus::msg;
 
 namespace {
-RunConfig fsr_config(Law law, double freq_hz) {
+RunConfig fsr_config(msg::ControlLaw law, double freq_hz) {
   RunConfig c;
-  c.law = law;
-  c.plant = PlantKind::kThesis;
-  c.reference = ReferenceSource::kFsr;
-  c.weight_kg = 58;
-  c.strides = talus::gait::StrideSchedule::constant(1.0 / freq_hz);
+  c.controller.law = law;
+  c.world.plant = PlantKind::kThesis;
+  c.controller.reference.source = talus::controller::ReferenceSource::Fsr;
+  c.world.weight_kg = 58;
+  c.world.strides = talus::gait::StrideSchedule::constant(1.0 / freq_hz);
   c.cycles = 12;
   c.warmup_strides = 2;
-  c.dt_s = 1e-4;  // coarser than Appendix C: the synchronisation, not the step, is under test
-  c.start_at_rest = true;
-  c.adaptive_blend_time_s = 0.2;
+  c.controller.control_period_s = 1e-4;  // coarser than Appendix C: the synchronisation, not the step, is under test
+  c.world.start_at_rest = true;
+  c.controller.adaptive.blend_time_s = 0.2;
   return c;
 }
 }  // namespace
@@ -27,8 +28,8 @@ class GaitSync : public ::testing::TestWithParam<double> {};
 
 TEST_P(GaitSync, BothLawsTrackWithFsrReference) {
   const double f = GetParam();
-  const auto a = run(fsr_config(Law::kAdaptive, f));
-  const auto p = run(fsr_config(Law::kPid, f));
+  const auto a = run(fsr_config(msg::LAW_ADAPTIVE_BACKSTEPPING, f));
+  const auto p = run(fsr_config(msg::LAW_PID, f));
   ASSERT_TRUE(a.ok) << a.failure;
   ASSERT_TRUE(p.ok) << p.failure;
   EXPECT_EQ(a.heel_strikes_detected, 12);
@@ -42,8 +43,8 @@ TEST_P(GaitSync, BothLawsTrackWithFsrReference) {
 INSTANTIATE_TEST_SUITE_P(StrideFrequencies, GaitSync, ::testing::Values(0.6, 0.8, 1.0));
 
 TEST(GaitSync, StrideChangeIsFollowedWithinTwoStrides) {
-  auto c = fsr_config(Law::kAdaptive, 1.0);
-  c.strides = talus::gait::StrideSchedule{{1.0, 1.0, 1.0, 1.0, 0.8}, false};  // 1.0 Hz -> 1.25 Hz
+  auto c = fsr_config(msg::LAW_ADAPTIVE_BACKSTEPPING, 1.0);
+  c.world.strides = talus::gait::StrideSchedule{{1.0, 1.0, 1.0, 1.0, 0.8}, false};  // 1.0 Hz -> 1.25 Hz
   c.cycles = 10;
   const auto r = run(c);
   ASSERT_TRUE(r.ok) << r.failure;

@@ -14,22 +14,23 @@
 #include "sim_test_util.hpp"
 
 using namespace talus::simrun;
+namespace msg = talus::msg;
 
 namespace {
-RunConfig realistic(Law law, double freq_hz) {
+RunConfig realistic(msg::ControlLaw law, double freq_hz) {
   RunConfig c;
-  c.law = law;
-  c.plant = PlantKind::kRealistic;
-  c.reference = ReferenceSource::kFsr;
-  c.weight_kg = 58;
-  c.strides = talus::gait::StrideSchedule::constant(1.0 / freq_hz);
+  c.controller.law = law;
+  c.world.plant = PlantKind::kRealistic;
+  c.controller.reference.source = talus::controller::ReferenceSource::Fsr;
+  c.world.weight_kg = 58;
+  c.world.strides = talus::gait::StrideSchedule::constant(1.0 / freq_hz);
   c.cycles = 32;
   c.warmup_strides = 2;
-  c.dt_s = 1e-4;
-  c.start_at_rest = true;
-  c.seed = 11;
-  c.adaptive_blend_time_s = 0.2;
-  c.adaptive_force_fault_n = 1e12;  // the saturated law asks for > 20 kN (talus_adaptive's default limit)
+  c.controller.control_period_s = 1e-4;
+  c.world.start_at_rest = true;
+  c.world.seed = 11;
+  c.controller.adaptive.blend_time_s = 0.2;
+  c.controller.adaptive.force_fault_n = 1e12;  // the saturated law asks for > 20 kN (talus_adaptive's default limit)
   return c;
 }
 
@@ -41,7 +42,7 @@ double mean_rms(const RunResult& r, int from, int to) {
 }  // namespace
 
 struct RealisticCase {
-  Law law;
+  msg::ControlLaw law;
   double freq_hz;
 };
 
@@ -57,7 +58,7 @@ TEST_P(Realistic, StableOver30Strides) {
   // Bounded (the heel range is -21 ... +34 mm) and not growing over the 30 strides.
   EXPECT_LT(r.norminf_m, 0.06);
   EXPECT_LT(mean_rms(r, 22, 32), 1.25 * mean_rms(r, 2, 12));
-  std::printf("  %-8s %.1f Hz: RMS %.2f mm over 30 strides, max %.1f mm, saturated %.0f %%\n", to_string(pc.law),
+  std::printf("  %-8s %.1f Hz: RMS %.2f mm over 30 strides, max %.1f mm, saturated %.0f %%\n", talus::controller::law_name(pc.law),
               pc.freq_hz, r.rms_m * 1e3, r.norminf_m * 1e3, 100 * r.saturated_fraction);
   RecordProperty("rms_mm", std::to_string(r.rms_m * 1e3));
   RecordProperty("saturated_fraction", std::to_string(r.saturated_fraction));
@@ -65,21 +66,21 @@ TEST_P(Realistic, StableOver30Strides) {
 
 INSTANTIATE_TEST_SUITE_P(
     Treadmill, Realistic,
-    ::testing::Values(RealisticCase{Law::kAdaptive, 0.6}, RealisticCase{Law::kAdaptive, 0.8},
-                      RealisticCase{Law::kAdaptive, 1.0}, RealisticCase{Law::kPid, 0.6},
-                      RealisticCase{Law::kPid, 0.8}, RealisticCase{Law::kPid, 1.0}),
+    ::testing::Values(RealisticCase{msg::LAW_ADAPTIVE_BACKSTEPPING, 0.6}, RealisticCase{msg::LAW_ADAPTIVE_BACKSTEPPING, 0.8},
+                      RealisticCase{msg::LAW_ADAPTIVE_BACKSTEPPING, 1.0}, RealisticCase{msg::LAW_PID, 0.6},
+                      RealisticCase{msg::LAW_PID, 0.8}, RealisticCase{msg::LAW_PID, 1.0}),
     [](const ::testing::TestParamInfo<RealisticCase>& i) {
-      return std::string(to_string(i.param.law)) + "_" + std::to_string(static_cast<int>(i.param.freq_hz * 10)) +
+      return std::string(talus::controller::law_name(i.param.law)) + "_" + std::to_string(static_cast<int>(i.param.freq_hz * 10)) +
              "dHz";
     });
 
 TEST(Realistic, DeterministicForSeed) {
-  auto c = realistic(Law::kPid, 1.0);
+  auto c = realistic(msg::LAW_PID, 1.0);
   c.cycles = 3;
   const auto a = run(c), b = run(c);
   EXPECT_EQ(a.norm2, b.norm2);
   EXPECT_EQ(a.norminf_m, b.norminf_m);
-  c.seed = 12;
+  c.world.seed = 12;
   const auto d = run(c);
   EXPECT_NE(a.norm2, d.norm2);  // sensor noise stream changed
 }

@@ -25,10 +25,11 @@
 #include "talus/adaptive/backstepping_law.hpp"
 #include "talus/laws/two_loop_pid.hpp"
 
-#include "talus/simrun/config_yaml.hpp"
+#include "talus/simrun/run_config.hpp"
 #include "talus/simrun/run.hpp"
 
 using namespace talus::simrun;
+namespace msg = talus::msg;
 
 namespace {
 
@@ -39,19 +40,19 @@ constexpr double kPotRangeM = 0.025;       // supervisor trips when the spring p
 constexpr double kMotorContinuousA = 5.77; // RE 40 nominal current (supervisor I2t limit)
 constexpr double kDemoGrfScale = 0.2;      // recommended bridge.yaml sim_sea.disturbance_scale
 
-RunConfig demo_world(Law law, double freq_hz) {
+RunConfig demo_world(msg::ControlLaw law, double freq_hz) {
   RunConfig c;
-  apply_controller_yaml_file(std::string(TALUS_SOURCE_DIR) + "/config/controller.yaml", c);
-  c.law = law;
-  c.plant = PlantKind::kRealistic;
-  c.reference = ReferenceSource::kFsr;
-  c.weight_kg = 80.0;
-  c.grf_scale = kDemoGrfScale;
-  c.strides = talus::gait::StrideSchedule::constant(1.0 / freq_hz);
+  apply_controller_file(std::string(TALUS_SOURCE_DIR) + "/config/controller.yaml", c);
+  c.controller.law = law;
+  c.world.plant = PlantKind::kRealistic;
+  c.controller.reference.source = talus::controller::ReferenceSource::Fsr;
+  c.world.weight_kg = 80.0;
+  c.world.grf_scale = kDemoGrfScale;
+  c.world.strides = talus::gait::StrideSchedule::constant(1.0 / freq_hz);
   c.cycles = 12;
   c.warmup_strides = 2;
-  c.start_at_rest = true;
-  c.seed = 1;
+  c.world.start_at_rest = true;
+  c.world.seed = 1;
   return c;
 }
 
@@ -62,34 +63,31 @@ double max_error_after_warmup(const RunResult& r, int warmup) {
 }
 
 struct Case {
-  Law law;
+  msg::ControlLaw law;
   double freq_hz;
   double rms_bound_m;
   double saturated_bound;
 };
 
 std::string case_name(const ::testing::TestParamInfo<Case>& i) {
-  return std::string(to_string(i.param.law)) + "_" + std::to_string(static_cast<int>(i.param.freq_hz * 10 + 0.5)) + "dHz";
+  return std::string(talus::controller::law_name(i.param.law)) + "_" + std::to_string(static_cast<int>(i.param.freq_hz * 10 + 0.5)) + "dHz";
 }
 
 }  // namespace
 
 TEST(Realistic1kHz, ConfigIsTheOneKilohertzDesign) {
-  const auto c = demo_world(Law::kAdaptive, 1.0);
-  EXPECT_DOUBLE_EQ(c.dt_s, 1e-3);
-  EXPECT_GT(c.law_reflected_mass_kg, 100.0);  // honest transmission model (eta J (2 pi/p)^2)
-  EXPECT_TRUE(c.adaptive.set);
-  EXPECT_EQ(c.pid.form, talus::laws::PidForm::kConsistent);  // the printed prefactor needs m1 = 0.5 kg
+  const auto c = demo_world(msg::LAW_ADAPTIVE_BACKSTEPPING, 1.0);
+  EXPECT_DOUBLE_EQ(c.controller.control_period_s, 1e-3);
+  EXPECT_GT(c.controller.model.reflected_mass_kg, 100.0);  // honest transmission model (eta J (2 pi/p)^2)
+  EXPECT_GT(c.controller.adaptive.gains.x_damping_ratio, 0.0);  // the adaptive gains are controller.yaml's
+  EXPECT_EQ(c.controller.pid.form, talus::laws::PidForm::kConsistent);  // the printed prefactor needs m1 = 0.5 kg
 }
 
 // x_damping_ratio / outer_damping_ratio: eig(A+BK) = -zeta wn +- j wn sqrt(1-zeta^2) with
 // wn = sqrt(k/m2), i.e. K1 = 0 (heel stiffness left alone) and K2 = -2 zeta wn.
 TEST(Realistic1kHz, DampedHeelModePlacement) {
-  const auto c = demo_world(Law::kAdaptive, 1.0);
-  talus::adaptive::AdaptiveLawParams p;
-  p.plant.m1_kg = c.model.m1_kg + c.law_reflected_mass_kg;
-  p.dt_s = c.dt_s;
-  p.gains.x_damping_ratio = c.adaptive.x_damping_ratio;
+  const auto c = demo_world(msg::LAW_ADAPTIVE_BACKSTEPPING, 1.0);
+  const auto p = talus::controller::adaptive_params(c.controller);  // as talus-controller builds the law
   const talus::adaptive::AdaptiveBacksteppingLaw law(p);
   const double wn = std::sqrt(p.plant.a3()), zeta = p.gains.x_damping_ratio;
   EXPECT_NEAR(law.K()(0), 0.0, 1e-9 * p.plant.a3());
@@ -99,8 +97,8 @@ TEST(Realistic1kHz, DampedHeelModePlacement) {
     EXPECT_NEAR(ev(i).real(), -zeta * wn, 1e-6);
     EXPECT_NEAR(std::abs(ev(i)), wn, 1e-6);
   }
-  auto pp = c.pid;
-  pp.model.m1_kg = p.plant.m1_kg;
+  const auto pp = talus::controller::pid_params(c.controller);
+  EXPECT_EQ(pp.model.m1_kg, p.plant.m1_kg);
   const auto g = talus::laws::design_two_loop_pid(pp);
   EXPECT_NEAR(g.k1, 0.0, 1e-9 * g.a3);
   EXPECT_NEAR(g.k2, -2.0 * pp.outer_damping_ratio * std::sqrt(g.a3), 1e-9);
@@ -126,7 +124,7 @@ TEST_P(Realistic1kHz, DemoWorldTracksWithinActuatorLimits) {
   EXPECT_LT(r.saturated_fraction, pc.saturated_bound);
   EXPECT_LT(max_error_after_warmup(r, c.warmup_strides), 0.03);
   std::printf("  %-8s %.1f Hz: RMS %.2f mm, max %.1f mm, saturated %.0f %%, heel %.1f..%.1f mm, |i| %.2f A\n",
-              to_string(pc.law), pc.freq_hz, r.rms_m * 1e3, max_error_after_warmup(r, c.warmup_strides) * 1e3,
+              talus::controller::law_name(pc.law), pc.freq_hz, r.rms_m * 1e3, max_error_after_warmup(r, c.warmup_strides) * 1e3,
               100 * r.saturated_fraction, r.heel_min_m * 1e3, r.heel_max_m * 1e3, r.max_motor_current_a);
   RecordProperty("rms_mm", std::to_string(r.rms_m * 1e3));
   RecordProperty("saturated_fraction", std::to_string(r.saturated_fraction));
@@ -134,21 +132,21 @@ TEST_P(Realistic1kHz, DemoWorldTracksWithinActuatorLimits) {
 
 INSTANTIATE_TEST_SUITE_P(
     ShippedGains, Realistic1kHz,
-    ::testing::Values(Case{Law::kAdaptive, 0.6, 2.5e-3, 0.20}, Case{Law::kAdaptive, 0.8, 4.0e-3, 0.42},
-                      Case{Law::kAdaptive, 1.0, 7.0e-3, 0.62}, Case{Law::kPid, 0.6, 4.2e-3, 0.28},
-                      Case{Law::kPid, 0.8, 6.0e-3, 0.42}, Case{Law::kPid, 1.0, 8.5e-3, 0.64}),
+    ::testing::Values(Case{msg::LAW_ADAPTIVE_BACKSTEPPING, 0.6, 2.5e-3, 0.20}, Case{msg::LAW_ADAPTIVE_BACKSTEPPING, 0.8, 4.0e-3, 0.42},
+                      Case{msg::LAW_ADAPTIVE_BACKSTEPPING, 1.0, 7.0e-3, 0.62}, Case{msg::LAW_PID, 0.6, 4.2e-3, 0.28},
+                      Case{msg::LAW_PID, 0.8, 6.0e-3, 0.42}, Case{msg::LAW_PID, 1.0, 8.5e-3, 0.64}),
     case_name);
 
 // Over DDS a late answer is applied one or two periods later (bridge: commands up to 3 samples old
 // are used). The design keeps working with 2 ms of extra delay.
 TEST(Realistic1kHz, ToleratesTwoPeriodsOfExtraDelay) {
-  for (const Law law : {Law::kAdaptive, Law::kPid}) {
+  for (const msg::ControlLaw law : {msg::LAW_ADAPTIVE_BACKSTEPPING, msg::LAW_PID}) {
     auto c = demo_world(law, 1.0);
     c.actuator_delay_ticks = 2;
     const auto r = run(c);
-    ASSERT_TRUE(r.ok) << to_string(law) << ": " << r.failure;
-    EXPECT_GE(r.heel_min_m, kHeelMinStopM - kStopToleranceM) << to_string(law);
-    EXPECT_LE(r.heel_max_m, kHeelMaxStopM) << to_string(law);
-    EXPECT_LT(r.rms_m, law == Law::kAdaptive ? 7.0e-3 : 8.5e-3) << to_string(law);
+    ASSERT_TRUE(r.ok) << talus::controller::law_name(law) << ": " << r.failure;
+    EXPECT_GE(r.heel_min_m, kHeelMinStopM - kStopToleranceM) << talus::controller::law_name(law);
+    EXPECT_LE(r.heel_max_m, kHeelMaxStopM) << talus::controller::law_name(law);
+    EXPECT_LT(r.rms_m, law == msg::LAW_ADAPTIVE_BACKSTEPPING ? 7.0e-3 : 8.5e-3) << talus::controller::law_name(law);
   }
 }

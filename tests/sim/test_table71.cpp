@@ -6,6 +6,7 @@
 #include "sim_test_util.hpp"
 
 using namespace talus::simrun;
+namespace msg = talus::msg;
 using talus::simrun::testutil::table71;
 
 TEST(Table71, AdaptiveMaxNormWithin15PercentOfThesis) {

@@ -6,13 +6,14 @@
 #include "sim_test_util.hpp"
 
 using namespace talus::simrun;
+namespace msg = talus::msg;
 
 namespace {
 LawNorms pid_case(int n, bool printed = true, PlantKind plant = PlantKind::kThesis) {
   TableOptions o;
   o.plant = plant;
   o.thesis_printed_derivatives = printed;
-  const RunResult r = run(table61_config(kTable61[static_cast<std::size_t>(n - 1)], Law::kPid, o));
+  const RunResult r = run(table61_config(kTable61[static_cast<std::size_t>(n - 1)], msg::LAW_PID, o));
   return LawNorms{true, r.ok, r.failure, r.norm2, r.norm2_last_cycle, r.norminf_m, r.rms_m, r.max_force_n};
 }
 }  // namespace

@@ -19,7 +19,7 @@ add_custom_command(
   OUTPUT ${TALUS_MCAP_FUZZER}
   COMMAND ${TALUS_CLANGXX} -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
           ${_inc_flags} ${CMAKE_CURRENT_LIST_DIR}/mcap_fuzz.cpp ${TALUS_MCAP_SOURCES}
-          -lzstd -llz4 -lpthread -o ${TALUS_MCAP_FUZZER}
+          -lzstd -llz4 -lz -lpthread -o ${TALUS_MCAP_FUZZER}
   DEPENDS ${CMAKE_CURRENT_LIST_DIR}/mcap_fuzz.cpp ${TALUS_MCAP_SOURCES}
   COMMENT "clang++ libFuzzer: talus_mcap_fuzz"
   VERBATIM)

@@ -63,6 +63,13 @@ AdaptiveLawParams thesis_params(int q) {
   return p;
 }
 
+std::vector<double> theta_prior_frequencies(const AdaptiveLawParams& p) {
+  if (!p.theta_prior_omegas_radps.empty() || !(p.theta_prior_period_s > 0.0)) return p.theta_prior_omegas_radps;
+  std::vector<double> w;
+  for (int k = 1; k <= p.observer.q; ++k) w.push_back(2.0 * M_PI * k / p.theta_prior_period_s);
+  return w;
+}
+
 AdaptiveLawParams recommended_params(int q) {
   AdaptiveLawParams p;
   p.observer.q = q;
@@ -102,8 +109,8 @@ AdaptiveBacksteppingLaw::AdaptiveBacksteppingLaw(const AdaptiveLawParams& p)
   if (!p.theta0.empty()) {
     if (static_cast<int>(p.theta0.size()) != n) throw std::invalid_argument("theta0 needs 2q+1 entries");
     for (int i = 0; i < n; ++i) th0_(i) = p.theta0[i];
-  } else if (!p.theta_prior_omegas_radps.empty()) {
-    th0_ = theta_for_frequencies(pair_, p.theta_prior_omegas_radps);
+  } else if (const auto prior = theta_prior_frequencies(p); !prior.empty()) {
+    th0_ = theta_for_frequencies(pair_, prior);
   }
   std::vector<double> w_nom;
   for (int i = 1; i <= p.observer.q; ++i) w_nom.push_back(2.0 * M_PI * i);

@@ -18,7 +18,8 @@ CurrentCommand force_to_current(double force_n, const ForceToCurrentParams& p, d
   c.current_unsat_a = force_n * amps_per_newton;
   c.current_a = std::clamp(c.current_unsat_a, -p.current_limit_a, p.current_limit_a);
   c.saturated = c.current_a != c.current_unsat_a;
-  c.force_applied_n = c.current_a / amps_per_newton;
+  // Unsaturated, the drive applies the force asked for (exactly, not through a round trip).
+  c.force_applied_n = c.saturated ? c.current_a / amps_per_newton : force_n;
   return c;
 }
 

@@ -12,7 +12,7 @@ TwoLoopPidGains design_two_loop_pid(const TwoLoopPidParams& p) {
   g.a3 = p.model.k_npm / p.model.m2_kg;
   // MATLAB place(A,B,{l1,l2}) for A = [0 1; -a3 0], B = [0;1] returns P with
   // det(sI - A + BP) = s^2 + P2 s + (a3 + P1) = (s - l1)(s - l2). K = -P (Appendix B).
-  const double l1 = p.outer_pole1_radps, l2 = p.outer_pole2_radps;
+  const double l1 = p.outer_poles_radps[0], l2 = p.outer_poles_radps[1];
   g.k1 = g.a3 - l1 * l2;
   g.k2 = l1 + l2;
   if (p.outer_damping_ratio > 0.0) {
@@ -21,7 +21,7 @@ TwoLoopPidGains design_two_loop_pid(const TwoLoopPidParams& p) {
     g.k2 = -2.0 * p.outer_damping_ratio * wn;
   }
   // Inner double integrator A_z2 = [0 1; 0 0]: P = [l1 l2, -(l1+l2)], K2 = -P.
-  const double m1 = p.inner_pole1_radps, m2 = p.inner_pole2_radps;
+  const double m1 = p.inner_poles_radps[0], m2 = p.inner_poles_radps[1];
   g.kp2_1 = -m1 * m2;
   g.kp2_2 = m1 + m2;
   if (p.form == PidForm::kAppendixC) {

@@ -7,12 +7,14 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <sstream>
 
-#include "talus/simrun/config_yaml.hpp"
+#include "talus/laws/params_fields.hpp"
+#include "talus/simrun/run_config.hpp"
 #include "talus/simrun/tables.hpp"
 #include "rig.hpp"
 
@@ -57,7 +59,7 @@ int print_table71(const TableOptions& o, bool as_json) {
                {"dt_s", o.dt_s},
                {"cycles", o.cycles},
                {"thesis_printed_derivatives", o.thesis_printed_derivatives},
-               {"pid_form", o.pid_form == talus::laws::PidForm::kAppendixC ? "appendix_c" : "consistent"},
+               {"pid_form", talus::laws::to_string(o.pid_form)},
                {"norm2_definition", "||e||_2 over all samples of the run divided by the number of cycles"}}}};
     std::cout << out.dump(2) << "\n";
     return 0;
@@ -87,7 +89,6 @@ int print_table71(const TableOptions& o, bool as_json) {
     if (r.adaptive.computed && !r.adaptive.ok) std::printf("case %d adaptive: %s\n", r.c.number, r.adaptive.failure.c_str());
     if (r.pid.computed && !r.pid.ok) std::printf("case %d pid: %s\n", r.c.number, r.pid.failure.c_str());
   }
-  if (!law_available(Law::kAdaptive)) std::printf("\n(adaptive column n/a: built without talus_adaptive)\n");
   return 0;
 }
 
@@ -142,11 +143,12 @@ int print_table72(const RunConfig& base, int threads, bool progress, bool as_jso
                          {"pid", {{"overshoot_pct", r.thesis.pid_overshoot_pct},
                                   {"settling_time_s", r.thesis.pid_settling_s}}}}}});
     }
-    std::cout << json{{"steps", steps}, {"plant", to_string(base.plant)}, {"dt_s", base.dt_s}}.dump(2) << "\n";
+    std::cout << json{{"steps", steps}, {"plant", to_string(base.world.plant)}, {"dt_s", base.controller.control_period_s}}.dump(2)
+              << "\n";
     return 0;
   }
   std::printf("Table 7.2 reproduction: plant %s, dt = %g s, step at %.2f s, no disturbance (fixed to a table)\n\n",
-              to_string(base.plant), base.dt_s, base.step.step_time_s);
+              to_string(base.world.plant), base.controller.control_period_s, base.controller.reference.step.step_time_s);
   std::printf("%7s | %-25s | %-25s | %-27s\n", "step", "  adaptive", "  PID", "  thesis adaptive | PID");
   std::printf("%7s | %11s %13s | %11s %13s | %6s %6s | %6s %6s\n", "m", "overshoot %", "settling ms", "overshoot %",
               "settling ms", "os %", "ms", "os %", "ms");
@@ -189,7 +191,8 @@ int main(int argc, char** argv) {
   app.add_option("--plant", plant, "thesis | realistic | euler")->check(CLI::IsMember({"thesis", "realistic", "euler"}));
   app.add_option("--layer", layers, "Fidelity layer override NAME=0|1 (motor, screw, friction, end_stops, noise, "
                                     "quantization, estimate_velocities); repeatable");
-  app.add_option("--reference", reference, "clock | fsr | step")->check(CLI::IsMember({"clock", "fsr", "step"}));
+  app.add_option("--reference", reference, "sim-truth (= clock: the simulated gait phase) | fsr | step")
+      ->check(CLI::IsMember({"clock", "sim-truth", "fsr", "step"}));
   app.add_option("--weight", weight, "Subject mass [kg]");
   app.add_option("--stride", stride, "Constant stride period [s]");
   app.add_option("--strides", strides, "Stride period sequence [s] (repeats)")->delimiter(',');
@@ -286,95 +289,95 @@ int main(int argc, char** argv) {
       rig.as_json = as_json;
       return run_rig(rig);
     }
+    // The thesis simulation, or the product's law with --controller-config; then the run file,
+    // controller.yaml's law sections and the flags, each overriding fields of those structs.
     RunConfig cfg;
-    if (!config_path.empty()) apply_yaml_file(config_path, cfg);
-    if (!controller_config.empty()) apply_controller_yaml_file(controller_config, cfg);
-    auto adaptive_set = [&] {
-      if (!cfg.adaptive.set) cfg.adaptive = AdaptiveGainConfig{};  // controller defaults, not thesis_params
-      cfg.adaptive.set = true;
+    const int q_file = config_path.empty() ? 0 : run_file_q(config_path);
+    cfg.controller = thesis_controller(app.count("--q") ? q : (q_file > 0 ? q_file : 1));
+    if (!config_path.empty()) apply_run_file(config_path, cfg);
+    if (!controller_config.empty()) apply_controller_file(controller_config, cfg);
+    auto& cc = cfg.controller;
+    auto& ad = cc.adaptive;
+    auto& pid = cc.pid;
+    auto& w = cfg.world;
+    auto pair = [](const std::vector<double>& v, const char* flag) {
+      if (v.size() != 2) throw std::runtime_error(std::string(flag) + " needs two values");
+      return std::array<double, 2>{v[0], v[1]};
     };
-    if (!adaptive_poles.empty()) {
-      if (adaptive_poles.size() != 2) throw std::runtime_error("--adaptive-poles needs two values");
-      adaptive_set();
-      cfg.adaptive.x_poles_radps = {adaptive_poles[0], adaptive_poles[1]};
+    if (!adaptive_poles.empty()) ad.gains.x_poles_radps = pair(adaptive_poles, "--adaptive-poles");
+    if (ke2 >= 0) ad.gains.ke2 = ke2;
+    if (ke3 >= 0) ad.gains.ke3 = ke3;
+    if (gamma >= 0) ad.gains.gamma = gamma;
+    if (lyap_q > 0) ad.gains.lyapunov_q = lyap_q;
+    if (x_zeta >= 0) ad.gains.x_damping_ratio = x_zeta;
+    if (x_wn >= 0) ad.gains.x_natural_frequency_radps = x_wn;
+    if (rho2 >= 0) ad.gains.rho2 = rho2;
+    if (rho3 >= 0) ad.gains.rho3 = rho3;
+    if (!observer_poles.empty()) ad.observer.poles_radps = observer_poles;
+    if (theta_prior_T >= 0) ad.theta_prior_period_s = theta_prior_T;
+    if (app.count("--q")) ad.observer.q = q;
+    if (blend >= 0) ad.blend_time_s = blend;
+    if (fault_n == 0) ad.force_fault_n = talus::adaptive::AdaptiveLawParams{}.force_fault_n;  // library default
+    if (fault_n > 0) ad.force_fault_n = fault_n;
+    if (pid_zeta >= 0) pid.outer_damping_ratio = pid_zeta;
+    if (pid_wn >= 0) pid.outer_natural_frequency_radps = pid_wn;
+    if (!pid_outer.empty()) pid.outer_poles_radps = pair(pid_outer, "--pid-outer-poles");
+    if (!pid_inner.empty()) pid.inner_poles_radps = pair(pid_inner, "--pid-inner-poles");
+    if (ki_outer >= 0) pid.k_i_outer = ki_outer;
+    if (ki_inner >= 0) pid.k_i_inner = ki_inner;
+    if (ki_extra_outer >= 0) pid.ki_extra_outer = ki_extra_outer;
+    if (ki_extra_inner >= 0) pid.ki_extra_inner = ki_extra_inner;
+    if (!pid_form.empty()) talus::laws::parse(pid_form.c_str(), pid.form);
+    if (!pid_integral.empty()) talus::laws::parse(pid_integral.c_str(), pid.integral);
+    if (!law.empty()) {
+      if (law == "switched-cable") throw std::runtime_error("--law switched-cable needs --rig (a cable device)");
+      cc.law = talus::controller::parse_law(law);
     }
-    if (ke2 >= 0) adaptive_set(), cfg.adaptive.ke2 = ke2;
-    if (ke3 >= 0) adaptive_set(), cfg.adaptive.ke3 = ke3;
-    if (gamma >= 0) adaptive_set(), cfg.adaptive.gamma = gamma;
-    if (lyap_q > 0) adaptive_set(), cfg.adaptive.lyapunov_q = lyap_q;
-    if (x_zeta >= 0) adaptive_set(), cfg.adaptive.x_damping_ratio = x_zeta;
-    if (x_wn >= 0) adaptive_set(), cfg.adaptive.x_natural_frequency_radps = x_wn;
-    if (!observer_poles.empty()) adaptive_set(), cfg.adaptive.observer_poles_radps = observer_poles;
+    if (!reference.empty()) {
+      talus::controller::parse(reference == "clock" ? "sim-truth" : reference.c_str(), cc.reference.source);
+    }
+    if (printed_derivs) cc.reference.printed_derivatives = true;
+    if (exact_derivs) cc.reference.printed_derivatives = false;
+    if (app.count("--step-amplitude")) cc.reference.step.amplitude_m = step_amplitude;
+    if (app.count("--dt")) cc.control_period_s = dt;
+    if (model_m1 > 0) cc.model.plant.m1_kg = model_m1;
+    if (reflected >= 0) cc.model.reflected_mass_kg = reflected;
+    if (current_limit > 0) cc.actuator.current_limit_a = current_limit;
+    if (!plant.empty()) parse(plant.c_str(), w.plant);
+    for (const auto& l : layers) apply_layer_override(l, w.layers);
+    if (app.count("--weight")) w.weight_kg = weight;
+    if (app.count("--seed")) w.seed = seed;
+    if (app.count("--stride")) w.strides = talus::gait::StrideSchedule::constant(stride);
+    if (app.count("--strides")) w.strides = talus::gait::StrideSchedule{strides, true};
+    if (stride_cv >= 0.0) w.strides = talus::gait::varying_strides(w.strides.period(0), stride_cv, stride_count, w.seed);
+    if (grf_scale >= 0) w.grf_scale = grf_scale;
+    if (at_rest) w.start_at_rest = true;
+    if (wearer_k >= 0) w.wearer_stiffness_npm = wearer_k;
+    if (wearer_b >= 0) w.wearer_damping_nspm = wearer_b;
     if (delay_ticks >= 0) cfg.actuator_delay_ticks = delay_ticks;
-    if (theta_prior_T >= 0) adaptive_set(), cfg.adaptive.theta_prior_period_s = theta_prior_T;
-    if (pid_zeta >= 0) cfg.pid.outer_damping_ratio = pid_zeta;
-    if (pid_wn >= 0) cfg.pid.outer_natural_frequency_radps = pid_wn;
-    if (rho2 >= 0) adaptive_set(), cfg.adaptive.rho2 = rho2;
-    if (rho3 >= 0) adaptive_set(), cfg.adaptive.rho3 = rho3;
-    if (!pid_outer.empty()) {
-      if (pid_outer.size() != 2) throw std::runtime_error("--pid-outer-poles needs two values");
-      cfg.pid.outer_pole1_radps = pid_outer[0];
-      cfg.pid.outer_pole2_radps = pid_outer[1];
-    }
-    if (!pid_inner.empty()) {
-      if (pid_inner.size() != 2) throw std::runtime_error("--pid-inner-poles needs two values");
-      cfg.pid.inner_pole1_radps = pid_inner[0];
-      cfg.pid.inner_pole2_radps = pid_inner[1];
-    }
-    if (ki_outer >= 0) cfg.pid.k_i_outer = ki_outer;
-    if (ki_inner >= 0) cfg.pid.k_i_inner = ki_inner;
-    if (ki_extra_outer >= 0) cfg.pid.ki_extra_outer = ki_extra_outer;
-    if (ki_extra_inner >= 0) cfg.pid.ki_extra_inner = ki_extra_inner;
-    if (!law.empty()) cfg.law = parse_law(law);
-    if (!plant.empty()) cfg.plant = parse_plant(plant);
-    for (const auto& l : layers) apply_layer_override(l, cfg.layers);
-    if (!reference.empty()) cfg.reference = parse_reference(reference);
-    if (app.count("--weight")) cfg.weight_kg = weight;
-    if (app.count("--seed")) cfg.seed = seed;
-    if (app.count("--stride")) cfg.strides = talus::gait::StrideSchedule::constant(stride);
-    if (app.count("--strides")) cfg.strides = talus::gait::StrideSchedule{strides, true};
-    if (stride_cv >= 0.0) {
-      cfg.strides = talus::gait::varying_strides(cfg.strides.period(0), stride_cv, stride_count, cfg.seed);
-    }
-    if (app.count("--q")) cfg.q = q;
     if (app.count("--cycles")) cfg.cycles = cycles;
     if (app.count("--duration")) cfg.duration_s = duration;
-    if (app.count("--dt")) cfg.dt_s = dt;
     if (warmup >= 0) cfg.warmup_strides = warmup;
-    if (!pid_form.empty()) cfg.pid.form = parse_pid_form(pid_form);
-    if (!pid_integral.empty()) cfg.pid.integral = parse_pid_integral(pid_integral);
-    if (printed_derivs) cfg.thesis_printed_derivatives = true;
-    if (exact_derivs) cfg.thesis_printed_derivatives = false;
-    if (app.count("--step-amplitude")) cfg.step.amplitude_m = step_amplitude;
     if (!out.empty()) cfg.csv_path = out;
     if (app.count("--csv-every")) cfg.csv_every = csv_every;
-    if (blend >= 0) cfg.adaptive_blend_time_s = blend;
-    if (model_m1 > 0) cfg.model.m1_kg = model_m1;
-    if (reflected >= 0) cfg.law_reflected_mass_kg = reflected;
-    if (grf_scale >= 0) cfg.grf_scale = grf_scale;
-    if (current_limit > 0) cfg.actuator.current_limit_a = current_limit;
-    if (at_rest) cfg.start_at_rest = true;
-    if (wearer_k >= 0) cfg.wearer_stiffness_npm = wearer_k;
-    if (wearer_b >= 0) cfg.wearer_damping_nspm = wearer_b;
-    if (fault_n >= 0) cfg.adaptive_force_fault_n = fault_n;
     cfg.progress = !quiet;
-    if (cfg.label.empty()) cfg.label = to_string(cfg.law);
+    if (cfg.label.empty()) cfg.label = talus::controller::law_name(cfg.controller.law);
 
     if (table == "6.1" || table == "7.1") {
       TableOptions o;
-      if (!plant.empty()) o.plant = cfg.plant;
-      if (app.count("--dt")) o.dt_s = cfg.dt_s;
+      if (!plant.empty()) o.plant = w.plant;
+      if (app.count("--dt")) o.dt_s = cc.control_period_s;
       if (app.count("--cycles")) o.cycles = cfg.cycles;
       if (exact_derivs) o.thesis_printed_derivatives = false;
-      if (!pid_form.empty()) o.pid_form = cfg.pid.form;
+      if (!pid_form.empty()) o.pid_form = pid.form;
       if (!cases.empty()) o.cases = cases;
       o.threads = threads;
       o.progress = !quiet;
       return print_table71(o, as_json);
     }
     if (table == "7.2") {
-      if (plant.empty() && config_path.empty()) cfg.plant = PlantKind::kRealistic;  // it is an experiment
-      if (!app.count("--dt") && config_path.empty() && cfg.plant == PlantKind::kRealistic) cfg.dt_s = 1e-4;
+      if (plant.empty() && config_path.empty()) w.plant = PlantKind::kRealistic;  // it is an experiment
+      if (!app.count("--dt") && config_path.empty() && w.plant == PlantKind::kRealistic) cc.control_period_s = 1e-4;
       return print_table72(cfg, threads, !quiet, as_json);
     }
 
@@ -382,12 +385,12 @@ int main(int argc, char** argv) {
     if (as_json) {
       std::cout << run_json(r).dump(2) << "\n";
     } else {
-      std::printf("law %s, plant %s, reference %s, W %.0f kg, dt %g s: %s\n", to_string(cfg.law),
-                  to_string(cfg.plant), to_string(cfg.reference), cfg.weight_kg, cfg.dt_s,
-                  r.ok ? "ok" : r.failure.c_str());
+      std::printf("law %s, plant %s, reference %s, W %.0f kg, dt %g s: %s\n", talus::controller::law_name(cc.law),
+                  to_string(w.plant), talus::controller::to_string(cc.reference.source), w.weight_kg,
+                  cc.control_period_s, r.ok ? "ok" : r.failure.c_str());
       std::printf("  %.3f s simulated, %d strides, %.2f s wall\n", r.duration_s, r.cycles, r.wall_time_s);
-      if (cfg.reference == ReferenceSource::kStep) {
-        std::printf("  step %.3f m: overshoot %.1f %%, 5 %% settling %.0f ms%s\n", cfg.step.amplitude_m,
+      if (cc.reference.source == talus::controller::ReferenceSource::Step) {
+        std::printf("  step %.3f m: overshoot %.1f %%, 5 %% settling %.0f ms%s\n", cc.reference.step.amplitude_m,
                     r.overshoot_pct, r.settling_time_s * 1e3, r.settled ? "" : " (not settled)");
       } else {
         std::printf("  norm2 %.4f m  (last cycle %.4f m)   max |e| %.3f mm   RMS %.3f mm\n", r.norm2,
@@ -399,7 +402,7 @@ int main(int argc, char** argv) {
                   "max |i_motor| %.2f A\n",
                   r.heel_min_m * 1e3, r.heel_max_m * 1e3, r.transmission_min_m * 1e3, r.transmission_max_m * 1e3,
                   r.max_deflection_m * 1e3, r.max_heel_speed_mps, r.max_motor_current_a);
-      if (cfg.reference == ReferenceSource::kFsr)
+      if (cc.reference.source == talus::controller::ReferenceSource::Fsr)
         std::printf("  heel strikes detected %lld, final stride estimate %.3f s\n",
                     static_cast<long long>(r.heel_strikes_detected), r.final_period_estimate_s);
     }

@@ -29,22 +29,21 @@ void parallel_for(int n_jobs, int threads, const std::function<void(int)>& job) 
   for (auto& t : pool) t.join();
 }
 
-RunConfig table61_config(const Table61Case& c, Law law, const TableOptions& o) {
+RunConfig table61_config(const Table61Case& c, msg::ControlLaw law, const TableOptions& o) {
   RunConfig r;
-  r.law = law;
-  r.plant = o.plant;
-  r.reference = ReferenceSource::kClock;
-  r.weight_kg = c.weight_kg;
-  r.strides = gait::StrideSchedule::constant(c.stride_s);
-  r.q = c.q;
+  r.controller = thesis_controller(c.q);
+  r.controller.law = law;
+  r.controller.control_period_s = o.dt_s;
+  r.controller.reference.printed_derivatives = o.thesis_printed_derivatives;
+  r.controller.pid.form = o.pid_form;
+  r.controller.adaptive.blend_time_s = o.adaptive_blend_time_s;
+  r.controller.adaptive.force_fault_n = o.adaptive_force_fault_n;
+  r.world.plant = o.plant;
+  r.world.weight_kg = c.weight_kg;
+  r.world.strides = gait::StrideSchedule::constant(c.stride_s);
+  r.world.start_at_rest = false;  // Appendix C lines 62-74: all states 0
   r.cycles = o.cycles;
-  r.dt_s = o.dt_s;
-  r.thesis_printed_derivatives = o.thesis_printed_derivatives;
-  r.pid.form = o.pid_form;
-  r.adaptive_blend_time_s = o.adaptive_blend_time_s;
-  r.adaptive_force_fault_n = o.adaptive_force_fault_n;
-  r.start_at_rest = false;  // Appendix C lines 62-74: all states 0
-  r.label = "case " + std::to_string(c.number) + " " + to_string(law);
+  r.label = "case " + std::to_string(c.number) + " " + controller::law_name(law);
   return r;
 }
 
@@ -58,33 +57,32 @@ std::vector<Table71Row> run_table71(const TableOptions& o) {
   const int jobs = static_cast<int>(rows.size()) * 2;
   parallel_for(jobs, o.threads, [&](int j) {
     auto& row = rows[static_cast<std::size_t>(j / 2)];
-    const Law law = j % 2 == 0 ? Law::kAdaptive : Law::kPid;
-    LawNorms& out = law == Law::kAdaptive ? row.adaptive : row.pid;
-    if (!law_available(law)) return;
+    const msg::ControlLaw law = j % 2 == 0 ? msg::LAW_ADAPTIVE_BACKSTEPPING : msg::LAW_PID;
+    LawNorms& out = law == msg::LAW_ADAPTIVE_BACKSTEPPING ? row.adaptive : row.pid;
     const RunResult r = run(table61_config(row.c, law, o));
     out = LawNorms{true, r.ok, r.failure, r.norm2, r.norm2_last_cycle, r.norminf_m, r.rms_m, r.max_force_n};
     if (o.progress) {
-      std::fprintf(stderr, "case %d %-8s norm2 %.3f  max %.2f mm  (%.1f s)%s\n", row.c.number, to_string(law),
+      std::fprintf(stderr, "case %d %-8s norm2 %.3f  max %.2f mm  (%.1f s)%s\n", row.c.number, controller::law_name(law),
                    r.norm2, r.norminf_m * 1e3, r.wall_time_s, r.ok ? "" : "  FAILED");
     }
   });
   return rows;
 }
 
-RunConfig table72_config(double amplitude_m, Law law, const RunConfig& base) {
+RunConfig table72_config(double amplitude_m, msg::ControlLaw law, const RunConfig& base) {
   RunConfig r = base;
-  r.law = law;
-  r.reference = ReferenceSource::kStep;
-  r.step.amplitude_m = amplitude_m;
-  r.disturbance_on = false;  // Sec. 6.2: prototype fixed to a table, not worn
-  r.start_at_rest = true;
+  r.controller.law = law;
+  r.controller.reference.source = controller::ReferenceSource::Step;
+  r.controller.reference.step.amplitude_m = amplitude_m;
+  r.world.disturbance = false;  // Sec. 6.2: prototype fixed to a table, not worn
+  r.world.start_at_rest = true;
   r.duration_s = 0.0;
   r.csv_path.clear();
   // The saturated adaptive law asks for more than talus_adaptive's 20 kN sanity limit on the
   // realistic plant; the table shows what happens rather than the fault.
-  if (r.adaptive_force_fault_n <= 0.0) r.adaptive_force_fault_n = 1e12;
+  r.controller.adaptive.force_fault_n = std::max(r.controller.adaptive.force_fault_n, 1e12);
   char buf[64];
-  std::snprintf(buf, sizeof buf, "step %.2f m %s", amplitude_m, to_string(law));
+  std::snprintf(buf, sizeof buf, "step %.2f m %s", amplitude_m, controller::law_name(law));
   r.label = buf;
   return r;
 }
@@ -94,14 +92,13 @@ std::vector<StepRow> run_table72(const RunConfig& base, int threads, bool progre
   for (const auto& t : kTable72) rows.push_back(StepRow{t, {}, {}, false});
   parallel_for(static_cast<int>(rows.size()) * 2, threads, [&](int j) {
     auto& row = rows[static_cast<std::size_t>(j / 2)];
-    const Law law = j % 2 == 0 ? Law::kAdaptive : Law::kPid;
-    if (!law_available(law)) return;
+    const msg::ControlLaw law = j % 2 == 0 ? msg::LAW_ADAPTIVE_BACKSTEPPING : msg::LAW_PID;
     RunResult r = run(table72_config(row.thesis.amplitude_m, law, base));
     if (progress) {
       std::fprintf(stderr, "step %.2f m %-8s overshoot %.1f %%  settling %.0f ms%s\n", row.thesis.amplitude_m,
-                   to_string(law), r.overshoot_pct, r.settling_time_s * 1e3, r.ok ? "" : "  FAILED");
+                   controller::law_name(law), r.overshoot_pct, r.settling_time_s * 1e3, r.ok ? "" : "  FAILED");
     }
-    if (law == Law::kAdaptive) {
+    if (law == msg::LAW_ADAPTIVE_BACKSTEPPING) {
       row.adaptive = std::move(r);
       row.adaptive_computed = true;
     } else {

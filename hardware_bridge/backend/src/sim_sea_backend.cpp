@@ -13,16 +13,9 @@ double SimSeaBackend::force_for_current(double i) const {
   return 2.0 * M_PI * p.screw.efficiency * p.motor.torque_constant_nm_per_a * i / p.screw.lead_m;
 }
 
-bool SimSeaBackend::read(msg::SensorSample& s) {
-  if (!first_) {
-    const double i = held_.enable ? held_.current_a : 0.0;
-    world_.step(world_.force_input() ? force_for_current(i) : i, o_.period_s);
-  }
-  const auto& f = world_.sample(first_ ? 0.0 : o_.period_s);
-  first_ = false;
-  const auto& t = world_.truth();
-  const auto& g = world_.gait();
-
+void fill_sample(const world::SeaWorld& w, const sim::SeaSensorFrame& f, msg::SensorSample& s) {
+  const auto& t = w.truth();
+  const auto& g = w.gait();
   s.device_kind(msg::DEVICE_KIND_SERIES_ELASTIC);
   s.hw_time_ns(static_cast<int64_t>(std::llround(t.time_s * 1e9)));
   s.transmission_position_m(f.transmission_position_m);
@@ -47,17 +40,25 @@ bool SimSeaBackend::read(msg::SensorSample& s) {
   v.arch_fsr(true);
   v.motor_angle(true);
 
-  struct stat st;
-  s.hw_estop_active(!o_.estop_file.empty() && ::stat(o_.estop_file.c_str(), &st) == 0);
-
   auto& tr = s.truth();
   tr.present(true);
   tr.heel_position_m(t.x2_m);
   tr.heel_velocity_mps(t.v2_mps);
   tr.transmission_position_m(t.x1_m);
-  tr.disturbance_n(world_.disturbance_n());
+  tr.disturbance_n(w.disturbance_n());
   tr.gait_phase(g.phase);
   tr.stride_period_s(g.period_s);
+}
+
+bool SimSeaBackend::read(msg::SensorSample& s) {
+  if (!first_) {
+    const double i = held_.enable ? held_.current_a : 0.0;
+    world_.step(world_.force_input() ? force_for_current(i) : i, o_.period_s);
+  }
+  fill_sample(world_, world_.sample(first_ ? 0.0 : o_.period_s), s);
+  first_ = false;
+  struct stat st;
+  s.hw_estop_active(!o_.estop_file.empty() && ::stat(o_.estop_file.c_str(), &st) == 0);
   return true;
 }
 

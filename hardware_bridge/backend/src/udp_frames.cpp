@@ -1,5 +1,7 @@
 #include "talus/bridge/udp_frames.hpp"
 
+#include <zlib.h>
+
 #include <cmath>
 #include <cstring>
 
@@ -46,16 +48,6 @@ class Reader {
   std::size_t n_ = 0;
 };
 
-std::array<uint32_t, 256> make_table() {
-  std::array<uint32_t, 256> t{};
-  for (uint32_t i = 0; i < 256; ++i) {
-    uint32_t c = i;
-    for (int k = 0; k < 8; ++k) c = (c & 1) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-    t[i] = c;
-  }
-  return t;
-}
-
 DecodeError check_envelope(const uint8_t* in, std::size_t n, std::size_t expected, const std::array<char, 4>& magic) {
   if (n != expected) return DecodeError::Length;
   if (std::memcmp(in, magic.data(), 4) != 0) return DecodeError::Magic;
@@ -80,12 +72,7 @@ const char* to_string(DecodeError e) {
   return "?";
 }
 
-uint32_t crc32(const uint8_t* data, std::size_t n) {
-  static const auto table = make_table();
-  uint32_t c = 0xFFFFFFFFu;
-  for (std::size_t i = 0; i < n; ++i) c = table[(c ^ data[i]) & 0xFFu] ^ (c >> 8);
-  return c ^ 0xFFFFFFFFu;
-}
+uint32_t crc32(const uint8_t* data, std::size_t n) { return static_cast<uint32_t>(::crc32_z(0, data, n)); }
 
 std::size_t encode(const SensorFrame& f, uint8_t* out) {
   Writer w(out);

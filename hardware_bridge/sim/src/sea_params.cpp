@@ -29,6 +29,13 @@ const char* validate(const SeaPlantParams& p) {
   if (!(p.transmission_mass_kg > 0.0)) return "transmission_mass_kg must be > 0";
   if (!(p.heel_mass_kg > 0.0)) return "heel_mass_kg must be > 0";
   if (!(p.spring_stiffness_n_per_m >= 0.0)) return "spring_stiffness_n_per_m must be >= 0";
+  if (p.integrator == SeaIntegrator::AppendixCEuler) {
+    if (p.input_mode != SeaInputMode::Force || p.layers.motor || p.layers.screw || p.layers.friction ||
+        p.layers.end_stops) {
+      return "integrator AppendixCEuler integrates eq. 4.1-4.2 only: force input, every layer off";
+    }
+    return "";
+  }
   // Below 10 kHz the stiff terms (end stops, tanh friction, current loop) lose RK4 stability.
   if (!(p.internal_rate_hz >= 10.0e3)) return "internal_rate_hz must be >= 10 kHz";
   if (!(p.screw.lead_m > 0.0)) return "screw.lead_m must be > 0";

@@ -209,6 +209,10 @@ void SeaPlant::reset(const SeaState& s) {
 
 void SeaPlant::step(const SeaInput& in, double dt_s) {
   if (!(dt_s > 0.0)) return;
+  if (p_.integrator == SeaIntegrator::AppendixCEuler) {
+    stepAppendixC(in, dt_s);
+    return;
+  }
   const double steps_f = std::max(1.0, std::round(dt_s * p_.internal_rate_hz));
   const long steps = static_cast<long>(steps_f);
   const double h = dt_s / steps_f;
@@ -229,6 +233,22 @@ void SeaPlant::step(const SeaInput& in, double dt_s) {
   }
   unpack(y, state_);
   state_.time_s += dt_s;
+  updateTruth(in);
+}
+
+// Thesis Appendix C lines 214-219, statement for statement: the nut first, then the heel with
+// the nut's new position (semi-implicit Euler), at the control step.
+void SeaPlant::stepAppendixC(const SeaInput& in, double dt_s) {
+  auto& s = state_;
+  const double m1 = p_.transmission_mass_kg, m2 = p_.heel_mass_kg, k = p_.spring_stiffness_n_per_m;
+  const double g = p_.gravity_mps2;
+  const double a1 = -g - k / m1 * (s.x1_m - s.x2_m) + in.force_cmd_n / m1;
+  s.v1_mps += a1 * dt_s;
+  s.x1_m += s.v1_mps * dt_s;
+  const double a2 = k / m2 * (s.x1_m - s.x2_m) - g + in.disturbance_n / m2;
+  s.v2_mps += a2 * dt_s;
+  s.x2_m += s.v2_mps * dt_s;
+  s.time_s += dt_s;
   updateTruth(in);
 }
 

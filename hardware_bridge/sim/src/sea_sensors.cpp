@@ -62,21 +62,28 @@ const SeaSensorFrame& SeaSensors::sample(const SeaTruth& truth, double arch_load
     f.fsr_voltage_v = fsr_v;
     f.motor_current_a = cur;
   }
-  f.transmission_position_m = f.motor_angle_rad * lead_m_ / kTwoPi;
-  f.spring_deflection_m = f.pot_voltage_v / p_.pot_supply_v * p_.pot_travel_m - p_.pot_zero_offset_m;
-  f.heel_position_m = f.transmission_position_m + f.spring_deflection_m;
+  if (p_.quantization || p_.noise) {
+    f.transmission_position_m = f.motor_angle_rad * lead_m_ / kTwoPi;
+    f.spring_deflection_m = f.pot_voltage_v / p_.pot_supply_v * p_.pot_travel_m - p_.pot_zero_offset_m;
+    f.heel_position_m = f.transmission_position_m + f.spring_deflection_m;
+  } else {  // ideal sensors report the truth itself, not its round trip through the conversions
+    f.transmission_position_m = truth.x1_m;
+    f.spring_deflection_m = truth.spring_deflection_m;
+    f.heel_position_m = truth.x2_m;
+  }
   f.arch_load_estimate_n = fsr_.forceFromVoltage(f.fsr_voltage_v);
 
   if (p_.estimate_velocities) {
     f.transmission_velocity_mps = v1_est_.update(f.transmission_position_m, dt_s);
     f.spring_deflection_rate_mps = defl_est_.update(f.spring_deflection_m, dt_s);
     f.spring_deflection_filtered_m = defl_est_.filteredPosition();
+    f.heel_velocity_mps = f.transmission_velocity_mps + f.spring_deflection_rate_mps;
   } else {
     f.transmission_velocity_mps = truth.v1_mps;
     f.spring_deflection_rate_mps = truth.v2_mps - truth.v1_mps;
     f.spring_deflection_filtered_m = f.spring_deflection_m;
+    f.heel_velocity_mps = truth.v2_mps;
   }
-  f.heel_velocity_mps = f.transmission_velocity_mps + f.spring_deflection_rate_mps;
   return f;
 }
 

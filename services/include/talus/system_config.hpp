@@ -4,7 +4,7 @@
 #include <vector>
 
 #include "talus/config.hpp"
-#include "talus/msg.hpp"
+#include "talus/contracts.hpp"
 
 namespace talus {
 

@@ -24,8 +24,7 @@ std::vector<uint8_t> serialize_raw(void* in, const std::string& type_name);
 
 template <typename T>
 std::string type_name() {
-  typename TypeSupportOf<T>::type ts;
-  return ts.getName();
+  return T::kTypeName;  // "talus::msg::SensorSample", the name its type support registers
 }
 template <typename T>
 void deserialize(const uint8_t* data, std::size_t size, T& out) {

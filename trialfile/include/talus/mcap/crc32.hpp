@@ -1,6 +1,6 @@
 #pragma once
-// CRC-32 as MCAP uses it (ISO-HDLC / zlib: reflected polynomial 0xEDB88320, init and final
-// xor 0xFFFFFFFF). Incremental: crc = crc32_update(crc32_init(), ...); crc32_final(crc).
+// CRC-32 as MCAP uses it (ISO-HDLC: reflected polynomial 0xEDB88320, init and final xor
+// 0xFFFFFFFF), computed by zlib. Incremental: crc = crc32_update(crc32_init(), ...); crc32_final(crc).
 #include <cstddef>
 #include <cstdint>
 

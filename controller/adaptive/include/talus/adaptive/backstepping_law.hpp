@@ -60,9 +60,12 @@ struct AdaptiveLawParams {
   // Start-up blend time from the measured state to the reference (0 = off, thesis behaviour).
   double blend_time_s = 0.2;
   // theta_hat(0) (empty = 0 as in Appendix C line 77). theta_prior_omegas_radps non-empty
-  // (q entries) sets theta_hat(0) = theta for those frequencies instead (an offline prior).
+  // (q entries) sets theta_hat(0) = theta for those frequencies instead (an offline prior);
+  // theta_prior_period_s > 0 does so for the stride harmonics 2 pi k / T, k = 1..q, so d_hat =
+  // theta^T zeta is a disturbance observer from the first tick, without waiting for adaptation.
   std::vector<double> theta0;
   std::vector<double> theta_prior_omegas_radps;
+  double theta_prior_period_s = 0.0;
   // Observer output zeta(0) (empty = 0). With zeta(0) = tau(0) = M w(0) the observer error delta
   // is zero from the start (used by the Lyapunov-decrease test; a warm start in general).
   std::vector<double> zeta0;
@@ -134,6 +137,10 @@ class AdaptiveBacksteppingLaw {
   bool started_ = false;
   AdaptiveFault fault_ = AdaptiveFault::None;
 };
+
+// The prior frequencies theta_hat(0) is set for: theta_prior_omegas_radps, else the q stride
+// harmonics 2 pi k / theta_prior_period_s, else none.
+std::vector<double> theta_prior_frequencies(const AdaptiveLawParams& p);
 
 // Appendix C gains and the thesis observer for q. q = 1: exactly the App. C pair (companion form),
 // gamma = 1e-11. q = 2: companion form with default_observer_poles(2) (the printed q = 2 pair is

@@ -24,6 +24,8 @@
 //    uses c_F = m1/a3 (= 1/(a3 a1)), s_K = +1 (d^2 v1/dt^2 enters with +K) and differentiates the
 //    one-step-ahead term as the proportional term it is (K_I de1, K_I dde1).
 //  * Optional extra integrators (ki_extra_*) with conditional-integration anti-windup; 0 in the thesis.
+#include <array>
+
 #include "talus/laws/sea_law.hpp"
 
 namespace talus::laws {
@@ -34,15 +36,13 @@ enum class IntegralSource { kAppendixC, kIntegrator };
 struct TwoLoopPidParams {
   SeaModel model{};
   // Appendix C line 25-26 (poles of A+BK and of the inner double integrator), line 27-28.
-  double outer_pole1_radps = -201.2;
-  double outer_pole2_radps = -201.1;
+  std::array<double, 2> outer_poles_radps{-201.2, -201.1};
   // Alternative to the outer poles (used when outer_damping_ratio > 0): roots of
   // s^2 + 2 zeta wn s + wn^2, K = [a3 - wn^2, -2 zeta wn]; wn = 0 means sqrt(k/m2) (K1 = 0), which
   // leaves the heel-on-spring mode's stiffness alone (see talus_adaptive's x_damping_ratio).
   double outer_damping_ratio = 0.0;
   double outer_natural_frequency_radps = 0.0;
-  double inner_pole1_radps = -1200.2;
-  double inner_pole2_radps = -1200.1;
+  std::array<double, 2> inner_poles_radps{-1200.2, -1200.1};
   double k_i_outer = 284800.0;  // K_I  [1/s^2 per m] acting on eI1
   double k_i_inner = 282400.0;  // K_I2 [1/s^2] acting on eI2
   PidForm form = PidForm::kAppendixC;

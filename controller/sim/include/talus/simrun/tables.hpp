@@ -32,7 +32,7 @@ struct ThesisNorms {
 ThesisNorms thesis_table71(int case_number);
 
 struct LawNorms {
-  bool computed = false;  // false when the law is not in this build
+  bool computed = false;  // false until the case has run
   bool ok = false;
   std::string failure;
   double norm2 = 0.0, norm2_last_cycle = 0.0, norminf_m = 0.0, rms_m = 0.0, max_force_n = 0.0;
@@ -59,7 +59,7 @@ struct TableOptions {
 };
 
 // The RunConfig used for one case and law (exposed so tests and the CLI use the same setup).
-RunConfig table61_config(const Table61Case& c, Law law, const TableOptions& o);
+RunConfig table61_config(const Table61Case& c, msg::ControlLaw law, const TableOptions& o);
 std::vector<Table71Row> run_table71(const TableOptions& o);
 
 // Table 7.2: step amplitudes and thesis values.
@@ -74,7 +74,7 @@ struct StepRow {
   RunResult adaptive, pid;
   bool adaptive_computed = false;
 };
-RunConfig table72_config(double amplitude_m, Law law, const RunConfig& base);
+RunConfig table72_config(double amplitude_m, msg::ControlLaw law, const RunConfig& base);
 std::vector<StepRow> run_table72(const RunConfig& base, int threads, bool progress);
 
 // Runs jobs on at most `threads` worker threads (results in job order).

@@ -7,7 +7,7 @@
 #include <memory>
 #include <string>
 
-#include "talus/msg.hpp"
+#include "talus/contracts.hpp"
 
 namespace talus::bridge {
 

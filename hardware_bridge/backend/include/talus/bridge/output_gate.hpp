@@ -13,7 +13,7 @@
 // Pure logic on explicit inputs (times in ns, CLOCK_MONOTONIC), so it is tested exhaustively.
 #include <cstdint>
 
-#include "talus/msg.hpp"
+#include "talus/contracts.hpp"
 #include "talus/writer_id.hpp"
 
 namespace talus::bridge {

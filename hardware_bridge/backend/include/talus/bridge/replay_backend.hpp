@@ -5,17 +5,17 @@
 // the bridge stamps ids, sequence numbers, publish time and the applied-output fields as for
 // any backend. write() only counts what the controller commanded: nothing is driven.
 //
-// Formats: MCAP recordings of talus-record (topic talus/<device>/sensor_sample, CDR decoded by
-// the recorder's talus_mcap_contracts; available when that library is part of the build), and
-// CSV with a header row naming SensorSample fields by their IDL path ("heel_position_m",
-// "raw.motor_encoder_counts", "valid.spring", ...): what talus-export writes, and what
-// write_csv_header()/write_csv_row() produce.
+// The samples come from a trialfile::RecordingSource (talus_trialfile, no DDS): an MCAP recording
+// of talus-record (the device's sensor_sample topic, decoded with the schema in the file) or a
+// CSV table in talus-export's layout (columns named by the IDL member paths: "heel_position_m",
+// "raw.motor_encoder_counts", "valid.spring", ...).
 #include <cstdint>
-#include <iosfwd>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "talus/bridge/backend.hpp"
+#include "talus/trialfile/recording_source.hpp"
 
 namespace talus::bridge {
 
@@ -24,7 +24,7 @@ struct ReplayOptions {
   bool loop = false;                // start over at the end instead of ending
   int64_t period_ns = 1'000'000;    // bridge tick; the recording's sample period must match it
   msg::DeviceKind device_kind = msg::DEVICE_KIND_SERIES_ELASTIC;  // talus.yaml's; the recording must be of this kind
-  msg::DeviceId device_id = msg::DEVICE_LEFT;  // MCAP: this device's sensor_sample topic is replayed
+  std::string topic;                // MCAP: the channel replayed (the bridge sets topics::sensor_sample(device))
 };
 
 class ReplayBackend : public Backend {
@@ -32,6 +32,8 @@ class ReplayBackend : public Backend {
   // Loads the whole recording; throws config::ConfigError naming file and line on any problem
   // (unreadable, unknown column, bad value, wrong device kind, sample rate != bridge rate).
   explicit ReplayBackend(const ReplayOptions& o);
+  // The same with the samples from `source` (o.file only names it in messages).
+  ReplayBackend(const ReplayOptions& o, trialfile::RecordingSource& source);
 
   std::string name() const override { return "replay"; }
   msg::DeviceKind device_kind() const override { return o_.device_kind; }
@@ -63,25 +65,10 @@ class ReplayBackend : public Backend {
 
 namespace replay {
 
-// One SensorSample field as a CSV column named by its IDL path.
-struct Column {
-  const char* name;
-  void (*parse)(msg::SensorSample& s, const std::string& text);  // throws std::invalid_argument
-  void (*format)(const msg::SensorSample& s, std::string& out);  // appends the value
-};
-// Every field of SensorSample, in IDL order.
-const std::vector<Column>& sample_columns();
-
-void write_csv_header(std::ostream& out);
-void write_csv_row(std::ostream& out, const msg::SensorSample& s);
-
-// Reads a CSV recording; throws config::ConfigError "file:line: ..." on any problem.
-std::vector<msg::SensorSample> read_csv(const std::string& file);
-
-// True when this build reads MCAP (the recorder's talus_mcap_contracts was linked).
-bool mcap_supported();
-// Reads the SensorSamples of `device` from an MCAP recording; throws config::ConfigError.
-std::vector<msg::SensorSample> read_mcap(const std::string& file, msg::DeviceId device);
+// A recording's SensorSamples (.mcap: the channel `topic`; else CSV), opened as the backend does.
+std::unique_ptr<trialfile::RecordingSource> open(const std::string& file, const std::string& topic);
+// Every sample of `source`; throws config::ConfigError naming the file and line or message.
+std::vector<msg::SensorSample> read_samples(trialfile::RecordingSource& source);
 
 // Median hw_time step of a recording [ns] (0 with fewer than two samples).
 int64_t median_period_ns(const std::vector<msg::SensorSample>& samples);

@@ -14,6 +14,11 @@ struct SimSeaOptions {
   std::string estop_file;         // simulated hardware e-stop: active while this file exists
 };
 
+// The sample of the simulated orthosis: sensor frame `f` (from w.sample()) as measurement, raw
+// counts and validity, the world's truth and gait phase as SimulationTruth, hw_time from the
+// plant's clock. Everything a backend fills but the e-stop input.
+void fill_sample(const world::SeaWorld& w, const sim::SeaSensorFrame& f, msg::SensorSample& s);
+
 class SimSeaBackend : public Backend {
  public:
   explicit SimSeaBackend(const SimSeaOptions& o);

@@ -8,7 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "talus/msg.hpp"
+#include "talus/contracts.hpp"
 
 namespace talus::bridge::udp {
 
@@ -58,6 +58,7 @@ inline constexpr std::size_t kCommandFrameSize = 4 + 1 + 1 + 2 + 4 + 4 + 8 + 4;
 enum class DecodeError { None, Length, Magic, Version, Crc, NonFinite };
 const char* to_string(DecodeError e);
 
+// CRC-32 of the frame bytes (zlib's crc32).
 uint32_t crc32(const uint8_t* data, std::size_t n);
 
 std::size_t encode(const SensorFrame& f, uint8_t* out);   // returns kSensorFrameSize

@@ -19,6 +19,12 @@ enum class SeaInputMode {
 };
 
 // Fidelity layers on top of thesis eq. 4.1-4.2. All false in the `thesis` preset.
+enum class SeaIntegrator {
+  Rk4,             // RK4 at internal_rate_hz (the plant model of this library)
+  AppendixCEuler,  // thesis Appendix C lines 213-229: eq. 4.1-4.2 by semi-implicit Euler at the step
+                   // given to step(), force input and no fidelity layer (reproducing the thesis only)
+};
+
 struct SeaLayers {
   bool motor = false;      // (a) RE 40 + drive current loop + back-EMF + rotor inertia
   bool screw = false;      // (b) ball-screw efficiency (eq. 3.1) + screw/coupling inertia
@@ -101,6 +107,7 @@ struct SeaPlantParams {
   double gravity_mps2 = 9.81;             // g, thesis Appendix C line 11
   SeaInputMode input_mode = SeaInputMode::Force;
   double internal_rate_hz = 100.0e3;      // RK4 rate; thesis Appendix C uses dt = 1e-5 s
+  SeaIntegrator integrator = SeaIntegrator::Rk4;
   SeaLayers layers{};
   MotorParams motor{};
   DriveParams drive{};

@@ -83,7 +83,8 @@ class SeaPlant {
   explicit SeaPlant(const SeaPlantParams& params, const SeaState& initial = {});
 
   // Advances the plant by dt_s holding `in` constant. dt_s is split into
-  // N = max(1, round(dt_s * internal_rate_hz)) RK4 substeps of dt_s/N. Allocation-free.
+  // N = max(1, round(dt_s * internal_rate_hz)) RK4 substeps of dt_s/N (integrator
+  // AppendixCEuler: one semi-implicit Euler step of dt_s). Allocation-free.
   void step(const SeaInput& in, double dt_s);
 
   void reset(const SeaState& s);
@@ -104,6 +105,7 @@ class SeaPlant {
 
   void derivative(const Vec& y, const SeaInput& in, Eval& out) const;
   void updateTruth(const SeaInput& in);
+  void stepAppendixC(const SeaInput& in, double dt_s);
   static Vec pack(const SeaState& s);
   static void unpack(const Vec& y, SeaState& s);
   double storedEnergy(const Vec& y) const;

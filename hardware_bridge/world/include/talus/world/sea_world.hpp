@@ -4,6 +4,7 @@
 // sensor chain. The one composition both the bridge's sim-sea backend and offline runs use,
 // so a distributed run and an offline run of the same case integrate the same equations.
 #include <cstdint>
+#include <limits>
 
 #include "talus/gait/disturbance.hpp"
 #include "talus/gait/foot_load.hpp"
@@ -22,8 +23,14 @@ struct SeaWorldParams {
   gait::FootLoadParams foot_loads{};
   double arch_fsr_peak_n = 40.0;  // force on the arch FSR at full arch load (FSR 402 range 0.2-100 N; estimate)
   // Initial state: false = every state 0 (thesis Appendix C); true = heel hanging at rest on
-  // the spring with the heel at the healthy reference of phase 0.
+  // the spring with the heel at rest_heel_m (NaN: the healthy reference of phase 0).
   bool start_at_rest = true;
+  double rest_heel_m = std::numeric_limits<double>::quiet_NaN();
+  // The wearer's own ankle (not in the thesis model; docs/controllers.md, "Realistic plant"):
+  // pulls the heel towards the healthy trajectory of the true gait phase through a joint
+  // impedance, adding K (z_user - z_h) + B (dz_user - dz_h) to d(t). 0 = no wearer.
+  double wearer_stiffness_npm = 0.0;
+  double wearer_damping_nspm = 0.0;
   // How d(t) is sampled inside one step(): at every internal RK4 substep (physical), or once at
   // the start of the step and held (as thesis Appendix C and talus-sim do per control tick).
   enum class DisturbanceSampling { PerSubstep, PerStep } disturbance_sampling = DisturbanceSampling::PerSubstep;
@@ -44,13 +51,15 @@ class SeaWorld {
   const sim::SeaTruth& truth() const { return plant_.truth(); }
   const gait::GaitPhase& gait() const { return clock_.state(); }
   double disturbance_n() const { return last_disturbance_n_; }
+  // The force on the heel the next step() starts with: d(t) of eq. 4.2 plus the wearer.
+  double heel_load_now_n() const { return heel_load_n(clock_.phase()); }
   double arch_load_n() const;
   const sim::SeaPlant& plant() const { return plant_; }
   const SeaWorldParams& params() const { return p_; }
   bool force_input() const { return p_.sim.plant.input_mode == sim::SeaInputMode::Force; }
 
  private:
-  double disturbance_at(double phase) const;
+  double heel_load_n(double phase) const;
 
   SeaWorldParams p_;
   gait::GaitClock clock_;

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include <ActuatorCommand.h>
-#include <SensorSample.h>
+#include "talus/msg/ActuatorCommand.hpp"
+#include "talus/msg/SensorSample.hpp"
 
 #include "talus/safety/params.hpp"
 #include "talus/safety/thermal.hpp"

@@ -4,9 +4,9 @@
 #include <optional>
 #include <string>
 
-#include <Heartbeat.h>
-#include <OperatorRequest.h>
-#include <SafetyStatus.h>
+#include "talus/msg/Heartbeat.hpp"
+#include "talus/msg/OperatorRequest.hpp"
+#include "talus/msg/SafetyStatus.hpp"
 
 namespace talus::safety {
 

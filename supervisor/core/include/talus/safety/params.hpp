@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include <Common.h>
+#include "talus/msg/Common.hpp"
 
 namespace talus::safety {
 

@@ -14,8 +14,8 @@
 #include <array>
 #include <cstdint>
 
-#include <OperatorRequest.h>
-#include <SafetyStatus.h>
+#include "talus/msg/OperatorRequest.hpp"
+#include "talus/msg/SafetyStatus.hpp"
 
 #include "talus/safety/trip_list.hpp"
 

@@ -6,7 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include <SafetyStatus.h>
+#include "talus/msg/SafetyStatus.hpp"
 
 namespace talus::safety {
 

@@ -17,6 +17,7 @@ add_library(talus_runtime STATIC
   src/process.cpp
   src/child_process.cpp
   src/heartbeat.cpp
+  src/loop_counts.cpp
   src/topics.cpp
   src/wire.cpp
   src/bus.cpp)

@@ -68,6 +68,13 @@ void forEachField(ReferenceConfig& r, V&& v) {
   laws::forEachField(r.step, Prefixed<V>{"step.", v});
 }
 
+// `output:`: the current command after the law (device_controller.hpp).
+template <class V>
+void forEachField(OutputLimits& o, V&& v) {
+  v("slew_a_per_s", o.slew_a_per_s, 1.0, 1e7);   // |dI/dt| at most [A/s]
+  v("arming_ramp_s", o.arming_ramp_s, 0.0, 10.0);  // after arming |I| <= limit * t / ramp [s]
+}
+
 template <class P, class ForEach>
 void read_section(const ConfigNode& root, const char* key, P& params, ForEach&& for_each) {
   if (auto n = root.optional_child(key)) config::load_fields(*n, params, for_each);
@@ -144,6 +151,11 @@ ControllerConfig load_controller_config(const std::string& file, const SystemCon
   read_law_sections(root, c);
   if (!law_override.empty()) c.law = parse_law(law_override);
   c.follow_supervisor = root.optional<bool>("follow_supervisor", true);
+  // `output:` (DeviceController: slew and arming ramp of every law's current) is the process's,
+  // not a law section: talus-sim's single runs drive the law's current as it is.
+  if (auto o = root.optional_child("output")) {
+    config::load_fields(*o, c.output, [](auto& p, auto&& v) { forEachField(p, v); }, /*require_all=*/true);
+  }
   if (auto sc = root.optional_child("switched_cable")) {
     namespace fs = std::filesystem;
     fs::path p(sc->required<std::string>("params_file"));

@@ -46,6 +46,12 @@ struct LawModel {
   double weightless_force_n() const { return reflected_mass_kg * plant.g_mps2; }
 };
 
+// Every law's current command, after the law (device_controller.hpp).
+struct OutputLimits {
+  double slew_a_per_s = 5000.0;  // |dI/dt| at most
+  double arming_ramp_s = 0.1;    // after arming, |I| <= limit * t / ramp
+};
+
 struct ControllerConfig {
   std::string file;
   DeviceConfig device;
@@ -55,6 +61,7 @@ struct ControllerConfig {
   ReferenceConfig reference{};
   LawModel model{};
   laws::ForceToCurrentParams actuator{};
+  OutputLimits output{};
   adaptive::AdaptiveLawParams adaptive{};  // plant and dt_s: from model and control_period_s (adaptive_params())
   laws::TwoLoopPidParams pid{};             // model: from model (pid_params())
   cable_law::SwitchedCableParams switched_cable{};

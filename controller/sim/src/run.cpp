@@ -8,7 +8,7 @@
 #include <limits>
 #include <memory>
 
-#include "device_law.hpp"
+#include "device_controller.hpp"
 #include "talus/adaptive/backstepping_law.hpp"
 #include "talus/bridge/sim_sea_backend.hpp"
 #include "talus/laws/force_to_current.hpp"
@@ -39,6 +39,10 @@ controller::ControllerConfig thesis_controller(int q) {
   c.reference.source = controller::ReferenceSource::SimTruth;
   c.reference.step = laws::StepReferenceParams{0.0, 0.01, 0.2};
   c.adaptive = adaptive::thesis_params(q);
+  // The law's current as it asks for it: no slew limit, no arming ramp (the thesis simulation
+  // has neither; talus-controller's come from controller.yaml's `output:`).
+  c.output.slew_a_per_s = std::numeric_limits<double>::infinity();
+  c.output.arming_ramp_s = 0.0;
   return c;
 }
 
@@ -150,10 +154,10 @@ RunResult run(const RunConfig& cfg) {
 
   world::SeaWorld world(world_params(cfg));
   const controller::ControllerConfig lc = law_config(cfg, world.force_input());
-  const auto law = controller::make_device_law(lc, lc.law);
+  // As talus-controller and --rig answer a sample: enabled from the first tick, so the law starts
+  // from the measured state (DeviceController restarts it on enabling).
+  controller::DeviceController law(lc, lc.law);
   const double weightless_n = lc.model.weightless_force_n();
-  bool faulted = false;
-  std::string fault_reason;
   msg::SensorSample s;
   msg::ControllerState st;
   laws::StepMetricsState step_state;
@@ -176,7 +180,7 @@ RunResult run(const RunConfig& cfg) {
     const sim::SeaSensorFrame& f = world.sample(dt);
     bridge::fill_sample(world, f, s);
     // Controller: its law answers the sample (talus-controller's on_sample()), always enabled.
-    const controller::Answer a = controller::answer_sample(*law, s, true, faulted, fault_reason, st);
+    const controller::Answer a = law.answer(s, true, st);
     const laws::HeelReference& ref = a.out.reference;
     const double law_force_n = st.force_command_n() + weightless_n;  // F of eq. 4.21 / 4.26
     const double current_cmd = world.force_input() ? 0.0 : a.out.current_a;
@@ -209,9 +213,9 @@ RunResult run(const RunConfig& cfg) {
                    strike ? 1 : 0, st.stride_period_s(), tr.motor_current_a, tr.motor_voltage_v);
     }
 
-    if (faulted || !std::isfinite(e) || std::abs(e) > kDivergenceLimitM) {
+    if (law.faulted() || !std::isfinite(e) || std::abs(e) > kDivergenceLimitM) {
       res.ok = false;
-      res.failure = faulted ? "law fault: " + fault_reason : (!std::isfinite(e) ? "non-finite state" : "diverged");
+      res.failure = law.faulted() ? "law fault: " + law.fault_reason() : (!std::isfinite(e) ? "non-finite state" : "diverged");
       res.failure += " at t=" + std::to_string(g.time_s);
       res.ticks = i;
       break;

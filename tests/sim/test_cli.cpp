@@ -73,3 +73,21 @@ TEST(SimCli, RejectsBadInput) {
   EXPECT_NE(sh("--law lqr").status, 0);
   EXPECT_NE(sh("--table 9.9").status, 0);
 }
+
+// Issue 12: with no other flag the adaptive law starts from the measured state (start-up blend,
+// as talus-controller) and does not fault at t = 0, on every plant; --adaptive-blend 0 is the
+// thesis start, and a file or flag still sets the fault limit.
+TEST(SimCli, AdaptiveWithDefaultFlagsStartsWithoutAFaultOnEveryPlant) {
+  for (const char* plant : {"thesis", "euler", "realistic"}) {
+    const auto r = sh(std::string("--law adaptive --plant ") + plant + " --duration 0.3 --json --quiet");
+    ASSERT_EQ(r.status, 0) << plant << ": " << r.out;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_TRUE(j["ok"].get<bool>()) << plant << ": " << j.value("failure", std::string());
+    EXPECT_GT(j["ticks"].get<int>(), 29000) << plant;
+  }
+  const auto thesis_start = nlohmann::json::parse(sh("--law adaptive --adaptive-blend 0 --duration 0.01 --json --quiet").out);
+  EXPECT_FALSE(thesis_start["ok"].get<bool>());  // App. C's start on App. C's gains: the known t = 0 fault
+  const auto limited =
+      nlohmann::json::parse(sh("--law adaptive --plant realistic --adaptive-force-fault 2e4 --duration 0.01 --json --quiet").out);
+  EXPECT_FALSE(limited["ok"].get<bool>());
+}

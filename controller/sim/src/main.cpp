@@ -225,7 +225,7 @@ int main(int argc, char** argv) {
   app.add_option("--grf-scale", grf_scale, "Scale of the ground-reaction disturbance (Appendix C grfconst)");
   app.add_option("--current-limit", current_limit, "Motor current limit [A] (realistic plant)");
   app.add_flag("--start-at-rest", at_rest, "Start hanging at rest on z_ref(0) instead of all states 0");
-  app.add_option("--adaptive-blend", blend, "talus_adaptive start-up blend time [s] (0 = thesis start)");
+  app.add_option("--adaptive-blend", blend, "talus_adaptive start-up blend time [s] (single runs: 0.2 as talus-controller; 0 = thesis start)");
   app.add_option("--adaptive-force-fault", fault_n, "talus_adaptive |F| fault limit [N] (0 = library default)");
   std::string controller_config;
   app.add_option("--controller-config", controller_config,
@@ -294,6 +294,14 @@ int main(int argc, char** argv) {
     RunConfig cfg;
     const int q_file = config_path.empty() ? 0 : run_file_q(config_path);
     cfg.controller = thesis_controller(app.count("--q") ? q : (q_file > 0 ? q_file : 1));
+    // A single run starts the adaptive law from the measured state, as talus-controller does (the
+    // start-up blend of AdaptiveLawParams and config/controller.yaml); the tables keep the thesis
+    // start their cases define (TableOptions). A run file, controller.yaml or --adaptive-blend
+    // overrides it.
+    if (table.empty()) cfg.controller.adaptive.blend_time_s = talus::adaptive::AdaptiveLawParams{}.blend_time_s;
+    // Its |F| fault limit depends on the plant, known once the files and flags are read (below).
+    const double thesis_force_fault_n = cfg.controller.adaptive.force_fault_n;
+    if (table.empty()) cfg.controller.adaptive.force_fault_n = NAN;  // "not set"
     if (!config_path.empty()) apply_run_file(config_path, cfg);
     if (!controller_config.empty()) apply_controller_file(controller_config, cfg);
     auto& cc = cfg.controller;
@@ -361,6 +369,13 @@ int main(int argc, char** argv) {
     if (!out.empty()) cfg.csv_path = out;
     if (app.count("--csv-every")) cfg.csv_every = csv_every;
     cfg.progress = !quiet;
+    if (std::isnan(ad.force_fault_n)) {
+      // Not set by a file or --adaptive-force-fault. On the realistic plant the thesis gains ask
+      // for far more than the 5 A drive gives (MN at dt 1e-5, from the noise on estimated
+      // velocities): the limit there only catches a blow-up, as in Table 7.2 and
+      // config/sim/realistic-treadmill.yaml. Elsewhere the thesis law's own.
+      ad.force_fault_n = w.plant == PlantKind::kRealistic ? 1e12 : thesis_force_fault_n;
+    }
     if (cfg.label.empty()) cfg.label = talus::controller::law_name(cfg.controller.law);
 
     if (table == "6.1" || table == "7.1") {

@@ -1,6 +1,6 @@
 // JSON of the contract samples, built field by field through the generated accessors from
 // tests/support/contract_samples.cpp (not through any Talus decoder): the expected values for
-// the independent node check and for talus_mcap's own CDR decoder.
+// the independent node check and for talus_trialfile's own CDR decoder.
 // 64-bit integers are strings (JSON numbers lose precision past 2^53), enums their numbers.
 #include "expected_json.hpp"
 

@@ -1,4 +1,4 @@
-// talus_mcap's IDL parser and CDR decoder against the generated types: every field of every
+// talus_trialfile's IDL parser and CDR decoder against the generated types: every field of every
 // contract decodes to what contract_samples.cpp filled in; bad schemas and payloads give
 // errors that say what and where.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// talus_mcap: what it writes is the MCAP the spec describes, what it reads it checks, and
+// talus_trialfile: what it writes is the MCAP the spec describes, what it reads it checks, and
 // damaged files give clear errors (never a crash) while every complete chunk stays readable.
 #include <gtest/gtest.h>
 #include <unistd.h>

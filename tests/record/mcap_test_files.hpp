@@ -1,5 +1,5 @@
 #pragma once
-// Small MCAP files for the tests and the fuzz seeds, written with talus_mcap's writer.
+// Small MCAP files for the tests and the fuzz seeds, written with talus_trialfile's writer.
 #include <cstdint>
 #include <string>
 #include <vector>

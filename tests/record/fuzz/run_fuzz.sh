@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# ctest: bounded libFuzzer run of talus_mcap's reader, IDL parser and CDR decoder.
+# ctest: bounded libFuzzer run of talus_trialfile's reader, IDL parser and CDR decoder.
 #   run_fuzz.sh <talus_mcap_fuzz> <talus-mcap-seeds> <work dir> <seconds>
 set -euo pipefail
 FUZZER="$1"; SEEDS="$2"; WORK="$3"; SECONDS_MAX="$4"

@@ -42,8 +42,8 @@ void collect_leaves(const YAML::Node& node, const std::string& prefix, std::set<
 struct Loader {
   YAML::Node root;
   std::set<std::string>* seen;
-  template <class T>
-  void operator()(const char* path, T& field) {
+  template <class T, class... Bounds>
+  void operator()(const char* path, T& field, const Bounds&...) {
     seen->insert(path);
     const YAML::Node n = lookup(root, path);
     ASSERT_TRUE(n.IsDefined() && n.IsScalar()) << "missing key " << path;
@@ -58,8 +58,8 @@ struct Loader {
 // Collects (path, value) of a parameter set as strings with full precision for comparison.
 struct Dump {
   std::vector<std::pair<std::string, double>>* out;
-  template <class T>
-  void operator()(const char* path, const T& field) {
+  template <class T, class... Bounds>
+  void operator()(const char* path, const T& field, const Bounds&...) {
     if constexpr (std::is_same_v<T, talus::sim::VelocityOrder>) {
       out->emplace_back(path, static_cast<double>(field));
     } else {

@@ -223,3 +223,21 @@ TEST(SimConfig, RunFileValuesAreCheckedAgainstTheirBounds) {
             }).find("w.yaml:1:1: wieght_kg: unknown key (did you mean 'weight_kg'?)"),
             std::string::npos);
 }
+
+// The switched cable law's parameter file is checked against the bounds its forEachField
+// declares, with file:line:key, as every other law's section.
+TEST(SimConfig, CableLawValuesAreCheckedAgainstTheirBounds) {
+  const std::string src = std::string(TALUS_SOURCE_DIR) + "/config/";
+  int line = 0;
+  const auto cable = with_typo(read_text(src + "controller/switched-cable.yaml"), "  k2_a: 8.6", "  k2_a: -8.6",
+                               "cable-bounds.yaml", line);
+  ASSERT_FALSE(cable.empty());
+  int unused = 0;
+  const auto controller_file = with_typo(read_text(src + "controller.yaml"), "params_file: controller/switched-cable.yaml",
+                                         "params_file: " + cable, "controller-cable-bounds.yaml", unused);
+  ASSERT_FALSE(controller_file.empty());
+  const auto sys = talus::load_system_config(src + "talus.yaml");
+  const std::string e = error_of([&] { talus::controller::load_controller_config(controller_file, sys, "", ""); });
+  EXPECT_NE(e.find(cable + ":" + std::to_string(line) + ":"), std::string::npos) << e;
+  EXPECT_NE(e.find("perturbation.k2_a: -8.6 is out of range"), std::string::npos) << e;
+}

@@ -8,7 +8,8 @@ add_library(talus_core STATIC
   src/config.cpp
   src/system_config.cpp
   src/histogram.cpp
-  src/loop.cpp)
+  src/loop.cpp
+  src/origin.cpp)
 target_include_directories(talus_core PUBLIC include)
 target_link_libraries(talus_core PUBLIC talus_contracts yaml-cpp spdlog::spdlog Threads::Threads)
 target_compile_definitions(talus_core PRIVATE TALUS_DEFAULT_CONFIG_DIR="${TALUS_DEFAULT_CONFIG_DIR}")

@@ -2,7 +2,8 @@ cmake_minimum_required(VERSION 3.22)
 project(talus VERSION 0.1.0 LANGUAGES CXX)
 
 # Talus: DDS-based distributed real-time control for active ankle-foot orthoses.
-# Layout: idl/ (contracts) -> services/ (runtime library every process uses)
+# Layout: trialfile/ (recorded trials as files, no DDS), idl/ (contracts)
+#         -> services/ (runtime library every process uses)
 #         -> hardware_bridge/, controller/, supervisor/ (processes and their libraries).
 
 set(CMAKE_CXX_STANDARD 17)
@@ -36,6 +37,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(ZLIB REQUIRED)
 
 # Where processes look for config/ when neither --config nor TALUS_CONFIG_DIR says otherwise.
 set(TALUS_DEFAULT_CONFIG_DIR "${CMAKE_CURRENT_SOURCE_DIR}/config")
@@ -50,6 +52,7 @@ if(TALUS_BUILD_TESTS)
   include(TalusTesting)
 endif()
 
+add_subdirectory(trialfile)
 add_subdirectory(idl)
 add_subdirectory(services)
 add_subdirectory(hardware_bridge)
@@ -58,10 +61,16 @@ add_subdirectory(supervisor)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/recorder/CMakeLists.txt AND NOT recorder IN_LIST TALUS_EXCLUDE_PARTS)
   add_subdirectory(recorder)
 endif()
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/dashboard/CMakeLists.txt AND TARGET talus_mcap_contracts AND NOT dashboard IN_LIST TALUS_EXCLUDE_PARTS)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/dashboard/CMakeLists.txt AND TARGET talus_record_dds AND NOT dashboard IN_LIST TALUS_EXCLUDE_PARTS)
   add_subdirectory(dashboard)
 endif()
 if(TALUS_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 add_subdirectory(bench)
+
+# The libraries below the processes are pure C++: no DDS (docs/ARCHITECTURE.md, "Libraries").
+include(TalusDdsFree)
+talus_check_dds_free(talus_core talus_contracts talus_trialfile talus_gait talus_plant talus_world
+                     talus_cable_plant talus_backend talus_laws talus_adaptive talus_cable_law
+                     talus_controller_core talus_sim_core talus_safety)

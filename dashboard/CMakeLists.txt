@@ -21,7 +21,7 @@ add_library(talus_dashboard_core STATIC
   core/src/trial.cpp
   core/src/dashboard_config.cpp)
 target_include_directories(talus_dashboard_core PUBLIC core/include)
-target_link_libraries(talus_dashboard_core PUBLIC talus_core talus_msgs talus_safety talus_mcap_contracts
+target_link_libraries(talus_dashboard_core PUBLIC talus_core talus_runtime talus_safety talus_trialfile
                                            nlohmann_json::nlohmann_json PRIVATE PkgConfig::SODIUM)
 
 # --- the page: TypeScript -> one JS bundle + CSS + index.html, in the build tree ------------

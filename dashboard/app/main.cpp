@@ -45,6 +45,7 @@
 #include "talus/record/raw_type.hpp"
 #include "talus/safety/names.hpp"
 #include "talus/topics.hpp"
+#include "talus/wire.hpp"
 
 using namespace talus;
 using namespace talus::dashboard;
@@ -138,7 +139,7 @@ class DdsSide {
 
   bool write_request(const msg::OperatorRequest& r) {
     record::RawSample s;
-    s.bytes = mcap::contracts::serialize(r);
+    s.bytes = wire::serialize(r);
     return request_writer_->write(&s);
   }
   int32_t supervisors_matched() const { return request_matches_.matched; }
@@ -155,7 +156,7 @@ class DdsSide {
     hb.status_text((url + " " + extra).substr(0, 127));
     hb.loop().cycles(cycles);
     record::RawSample s;
-    s.bytes = mcap::contracts::serialize(hb);
+    s.bytes = wire::serialize(hb);
     heartbeat_writer_->write(&s);
   }
 
@@ -188,13 +189,13 @@ class DdsSide {
     msg::OperatorRequest rq;
     msg::OperatorResponse rs;
     msg::Heartbeat hb;
-    const std::string t_ss = mcap::contracts::type_name<msg::SensorSample>();
-    const std::string t_cs = mcap::contracts::type_name<msg::ControllerState>();
-    const std::string t_st = mcap::contracts::type_name<msg::SafetyStatus>();
-    const std::string t_ev = mcap::contracts::type_name<msg::SafetyEvent>();
-    const std::string t_rq = mcap::contracts::type_name<msg::OperatorRequest>();
-    const std::string t_rs = mcap::contracts::type_name<msg::OperatorResponse>();
-    const std::string t_hb = mcap::contracts::type_name<msg::Heartbeat>();
+    const std::string t_ss = wire::type_name<msg::SensorSample>();
+    const std::string t_cs = wire::type_name<msg::ControllerState>();
+    const std::string t_st = wire::type_name<msg::SafetyStatus>();
+    const std::string t_ev = wire::type_name<msg::SafetyEvent>();
+    const std::string t_rq = wire::type_name<msg::OperatorRequest>();
+    const std::string t_rs = wire::type_name<msg::OperatorResponse>();
+    const std::string t_hb = wire::type_name<msg::Heartbeat>();
     const std::string host = hostname();
     while (!stop_) {
       // Batches instead of a wake-up per sample (as talus-record): the deep readers hold a
@@ -212,27 +213,27 @@ class DdsSide {
             const uint8_t* d = raw.bytes.data();
             const std::size_t n = raw.bytes.size();
             if (type == t_ss) {
-              mcap::contracts::deserialize(d, n, ss);
+              wire::deserialize(d, n, ss);
               model_.on_sample(ss);
             } else if (type == t_cs) {
-              mcap::contracts::deserialize(d, n, cs);
+              wire::deserialize(d, n, cs);
               model_.on_state(cs);
             } else if (type == t_st) {
-              mcap::contracts::deserialize(d, n, st);
+              wire::deserialize(d, n, st);
               model_.on_status(st, "");
             } else if (type == t_ev) {
-              mcap::contracts::deserialize(d, n, ev);
+              wire::deserialize(d, n, ev);
               model_.on_event(ev);
             } else if (type == t_rq) {
-              mcap::contracts::deserialize(d, n, rq);
+              wire::deserialize(d, n, rq);
               model_.on_request(rq);
             } else if (type == t_rs) {
-              mcap::contracts::deserialize(d, n, rs);
+              wire::deserialize(d, n, rs);
               model_.on_response(rs);
               std::lock_guard<std::mutex> lr(resp_mutex_);
               if (responses_.size() < 256) responses_.push_back(rs);
             } else if (type == t_hb) {
-              mcap::contracts::deserialize(d, n, hb);
+              wire::deserialize(d, n, hb);
               model_.on_heartbeat(hb, monotonic_ns());
             }
           } catch (const std::exception& e) {

@@ -20,20 +20,16 @@ talus_add_gtest(talus_two_writers_test
   LABELS integration)
 
 # Distributed lockstep run == talus-sim --rig (thesis issue: "the same heel trajectory to 1e-9 m").
-if(TARGET talus_mcap_contracts)
-  talus_add_gtest(talus_lockstep_equivalence_test
-    SOURCES lockstep_equivalence_test.cpp
-    LIBS talus_test_support talus_runtime talus_mcap_contracts
-    LABELS integration)
-  add_dependencies(talus_lockstep_equivalence_test talus-sim talus-bridge talus-controller)
-endif()
+talus_add_gtest(talus_lockstep_equivalence_test
+  SOURCES lockstep_equivalence_test.cpp
+  LIBS talus_test_support talus_runtime talus_trialfile
+  LABELS integration)
+add_dependencies(talus_lockstep_equivalence_test talus-sim talus-bridge talus-controller)
 
 # The operator's trial session: e-stop, reset, re-arm three times in one launch and one recording.
-if(TARGET talus_mcap_contracts)
-  talus_add_gtest(talus_trial_session_test
-    SOURCES trial_session_test.cpp
-    LIBS talus_test_support talus_runtime talus_mcap_contracts
-    LABELS integration)
-  add_dependencies(talus_trial_session_test talus-launch talus-bridge talus-controller talus-supervisor talus-record
-    talus-arm talus-reset talus-estop)
-endif()
+talus_add_gtest(talus_trial_session_test
+  SOURCES trial_session_test.cpp
+  LIBS talus_test_support talus_runtime talus_trialfile
+  LABELS integration)
+add_dependencies(talus_trial_session_test talus-launch talus-bridge talus-controller talus-supervisor talus-record
+  talus-arm talus-reset talus-estop)

@@ -12,8 +12,10 @@
 #include <nlohmann/json.hpp>
 
 #include "talus/mcap/contracts.hpp"
+#include "talus/mcap/reader.hpp"
 #include "talus/safety/names.hpp"
 #include "talus/topics.hpp"
+#include "talus/wire.hpp"
 
 namespace talus::dashboard {
 
@@ -90,9 +92,9 @@ std::unique_ptr<Trial> Trial::load(const std::string& path, const std::string& n
   msg::SensorSample s;
   msg::ControllerState st;
   msg::SafetyEvent ev;
-  const std::string ss_type = mcap::contracts::type_name<msg::SensorSample>();
-  const std::string cs_type = mcap::contracts::type_name<msg::ControllerState>();
-  const std::string ev_type = mcap::contracts::type_name<msg::SafetyEvent>();
+  const std::string ss_type = wire::type_name<msg::SensorSample>();
+  const std::string cs_type = wire::type_name<msg::ControllerState>();
+  const std::string ev_type = wire::type_name<msg::SafetyEvent>();
   bool first = true;
   auto push = [&](Series& x, int64_t t, double v) {
     if (x.t.size() >= max_samples) {
@@ -109,7 +111,7 @@ std::unique_ptr<Trial> Trial::load(const std::string& path, const std::string& n
     const int64_t t = static_cast<int64_t>(m.header.log_time);
     try {
       if (m.schema->name == ss_type) {
-        mcap::contracts::deserialize(m.data, m.size, s);
+        wire::deserialize(m.data, m.size, s);
         auto& d = tr->dev_[s.device_id() == msg::DEVICE_RIGHT ? 1 : 0];
         d.seen = true;
         push(d.s[S_MOTOR_CURRENT], t, s.motor_current_a());
@@ -119,7 +121,7 @@ std::unique_ptr<Trial> Trial::load(const std::string& path, const std::string& n
         push(d.s[S_ANKLE_ANGLE], t, s.ankle_angle_rad());
         if (d.sample_seq.size() < max_samples) d.sample_seq.push_back(s.sequence_number());
       } else if (m.schema->name == cs_type) {
-        mcap::contracts::deserialize(m.data, m.size, st);
+        wire::deserialize(m.data, m.size, st);
         auto& d = tr->dev_[st.device_id() == msg::DEVICE_RIGHT ? 1 : 0];
         d.seen = true;
         if (d.s[S_REFERENCE].t.size() < max_samples) d.state_of_sample[st.sample_sequence_number()] = d.s[S_REFERENCE].t.size();
@@ -130,7 +132,7 @@ std::unique_ptr<Trial> Trial::load(const std::string& path, const std::string& n
         push(d.s[S_SUBLAW], t, static_cast<double>(st.active_sublaw()));
         push(d.s[S_CURRENT_COMMAND], t, st.current_command_a());
       } else if (m.schema->name == ev_type) {
-        mcap::contracts::deserialize(m.data, m.size, ev);
+        wire::deserialize(m.data, m.size, ev);
         json j{{"time_ns", ev.time_ns()},
                {"from", safety::state_name(ev.from_state())},
                {"to", safety::state_name(ev.to_state())},
@@ -146,7 +148,7 @@ std::unique_ptr<Trial> Trial::load(const std::string& path, const std::string& n
       } else {
         continue;
       }
-    } catch (const mcap::contracts::DecodeError&) {
+    } catch (const wire::DecodeError&) {
       ++tr->skipped_;
       continue;
     }

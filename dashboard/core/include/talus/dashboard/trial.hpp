@@ -1,5 +1,5 @@
 #pragma once
-// Review mode: a recorded trial (MCAP from trials/, read with talus_mcap) held in memory as the
+// Review mode: a recorded trial (MCAP from trials/, read with talus_trialfile) held in memory as the
 // same series the live page plots, decimated min/max per column for any time window, and
 // exported as CSV at full rate. No DDS.
 #include <cstddef>

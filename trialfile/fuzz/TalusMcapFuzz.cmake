@@ -11,7 +11,7 @@ set(_json_inc "")
 if(TARGET nlohmann_json::nlohmann_json)
   get_target_property(_json_inc nlohmann_json::nlohmann_json INTERFACE_INCLUDE_DIRECTORIES)
 endif()
-set(_inc_flags -I${CMAKE_CURRENT_LIST_DIR}/../mcap/include)
+set(_inc_flags -I${CMAKE_CURRENT_LIST_DIR}/../include)
 foreach(_d ${_json_inc})
   list(APPEND _inc_flags -I${_d})
 endforeach()
@@ -19,7 +19,7 @@ add_custom_command(
   OUTPUT ${TALUS_MCAP_FUZZER}
   COMMAND ${TALUS_CLANGXX} -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
           ${_inc_flags} ${CMAKE_CURRENT_LIST_DIR}/mcap_fuzz.cpp ${TALUS_MCAP_SOURCES}
-          -lzstd -llz4 -lpthread -o ${TALUS_MCAP_FUZZER}
+          -lzstd -llz4 -lz -lpthread -o ${TALUS_MCAP_FUZZER}
   DEPENDS ${CMAKE_CURRENT_LIST_DIR}/mcap_fuzz.cpp ${TALUS_MCAP_SOURCES}
   COMMENT "clang++ libFuzzer: talus_mcap_fuzz"
   VERBATIM)

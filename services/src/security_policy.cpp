@@ -8,14 +8,11 @@ std::vector<Grant> grants(const std::vector<DeviceConfig>& devices) {
   const std::string status = topics::safety_status().name, event = topics::safety_event().name,
                     request = topics::operator_request().name, response = topics::operator_response().name,
                     heartbeat = topics::heartbeat().name;
-  std::vector<std::string> every;  // the recorder's and dashboard's view
-  for (const auto& t : topics::all([&] {
-         std::vector<msg::DeviceId> ids;
-         for (const auto& d : devices) ids.push_back(d.id);
-         return ids;
-       }())) {
-    every.push_back(t.name);
-  }
+  // The recorder's and dashboard's view: every topic of every device there can be (they
+  // subscribe to both sides so a device that appears later is recorded; talus-record, the
+  // dashboard), not only this rig's: reading is all they may do with it.
+  std::vector<std::string> every;
+  for (const auto& t : topics::all({msg::DEVICE_LEFT, msg::DEVICE_RIGHT})) every.push_back(t.name);
   std::vector<Grant> out;
   std::vector<std::string> all_samples, all_commands, all_states;
   for (const auto& d : devices) {

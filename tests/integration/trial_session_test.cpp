@@ -43,6 +43,14 @@ class OperatorSession : public ::testing::Test {
     ASSERT_NE(text.find(warm), std::string::npos);
     text.replace(text.find(warm), warm.size(), "    initial_fraction: 0.0");
     std::ofstream(safety) << text;
+    // The demo's dashboard on any free port: tests beside this one run dashboards too.
+    const std::string dash = dir_ + "/config/dashboard.yaml";
+    std::ifstream din(dash);
+    std::string dtext((std::istreambuf_iterator<char>(din)), std::istreambuf_iterator<char>());
+    const std::string port = "    port: 8080 ";
+    ASSERT_NE(dtext.find(port), std::string::npos);
+    dtext.replace(dtext.find(port), port.size(), "    port: 0 ");
+    std::ofstream(dash) << dtext;
     env_ = test_env(unique_domain_id());
     env_["TALUS_CONFIG_DIR"] = dir_ + "/config";
     for (const auto& [k, v] : env_) setenv(k.c_str(), v.c_str(), 1);

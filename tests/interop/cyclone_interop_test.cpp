@@ -5,6 +5,8 @@
 // 2.9's XTypes TypeInformation made Cyclone drop every Talus endpoint) or a type's wire
 // layout differs between the two code generators.
 #include <gtest/gtest.h>
+
+#include <fstream>
 #include <unistd.h>
 
 #include <signal.h>
@@ -131,6 +133,15 @@ TEST(Interop, CycloneDiscoversEveryEndpointOfARunningDemo) {
   std::filesystem::copy(std::string(TALUS_SOURCE_DIR) + "/config", dir + "/config",
                         std::filesystem::copy_options::recursive);
   env["TALUS_CONFIG_DIR"] = dir + "/config";
+  {
+    // The demo's dashboard on any free port: tests beside this one run dashboards too.
+    std::ifstream din(dir + "/config/dashboard.yaml");
+    std::string dash((std::istreambuf_iterator<char>(din)), std::istreambuf_iterator<char>());
+    const std::string port = "    port: 8080 ";
+    ASSERT_NE(dash.find(port), std::string::npos);
+    dash.replace(dash.find(port), port.size(), "    port: 0 ");
+    std::ofstream(dir + "/config/dashboard.yaml") << dash;
+  }
   Discovered seen;
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipant* fast = factory->create_participant(domain, fdds::PARTICIPANT_QOS_DEFAULT, &seen);

@@ -1,0 +1,75 @@
+// The secured demo on the shipped rig (one device): a PKI made by talus-security init from
+// config/talus.yaml, then config/launch/demo-secured.yaml with every process secured,
+// including the recorder and the dashboard, whose readers cover every topic of both sides
+// (a device that appears later is recorded): their permissions must allow all of them, or the
+// recorder cannot start. The trial is recorded and the dashboard's heartbeat reaches the launcher.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "child_process.hpp"
+#include "talus/mcap/reader.hpp"
+
+using namespace talus;
+using namespace talus::testing;
+namespace fs = std::filesystem;
+
+TEST(SecuredDemo, RecorderAndDashboardRunSecuredOnTheShippedRig) {
+  const std::string dir = "/tmp/talus-secured-demo-" + std::to_string(getpid());
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  fs::copy(std::string(TALUS_SOURCE_DIR) + "/config", dir + "/config", fs::copy_options::recursive);
+  fs::remove_all(dir + "/config/security");
+  {
+    std::ifstream in(dir + "/config/safety.yaml");
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string warm = "    initial_fraction: 1.0";
+    ASSERT_NE(text.find(warm), std::string::npos);
+    text.replace(text.find(warm), warm.size(), "    initial_fraction: 0.0");  // no 9 s cool-down before arming
+    std::ofstream(dir + "/config/safety.yaml") << text;
+    std::ifstream din(dir + "/config/dashboard.yaml");
+    std::string dash((std::istreambuf_iterator<char>(din)), std::istreambuf_iterator<char>());
+    const std::string port = "    port: 8080 ";
+    ASSERT_NE(dash.find(port), std::string::npos);
+    dash.replace(dash.find(port), port.size(), "    port: 0 ");  // tests beside this one run dashboards too
+    std::ofstream(dir + "/config/dashboard.yaml") << dash;
+  }
+  auto env = test_env(unique_domain_id());
+  env["TALUS_CONFIG_DIR"] = dir + "/config";
+  env["TALUS_SECURITY_DIR"] = dir + "/config/security";
+  {
+    ChildProcess init({bin("talus-security"), "init", dir + "/config/security"}, env);
+    ASSERT_EQ(init.wait(std::chrono::seconds(120)), 0) << init.output();
+  }
+  ChildProcess launch({bin("talus-launch"), "demo-secured", "--duration", "6", "--trials-dir", dir + "/trials"}, env);
+  launch.wait(std::chrono::seconds(120));
+  const std::string out = launch.output();
+  EXPECT_EQ(out.find("exited with code"), std::string::npos) << out;
+  EXPECT_NE(out.find("runs as identity 'operator'"), std::string::npos) << out;
+  if (fs::exists(bin("talus-dashboard"))) {
+    EXPECT_NE(out.find("dashboard         http"), std::string::npos) << "the secured dashboard's heartbeat\n" << out;
+  }
+  std::string file;
+  if (fs::exists(dir + "/trials")) {
+    for (const auto& e : fs::recursive_directory_iterator(dir + "/trials")) {
+      if (e.path().extension() == ".mcap") file = e.path().string();
+      if (e.path().filename() == "recorder.log") {
+        std::ifstream log(e.path());
+        std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+        EXPECT_NE(text.find("runs as identity 'recorder'"), std::string::npos) << text.substr(0, 4000);
+      }
+    }
+  }
+  ASSERT_FALSE(file.empty()) << "no recording\n" << out;
+  mcap::McapReader r(file);
+  bool samples = false;
+  for (const auto& m : r.metadata()) {
+    if (m.name != "trial_end") continue;
+    const auto it = m.metadata.find("talus/left/sensor_sample.ticks");
+    ASSERT_NE(it, m.metadata.end());
+    samples = std::stoull(it->second) > 1000;
+  }
+  EXPECT_TRUE(samples) << "the secured recorder recorded the 1 kHz samples";
+  fs::remove_all(dir);
+}

@@ -23,6 +23,8 @@
 #include <sstream>
 #include <thread>
 
+#include <fastdds/dds/log/Log.hpp>
+
 #include "child_process.hpp"
 #include "documents.hpp"
 #include "talus/bus.hpp"
@@ -51,6 +53,16 @@ void replace_in(std::string& text, const std::string& a, const std::string& b) {
   ASSERT_NE(pos, std::string::npos) << "not in the shipped config: " << a;
   text.replace(pos, a.size(), b);
 }
+
+// The rogues' own Fast DDS logs every refused writer and permissions file as an error, hundreds
+// of lines that would bury a failure's message; this test counts them instead.
+class CountingLogConsumer : public eprosima::fastdds::dds::LogConsumer {
+ public:
+  void Consume(const eprosima::fastdds::dds::Log::Entry&) override { ++count; }
+  static inline std::atomic<uint64_t> count{0};
+};
+
+std::string tail(const std::string& s, std::size_t n) { return s.size() <= n ? s : "[...]" + s.substr(s.size() - n); }
 
 int run(const std::vector<std::string>& argv, const std::map<std::string, std::string>& env = {}) {
   ChildProcess p(argv, env);
@@ -137,6 +149,8 @@ class SecuredSystem : public ::testing::Test {
  protected:
   // One lab PKI (both devices, so controller-right exists) and one rogue CA for the suite.
   static void SetUpTestSuite() {
+    eprosima::fastdds::dds::Log::ClearConsumers();
+    eprosima::fastdds::dds::Log::RegisterConsumer(std::make_unique<CountingLogConsumer>());
     root_ = "/tmp/talus-sec-test-" + std::to_string(getpid());
     fs::remove_all(root_);
     fs::create_directories(root_);
@@ -176,17 +190,19 @@ class SecuredSystem : public ::testing::Test {
     cfg_dir_ = root_ + "/config-" + std::to_string(domain_);
     fs::copy(std::string(TALUS_SOURCE_DIR) + "/config", cfg_dir_, fs::copy_options::recursive);
     // As tests/supervisor: no gait disturbance (it trips the 6 A limit in simulation), a cold
-    // winding, liveness limits widened for a loaded CI host.
+    // winding. Liveness limits widened well beyond a loaded CI host's hiccups: every sample and
+    // command is encrypted here (~2x the latency), and this test is about who may write, not
+    // about timing.
     std::string bridge = read_file(cfg_dir_ + "/bridge.yaml");
     replace_in(bridge, "  disturbance: true", "  disturbance: false");
     std::ofstream(cfg_dir_ + "/bridge.yaml") << bridge;
     std::string safety = read_file(cfg_dir_ + "/safety.yaml");
     replace_in(safety, "    initial_fraction: 1.0", "    initial_fraction: 0.0");
-    replace_in(safety, "  sample_stale_ms: 100 ", "  sample_stale_ms: 400 ");
-    replace_in(safety, "  command_stale_ms: 100 ", "  command_stale_ms: 400 ");
-    replace_in(safety, "  command_max_age_samples: 100 ", "  command_max_age_samples: 400 ");
-    replace_in(safety, "  heartbeat_timeout_ms: 500 ", "  heartbeat_timeout_ms: 1500 ");
-    replace_in(safety, "  dds_deadline_misses_max: 100 ", "  dds_deadline_misses_max: 180 ");
+    replace_in(safety, "  sample_stale_ms: 100 ", "  sample_stale_ms: 1000 ");
+    replace_in(safety, "  command_stale_ms: 100 ", "  command_stale_ms: 1000 ");
+    replace_in(safety, "  command_max_age_samples: 100 ", "  command_max_age_samples: 1000 ");
+    replace_in(safety, "  heartbeat_timeout_ms: 500 ", "  heartbeat_timeout_ms: 3000 ");
+    replace_in(safety, "  dds_deadline_misses_max: 100 ", "  dds_deadline_misses_max: 250 ");
     std::ofstream(cfg_dir_ + "/safety.yaml") << safety;
 
     env_ = test_env(domain_);
@@ -221,8 +237,13 @@ class SecuredSystem : public ::testing::Test {
     if (observer_.joinable()) observer_.join();
     if (HasFailure()) {
       for (auto* p : {&bridge_, &supervisor_, &controller_}) {
-        if (*p) std::cerr << "---- " << (*p)->output().substr(0, 6000) << "\n";
+        if (*p) std::cerr << "---- " << tail((*p)->output(), 5000) << "\n";
       }
+      // Last, where a truncated CI log still shows it.
+      std::cerr << "==== diagnosis: " << CountingLogConsumer::count << " Fast DDS log entries in the test process; "
+                << (have_status_ ? "" : "no SafetyStatus received; ") << "last supervisor state "
+                << static_cast<int>(last_status_.state()) << ", prearm_ok " << last_status_.prearm_ok() << ", reason '"
+                << last_status_.state_reason().c_str() << "'; newest sample " << last_sample_.sequence_number() << "\n";
     }
     fs::remove_all(cfg_dir_);
   }
@@ -267,7 +288,7 @@ class SecuredSystem : public ::testing::Test {
   }
 
   void arm() {
-    ASSERT_TRUE(wait_until([&] { return have_status_ && last_status_.state() == msg::SAFETY_STATE_DISARMED && last_status_.prearm_ok(); }, 30s))
+    ASSERT_TRUE(wait_until([&] { return have_status_ && last_status_.state() == msg::SAFETY_STATE_DISARMED && last_status_.prearm_ok(); }, 60s))
         << "not ready to arm: " << last_status_.state_reason().c_str();
     int rc = -1;
     for (int attempt = 0; attempt < 4 && rc != 0; ++attempt) {
@@ -362,7 +383,8 @@ TEST_F(SecuredSystem, EveryProcessSaysItRunsSecured) {
 
 // Disarmed and armed, every rogue is ignored; the remote ones are logged as refused.
 TEST_F(SecuredSystem, RoguePeersNeverMoveTheOrthosisNorForgeTheState) {
-  ASSERT_NO_FATAL_FAILURE(wait_until([&] { return have_status_ && last_status_.prearm_ok(); }, 30s));
+  ASSERT_TRUE(wait_until([&] { return have_status_ && last_status_.prearm_ok(); }, 60s))
+      << "the secured system is not ready to arm: " << last_status_.state_reason().c_str();
   ASSERT_EQ(state(), msg::SAFETY_STATE_DISARMED);
   ASSERT_NO_FATAL_FAILURE(expect_rogues_ignored(false));
   EXPECT_EQ(state(), msg::SAFETY_STATE_DISARMED) << "a rogue ARM request armed the system";

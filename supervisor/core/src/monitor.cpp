@@ -8,6 +8,7 @@
 
 #include "talus/safety/ankle.hpp"
 #include "talus/safety/names.hpp"
+#include "talus/safety/policy.hpp"
 
 namespace talus::safety {
 namespace {
@@ -75,34 +76,6 @@ void sort_by_rank(ConditionList& list) {
 }
 
 }  // namespace
-
-int reason_rank(msg::TripReason r) {
-  switch (r) {
-    case msg::TRIP_HARDWARE_ESTOP: return 0;
-    case msg::TRIP_OPERATOR_ESTOP: return 1;
-    case msg::TRIP_SUPERVISOR_LOST: return 2;
-    case msg::TRIP_NON_FINITE: return 3;
-    case msg::TRIP_DUPLICATE_PUBLISHER: return 3;
-    case msg::TRIP_SAMPLE_STALE: return 4;
-    case msg::TRIP_ANKLE_ANGLE: return 5;
-    case msg::TRIP_ANKLE_VELOCITY: return 6;
-    case msg::TRIP_SPRING_DEFLECTION: return 7;
-    case msg::TRIP_CABLE_TENSION: return 7;
-    case msg::TRIP_TRANSMISSION_TRAVEL: return 8;
-    case msg::TRIP_MOTOR_CURRENT_PEAK: return 9;
-    case msg::TRIP_MOTOR_CURRENT_THERMAL: return 10;
-    case msg::TRIP_COMMANDED_CURRENT: return 11;
-    case msg::TRIP_CONTROLLER_FAULT: return 12;
-    case msg::TRIP_COMMAND_STALE: return 13;
-    case msg::TRIP_STUCK_SENSOR: return 14;
-    case msg::TRIP_HEARTBEAT_LOST: return 15;
-    case msg::TRIP_LIVELINESS_LOST: return 16;
-    case msg::TRIP_DEADLINE_MISSED: return 17;
-    case msg::TRIP_RECORDER_FAULT: return 18;
-    case msg::TRIP_NONE: return 20;
-  }
-  return 20;
-}
 
 void PrearmReport::fail(const char* fmt, ...) {
   if (!ok && first_failure[0] != '\0') return;  // keep the first (highest-ranked) failure
@@ -513,21 +486,19 @@ bool Monitor::cleared(const Trip& latched, int64_t now_ns, const ConditionList& 
     std::snprintf(why, n, fmt, a);
     return false;
   };
-  switch (r) {
-    case msg::TRIP_OPERATOR_ESTOP:
-    case msg::TRIP_SUPERVISOR_LOST:
-      return true;  // the reset itself is the operator's decision
-    case msg::TRIP_RECORDER_FAULT:
+  switch (policy_of(r) ? policy_of(r)->clears : Clears::FreshSampleShows) {
+    case Clears::AtReset:
+      return true;
+    case Clears::LogWritable:
       if (log_failed_) return still("event log still failing: %s", log_error_.data());
       return true;
-    case msg::TRIP_HEARTBEAT_LOST:
-    case msg::TRIP_LIVELINESS_LOST:
+    case Clears::ConditionGone:
       if (const Trip* c = conditions.find(r)) return still("%s", c->detail.data());
       return true;
-    default:
+    case Clears::FreshSampleShows:
       break;
   }
-  // Everything else is about one device: it clears only on a fresh sample showing it gone.
+  // A device condition clears only on a fresh sample showing it gone.
   if (!sample_fresh(t, now_ns)) {
     return still("no fresh sample from %s to show the cause has cleared", device_label(t.id));
   }

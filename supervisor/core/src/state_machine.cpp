@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "talus/safety/names.hpp"
+#include "talus/safety/policy.hpp"
 
 namespace talus::safety {
 namespace {

@@ -14,13 +14,12 @@
 #include "talus/msg/SensorSample.hpp"
 
 #include "talus/safety/params.hpp"
+#include "talus/safety/policy.hpp"
 #include "talus/safety/thermal.hpp"
 #include "talus/safety/trip_list.hpp"
 
 namespace talus::safety {
 
-// Rank of each reason: lower is more fundamental and is reported first (and latched first).
-int reason_rank(msg::TripReason r);
 
 struct HeartbeatInput {
   msg::ProcessRole role = msg::ROLE_TOOL;

@@ -71,9 +71,4 @@ using ConditionList = TripList<32>;
 // Latched causes, as many as SafetyStatus.latched_trips carries.
 using LatchedList = TripList<16>;
 
-// Trips that make the state ESTOPPED instead of TRIPPED.
-inline bool is_estop_reason(msg::TripReason r) {
-  return r == msg::TRIP_HARDWARE_ESTOP || r == msg::TRIP_OPERATOR_ESTOP || r == msg::TRIP_SUPERVISOR_LOST;
-}
-
 }  // namespace talus::safety

@@ -4,6 +4,13 @@ law: adaptive                     # adaptive (thesis 4.3) | pid (thesis 4.4) | s
 control_period_s: 0.001           # nominal sample period of the bridge (1 kHz)
 follow_supervisor: true           # zero output unless SafetyStatus is ARMED. false = TEST ONLY.
 
+realtime:                         # the thread answering every sample (policy: bridge.yaml realtime)
+  sched_fifo: false               # auto | true | false, as bridge.yaml
+  priority: 75                    # between the bridge's tick (80) and the supervisor (70)
+  middleware_priority: 65         # its DDS threads
+  cpu: -1
+  lock_memory: false
+
 reference:
   source: fsr                     # fsr: heel strike from the arch FSR, stride estimate (thesis 6.2)
                                   # sim-truth: simulated gait phase from the sample (offline comparisons only)

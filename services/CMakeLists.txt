@@ -9,6 +9,7 @@ add_library(talus_core STATIC
   src/system_config.cpp
   src/histogram.cpp
   src/loop.cpp
+  src/realtime.cpp
   src/origin.cpp
   src/run_stats.cpp)
 target_include_directories(talus_core PUBLIC include)

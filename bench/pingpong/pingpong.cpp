@@ -6,12 +6,15 @@
 // sizes), same XML QoS profiles (sensor / command), same participant and transports as the
 // real processes (bus::Participant from config/talus.yaml), on their own topic names.
 // ping writes its numbers with --stats-json; asserts nothing.
+#include <algorithm>
+
 #include <spdlog/spdlog.h>
 
 #include "talus/bus.hpp"
 #include "talus/clock.hpp"
 #include "talus/loop.hpp"
 #include "talus/process.hpp"
+#include "talus/realtime.hpp"
 #include "talus/run_stats.hpp"
 
 using namespace talus;
@@ -48,8 +51,9 @@ int run_pong(const SystemConfig& sys, double seconds) {
 
 int run_ping(const SystemConfig& sys, double seconds, double rate_hz, double wait_ms, const RealtimeSettings& rt,
              const std::string& stats_json) {
-  apply_realtime(rt);
+  prepare_middleware_threads(rt);  // as the bridge: DDS threads below the loop thread
   bus::Participant participant(sys, "talus-bench-ping");
+  apply_loop_realtime(rt);
   auto samples = participant.writer(kPing);
   auto commands = participant.reader(kPong);
   // Until the pong is matched both ways a ping would go unanswered: not the floor.
@@ -117,16 +121,19 @@ int main(int argc, char** argv) {
   std::string role, stats_json;
   double seconds = 10, rate_hz = 1000, wait_ms = 0.5;
   RealtimeSettings rt;
+  bool fifo = false;
   app.add_option("role", role, "ping | pong")->required()->check(CLI::IsMember({"ping", "pong"}));
   app.add_option("--seconds", seconds, "how long to ping (pong: stop after, 0 = until signalled)");
   app.add_option("--rate", rate_hz, "pings per second")->check(CLI::Range(1.0, 10000.0));
   app.add_option("--wait-ms", wait_ms, "how long ping waits for each answer (bridge.yaml mode.command_wait_ms)");
-  app.add_flag("--sched-fifo", rt.enabled, "ping's loop thread at SCHED_FIFO (as bridge.yaml realtime.sched_fifo)");
+  app.add_flag("--sched-fifo", fifo, "ping's loop thread at SCHED_FIFO, its DDS threads 10 below (as bridge.yaml realtime)");
   app.add_option("--priority", rt.priority, "SCHED_FIFO priority")->check(CLI::Range(1, 99));
   app.add_option("--cpu", rt.cpu, "pin ping's loop thread to this CPU");
   app.add_option("--stats-json", stats_json, "ping: write the numbers to this file");
   return run_cli("talus-bench-pingpong", app, argc, argv, [&]() -> int {
     const SystemConfig sys = load_system(common, "talus-bench-pingpong");
+    rt.sched_fifo = fifo ? RealtimeSettings::Fifo::On : RealtimeSettings::Fifo::Off;
+    rt.middleware_priority = std::max(1, rt.priority - 10);
     return role == "pong" ? run_pong(sys, seconds) : run_ping(sys, seconds, rate_hz, wait_ms, rt, stats_json);
   });
 }

@@ -228,7 +228,10 @@ class Bench {
     fs::create_directories(dir.parent_path());
     fs::copy(base_config_, dir, fs::copy_options::recursive);
     edit(dir / "safety.yaml", "    initial_fraction: 1.0", "    initial_fraction: 0.0");
-    if (v.sched_fifo) edit(dir / "bridge.yaml", "  sched_fifo: false", "  sched_fifo: true");
+    // The variant decides the scheduling of all three processes.
+    for (const char* f : {"bridge.yaml", "controller.yaml", "safety.yaml"}) {
+      if (v.sched_fifo) edit(dir / f, "sched_fifo: false", "sched_fifo: true");
+    }
     if (v.cpu >= 0) edit(dir / "bridge.yaml", "  cpu: -1 ", "  cpu: " + std::to_string(v.cpu) + " ");
     std::ostringstream m;
     m << "name: bench\nprocesses:\n";
@@ -472,6 +475,7 @@ void print_table(const json& r) {
 int main(int argc, char** argv) {
   CLI::App app{"talus-bench: closed-loop latency against the transport floor, tick jitter, law step times, CPU and RSS"};
   Options o;
+  unsetenv("TALUS_REALTIME");  // each variant sets the scheduling of every process in its own config
   std::string sections;
   app.add_flag("--quick", o.quick, "every section, briefly (CI: under a minute)");
   app.add_flag("--json", o.as_json, "one JSON object on stdout instead of the table");

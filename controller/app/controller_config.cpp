@@ -151,6 +151,7 @@ ControllerConfig load_controller_config(const std::string& file, const SystemCon
   read_law_sections(root, c);
   if (!law_override.empty()) c.law = parse_law(law_override);
   c.follow_supervisor = root.optional<bool>("follow_supervisor", true);
+  c.realtime = read_realtime(root.optional_child("realtime"), 75);
   // `output:` (DeviceController: slew and arming ramp of every law's current) is the process's,
   // not a law section: talus-sim's single runs drive the law's current as it is.
   if (auto o = root.optional_child("output")) {

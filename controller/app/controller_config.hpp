@@ -13,6 +13,7 @@
 #include "talus/laws/gait_reference.hpp"
 #include "talus/laws/step_reference.hpp"
 #include "talus/laws/two_loop_pid.hpp"
+#include "talus/realtime.hpp"
 #include "talus/system_config.hpp"
 
 namespace talus::controller {
@@ -65,6 +66,7 @@ struct ControllerConfig {
   adaptive::AdaptiveLawParams adaptive{};  // plant and dt_s: from model and control_period_s (adaptive_params())
   laws::TwoLoopPidParams pid{};             // model: from model (pid_params())
   cable_law::SwitchedCableParams switched_cable{};
+  RealtimeSettings realtime{};  // the answer thread: between the bridge (80) and the supervisor (70)
 };
 
 // The laws' parameters as the laws are built from them: with the design model and the period.

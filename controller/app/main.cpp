@@ -165,7 +165,9 @@ int main(int argc, char** argv) {
   return run_cli("talus-controller", app, argc, argv, [&]() -> int {
     const SystemConfig sys = load_system(common, "talus-controller");
     const ControllerConfig cfg = load_controller_config(config_path(common, config_file, "controller.yaml"), sys, device, law);
+    prepare_middleware_threads(cfg.realtime);  // before the participant: its threads inherit this
     Controller controller(cfg, sys);
+    apply_loop_realtime(cfg.realtime);         // the thread that answers every sample
     spdlog::info("device {} law {}", cfg.device.name, law_name(cfg.law));
     controller.run(duration_s);
     return 0;

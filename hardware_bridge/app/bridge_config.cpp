@@ -22,13 +22,6 @@ using config::Range;
 
 int64_t ms_to_ns(double ms) { return static_cast<int64_t>(ms * 1e6); }
 
-void read_realtime(const ConfigNode& n, RealtimeSettings& rt) {
-  rt.enabled = n.optional<bool>("sched_fifo", false);
-  rt.priority = n.optional<int>("priority", 80, Range<int>{1, 99});
-  rt.cpu = n.optional<int>("cpu", -1, Range<int>{-1, 1023});
-  rt.lock_memory = n.optional<bool>("lock_memory", false);
-}
-
 void read_gate(const ConfigNode& n, GateParams& g) {
   g.command_watchdog_ns = ms_to_ns(n.required<double>("command_watchdog_ms", Range<double>{0.5, 1000.0}));
   g.max_command_age_samples = n.required<unsigned long>("max_command_age_samples", Range<unsigned long>{1, 100});
@@ -193,7 +186,7 @@ BridgeConfig load_bridge_config(const std::string& file, const SystemConfig& sys
   c.command_wait_ns = ms_to_ns(mode.optional<double>("command_wait_ms", 0.5, Range<double>{0.0, 1000.0 / rate}));
   c.max_catch_up_ticks = static_cast<int64_t>(
       std::llround(mode.optional<double>("catch_up_ms", 50.0, Range<double>{0.0, 1000.0}) * 1e6 / static_cast<double>(c.period_ns)));
-  if (auto rt = root.optional_child("realtime")) read_realtime(*rt, c.realtime);
+  c.realtime = read_realtime(root.optional_child("realtime"), 80);
   read_gate(root.child("safety"), c.gate);
   c.sim_sea.period_s = 1.0 / rate;
   if (auto s = root.optional_child("sim_sea")) read_sim_sea(*s, c.sim_sea);

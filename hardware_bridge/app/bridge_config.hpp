@@ -11,6 +11,7 @@
 #include "talus/bridge/udp_backend.hpp"
 #include "talus/config.hpp"
 #include "talus/loop.hpp"
+#include "talus/realtime.hpp"
 #include "talus/system_config.hpp"
 
 namespace talus::bridge {

@@ -188,8 +188,9 @@ class Bridge {
             {"backend", backend_->name()},
             {"period_ns", cfg_.period_ns},
             {"lockstep", cfg_.lockstep},
-            {"realtime", {{"sched_fifo", cfg_.realtime.enabled},
+            {"realtime", {{"sched_fifo", cfg_.realtime.enabled()},
                           {"priority", cfg_.realtime.priority},
+                          {"middleware_priority", cfg_.realtime.middleware_priority},
                           {"cpu", cfg_.realtime.cpu},
                           {"lock_memory", cfg_.realtime.lock_memory},
                           {"applied", realtime_applied_}}},
@@ -313,9 +314,10 @@ int main(int argc, char** argv) {
     const SystemConfig sys = load_system(common, "talus-bridge");
     BridgeConfig cfg = load_bridge_config(config_path(common, config_file, "bridge.yaml"), sys, device, backend);
     if (lockstep) cfg.lockstep = true;
-    const bool realtime_applied = apply_realtime(cfg.realtime);
+    prepare_middleware_threads(cfg.realtime);  // before the participant: its threads inherit this
     Bridge bridge(cfg, sys);
-    bridge.realtime_applied_ = realtime_applied;
+    const RealtimeOutcome rt = apply_loop_realtime(cfg.realtime);
+    bridge.realtime_applied_ = rt.fifo && rt.complete;
     bridge.set_limits(duration_s, ticks);
     bridge.set_stats_after(stats_after_s);
     spdlog::info("device {} backend {} at {:.0f} Hz, {} mode", cfg.device.name, cfg.backend, 1e9 / cfg.period_ns,

@@ -37,34 +37,6 @@ void DeadlineSchedule::on_wake(int64_t now_ns) {
   deadline_ += period_ns_;
 }
 
-bool apply_realtime(const RealtimeSettings& s) {
-  bool ok = true;
-  if (s.lock_memory && mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
-    spdlog::warn("mlockall failed ({}); running without locked memory", std::strerror(errno));
-    ok = false;
-  }
-  if (s.cpu >= 0) {
-    cpu_set_t set;
-    CPU_ZERO(&set);
-    CPU_SET(s.cpu, &set);
-    const int rc = pthread_setaffinity_np(pthread_self(), sizeof(set), &set);
-    if (rc != 0) {
-      spdlog::warn("cannot pin to CPU {} ({}); running unpinned", s.cpu, std::strerror(rc));
-      ok = false;
-    }
-  }
-  if (s.enabled) {
-    sched_param p{};
-    p.sched_priority = s.priority;
-    const int rc = pthread_setschedparam(pthread_self(), SCHED_FIFO, &p);
-    if (rc != 0) {
-      spdlog::warn("SCHED_FIFO priority {} not permitted ({}); running SCHED_OTHER", s.priority, std::strerror(rc));
-      ok = false;
-    }
-  }
-  return ok;
-}
-
 PeriodicLoop::PeriodicLoop(int64_t period_ns, int64_t max_catch_up)
     : schedule_(period_ns, monotonic_ns() + period_ns, max_catch_up) {}
 

@@ -29,7 +29,7 @@ int main(int argc, char** argv) {
     if (!event_log.empty()) cfg.event_log = event_log;
     cfg.params.own_pid = static_cast<uint32_t>(getpid());
     cfg.params.own_host = hostname().substr(0, 64);
-    apply_realtime(cfg.realtime);
+    prepare_middleware_threads(cfg.realtime);  // before the participant: its threads inherit this
     const RestoreResult restored = restore_from_log(cfg.event_log, realtime_ns(), cfg.params);
     EventLog log(cfg.event_log);
     if (restored.unclean_end && cfg.restart_delay_ns > 0) {
@@ -41,6 +41,7 @@ int main(int argc, char** argv) {
       if (sleep_or_shutdown(std::chrono::nanoseconds(cfg.restart_delay_ns))) return 0;
     }
     SupervisorNode node(sys, cfg, log, restored);
+    apply_loop_realtime(cfg.realtime);  // the verdict thread (node.run), above the DDS threads
     spdlog::info("supervising {} device(s) at {:.0f} Hz, {} required process(es); config {}", sys.devices.size(),
                  cfg.tick_hz, cfg.params.required.size(), cfg.file);
     return node.run();

@@ -104,12 +104,7 @@ SafetyConfig read(const ConfigNode& root, const std::string& file, const SystemC
   fs::path lp(log);
   if (lp.is_relative()) lp = fs::absolute(fs::path(file)).parent_path() / lp;
   c.event_log = lp.lexically_normal().string();
-  if (auto rt = root.optional_child("realtime")) {
-    c.realtime.enabled = rt->optional<bool>("sched_fifo", false);
-    c.realtime.priority = rt->optional<int>("priority", 70, Range<int>{1, 99});
-    c.realtime.cpu = rt->optional<int>("cpu", -1, Range<int>{-1, 1023});
-    c.realtime.lock_memory = rt->optional<bool>("lock_memory", false);
-  }
+  c.realtime = read_realtime(root.optional_child("realtime"), 70);
   auto& p = c.params;
   for (const auto& d : sys.devices) p.devices[safety::device_index(d.id)] = {true, d.kind};
   read_processes(root.child("processes"), sys, p);

@@ -4,6 +4,7 @@
 
 #include "talus/config.hpp"
 #include "talus/loop.hpp"
+#include "talus/realtime.hpp"
 #include "talus/origin.hpp"
 #include "talus/safety/params.hpp"
 #include "talus/system_config.hpp"

@@ -28,7 +28,11 @@ int unique_domain_id() {
 }
 
 std::map<std::string, std::string> test_env(int domain) {
-  return {{"TALUS_DOMAIN_ID", std::to_string(domain)}, {"TALUS_CONFIG_DIR", std::string(TALUS_SOURCE_DIR) + "/config"}};
+  // TALUS_REALTIME=off: ctest runs several whole systems at once on two cores; SCHED_FIFO is
+  // for one system on its machine (the shipped `auto`, measured by ./talus bench).
+  return {{"TALUS_DOMAIN_ID", std::to_string(domain)},
+          {"TALUS_CONFIG_DIR", std::string(TALUS_SOURCE_DIR) + "/config"},
+          {"TALUS_REALTIME", "off"}};
 }
 
 }  // namespace talus::testing

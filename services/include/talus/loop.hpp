@@ -41,17 +41,6 @@ class DeadlineSchedule {
   LoopStats stats_;
 };
 
-struct RealtimeSettings {
-  bool enabled = false;            // request SCHED_FIFO
-  int priority = 80;               // 1..99
-  int cpu = -1;                    // pin to this CPU, -1 = no affinity
-  bool lock_memory = false;        // mlockall(MCL_CURRENT | MCL_FUTURE)
-};
-
-// Applies what it can to the calling thread; logs a warning for each part not permitted
-// (no CAP_SYS_NICE, no RLIMIT_MEMLOCK, ...). Returns true if everything asked was applied.
-bool apply_realtime(const RealtimeSettings& settings);
-
 class PeriodicLoop {
  public:
   explicit PeriodicLoop(int64_t period_ns, int64_t max_catch_up = 0);

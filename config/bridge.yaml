@@ -24,6 +24,7 @@ safety:
   command_watchdog_ms: 5            # no valid command for this long -> zero output
   max_command_age_samples: 3        # a command must answer one of the last 3 samples
   supervisor_timeout_ms: 50         # SafetyStatus older than this -> zero (dead-man)
+  duplicate_check_ms: 1000          # at start, listen this long for another bridge of this device (any host): refuse if one runs; 0 = no check
   hardware_current_limit_a: 5.0     # drive's absolute limit (NI 9505 / 24 V 5 A supply, thesis ch. 5); larger commands clamped and counted
   reject_above_a: 15.0              # implausible commands rejected outright
   assume_armed_for_tests: false     # TEST ONLY: stand in for an ARMED supervisor. Never in production.

@@ -194,7 +194,11 @@ BridgeConfig load_bridge_config(const std::string& file, const SystemConfig& sys
   c.max_catch_up_ticks = static_cast<int64_t>(
       std::llround(mode.optional<double>("catch_up_ms", 50.0, Range<double>{0.0, 1000.0}) * 1e6 / static_cast<double>(c.period_ns)));
   if (auto rt = root.optional_child("realtime")) read_realtime(*rt, c.realtime);
-  read_gate(root.child("safety"), c.gate);
+  {
+    const ConfigNode safety = root.child("safety");
+    c.duplicate_check_ns = ms_to_ns(safety.optional<double>("duplicate_check_ms", 1000.0, Range<double>{0.0, 10000.0}));
+    read_gate(safety, c.gate);
+  }
   c.sim_sea.period_s = 1.0 / rate;
   if (auto s = root.optional_child("sim_sea")) read_sim_sea(*s, c.sim_sea);
   else if (c.backend == "sim-sea") root.fail("", "missing required key 'sim_sea' for backend sim-sea");

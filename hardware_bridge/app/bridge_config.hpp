@@ -27,6 +27,9 @@ struct BridgeConfig {
   int64_t command_wait_ns = 500'000;  // realtime: wait this long after publishing for the answer
   int64_t max_catch_up_ticks = 50;    // realtime: ticks missed by a late wake-up run back to back up to this far behind
   RealtimeSettings realtime{};
+  // Before it publishes anything, the bridge listens this long for the heartbeat of another
+  // bridge of its device (on any host) and refuses to start if there is one; 0: no check.
+  int64_t duplicate_check_ns = 1'000'000'000;
   GateParams gate{};
   SimSeaOptions sim_sea{};
   SimCableOptions sim_cable{};

@@ -36,6 +36,27 @@ const char* gate_name(msg::OutputGate g) {
   return "?";
 }
 
+// One bridge per device on the whole network: before this bridge creates a single writer
+// (a second sample writer would trip the running rig's supervisor with DUPLICATE_PUBLISHER),
+// it listens for another bridge's heartbeat for its device. One seen: refuse, naming the host.
+bool refuse_if_device_taken(bus::Participant& p, const BridgeConfig& cfg) {
+  if (cfg.duplicate_check_ns <= 0) return true;
+  auto heartbeats = p.reader(topics::heartbeat());
+  const int64_t end = monotonic_ns() + cfg.duplicate_check_ns;
+  msg::Heartbeat hb;
+  while (monotonic_ns() < end && !shutdown_requested()) {
+    while (heartbeats->take(hb)) {
+      if (hb.role() == msg::ROLE_BRIDGE && cfg.device.name == hb.instance().c_str()) {
+        throw std::runtime_error("device " + cfg.device.name + " already has a bridge: on host " + hb.host().c_str() +
+                                 " (pid " + std::to_string(hb.pid()) + ", " + hb.status_text().c_str() +
+                                 "); not starting a second one. Stop that one first, or give this bridge another device");
+      }
+    }
+    heartbeats->wait(std::chrono::milliseconds(50));
+  }
+  return true;
+}
+
 class Bridge {
  public:
   Bridge(const BridgeConfig& cfg, const SystemConfig& sys)
@@ -43,6 +64,7 @@ class Bridge {
         backend_(make_backend(cfg)),
         gate_(cfg.device.id, cfg.gate),
         participant_(sys, "talus-bridge-" + cfg.device.name),
+        no_other_bridge_(refuse_if_device_taken(participant_, cfg)),
         sample_writer_(participant_.writer(topics::sensor_sample(cfg.device.id))),
         heartbeat_(participant_, msg::ROLE_BRIDGE, cfg.device.name),
         command_reader_(participant_.reader(topics::actuator_command(cfg.device.id))),
@@ -255,6 +277,7 @@ class Bridge {
   std::unique_ptr<Backend> backend_;
   OutputGate gate_;
   bus::Participant participant_;
+  bool no_other_bridge_;  // checked before any writer exists (refuse_if_device_taken)
   std::unique_ptr<bus::Writer<msg::SensorSample>> sample_writer_;
   HeartbeatPublisher heartbeat_;
   std::unique_ptr<bus::Reader<msg::ActuatorCommand>> command_reader_;

@@ -16,6 +16,7 @@
 #include <map>
 #include <set>
 
+#include "deploy_run.hpp"
 #include "keys.hpp"
 #include "manifest.hpp"
 #include "session.hpp"
@@ -159,7 +160,15 @@ class SystemView {
 
 std::string resolve_manifest(const CommonOptions& common, const std::string& name) {
   if (fs::is_regular_file(name)) return name;  // a file; a folder of that name is not a manifest
-  return config_path(common, "", "launch/" + name + ".yaml");
+  // A launch manifest (config/launch/NAME.yaml), else a deployment (config/deploy/NAME.yaml,
+  // or "deploy/NAME").
+  const std::string launch = config_path(common, "", "launch/" + name + ".yaml");
+  if (fs::is_regular_file(launch)) return launch;
+  for (const std::string& alt : {name + ".yaml", "deploy/" + name + ".yaml"}) {
+    const std::string f = config_path(common, "", alt);
+    if (fs::is_regular_file(f)) return f;
+  }
+  return launch;
 }
 
 // "missed 3 (0.03 %)"
@@ -193,14 +202,38 @@ int main(int argc, char** argv) {
   app.add_option("--duration", duration_s, "stop after this many seconds (default: until Ctrl-C or q)");
   app.add_flag("--no-record", no_record, "do not start the recorder");
   app.add_option("--trials-dir", trials_dir, "where trial folders are created");
+  std::string host;
+  bool status = false;
+  double status_s = 3.0;
+  app.add_option("--host", host, "deployment manifest (config/deploy/): start and supervise this host's processes");
+  app.add_flag("--status", status, "deployment manifest: every host's processes, from their DDS heartbeats");
+  app.add_option("--status-seconds", status_s, "--status: how long to listen (default 3)")->check(CLI::Range(0.5, 60.0));
   app.footer(
       "On a terminal, keys act on the running system: a arm, d disarm, r reset, e or space e-stop, q quit.\n"
       "Trips and e-stops keep every process running with zero output: reset, then arm, and the trial goes on\n"
       "in the same recording. Exit code 0 only when nothing tripped on a limit or fault (an operator e-stop is\n"
       "not a failure), the tick rate was within 0.5 % of the configured one, and (when it arms) it tracked.");
   return run_cli("talus-launch", app, argc, argv, [&]() -> int {
+    const std::string manifest_file = resolve_manifest(common, manifest_name);
+    if (deploy::is_deploy_manifest(manifest_file)) {
+      const std::string config_dir = common.config_dir.empty() ? default_config_dir() : common.config_dir;
+      const deploy::DeployManifest dm = deploy::load_deploy_manifest(manifest_file, config_dir);
+      if (status) return deploy::show_status(common, dm, status_s);
+      if (host.empty()) {
+        throw config::ConfigError(manifest_file + ": a deployment manifest needs --host NAME (or --status)");
+      }
+      deploy::HostRunOptions o;
+      o.host = host;
+      o.trials_dir = trials_dir;
+      o.duration_s = duration_s;
+      o.no_record = no_record;
+      return deploy::run_host(common, dm, o);
+    }
+    if (!host.empty() || status) {
+      throw config::ConfigError(manifest_file + ": --host and --status need a deployment manifest (config/deploy/)");
+    }
     SystemConfig sys = load_system(common, "talus-launch");
-    const Manifest m = load_manifest(resolve_manifest(common, manifest_name));
+    const Manifest m = load_manifest(manifest_file);
     // The manifest's switch wins over talus.yaml, for the launcher and every child alike.
     if (m.security) sys.security.enabled = *m.security;
     const fs::path bin_dir = fs::canonical("/proc/self/exe").parent_path();

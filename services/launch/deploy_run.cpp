@@ -331,7 +331,14 @@ int show_status(const CommonOptions& common, const DeployManifest& m, double lis
           line += std::string("up on ") + s->last.host().c_str() + " pid " + std::to_string(s->last.pid()) +
                   (s->last.healthy() ? ", healthy" : ", UNHEALTHY") + fmt(", last %.0f ms ago", age_ms) +
                   fmt(", clock %+.2f ms", offset_ms) + (std::abs(offset_ms) > bound_ms ? fmt(" OFF BY MORE THAN %.2f ms", bound_ms) : "") +
-                  ", " + s->last.status_text().c_str() + "; ";
+                  ", " + s->last.status_text().c_str();
+          // The bridge times sample -> command on its own monotonic clock: a round trip across
+          // hosts that no clock offset skews (the controller's latency subtracts two hosts' stamps).
+          if (s->last.role() == msg::ROLE_BRIDGE && s->last.loop().latency_p99_ns() > 0) {
+            line += fmt(", round trip p50 %.2f", s->last.loop().latency_p50_ns() * 1e-6) +
+                    fmt(" / p99 %.2f ms", s->last.loop().latency_p99_ns() * 1e-6);
+          }
+          line += "; ";
           if (std::abs(offset_ms) > bound_ms) ++problems;
           if (!s->last.healthy()) ++problems;
         }

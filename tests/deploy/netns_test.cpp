@@ -80,11 +80,31 @@ class Watch {
     std::lock_guard<std::mutex> l(m_);
     fault_ns_ = realtime_ns();
     zero_at_ns_ = 0;
+    nonzero_after_fault_ = 0;
+  }
+  // The fault command returned (the link went down somewhere between mark_fault and this).
+  void mark_fault_done() {
+    std::lock_guard<std::mutex> l(m_);
+    fault_done_ns_ = realtime_ns();
+  }
+  // The fault command's own duration [ms] (fork + exec of ip on a loaded host).
+  double fault_command_ms() {
+    std::lock_guard<std::mutex> l(m_);
+    return (fault_done_ns_ - fault_ns_) * 1e-6;
+  }
+  // From the fault command's return to zero output [ms], or < 0 if not yet.
+  double done_to_zero_ms() {
+    std::lock_guard<std::mutex> l(m_);
+    return zero_at_ns_ ? (zero_at_ns_ - fault_done_ns_) * 1e-6 : -1;
   }
   // Fault to zero output [ms], or < 0 if not yet.
   double fault_to_zero_ms() {
     std::lock_guard<std::mutex> l(m_);
     return zero_at_ns_ ? (zero_at_ns_ - fault_ns_) * 1e-6 : -1;
+  }
+  uint64_t nonzero_after_fault() {
+    std::lock_guard<std::mutex> l(m_);
+    return nonzero_after_fault_;
   }
   // The bridge's reason for that first zero sample.
   msg::OutputGate zero_gate() {
@@ -147,9 +167,16 @@ class Watch {
       while (samples_->take(s)) {
         last_ = s;
         ++counts_.samples;
-        if (fault_ns_ && !zero_at_ns_ && s.publish_time_ns() > fault_ns_ && s.applied_current_a() == 0.0) {
-          zero_at_ns_ = s.publish_time_ns();
-          zero_gate_ = s.output_gate();
+        // Zero for good: the first zero sample after the last one with current (a loaded host
+        // zeroes a single late tick now and then, before or after the fault).
+        if (fault_ns_ && s.publish_time_ns() > fault_ns_) {
+          if (s.applied_current_a() != 0.0) {
+            zero_at_ns_ = 0;
+            ++nonzero_after_fault_;
+          } else if (!zero_at_ns_) {
+            zero_at_ns_ = s.publish_time_ns();
+            zero_gate_ = s.output_gate();
+          }
         }
         if (s.applied_current_a() != 0.0) {
           ++counts_.applied;
@@ -176,7 +203,8 @@ class Watch {
   msg::SensorSample last_;
   msg::SafetyStatus st_;
   bool have_status_ = false;
-  int64_t fault_ns_ = 0, zero_at_ns_ = 0;
+  int64_t fault_ns_ = 0, zero_at_ns_ = 0, fault_done_ns_ = 0;
+  uint64_t nonzero_after_fault_ = 0;
   msg::OutputGate zero_gate_ = msg::GATE_OPEN;
   uint64_t last_cmd_seq_ = 0;
   std::vector<std::pair<uint64_t, uint64_t>> answers_ = std::vector<std::pair<uint64_t, uint64_t>>(kRing);
@@ -321,8 +349,11 @@ class Netns : public ::testing::Test {
   }
 
   void report(const std::string& what) {
-    std::printf("[ netns ] %s: fault to zero output %.1f ms (first zero sample's gate: %s)\n", what.c_str(),
-                watch_->fault_to_zero_ms(), gate_text(watch_->zero_gate()));
+    std::printf("[ netns ] %s: zero output %.1f ms after `ip link set down` returned (the command took %.1f ms; "
+                "%.1f ms from its start; %llu samples with current after its start; gate of the first zero sample "
+                "for good: %s)\n",
+                what.c_str(), watch_->done_to_zero_ms(), watch_->fault_command_ms(), watch_->fault_to_zero_ms(),
+                (unsigned long long)watch_->nonzero_after_fault(), gate_text(watch_->zero_gate()));
     std::fflush(stdout);
   }
 
@@ -341,10 +372,13 @@ TEST_F(Netns, ControllerLinkCutZeroesByTheWatchdogTripsCommandStaleAndStaysLatch
   ASSERT_NO_FATAL_FAILURE(start_and_arm(false));
   watch_->mark_fault();
   ASSERT_NO_FATAL_FAILURE(link("ctl", false));
+  watch_->mark_fault_done();
   ASSERT_TRUE(wait_until([&] { return watch_->fault_to_zero_ms() >= 0; }, 5s)) << "output never went to zero";
+  ASSERT_TRUE(wait_until([&] { return watch_->state_is(msg::SAFETY_STATE_TRIPPED); }, 20s));
+  std::this_thread::sleep_for(200ms);
+  ASSERT_GE(watch_->fault_to_zero_ms(), 0) << "current applied again after the fault";
   report("controller link down (bridge command watchdog 5 ms)");
   EXPECT_NE(watch_->last().output_gate(), msg::GATE_OPEN);
-  ASSERT_TRUE(wait_until([&] { return watch_->state_is(msg::SAFETY_STATE_TRIPPED); }, 20s));
   EXPECT_TRUE(watch_->latched(msg::TRIP_COMMAND_STALE)) << watch_->status().state_reason();
   // Restored: the trip stays latched and the output at zero until a reset.
   ASSERT_NO_FATAL_FAILURE(link("ctl", true));
@@ -360,10 +394,13 @@ TEST_F(Netns, SupervisorLinkCutZeroesByTheBridgesDeadManAndStaysLatched) {
   ASSERT_NO_FATAL_FAILURE(start_and_arm(false));
   watch_->mark_fault();
   ASSERT_NO_FATAL_FAILURE(link("op", false));
+  watch_->mark_fault_done();
   ASSERT_TRUE(wait_until([&] { return watch_->fault_to_zero_ms() >= 0; }, 5s)) << "output never went to zero";
-  report("supervisor link down (bridge dead-man 50 ms)");
   ASSERT_TRUE(wait_until([&] { return watch_->last().output_gate() == msg::GATE_SUPERVISOR_STALE; }, 5s))
       << "gate " << static_cast<int>(watch_->last().output_gate());
+  std::this_thread::sleep_for(200ms);
+  ASSERT_GE(watch_->fault_to_zero_ms(), 0) << "current applied again after the fault";
+  report("supervisor link down (bridge dead-man 50 ms)");
   std::this_thread::sleep_for(2s);
   ASSERT_NO_FATAL_FAILURE(link("op", true));
   // The supervisor saw no samples while cut off: it tripped, and stays so after the link is back.

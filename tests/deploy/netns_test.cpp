@@ -401,10 +401,13 @@ TEST_F(Netns, SupervisorLinkCutZeroesByTheBridgesDeadManAndStaysLatched) {
   std::this_thread::sleep_for(200ms);
   ASSERT_GE(watch_->fault_to_zero_ms(), 0) << "current applied again after the fault";
   report("supervisor link down (bridge dead-man 50 ms)");
-  std::this_thread::sleep_for(2s);
+  // Cut off for ~1.5 s: longer than the supervisor's (widened) 1 s sample staleness, shorter
+  // than the 3 s participant lease, so the restored link needs no rediscovery.
+  std::this_thread::sleep_for(1200ms);
   ASSERT_NO_FATAL_FAILURE(link("op", true));
   // The supervisor saw no samples while cut off: it tripped, and stays so after the link is back.
-  ASSERT_TRUE(wait_until([&] { return watch_->state_is(msg::SAFETY_STATE_TRIPPED); }, 20s));
+  ASSERT_TRUE(wait_until([&] { return watch_->state_is(msg::SAFETY_STATE_TRIPPED); }, 20s))
+      << "state " << static_cast<int>(watch_->status().state()) << ": " << watch_->status().state_reason();
   std::this_thread::sleep_for(2s);
   EXPECT_TRUE(watch_->state_is(msg::SAFETY_STATE_TRIPPED)) << "latched until a reset";
   EXPECT_EQ(watch_->last().applied_current_a(), 0.0);

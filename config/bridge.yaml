@@ -24,9 +24,19 @@ safety:
   command_watchdog_ms: 5            # no valid command for this long -> zero output
   max_command_age_samples: 3        # a command must answer one of the last 3 samples
   supervisor_timeout_ms: 50         # SafetyStatus older than this -> zero (dead-man)
-  hardware_current_limit_a: 5.0     # drive's absolute limit (NI 9505 / 24 V 5 A supply, thesis ch. 5); larger commands clamped and counted
-  reject_above_a: 15.0              # implausible commands rejected outright
   assume_armed_for_tests: false     # TEST ONLY: stand in for an ARMED supervisor. Never in production.
+  # The hardware clamp is the device's drive: per device kind (the device's kind in talus.yaml or
+  # the rig picks one). Larger commands are clamped and counted; implausible ones rejected outright.
+  # Checked at start-up against the controller's saturation and the supervisor's limits (below
+  # them is a contradiction) and the plant file's drive rating (above it is one): services/src/limits.cpp.
+  series_elastic:
+    hardware_current_limit_a: 5.0   # NI 9505 on a 24 V 5 A supply (thesis ch. 5) = plant/sim-sea.yaml drive.current_limit_a
+    reject_above_a: 15.0
+  cable:
+    hardware_current_limit_a: 10.0  # the cable law's saturation (controller/switched-cable.yaml actuator.current_limit_a);
+                                    # below the ESCON 50/5's 15 A peak (plant/sim-cable.yaml drive.peak_current_a) and the
+                                    # GP 42 C gearhead's 4.5 N m intermittent torque (11.5 A at 12:1, 81 %, 40.4 mN m/A)
+    reject_above_a: 15.0            # the drive's peak: more is not a command this device can mean
 
 sim_sea:                            # the thesis's series-elastic orthosis (docs/backends/sim-sea.md)
   preset: realistic                 # thesis (eq. 4.1-4.2 only) | realistic (all fidelity layers)

@@ -63,22 +63,25 @@ series_elastic:
     window_ms: 50
     min_motor_travel_m: 0.001
 
-# IFAC 2024 orthosis (Rubino et al.): Bowden cable, ankle angle and cable tension measured.
-# The paper states stop conditions on ankle angle and motor current without numbers.
+# IFAC 2024 orthosis (Rubino et al., seed 002): Bowden cable, ankle angle and cable tension
+# measured. The paper (Sec. 5) has an e-stop and software stop conditions on the ankle angle and
+# the motor current, without numbers; these are the parts' data sheets and the sources named.
+# Its motor: maxon EC 45 flat 70 W 24 V (no. 651615) with a 12:1 GP 42 C gearhead, ESCON 50/5 drive
+# (config/plant/sim-cable.yaml, docs/backends/sim-cable.md).
 cable:
-  ankle_angle_min_deg: -25.0
-  ankle_angle_max_deg: 15.0
+  ankle_angle_min_deg: -25.0  # the cable law's software stop is +-25 deg (controller/switched-cable.yaml safety:);
+  ankle_angle_max_deg: 15.0   # the supervisor keeps the thesis's -25 ... 15 deg sagittal range (reference gait up to +13.7 deg, App. C fit)
   ankle_angle_warn_band_deg: 1.0
-  ankle_velocity_max_radps: 15.0
-  motor_current_peak_a: 6.0
-  commanded_current_max_a: 5.0
-  motor_thermal:              # ESTIMATES (EC 45 flat 70 W class): replace with the lab motor's data sheet
-    nominal_current_a: 3.0
-    winding_time_constant_s: 15.0
+  ankle_velocity_max_radps: 15.0   # as the series-elastic device: 1.2 x the reference gait's peak at a 0.5 s stride
+  motor_current_peak_a: 11.0  # measured |I|: the bridge's 10 A clamp + 1 A (as the series-elastic device's 5 + 1 A)
+  commanded_current_max_a: 10.0    # = the law's saturation (switched-cable.yaml actuator.current_limit_a) = the bridge's clamp
+  motor_thermal:              # maxon EC 45 flat 70 W 24 V, no. 651615 (catalogue data sheet)
+    nominal_current_a: 3.29   # data sheet line 6: nominal (max. continuous) current
+    winding_time_constant_s: 43.1    # data sheet line 19: thermal time constant winding
     trip_fraction: 1.0
     rearm_fraction: 0.8
     initial_fraction: 1.0
-  cable_tension_max_n: 400.0  # 90 % of the 445 N (100 lbf) inline load cell range
+  cable_tension_max_n: 400.0  # 90 % of the 445 N (100 lbf) Omega inline load cell range (plant: load_cell_gain_v_per_n)
   stuck_sensor:               # load cell frozen while the motor turns
     window_ms: 50
     min_motor_travel_rad: 1.0

@@ -10,6 +10,7 @@ add_library(talus_core STATIC
   src/histogram.cpp
   src/loop.cpp
   src/origin.cpp
+  src/limits.cpp
   src/run_stats.cpp)
 target_include_directories(talus_core PUBLIC include)
 target_link_libraries(talus_core PUBLIC talus_contracts yaml-cpp spdlog::spdlog nlohmann_json::nlohmann_json Threads::Threads)

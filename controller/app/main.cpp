@@ -12,6 +12,7 @@
 #include "talus/bus.hpp"
 #include "talus/clock.hpp"
 #include "talus/heartbeat.hpp"
+#include "talus/limits.hpp"
 #include "talus/histogram.hpp"
 #include "talus/process.hpp"
 
@@ -165,6 +166,9 @@ int main(int argc, char** argv) {
   return run_cli("talus-controller", app, argc, argv, [&]() -> int {
     const SystemConfig sys = load_system(common, "talus-controller");
     const ControllerConfig cfg = load_controller_config(config_path(common, config_file, "controller.yaml"), sys, device, law);
+    // The law's saturation against the supervisor's, the bridge's and the drive's (issue 13.5).
+    limits::enforce_current_limits({config_path(common, "", "bridge.yaml"), cfg.file, config_path(common, "", "safety.yaml")},
+                                   sys, {cfg.device.kind});
     Controller controller(cfg, sys);
     spdlog::info("device {} law {}", cfg.device.name, law_name(cfg.law));
     controller.run(duration_s);

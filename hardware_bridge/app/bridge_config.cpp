@@ -11,6 +11,7 @@
 #include "talus/cable_plant/params_fields.hpp"
 #include "talus/config_fields.hpp"
 #include "talus/gait/gait_clock.hpp"
+#include "talus/limits.hpp"
 #include "talus/process.hpp"
 #include "talus/sim/sea_params_fields.hpp"
 #include "talus/topics.hpp"
@@ -29,14 +30,21 @@ void read_realtime(const ConfigNode& n, RealtimeSettings& rt) {
   rt.lock_memory = n.optional<bool>("lock_memory", false);
 }
 
-void read_gate(const ConfigNode& n, GateParams& g) {
+// The bridge's gate; the hardware clamp is the device's drive, so it is given per device kind
+// (`safety.series_elastic`, `safety.cable`; a rig may hold both) and the device's is taken.
+void read_gate(const ConfigNode& n, GateParams& g, msg::DeviceKind kind) {
   g.command_watchdog_ns = ms_to_ns(n.required<double>("command_watchdog_ms", Range<double>{0.5, 1000.0}));
   g.max_command_age_samples = n.required<unsigned long>("max_command_age_samples", Range<unsigned long>{1, 100});
   g.supervisor_timeout_ns = ms_to_ns(n.required<double>("supervisor_timeout_ms", Range<double>{1.0, 5000.0}));
-  g.hardware_current_limit_a = n.required<double>("hardware_current_limit_a", Range<double>{0.01, 100.0});
-  g.reject_above_a = n.required<double>("reject_above_a", Range<double>{0.01, 1000.0});
-  if (g.reject_above_a < g.hardware_current_limit_a) {
-    n.fail("reject_above_a", "must be >= hardware_current_limit_a (" + std::to_string(g.hardware_current_limit_a) + ")");
+  for (const auto k : {msg::DEVICE_KIND_SERIES_ELASTIC, msg::DEVICE_KIND_CABLE}) {
+    const ConfigNode d = n.child(limits::kind_key(k));
+    const double clamp = d.required<double>("hardware_current_limit_a", Range<double>{0.01, 100.0});
+    const double reject = d.required<double>("reject_above_a", Range<double>{0.01, 1000.0});
+    if (reject < clamp) d.fail("reject_above_a", "must be >= hardware_current_limit_a (" + std::to_string(clamp) + ")");
+    if (k == kind) {
+      g.hardware_current_limit_a = clamp;
+      g.reject_above_a = reject;
+    }
   }
   g.assume_armed_for_tests = n.optional<bool>("assume_armed_for_tests", false);
 }
@@ -194,7 +202,7 @@ BridgeConfig load_bridge_config(const std::string& file, const SystemConfig& sys
   c.max_catch_up_ticks = static_cast<int64_t>(
       std::llround(mode.optional<double>("catch_up_ms", 50.0, Range<double>{0.0, 1000.0}) * 1e6 / static_cast<double>(c.period_ns)));
   if (auto rt = root.optional_child("realtime")) read_realtime(*rt, c.realtime);
-  read_gate(root.child("safety"), c.gate);
+  read_gate(root.child("safety"), c.gate, c.device.kind);
   c.sim_sea.period_s = 1.0 / rate;
   if (auto s = root.optional_child("sim_sea")) read_sim_sea(*s, c.sim_sea);
   else if (c.backend == "sim-sea") root.fail("", "missing required key 'sim_sea' for backend sim-sea");

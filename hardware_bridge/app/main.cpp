@@ -10,6 +10,7 @@
 #include "bridge_tick.hpp"
 #include "talus/clock.hpp"
 #include "talus/heartbeat.hpp"
+#include "talus/limits.hpp"
 #include "talus/log_throttle.hpp"
 #include "talus/bus.hpp"
 #include "talus/process.hpp"
@@ -312,6 +313,9 @@ int main(int argc, char** argv) {
   return run_cli("talus-bridge", app, argc, argv, [&]() -> int {
     const SystemConfig sys = load_system(common, "talus-bridge");
     BridgeConfig cfg = load_bridge_config(config_path(common, config_file, "bridge.yaml"), sys, device, backend);
+    // The hardware clamp against the controller's, the supervisor's and the drive's (issue 13.5).
+    limits::enforce_current_limits({cfg.file, config_path(common, "", "controller.yaml"), config_path(common, "", "safety.yaml")},
+                                   sys, {cfg.device.kind});
     if (lockstep) cfg.lockstep = true;
     const bool realtime_applied = apply_realtime(cfg.realtime);
     Bridge bridge(cfg, sys);

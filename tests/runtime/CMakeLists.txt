@@ -1,5 +1,5 @@
 talus_add_gtest(talus_runtime_test
-  SOURCES config_test.cpp loop_test.cpp origin_test.cpp receive_buffer_test.cpp
+  SOURCES config_test.cpp loop_test.cpp origin_test.cpp receive_buffer_test.cpp limits_test.cpp
   LIBS talus_runtime
   LABELS unit)
 
@@ -7,3 +7,10 @@ talus_add_gtest(talus_launch_session_test
   SOURCES session_test.cpp
   LIBS talus_launch_session
   LABELS unit)
+
+# The cross-file current-limit check as the real processes start (issue 13 item 5).
+talus_add_gtest(talus_limits_process_test
+  SOURCES limits_process_test.cpp
+  LIBS talus_test_support talus_runtime
+  LABELS integration)
+add_dependencies(talus_limits_process_test talus-bridge talus-controller talus-supervisor)

@@ -90,6 +90,10 @@ TEST(SafetyConfig, ShippedFileLoadsAndMatchesTheDocumentedDefaults) {
   const auto cd = safety::cable_defaults();
   EXPECT_EQ(c.params.cable.cable_tension_max_n, cd.cable_tension_max_n);
   EXPECT_EQ(c.params.cable.thermal.nominal_current_a, cd.thermal.nominal_current_a);
+  EXPECT_EQ(c.params.cable.thermal.nominal_current_a, 3.29) << "maxon EC 45 flat 70 W 651615, data sheet line 6";
+  EXPECT_EQ(c.params.cable.thermal.time_constant_s, cd.thermal.time_constant_s);
+  EXPECT_EQ(c.params.cable.commanded_current_max_a, cd.commanded_current_max_a);
+  EXPECT_EQ(c.params.cable.motor_current_peak_a, cd.motor_current_peak_a);
   const safety::TimingLimits t;
   EXPECT_EQ(c.params.timing.sample_stale_ns, t.sample_stale_ns);
   EXPECT_EQ(c.params.timing.command_stale_ns, t.command_stale_ns);

@@ -10,10 +10,12 @@ DeviceLimits cable_defaults() {
   DeviceLimits d;
   // The IFAC 2024 device limits "the angular position of the ankle device and current supplied
   // to the motor" without numbers; the prototype's sagittal range is used for both devices.
-  // Motor: maxon EC 45 flat 70 W class (the sim-cable plant's motor). ESTIMATES, not data-sheet
-  // values: replace with the lab motor's nominal current and winding time constant.
-  d.thermal.nominal_current_a = 3.0;
-  d.thermal.time_constant_s = 15.0;
+  // Motor: maxon EC 45 flat 70 W 24 V, no. 651615 (the sim-cable plant's motor), data sheet
+  // lines 6 and 19; drive ESCON 50/5 (15 A peak), clamped at the law's 10 A (config/safety.yaml).
+  d.thermal.nominal_current_a = 3.29;
+  d.thermal.time_constant_s = 43.1;
+  d.motor_current_peak_a = 11.0;
+  d.commanded_current_max_a = 10.0;
   // 90 % of the 445 N (100 lbf) inline load cell range: above it the reading saturates.
   d.cable_tension_max_n = 400.0;
   d.stuck.min_motor_travel = 1.0;  // [rad] at the motor: ~1.7 mm of cable (12:1, 20 mm spool)

@@ -1,6 +1,6 @@
 # talus-bridge: the FPGA/IO bridge of one orthosis.
 device: left                 # a device of config/talus.yaml
-backend: sim-sea             # sim-sea | sim-cable | replay | udp
+backend: simulated           # simulated (sim-sea or sim-cable, by the device's kind in talus.yaml / the rig) | sim-sea | sim-cable | replay | udp
 rate_hz: 1000                # tick rate: SensorSample out, ActuatorCommand applied
 
 mode:

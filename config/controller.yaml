@@ -1,6 +1,7 @@
 # talus-controller: the control law of one orthosis, run as soon as each SensorSample arrives.
 device: left                      # a device of config/talus.yaml
-law: adaptive                     # adaptive (thesis 4.3) | pid (thesis 4.4) | switched-cable (IFAC 2024)
+law: adaptive                     # series-elastic devices: adaptive (thesis 4.3) | pid (thesis 4.4)
+cable_law: switched-cable         # cable devices (talus.yaml / the rig says which): switched-cable (IFAC 2024, switched_cable: below)
 control_period_s: 0.001           # nominal sample period of the bridge (1 kHz)
 follow_supervisor: true           # zero output unless SafetyStatus is ARMED. false = TEST ONLY.
 

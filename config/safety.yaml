@@ -15,11 +15,10 @@ realtime:                     # the verdict is on the reaction path; applied whe
 
 processes:
   heartbeat_timeout_ms: 500   # heartbeats come at 10 Hz: 5 missed
-  required:                   # must send fresh, healthy heartbeats to arm; loss while ARMED trips
-    - role: bridge            # one per device of talus.yaml (checked)
-      instance: left
-    - role: controller        # Heartbeat.instance = the device it controls
-      instance: left
+  # Must send fresh, healthy heartbeats to arm; loss while ARMED trips.
+  required_per_device: [bridge, controller]  # for every device of the rig (talus.yaml, or --rig); instance = the device
+  required: []                # further ones, {role: bridge | controller | recorder | dashboard, instance: ...}
+                              # (a bridge for every device is checked)
 
 # Liveness here latches the state; the fast reaction to a silent controller or supervisor is the
 # bridge's (5 ms command watchdog, 50 ms dead-man, bridge.yaml). So these are set above the

@@ -6,7 +6,7 @@ processes:
   - name: recorder
     program: talus-record
     args: ["--output-dir", "${TRIAL_DIR}", "--trial", "demo", "--subject", "simulated", "--weight", "80",
-           "--law", "adaptive_backstepping", "--operator", "talus-launch"]
+           "--operator", "talus-launch"]
     optional: true
     record: true          # dropped by --no-record
   - name: supervisor

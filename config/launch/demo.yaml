@@ -1,11 +1,14 @@
-# The demo: the whole system on the simulated orthosis, on this host.
+# The demo: the whole system on the simulated orthosis, on this host. `--rig cable` runs the
+# IFAC 2024 cable-driven device instead (config/rigs/cable.yaml): the same processes, each
+# taking its device's kind from the rig. The law is controller.yaml's for that kind (every
+# ControllerState in the recording carries it), so the recorder is not told one.
 # Each process is started in order; `optional: true` ones are skipped with a note if not built.
 name: demo
 processes:
   - name: recorder
     program: talus-record
     args: ["--output-dir", "${TRIAL_DIR}", "--trial", "demo", "--subject", "simulated", "--weight", "80",
-           "--law", "adaptive_backstepping", "--operator", "talus-launch"]
+           "--operator", "talus-launch"]
     optional: true
     record: true          # dropped by --no-record
   - name: supervisor

@@ -148,7 +148,11 @@ ControllerConfig load_controller_config(const std::string& file, const SystemCon
   root.required_choice("law", {"adaptive", "pid", "switched-cable"});
   root.required<double>("control_period_s");
   for (const char* section : {"reference", "model", "actuator", "adaptive", "pid"}) root.child(section);
+  // `law:` is the series-elastic device's law, `cable_law:` the cable device's: one controller.yaml
+  // serves every rig (the device's kind in talus.yaml or the rig picks), a mixed bilateral one too.
+  const msg::ControlLaw cable_law = parse_law(root.optional_choice("cable_law", "switched-cable", {"switched-cable"}));
   read_law_sections(root, c);
+  if (c.device.kind == msg::DEVICE_KIND_CABLE && c.law != msg::LAW_SWITCHED_CABLE) c.law = cable_law;
   if (!law_override.empty()) c.law = parse_law(law_override);
   c.follow_supervisor = root.optional<bool>("follow_supervisor", true);
   // `output:` (DeviceController: slew and arming ramp of every law's current) is the process's,

@@ -171,7 +171,7 @@ BridgeConfig load_bridge_config(const std::string& file, const SystemConfig& sys
   BridgeConfig c;
   c.file = file;
   c.device = resolve_device(root, sys, device_override);
-  c.backend = root.required_choice("backend", {"sim-sea", "sim-cable", "replay", "udp"});
+  c.backend = root.required_choice("backend", {"simulated", "sim-sea", "sim-cable", "replay", "udp"});
   if (!backend_override.empty()) c.backend = backend_override;
   // `talus-bridge --backend sim-cable` on a rig whose configured device is series-elastic:
   // take the rig's cable device if it has one, else run this device as the simulated kind and
@@ -191,6 +191,9 @@ BridgeConfig load_bridge_config(const std::string& file, const SystemConfig& sys
       kind_overridden = true;
     }
   }
+  // `simulated`: the simulator of the device's kind (talus.yaml or the rig), so one bridge.yaml
+  // serves every rig, a mixed bilateral one included.
+  if (c.backend == "simulated") c.backend = c.device.kind == msg::DEVICE_KIND_CABLE ? "sim-cable" : "sim-sea";
   const double rate = root.required<double>("rate_hz", Range<double>{10.0, 10000.0});
   c.period_ns = static_cast<int64_t>(1e9 / rate);
   const auto mode = root.child("mode");

@@ -18,7 +18,7 @@ namespace talus::bridge {
 struct BridgeConfig {
   std::string file;
   DeviceConfig device;
-  std::string backend;             // sim-sea | sim-cable | replay | udp
+  std::string backend;             // sim-sea | sim-cable | replay | udp (bridge.yaml `simulated`: by the device kind)
   int64_t period_ns = 1'000'000;   // 1 kHz
   bool lockstep = false;
   int64_t lockstep_timeout_ns = 1'000'000'000;

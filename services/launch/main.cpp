@@ -234,6 +234,7 @@ int main(int argc, char** argv) {
     std::map<std::string, std::string> env = {{"TALUS_DOMAIN_ID", std::to_string(sys.domain_id)},
                                               {"TALUS_TRIAL_DIR", fs::absolute(trial).string()}};
     if (const char* d = getenv("TALUS_CONFIG_DIR")) env["TALUS_CONFIG_DIR"] = d;
+    if (!sys.rig.empty()) env["TALUS_RIG"] = sys.rig_file;  // --rig: every process runs this rig's devices
     env["TALUS_SECURITY"] = sys.security.enabled ? "on" : "off";
     env["TALUS_SECURITY_DIR"] = sys.security.dir;
     std::vector<std::unique_ptr<ChildProcess>> children;

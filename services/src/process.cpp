@@ -26,6 +26,7 @@ void add_common_options(CLI::App& app, CommonOptions& opts) {
   app.add_option("--log-level", opts.log_level, "trace|debug|info|warn|error|critical|off (default: from talus.yaml)");
   app.add_option("--domain", opts.domain_id, "DDS domain id 0..232 (default: TALUS_DOMAIN_ID or talus.yaml)")
       ->check(CLI::Range(0, 232));
+  app.add_option("--rig", opts.rig, "rig profile: config/rigs/<name>.yaml replaces talus.yaml's devices (default: TALUS_RIG, else none)");
 }
 
 std::string config_path(const CommonOptions& opts, const std::string& explicit_path, const std::string& default_name) {
@@ -36,7 +37,7 @@ std::string config_path(const CommonOptions& opts, const std::string& explicit_p
 
 SystemConfig load_system(const CommonOptions& opts, const std::string& process_name) {
   const std::string file = opts.system_file.empty() ? config_path(opts, "", "talus.yaml") : opts.system_file;
-  SystemConfig sys = load_system_config(file, opts.domain_id);
+  SystemConfig sys = load_system_config(file, opts.domain_id, opts.rig);
   init_logging(process_name, opts.log_level.empty() ? sys.log_level : opts.log_level);
   return sys;
 }

@@ -27,7 +27,26 @@ std::string default_config_dir() {
   return TALUS_DEFAULT_CONFIG_DIR;
 }
 
-SystemConfig load_system_config(const std::string& file, int domain_override) {
+namespace {
+std::vector<DeviceConfig> read_devices(const config::ConfigNode& root) {
+  const auto devices = root.child_list("devices");
+  if (devices.empty() || devices.size() > 2) root.fail("devices", "a rig has 1 or 2 devices, got " + std::to_string(devices.size()));
+  std::vector<DeviceConfig> out;
+  std::set<std::string> seen;
+  for (const auto& d : devices) {
+    DeviceConfig dc;
+    dc.name = d.required_choice("name", {"left", "right"});
+    if (!seen.insert(dc.name).second) d.fail("name", "device '" + dc.name + "' is listed twice");
+    dc.id = dc.name == "left" ? msg::DEVICE_LEFT : msg::DEVICE_RIGHT;
+    const std::string kind = d.required_choice("kind", {"series_elastic", "cable"});
+    dc.kind = kind == "cable" ? msg::DEVICE_KIND_CABLE : msg::DEVICE_KIND_SERIES_ELASTIC;
+    out.push_back(dc);
+  }
+  return out;
+}
+}  // namespace
+
+SystemConfig load_system_config(const std::string& file, int domain_override, const std::string& rig_override) {
   using config::ConfigError;
   using config::ConfigNode;
   using config::Range;
@@ -44,18 +63,7 @@ SystemConfig load_system_config(const std::string& file, int domain_override) {
   s.dds_profiles = p.string();
   s.participant_profile = root.required<std::string>("participant_profile");
   s.log_level = root.optional_choice("log_level", "info", {"trace", "debug", "info", "warn", "error", "critical", "off"});
-  const auto devices = root.child_list("devices");
-  if (devices.empty() || devices.size() > 2) root.fail("devices", "a rig has 1 or 2 devices, got " + std::to_string(devices.size()));
-  std::set<std::string> seen;
-  for (const auto& d : devices) {
-    DeviceConfig dc;
-    dc.name = d.required_choice("name", {"left", "right"});
-    if (!seen.insert(dc.name).second) d.fail("name", "device '" + dc.name + "' is listed twice");
-    dc.id = dc.name == "left" ? msg::DEVICE_LEFT : msg::DEVICE_RIGHT;
-    const std::string kind = d.required_choice("kind", {"series_elastic", "cable"});
-    dc.kind = kind == "cable" ? msg::DEVICE_KIND_CABLE : msg::DEVICE_KIND_SERIES_ELASTIC;
-    s.devices.push_back(dc);
-  }
+  s.devices = read_devices(root);
   s.security.dir = (fs::path(s.config_dir) / "security").string();
   if (root.has("security")) {
     const ConfigNode sec = root.child("security");
@@ -66,6 +74,26 @@ SystemConfig load_system_config(const std::string& file, int domain_override) {
     sec.finish();
   }
   root.finish();
+
+  s.rig = rig_override;
+  if (const char* env = std::getenv("TALUS_RIG"); s.rig.empty() && env && *env) s.rig = env;
+  if (!s.rig.empty()) {
+    const bool path = s.rig.find('/') != std::string::npos || fs::path(s.rig).extension() == ".yaml";
+    fs::path rp = path ? fs::path(s.rig) : fs::path(s.config_dir) / "rigs" / (s.rig + ".yaml");
+    if (!fs::is_regular_file(rp)) {
+      std::string known;
+      std::error_code ec;
+      for (const auto& e : fs::directory_iterator(fs::path(s.config_dir) / "rigs", ec)) {
+        if (e.path().extension() == ".yaml") known += (known.empty() ? "" : ", ") + e.path().stem().string();
+      }
+      throw ConfigError("rig '" + s.rig + "': no file " + rp.string() + (known.empty() ? "" : " (rigs: " + known + ")"));
+    }
+    s.rig_file = fs::absolute(rp).lexically_normal().string();
+    const ConfigNode rig = ConfigNode::load_file(s.rig_file);
+    s.devices = read_devices(rig);
+    rig.optional<std::string>("description", "");
+    rig.finish();
+  }
 
   if (const char* env = std::getenv("TALUS_SECURITY"); env && *env) {
     const std::string v = env;

@@ -63,6 +63,15 @@ safety::DeviceLimits read_cable(const ConfigNode& n) {
 
 void read_processes(const ConfigNode& n, const SystemConfig& sys, safety::SupervisorParams& p) {
   p.timing.heartbeat_timeout_ns = ms_to_ns(n.required<double>("heartbeat_timeout_ms", Range<double>{150.0, 10000.0}));
+  // Roles required once per device of the rig (talus.yaml or --rig), Heartbeat.instance = the
+  // device: one safety.yaml for every rig, one device or two.
+  if (n.has("required_per_device")) {
+    for (const auto& role : n.required_string_list("required_per_device", 0, 2, [](const std::string& r) {
+           if (r != "bridge" && r != "controller") throw std::invalid_argument("'" + r + "' is not one of: bridge, controller");
+         })) {
+      for (const auto& d : sys.devices) p.required.push_back({*safety::parse_role(role), d.name});
+    }
+  }
   for (const auto& r : n.child_list("required")) {
     safety::RequiredProcess rp;
     const std::string role = r.required_choice("role", {"bridge", "controller", "recorder", "dashboard"});

@@ -51,7 +51,7 @@ class ReplayProcess : public ::testing::Test {
       ASSERT_NE(pos, std::string::npos) << a;
       text.replace(pos, a.size(), b);
     };
-    replace("backend: sim-sea", "backend: replay");
+    replace("backend: simulated", "backend: replay");
     replace("\n  file: \"\"", "\n  file: trial.csv");  // relative to bridge.yaml's folder
     replace("assume_armed_for_tests: false", "assume_armed_for_tests: true");
     for (const auto& [a, b] : edits) replace(a, b);

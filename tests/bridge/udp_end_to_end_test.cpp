@@ -114,7 +114,7 @@ class UdpEndToEnd : public ::testing::Test {
       ASSERT_NE(pos, std::string::npos) << a;
       text.replace(pos, a.size(), b);
     };
-    replace("backend: sim-sea", "backend: udp");
+    replace("backend: simulated", "backend: udp");
     replace("bind_port: 27001", "bind_port: " + std::to_string(bridge_port_));
     replace("device_port: 27002", "device_port: " + std::to_string(device_port_));
     if (assume_armed) replace("assume_armed_for_tests: false", "assume_armed_for_tests: true");

@@ -197,3 +197,34 @@ TEST(Config, AssigningViewsLeavesTheTreeIntact) {
   EXPECT_EQ(root.child("a").required<int>("d"), 2);
   EXPECT_NO_THROW(root.finish());
 }
+
+// A rig profile (config/rigs/<name>.yaml) replaces talus.yaml's devices; --rig wins over TALUS_RIG.
+TEST(SystemConfig, ARigProfileReplacesTheDevices) {
+  const std::string file = std::string(TALUS_SOURCE_DIR) + "/config/talus.yaml";
+  const auto plain = talus::load_system_config(file);
+  ASSERT_EQ(plain.devices.size(), 1u);
+  EXPECT_EQ(plain.devices[0].kind, talus::msg::DEVICE_KIND_SERIES_ELASTIC);
+  EXPECT_TRUE(plain.rig.empty());
+  const auto cable = talus::load_system_config(file, -1, "cable");
+  ASSERT_EQ(cable.devices.size(), 1u);
+  EXPECT_EQ(cable.devices[0].name, "left");
+  EXPECT_EQ(cable.devices[0].kind, talus::msg::DEVICE_KIND_CABLE);
+  EXPECT_THAT(cable.rig_file, HasSubstr("/config/rigs/cable.yaml"));
+  setenv("TALUS_RIG", "bilateral-mixed", 1);
+  const auto mixed = talus::load_system_config(file);
+  ASSERT_EQ(mixed.devices.size(), 2u);
+  EXPECT_EQ(mixed.devices[0].kind, talus::msg::DEVICE_KIND_SERIES_ELASTIC);
+  EXPECT_EQ(mixed.devices[1].name, "right");
+  EXPECT_EQ(mixed.devices[1].kind, talus::msg::DEVICE_KIND_CABLE);
+  EXPECT_EQ(talus::load_system_config(file, -1, "cable").devices.size(), 1u) << "--rig wins over TALUS_RIG";
+  setenv("TALUS_RIG", "treadmill", 1);
+  try {
+    talus::load_system_config(file);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("rig 'treadmill': no file "));
+    EXPECT_THAT(e.what(), HasSubstr("(rigs: "));
+    EXPECT_THAT(e.what(), HasSubstr("cable"));
+  }
+  unsetenv("TALUS_RIG");
+}

@@ -123,13 +123,11 @@ TEST(SafetyConfig, ErrorsNameFileLineAndKey) {
               MatchesRegex(".*safety.yaml:[0-9]+:[0-9]+: timing.sample_stale_msx: unknown key \\(did you mean 'sample_stale_ms'\\?\\)"));
   EXPECT_THAT(error_of(edited("    rearm_fraction: 0.8       #", "    rearm_fraction: 1.5       #")),
               HasSubstr("series_elastic.motor_thermal.rearm_fraction: must be below trip_fraction"));
-  EXPECT_THAT(error_of(edited("    - role: bridge            # one per device of talus.yaml (checked)\n      instance: left",
-                              "    - role: bridge\n      instance: right")),
+  EXPECT_THAT(error_of(edited("  required: []", "  required:\n    - role: bridge\n      instance: right")),
               HasSubstr("processes.required[0].instance: 'right' is not a device of this rig"));
-  EXPECT_THAT(error_of(edited("    - role: controller", "    - role: supervisor")),
+  EXPECT_THAT(error_of(edited("  required: []", "  required: [{role: supervisor, instance: x}]")),
               HasSubstr("'supervisor' is not one of: bridge, controller, recorder, dashboard"));
-  EXPECT_THAT(error_of(edited("    - role: controller        # Heartbeat.instance = the device it controls\n      instance: left",
-                              "    - role: bridge\n      instance: left")),
+  EXPECT_THAT(error_of(edited("  required: []", "  required: [{role: bridge, instance: left}]")),
               HasSubstr("bridge left is listed twice"));
   EXPECT_THAT(error_of(edited("ankle_angle_warn_band_deg: 1.0   #", "ankle_angle_warn_band_deg: 25.0   #")),
               HasSubstr("leaves no room between the angle limits"));
@@ -156,8 +154,7 @@ TEST(SafetyConfig, OperatorOriginsAreRequiredAndChecked) {
 }
 
 TEST(SafetyConfig, EveryDeviceNeedsItsBridge) {
-  const std::string text = edited(
-      "    - role: bridge            # one per device of talus.yaml (checked)\n      instance: left\n", "");
+  const std::string text = edited("required_per_device: [bridge, controller]", "required_per_device: [controller]");
   EXPECT_THAT(error_of(text), HasSubstr("no bridge listed for device 'left'"));
 }
 

@@ -24,9 +24,10 @@ struct CommonOptions {
   std::string system_file;     // --system, default <config_dir>/talus.yaml
   std::string log_level;       // --log-level, default from talus.yaml
   int domain_id = -1;          // --domain, default TALUS_DOMAIN_ID or talus.yaml
+  std::string rig;             // --rig, default TALUS_RIG or talus.yaml's devices
 };
 
-// Adds --config-dir, --system, --log-level, --domain to `app`.
+// Adds --config-dir, --system, --log-level, --domain, --rig to `app`.
 void add_common_options(CLI::App& app, CommonOptions& opts);
 
 // Loads talus.yaml per `opts` and configures logging. Throws config::ConfigError.

@@ -404,6 +404,8 @@ int main(int argc, char** argv) {
                   << num(", max %.3g ", q.max_abs * q.scale) << q.unit << " over " << q.n << " armed samples, "
                   << d->tracking.strides() << " strides\n";
       }
+      const std::string sub = d->tracking.sublaw_text(in.configured_rate_hz > 0 ? 1.0 / in.configured_rate_hz : 0.0);
+      if (!sub.empty()) std::cout << "  " << lower_name(d->id) << " sub-laws     " << sub << "\n";
       std::cout << "  " << lower_name(d->id) << " latency      sample->command p50 "
                 << num("%.3f ms", d->latency_p50_ns * 1e-6) << ", p99 " << num("%.3f ms", d->latency_p99_ns * 1e-6)
                 << "\n";

@@ -13,6 +13,8 @@ double TrackingStats::Quantity::rms() const { return n ? std::sqrt(sum_sq / stat
 
 void TrackingStats::on_state(const msg::ControllerState& s, bool armed) {
   strides_ = s.stride_count();
+  seen_ = true;
+  if (s.law() == msg::LAW_SWITCHED_CABLE) cable_ = true;
   if (s.mode() == msg::MODE_FAULT && !fault_) {
     fault_ = true;
     fault_text_ = s.fault_reason().to_string();
@@ -20,6 +22,18 @@ void TrackingStats::on_state(const msg::ControllerState& s, bool armed) {
   if (!armed || s.mode() != msg::MODE_TRACKING || !std::isfinite(s.error())) return;
   const int k = static_cast<int>(s.tracked());
   if (k < 0 || k >= static_cast<int>(q_.size())) return;
+  const msg::SubLaw sub_law = s.active_sublaw();
+  const int sub = static_cast<int>(sub_law);
+  if (sub >= 0 && sub < static_cast<int>(sublaw_.size())) ++sublaw_[static_cast<std::size_t>(sub)];
+  if (s.tracked() == msg::TRACKED_CABLE_TENSION_N) {
+    const bool slack = s.measured() < kSlackTensionN;
+    if (slack && !slack_) ++slack_events_;
+    slack_ = slack;
+    if (slack && sub_law == msg::SUBLAW_TENSIONING) ++slack_tensioning_;
+    // The tension error is the tensioning law's (against T_d); the swing follower holds a low
+    // pretension and is not what the issue's +-20 % is about.
+    if (sub_law != msg::SUBLAW_TENSIONING) return;
+  }
   auto& q = q_[static_cast<std::size_t>(k)];
   const double e = s.error();
   q.sum_sq += e * e;
@@ -28,8 +42,29 @@ void TrackingStats::on_state(const msg::ControllerState& s, bool armed) {
   q.window_sum_sq += e * e;
   ++q.window_n;
   last_tracked_ = k;
-  const int sub = static_cast<int>(s.active_sublaw());
-  if (sub >= 0 && sub < static_cast<int>(sublaw_.size())) ++sublaw_[static_cast<std::size_t>(sub)];
+}
+
+std::string TrackingStats::sublaw_text(double period_s) const {
+  if (!cable_) return "";
+  uint64_t total = 0;
+  for (const auto n : sublaw_) total += n;
+  std::string out;
+  const char* names[] = {"none", "perturbation", "tensioning", "swing"};
+  char buf[96];
+  for (std::size_t i = 1; i < sublaw_.size(); ++i) {
+    const double pct = total ? 100.0 * static_cast<double>(sublaw_[i]) / static_cast<double>(total) : 0.0;
+    if (period_s > 0) {
+      std::snprintf(buf, sizeof buf, "%s%s %.1f %% (%.1f s)", out.empty() ? "" : ", ", names[i], pct,
+                    static_cast<double>(sublaw_[i]) * period_s);
+    } else {
+      std::snprintf(buf, sizeof buf, "%s%s %.1f %% (%llu samples)", out.empty() ? "" : ", ", names[i], pct,
+                    static_cast<unsigned long long>(sublaw_[i]));
+    }
+    out += buf;
+  }
+  std::snprintf(buf, sizeof buf, "; slack %llu events, %llu samples while tensioning",
+                static_cast<unsigned long long>(slack_events_), static_cast<unsigned long long>(slack_tensioning_));
+  return out + buf;
 }
 
 uint64_t TrackingStats::tracking_samples() const {
@@ -39,19 +74,29 @@ uint64_t TrackingStats::tracking_samples() const {
 }
 
 std::string TrackingStats::window_text() {
-  auto& q = q_[static_cast<std::size_t>(last_tracked_)];
-  char buf[64];
-  if (q.window_n == 0) {
-    std::snprintf(buf, sizeof buf, "%s rms     - %s", q.name, q.unit);
-  } else {
-    std::snprintf(buf, sizeof buf, "%s rms %6.2f %s", q.name,
+  // Every quantity tracked in the window (the cable device tracks two, by sub-law); the one
+  // tracked last when none was (nothing armed yet).
+  std::string out;
+  char buf[96];
+  for (const auto& q : q_) {
+    if (q.window_n == 0) continue;
+    std::snprintf(buf, sizeof buf, "%s%s rms %6.2f %s", out.empty() ? "" : ", ", q.name,
                   std::sqrt(q.window_sum_sq / static_cast<double>(q.window_n)) * q.scale, q.unit);
+    out += buf;
+  }
+  if (out.empty() && !seen_) {
+    out = "tracking -";  // no ControllerState yet: the device's terms are not known
+  } else if (out.empty()) {
+    // Nothing tracked in the window: the quantity tracked last, else the device's first one.
+    const auto& q = q_[static_cast<std::size_t>(last_tracked_ != 0 || !cable_ ? last_tracked_ : 1)];
+    std::snprintf(buf, sizeof buf, "%s rms     - %s", q.name, q.unit);
+    out = buf;
   }
   for (auto& x : q_) {
     x.window_sum_sq = 0;
     x.window_n = 0;
   }
-  return buf;
+  return out;
 }
 
 // ---------------------------------------------------------------- TrialSession

@@ -16,12 +16,19 @@ namespace talus::launch {
 
 using talus::LoopCounts;
 
-// Tracking error while armed and tracking, per tracked quantity, in display units.
+// Tracking error while armed and tracking, per tracked quantity, in display units, in the
+// device's own terms: the series-elastic device's heel error [mm]; the cable device's ankle-angle
+// error [deg] while the perturbation law (sigma_p) runs, its tension error against T_d [N] while
+// the tensioning law (sigma_m) runs (the swing follower's tension is not counted), the time in
+// each sub-law and the slack events (measured tension below kSlackTensionN while a tension law runs).
 class TrackingStats {
  public:
+  // The cable law's tensioning.slack_threshold_n (config/controller/switched-cable.yaml): below it
+  // the cable counts as slack.
+  static constexpr double kSlackTensionN = 2.0;
   void on_state(const msg::ControllerState& s, bool armed);
   struct Quantity {
-    const char* name = "";   // "heel error", "ankle error", "tension error"
+    const char* name = "";   // "heel error", "ankle error (perturbation)", "tension error (tensioning)"
     const char* unit = "";   // "mm", "deg", "N"
     double scale = 1.0;      // SI value x scale = display value
     uint64_t n = 0;
@@ -34,6 +41,14 @@ class TrackingStats {
   uint64_t tracking_samples() const;
   // Samples spent in each sub-law while armed (msg::SubLaw), for the cable device.
   const std::array<uint64_t, 4>& sublaw_samples() const { return sublaw_; }
+  // Slack: entries into a slack cable while a tension law (tensioning or swing) ran, and the
+  // samples slack during tensioning (the "never slack while tensioning").
+  uint64_t slack_events() const { return slack_events_; }
+  uint64_t slack_samples_tensioning() const { return slack_tensioning_; }
+  bool cable() const { return cable_; }  // a cable-law ControllerState was seen
+  // "perturbation 25.1 % (7.5 s), tensioning ..., swing ...; slack 0 events" for the summary,
+  // `period_s` = the bridge's tick (0: samples instead of seconds). Empty for a series-elastic device.
+  std::string sublaw_text(double period_s) const;
   uint32_t strides() const { return strides_; }
   bool fault() const { return fault_; }
   const std::string& fault_text() const { return fault_text_; }
@@ -42,9 +57,11 @@ class TrackingStats {
 
  private:
   std::array<Quantity, 3> q_{{{"heel error", "mm", 1e3},
-                              {"ankle error", "deg", 57.29577951308232},
-                              {"tension error", "N", 1.0}}};
+                              {"ankle error (perturbation)", "deg", 57.29577951308232},
+                              {"tension error (tensioning)", "N", 1.0}}};
   std::array<uint64_t, 4> sublaw_{};
+  uint64_t slack_events_ = 0, slack_tensioning_ = 0;
+  bool slack_ = false, cable_ = false, seen_ = false;
   int last_tracked_ = 0;
   uint32_t strides_ = 0;
   bool fault_ = false;

@@ -33,3 +33,12 @@ talus_add_gtest(talus_trial_session_test
   LABELS integration)
 add_dependencies(talus_trial_session_test talus-launch talus-bridge talus-controller talus-supervisor talus-record
   talus-arm talus-reset talus-estop)
+
+# The cable rig end to end over DDS (issue 19): ./talus demo --rig cable for 12 s. Four 1 kHz
+# processes: run alone.
+talus_add_gtest(talus_cable_rig_test
+  SOURCES cable_rig_test.cpp
+  LIBS talus_test_support talus_runtime nlohmann_json::nlohmann_json
+  LABELS integration
+  RUN_SERIAL)
+add_dependencies(talus_cable_rig_test talus-launch talus-bridge talus-controller talus-supervisor talus-record talus-sim)

@@ -144,3 +144,51 @@ TEST(TrackingStats, ErrorInTheDevicesOwnUnitsOnlyWhileArmedAndTracking) {
   EXPECT_TRUE(std::isnan(t.quantities()[msg::TRACKED_CABLE_TENSION_N].rms()));
   EXPECT_NE(t.window_text().find("deg"), std::string::npos) << "the status line shows the quantity tracked last";
 }
+
+TEST(TrackingStats, TheCableDeviceInItsOwnTerms) {
+  TrackingStats t;
+  msg::ControllerState cs;
+  cs.mode(msg::MODE_TRACKING);
+  cs.law(msg::LAW_SWITCHED_CABLE);
+  auto state = [&](msg::SubLaw sub, msg::TrackedVariable v, double reference, double measured) {
+    cs.active_sublaw(sub);
+    cs.tracked(v);
+    cs.reference(reference);
+    cs.measured(measured);
+    cs.error(reference - measured);
+    t.on_state(cs, true);
+  };
+  // Tensioning: 40 N wanted, 36 N and 44 N measured, then the cable slack once (1 N).
+  state(msg::SUBLAW_TENSIONING, msg::TRACKED_CABLE_TENSION_N, 40, 36);
+  state(msg::SUBLAW_TENSIONING, msg::TRACKED_CABLE_TENSION_N, 40, 44);
+  state(msg::SUBLAW_TENSIONING, msg::TRACKED_CABLE_TENSION_N, 40, 1);
+  state(msg::SUBLAW_TENSIONING, msg::TRACKED_CABLE_TENSION_N, 40, 1);
+  // Perturbation: 1 deg of ankle error.
+  state(msg::SUBLAW_PERTURBATION, msg::TRACKED_ANKLE_ANGLE_RAD, 0.1, 0.1 - M_PI / 180);
+  // Swing: the pretension follower's tension error is not the tensioning law's; slack again.
+  state(msg::SUBLAW_SWING, msg::TRACKED_CABLE_TENSION_N, 10, 30);
+  state(msg::SUBLAW_SWING, msg::TRACKED_CABLE_TENSION_N, 10, 0.5);
+  const auto& tension = t.quantities()[msg::TRACKED_CABLE_TENSION_N];
+  EXPECT_EQ(tension.n, 4u) << "only while tensioning";
+  EXPECT_NEAR(tension.rms(), std::sqrt((16.0 + 16.0 + 39.0 * 39.0 * 2) / 4.0), 1e-9);
+  EXPECT_STREQ(tension.unit, "N");
+  EXPECT_NEAR(t.quantities()[msg::TRACKED_ANKLE_ANGLE_RAD].rms(), 1.0, 1e-9);
+  EXPECT_EQ(t.slack_events(), 2u) << "one in tensioning, one in swing";
+  EXPECT_EQ(t.slack_samples_tensioning(), 2u);
+  EXPECT_EQ(t.sublaw_samples()[msg::SUBLAW_TENSIONING], 4u);
+  EXPECT_EQ(t.sublaw_samples()[msg::SUBLAW_PERTURBATION], 1u);
+  EXPECT_EQ(t.sublaw_samples()[msg::SUBLAW_SWING], 2u);
+  EXPECT_EQ(t.sublaw_text(0.001),
+            "perturbation 14.3 % (0.0 s), tensioning 57.1 % (0.0 s), swing 28.6 % (0.0 s); slack 2 events, 2 samples "
+            "while tensioning");
+  const std::string line = t.window_text();
+  EXPECT_NE(line.find("ankle error (perturbation) rms   1.00 deg"), std::string::npos) << line;
+  EXPECT_NE(line.find("tension error (tensioning) rms"), std::string::npos) << line;
+  TrackingStats sea;
+  EXPECT_EQ(sea.sublaw_text(0.001), "") << "the series-elastic device has no sub-laws";
+  EXPECT_EQ(sea.window_text(), "tracking -") << "no state yet: the device's terms are not known";
+  TrackingStats idle;
+  cs.mode(msg::MODE_ZERO_OUTPUT);
+  idle.on_state(cs, false);  // a cable law, disarmed
+  EXPECT_NE(idle.window_text().find("ankle error (perturbation) rms     - deg"), std::string::npos) << idle.window_text();
+}

@@ -16,6 +16,7 @@
 #include "controller_config.hpp"
 #include "device_controller.hpp"
 #include "device_law.hpp"
+#include "session.hpp"
 #include "talus/mcap/contracts.hpp"
 #include "talus/mcap/sink.hpp"
 #include "talus/mcap/writer.hpp"
@@ -162,7 +163,10 @@ int run_rig(const RigOptions& o) {
   msg::ControllerState st;
   bridge::GateDecision last{};
   std::string end_reason;
-  double sum_e2 = 0.0, max_abs_e = 0.0, max_current = 0.0;
+  // The tracking error in the device's terms, as talus-launch reports it (services/launch/session.hpp):
+  // heel [mm]; or ankle [deg] in perturbation, tension [N] in tensioning, sub-laws, slack.
+  launch::TrackingStats tracking;
+  double max_current = 0.0;
   uint64_t done = 0, open_ticks = 0;
   const uint64_t progress_every = std::max<uint64_t>(1, n_ticks / 10);
 
@@ -195,8 +199,7 @@ int run_rig(const RigOptions& o) {
                    s.truth().transmission_position_m(), s.heel_position_m(), st.reference(), st.error(),
                    c.motor_current_a(), last.current_a, static_cast<int>(last.gate));
     }
-    sum_e2 += st.error() * st.error();
-    max_abs_e = std::max(max_abs_e, std::abs(st.error()));
+    tracking.on_state(st, true);
     max_current = std::max(max_current, std::abs(last.current_a));
     open_ticks += last.gate == msg::GATE_OPEN;
     done = k;
@@ -210,7 +213,6 @@ int run_rig(const RigOptions& o) {
   rec.close();
 
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  const double rms = done > 0 ? std::sqrt(sum_e2 / static_cast<double>(done)) : 0.0;
   const bool fault = law.faulted();
   const std::string& fault_reason = law.fault_reason();
   const bool ok = !fault && end_reason.empty();
@@ -222,10 +224,25 @@ int run_rig(const RigOptions& o) {
                      {"device", bc.device.name},
                      {"backend", bc.backend},
                      {"law", controller::law_name(cc.law)},
-                     {"error_rms", rms},
-                     {"error_max", max_abs_e},
                      {"max_applied_current_a", max_current},
-                     {"gate_open_ticks", open_ticks}};
+                     {"gate_open_ticks", open_ticks},
+                     {"strides", tracking.strides()}};
+    // One entry per tracked quantity, its unit in the key: heel_error_mm, ankle_error_perturbation_deg,
+    // tension_error_tensioning_n {rms, max, samples}.
+    const char* keys[] = {"heel_error_mm", "ankle_error_perturbation_deg", "tension_error_tensioning_n"};
+    for (std::size_t i = 0; i < tracking.quantities().size(); ++i) {
+      const auto& q = tracking.quantities()[i];
+      if (q.n) j[keys[i]] = {{"rms", q.rms()}, {"max", q.max_abs * q.scale}, {"samples", q.n}};
+    }
+    if (tracking.cable()) {
+      const auto& sub = tracking.sublaw_samples();
+      const double dt = static_cast<double>(period) * 1e-9;
+      j["sublaw_s"] = {{"perturbation", static_cast<double>(sub[msg::SUBLAW_PERTURBATION]) * dt},
+                       {"tensioning", static_cast<double>(sub[msg::SUBLAW_TENSIONING]) * dt},
+                       {"swing", static_cast<double>(sub[msg::SUBLAW_SWING]) * dt}};
+      j["slack_events"] = tracking.slack_events();
+      j["slack_samples_tensioning"] = tracking.slack_samples_tensioning();
+    }
     if (fault) j["fault"] = fault_reason;
     if (!end_reason.empty()) j["ended"] = end_reason;
     if (!o.mcap_path.empty()) j["mcap"] = o.mcap_path;
@@ -235,8 +252,14 @@ int run_rig(const RigOptions& o) {
                 bc.backend.c_str(), controller::law_name(cc.law), static_cast<unsigned long long>(done),
                 static_cast<double>(done) * static_cast<double>(period) * 1e-9, wall,
                 ok ? "ok" : (fault ? ("law fault: " + fault_reason).c_str() : end_reason.c_str()));
-    std::printf("  tracking error RMS %.4g, max %.4g (%s); max applied current %.2f A; gate open %llu of %llu ticks\n",
-                rms, max_abs_e, cc.device.kind == msg::DEVICE_KIND_CABLE ? "rad or N" : "m", max_current,
+    for (const auto& q : tracking.quantities()) {
+      if (!q.n) continue;
+      std::printf("  %s rms %.3g %s, max %.3g %s over %llu samples\n", q.name, q.rms(), q.unit, q.max_abs * q.scale,
+                  q.unit, static_cast<unsigned long long>(q.n));
+    }
+    const std::string sub = tracking.sublaw_text(static_cast<double>(period) * 1e-9);
+    if (!sub.empty()) std::printf("  sub-laws: %s\n", sub.c_str());
+    std::printf("  %u strides; max applied current %.2f A; gate open %llu of %llu ticks\n", tracking.strides(), max_current,
                 static_cast<unsigned long long>(open_ticks), static_cast<unsigned long long>(done));
     if (!o.mcap_path.empty()) std::printf("  recording: %s\n", o.mcap_path.c_str());
   }

@@ -17,6 +17,7 @@
 #include "device_controller.hpp"
 #include "device_law.hpp"
 #include "session.hpp"
+#include "talus/limits.hpp"
 #include "talus/mcap/contracts.hpp"
 #include "talus/mcap/sink.hpp"
 #include "talus/mcap/writer.hpp"
@@ -127,6 +128,10 @@ int run_rig(const RigOptions& o) {
     throw std::runtime_error("bridge config drives device " + bc.device.name + ", controller config " + cc.device.name);
   }
 
+  // The same cross-file current-limit check as the processes (issue 13.5): a rig that could not
+  // start over DDS does not run offline either.
+  limits::enforce_current_limits({bridge_file, controller_file, (fs::path(dir) / "safety.yaml").string()}, sys,
+                                 {bc.device.kind});
   auto backend = bridge::make_backend(bc);
   // No supervisor offline: the gate stands in for an ARMED one and keeps every other check.
   bridge::GateParams gp = bc.gate;

@@ -11,6 +11,7 @@
 #include "talus/cable_plant/params_fields.hpp"
 #include "talus/config_fields.hpp"
 #include "talus/gait/gait_clock.hpp"
+#include "talus/limits.hpp"
 #include "talus/process.hpp"
 #include "talus/sim/sea_params_fields.hpp"
 #include "talus/topics.hpp"
@@ -22,14 +23,21 @@ using config::Range;
 
 int64_t ms_to_ns(double ms) { return static_cast<int64_t>(ms * 1e6); }
 
-void read_gate(const ConfigNode& n, GateParams& g) {
+// The bridge's gate; the hardware clamp is the device's drive, so it is given per device kind
+// (`safety.series_elastic`, `safety.cable`; a rig may hold both) and the device's is taken.
+void read_gate(const ConfigNode& n, GateParams& g, msg::DeviceKind kind) {
   g.command_watchdog_ns = ms_to_ns(n.required<double>("command_watchdog_ms", Range<double>{0.5, 1000.0}));
   g.max_command_age_samples = n.required<unsigned long>("max_command_age_samples", Range<unsigned long>{1, 100});
   g.supervisor_timeout_ns = ms_to_ns(n.required<double>("supervisor_timeout_ms", Range<double>{1.0, 5000.0}));
-  g.hardware_current_limit_a = n.required<double>("hardware_current_limit_a", Range<double>{0.01, 100.0});
-  g.reject_above_a = n.required<double>("reject_above_a", Range<double>{0.01, 1000.0});
-  if (g.reject_above_a < g.hardware_current_limit_a) {
-    n.fail("reject_above_a", "must be >= hardware_current_limit_a (" + std::to_string(g.hardware_current_limit_a) + ")");
+  for (const auto k : {msg::DEVICE_KIND_SERIES_ELASTIC, msg::DEVICE_KIND_CABLE}) {
+    const ConfigNode d = n.child(limits::kind_key(k));
+    const double clamp = d.required<double>("hardware_current_limit_a", Range<double>{0.01, 100.0});
+    const double reject = d.required<double>("reject_above_a", Range<double>{0.01, 1000.0});
+    if (reject < clamp) d.fail("reject_above_a", "must be >= hardware_current_limit_a (" + std::to_string(clamp) + ")");
+    if (k == kind) {
+      g.hardware_current_limit_a = clamp;
+      g.reject_above_a = reject;
+    }
   }
   g.assume_armed_for_tests = n.optional<bool>("assume_armed_for_tests", false);
 }
@@ -156,7 +164,7 @@ BridgeConfig load_bridge_config(const std::string& file, const SystemConfig& sys
   BridgeConfig c;
   c.file = file;
   c.device = resolve_device(root, sys, device_override);
-  c.backend = root.required_choice("backend", {"sim-sea", "sim-cable", "replay", "udp"});
+  c.backend = root.required_choice("backend", {"simulated", "sim-sea", "sim-cable", "replay", "udp"});
   if (!backend_override.empty()) c.backend = backend_override;
   // `talus-bridge --backend sim-cable` on a rig whose configured device is series-elastic:
   // take the rig's cable device if it has one, else run this device as the simulated kind and
@@ -176,6 +184,9 @@ BridgeConfig load_bridge_config(const std::string& file, const SystemConfig& sys
       kind_overridden = true;
     }
   }
+  // `simulated`: the simulator of the device's kind (talus.yaml or the rig), so one bridge.yaml
+  // serves every rig, a mixed bilateral one included.
+  if (c.backend == "simulated") c.backend = c.device.kind == msg::DEVICE_KIND_CABLE ? "sim-cable" : "sim-sea";
   const double rate = root.required<double>("rate_hz", Range<double>{10.0, 10000.0});
   c.period_ns = static_cast<int64_t>(1e9 / rate);
   const auto mode = root.child("mode");
@@ -190,7 +201,7 @@ BridgeConfig load_bridge_config(const std::string& file, const SystemConfig& sys
   {
     const ConfigNode safety = root.child("safety");
     c.duplicate_check_ns = ms_to_ns(safety.optional<double>("duplicate_check_ms", 1000.0, Range<double>{0.0, 10000.0}));
-    read_gate(safety, c.gate);
+    read_gate(safety, c.gate, c.device.kind);
   }
   c.sim_sea.period_s = 1.0 / rate;
   if (auto s = root.optional_child("sim_sea")) read_sim_sea(*s, c.sim_sea);

@@ -267,6 +267,7 @@ int main(int argc, char** argv) {
     std::map<std::string, std::string> env = {{"TALUS_DOMAIN_ID", std::to_string(sys.domain_id)},
                                               {"TALUS_TRIAL_DIR", fs::absolute(trial).string()}};
     if (const char* d = getenv("TALUS_CONFIG_DIR")) env["TALUS_CONFIG_DIR"] = d;
+    if (!sys.rig.empty()) env["TALUS_RIG"] = sys.rig_file;  // --rig: every process runs this rig's devices
     env["TALUS_SECURITY"] = sys.security.enabled ? "on" : "off";
     env["TALUS_SECURITY_DIR"] = sys.security.dir;
     std::vector<std::unique_ptr<ChildProcess>> children;
@@ -436,6 +437,8 @@ int main(int argc, char** argv) {
                   << num(", max %.3g ", q.max_abs * q.scale) << q.unit << " over " << q.n << " armed samples, "
                   << d->tracking.strides() << " strides\n";
       }
+      const std::string sub = d->tracking.sublaw_text(in.configured_rate_hz > 0 ? 1.0 / in.configured_rate_hz : 0.0);
+      if (!sub.empty()) std::cout << "  " << lower_name(d->id) << " sub-laws     " << sub << "\n";
       std::cout << "  " << lower_name(d->id) << " latency      sample->command p50 "
                 << num("%.3f ms", d->latency_p50_ns * 1e-6) << ", p99 " << num("%.3f ms", d->latency_p99_ns * 1e-6)
                 << "\n";

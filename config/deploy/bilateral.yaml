@@ -61,7 +61,7 @@ hosts:
         restart: on-failure
       - name: supervisor
         program: talus-supervisor
-        config: deploy/bilateral-safety.yaml   # safety.yaml + the right side's processes
+        # safety.yaml as shipped: required_per_device covers both sides' bridge and controller
         restart: on-failure
       - name: dashboard
         program: talus-dashboard

@@ -17,7 +17,7 @@ hosts:
       - name: recorder
         program: talus-record
         args: ["--output-dir", "${TRIAL_DIR}", "--trial", "demo", "--subject", "simulated", "--weight", "80",
-               "--law", "adaptive_backstepping", "--operator", "talus-launch"]
+               "--operator", "talus-launch"]
         optional: true
         record: true
       - name: supervisor

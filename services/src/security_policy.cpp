@@ -21,8 +21,9 @@ std::vector<Grant> grants(const std::vector<DeviceConfig>& devices) {
     all_samples.push_back(sample);
     all_commands.push_back(command);
     all_states.push_back(state);
-    // hardware_bridge/app/main.cpp: samples and its heartbeat out; its commands and the status in.
-    out.push_back({"bridge-" + d.name, {sample, heartbeat}, {command, status}});
+    // hardware_bridge/app/main.cpp: samples and its heartbeat out; its commands and the status in,
+    // and the heartbeats (at start-up it refuses to run beside another bridge of its device).
+    out.push_back({"bridge-" + d.name, {sample, heartbeat}, {command, status, heartbeat}});
     // controller/app/main.cpp: commands, state, heartbeat out; its samples, status, requests (SELECT_LAW) in.
     out.push_back({"controller-" + d.name, {command, state, heartbeat}, {sample, status, request}});
   }

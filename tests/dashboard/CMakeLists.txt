@@ -35,4 +35,4 @@ add_dependencies(talus_dashboard_system_test talus_dashboard_test_js talus-dashb
   talus-supervisor talus-bridge talus-controller talus-sim)
 # Screenshots, logs and exported files stay in build/<preset>/tests/dashboard/artifacts/<test>/.
 gtest_discover_tests(talus_dashboard_system_test DISCOVERY_TIMEOUT 60
-  PROPERTIES LABELS "browser;integration" TIMEOUT 600)
+  PROPERTIES LABELS "browser;integration" TIMEOUT 600 RUN_SERIAL TRUE)  # a headless browser beside other real-time tests misses its waits on 2 cores

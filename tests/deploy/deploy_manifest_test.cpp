@@ -177,22 +177,17 @@ TEST(DeployManifest, ALaunchManifestIsNotADeployment) {
   EXPECT_TRUE(is_deploy_manifest(kConfig + "/deploy/three-host.yaml"));
 }
 
-// The bilateral rig's safety.yaml is the shipped one plus the right side's processes (and its
-// event log path from one folder deeper): no limit may drift apart.
-TEST(DeployManifest, BilateralSafetyIsTheShippedSafetyPlusTheRightSide) {
-  auto read = [](const std::string& f) {
-    std::ifstream in(f);
-    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  };
-  std::string bilateral = read(kConfig + "/deploy/bilateral-safety.yaml");
-  const std::string shipped = read(kConfig + "/safety.yaml");
-  auto drop = [&](const std::string& what, const std::string& with) {
-    const auto p = bilateral.find(what);
-    ASSERT_NE(p, std::string::npos) << what;
-    bilateral.replace(p, what.size(), with);
-  };
-  drop(bilateral.substr(0, bilateral.find("# talus-supervisor:")), "");
-  drop("    - role: bridge\n      instance: right\n    - role: controller\n      instance: right\n", "");
-  drop("event_log: ../../trials/", "event_log: ../trials/");
-  EXPECT_EQ(bilateral, shipped);
+// The bilateral rig's supervisor runs the shipped safety.yaml: its required processes are per
+// device (processes.required_per_device), so no second copy of the limits can drift apart.
+TEST(DeployManifest, BilateralRigUsesTheShippedSafetyLimits) {
+  const DeployManifest m = shipped("bilateral");
+  int supervisors = 0;
+  for (const auto& h : m.hosts) {
+    for (const auto& p : h.processes) {
+      if (p.program != "talus-supervisor") continue;
+      ++supervisors;
+      EXPECT_TRUE(p.config.empty() || fs::weakly_canonical(p.config) == fs::weakly_canonical(kConfig + "/safety.yaml")) << p.config;
+    }
+  }
+  EXPECT_EQ(supervisors, 1);
 }

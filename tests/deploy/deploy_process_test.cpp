@@ -75,7 +75,6 @@ class HostLaunch : public ::testing::Test {
     dir_ = "/tmp/talus-deploy-test-" + std::to_string(getpid());
     fs::remove_all(dir_);
     ASSERT_NO_FATAL_FAILURE(make_test_config(dir_, true));
-    ASSERT_NO_FATAL_FAILURE(widen_safety(dir_ + "/config/deploy/bilateral-safety.yaml"));
     env_ = test_env(unique_domain_id());
     env_["TALUS_CONFIG_DIR"] = dir_ + "/config";
     for (const auto& [k, v] : env_) setenv(k.c_str(), v.c_str(), 1);
@@ -92,7 +91,6 @@ class HostLaunch : public ::testing::Test {
     for (std::size_t i = 0; i < devices.size(); ++i) m += (i ? ", " : "") + devices[i];
     m += "]\ndiscovery:\n  mode: multicast\nhosts:\n  - name: local\n    address: 127.0.0.1\n    processes:\n"
          "      - name: supervisor\n        program: talus-supervisor\n";
-    if (devices.size() == 2) m += "        config: deploy/bilateral-safety.yaml\n";
     for (const auto& d : devices) {
       m += "      - name: bridge-" + d + "\n        program: talus-bridge\n        device: " + d + "\n";
       m += "      - name: controller-" + d + "\n        program: talus-controller\n        device: " + d +

@@ -22,6 +22,7 @@ dashboard:
     frame_hz: 30            # plot frames per second to each page
   health:
     stale_ms: 500           # heartbeats are 10 Hz: a process silent this long is shown red
+    max_clock_offset_ms: 5  # a process whose host clock is further off than this is flagged (as deploy manifests' max_clock_offset_ms)
   clients:
     max: 128                # WebSocket clients at once (page + Foxglove)
     queue_frames: 64        # per client; plot frames and Foxglove samples beyond it are dropped

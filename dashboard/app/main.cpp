@@ -234,7 +234,7 @@ class DdsSide {
               if (responses_.size() < 256) responses_.push_back(rs);
             } else if (type == t_hb) {
               wire::deserialize(d, n, hb);
-              model_.on_heartbeat(hb, monotonic_ns());
+              model_.on_heartbeat(hb, monotonic_ns(), realtime_ns());
             }
           } catch (const std::exception& e) {
             if (decode_errors_++ < 10) spdlog::warn("{}: undecodable sample ({})", t.info.name, e.what());
@@ -895,6 +895,7 @@ int main(int argc, char** argv) {
     mp.column_ns = static_cast<int64_t>(cfg.plot_window_s * 1e9 / cfg.plot_columns);
     mp.window_columns = static_cast<std::size_t>(cfg.plot_columns);
     mp.stale_ns = static_cast<int64_t>(cfg.health_stale_ms * 1e6);
+    mp.max_clock_offset_ns = static_cast<int64_t>(cfg.health_max_clock_offset_ms * 1e6);
     LiveModel model(mp);
     std::mutex model_mutex;
 

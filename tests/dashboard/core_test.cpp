@@ -330,6 +330,57 @@ TEST(HealthTable, AProcessTurnsDeadAfterTheStaleTimeAndRatesAreMeasured) {
   EXPECT_TRUE(h.rows(14'000'000'000LL).empty());  // forgotten
 }
 
+// A sender whose clock is 12 ms behind ours, with 0.2-0.9 ms of network delay: the offset is
+// the smallest difference per window (12.2 ms), and the health frame flags it beyond the bound.
+TEST(HealthTable, TheSendersClockOffsetIsTheSmallestDifferencePerWindow) {
+  HealthTable h(8, 500'000'000, 10'000'000'000);
+  HeartbeatInfo hb;
+  hb.role = "bridge";
+  hb.instance = "left";
+  hb.host = "rig";
+  hb.pid = 7;
+  const int64_t real0 = 1'800'000'000'000'000'000;
+  for (int i = 0; i <= 25; ++i) {
+    hb.counter = i + 1;
+    const int64_t sent_ours = real0 + int64_t(i) * 100'000'000;  // when it was sent, by our clock
+    hb.publish_time_ns = sent_ours - 12'000'000;                 // its clock is 12 ms behind
+    const int64_t delay = 200'000 + (i % 8) * 100'000;
+    h.update(hb, int64_t(i) * 100'000'000, sent_ours + delay);
+  }
+  auto rows = h.rows(2'500'000'000LL);
+  ASSERT_EQ(rows.size(), 1u);
+  ASSERT_TRUE(rows[0].clock_offset_known);
+  EXPECT_NEAR(rows[0].clock_offset_ns * 1e-6, 12.2, 0.001);
+  hb.publish_time_ns = 0;  // no stamp (an old sender): nothing is concluded from it
+  HealthTable fresh(8, 500'000'000, 10'000'000'000);
+  fresh.update(hb, 0, real0);
+  EXPECT_FALSE(fresh.rows(0)[0].clock_offset_known);
+
+  ModelParams p;
+  p.max_clock_offset_ns = 5'000'000;
+  LiveModel m(p);
+  talus::msg::Heartbeat beat;
+  beat.role(talus::msg::ROLE_BRIDGE);
+  beat.instance("left");
+  beat.host("rig");
+  beat.pid(7);
+  beat.counter(1);
+  beat.publish_time_ns(real0 - 12'000'000);
+  m.on_heartbeat(beat, 0, real0);
+  beat.host("operator");
+  beat.pid(8);
+  beat.publish_time_ns(real0 - 300'000);
+  m.on_heartbeat(beat, 0, real0);
+  const auto frame = nlohmann::json::parse(m.health_frame(0));
+  ASSERT_EQ(frame["rows"].size(), 2u);
+  for (const auto& r : frame["rows"]) {
+    const bool off = r["host"] == "rig";
+    EXPECT_EQ(r["clock_offset_exceeded"].get<bool>(), off) << r.dump();
+    EXPECT_NEAR(r["clock_offset_ms"].get<double>(), off ? 12.0 : 0.3, 1e-6);
+  }
+  EXPECT_EQ(frame["max_clock_offset_ms"].get<double>(), 5.0);
+}
+
 // ------------------------------------------------------------------ live model
 
 TEST(LiveModel, PlotFramesCarryMinMaxColumnsAndStatusNamesTheLatchedTrip) {

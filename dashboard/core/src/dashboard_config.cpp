@@ -36,6 +36,8 @@ DashboardConfig parse_dashboard_config(const ConfigNode& root) {
   }
   if (auto h = d.optional_child("health")) {
     c.health_stale_ms = h->optional<double>("stale_ms", c.health_stale_ms, Range<double>{150, 10000});
+    c.health_max_clock_offset_ms =
+        h->optional<double>("max_clock_offset_ms", c.health_max_clock_offset_ms, Range<double>{0.01, 10000});
   }
   if (auto cl = d.optional_child("clients")) {
     c.max_clients = cl->optional<int>("max", c.max_clients, Range<int>{1, 1024});

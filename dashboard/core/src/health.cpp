@@ -12,7 +12,7 @@ HealthTable::HealthTable(std::size_t capacity, int64_t stale_ns, int64_t forget_
   entries_.reserve(capacity);
 }
 
-void HealthTable::update(const HeartbeatInfo& hb, int64_t now_ns) {
+void HealthTable::update(const HeartbeatInfo& hb, int64_t now_ns, int64_t rx_real_ns) {
   Entry* e = nullptr;
   for (auto& x : entries_) {
     const auto& l = x.row.last;
@@ -46,6 +46,20 @@ void HealthTable::update(const HeartbeatInfo& hb, int64_t now_ns) {
       e->rate_t0_ns = now_ns;
       e->rate_counter0 = hb.counter;
       e->rate_cycles0 = hb.cycles;
+      if (e->window_has_offset) {
+        e->row.clock_offset_ns = e->window_min_offset_ns;
+        e->row.clock_offset_known = true;
+        e->window_has_offset = false;
+      }
+    }
+  }
+  if (rx_real_ns > 0 && hb.publish_time_ns > 0) {
+    const int64_t offset = rx_real_ns - hb.publish_time_ns;
+    if (!e->window_has_offset || offset < e->window_min_offset_ns) e->window_min_offset_ns = offset;
+    e->window_has_offset = true;
+    if (!e->row.clock_offset_known) {  // a first estimate at once, refined every window
+      e->row.clock_offset_ns = offset;
+      e->row.clock_offset_known = true;
     }
   }
   e->row.last = hb;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 
 #include <nlohmann/json.hpp>
 
@@ -206,7 +207,7 @@ void LiveModel::on_response(const msg::OperatorResponse& r) {
   new_events_.push_back(std::move(text));
 }
 
-void LiveModel::on_heartbeat(const msg::Heartbeat& h, int64_t now_mono_ns) {
+void LiveModel::on_heartbeat(const msg::Heartbeat& h, int64_t now_mono_ns, int64_t now_real_ns) {
   HeartbeatInfo i;
   i.role = safety::role_name(h.role());
   i.instance = h.instance();
@@ -222,7 +223,8 @@ void LiveModel::on_heartbeat(const msg::Heartbeat& h, int64_t now_mono_ns) {
   i.latency_p99_ns = h.loop().latency_p99_ns();
   i.latency_max_ns = h.loop().latency_max_ns();
   i.jitter_p99_ns = h.loop().jitter_p99_ns();
-  health_.update(i, now_mono_ns);
+  i.publish_time_ns = h.publish_time_ns();
+  health_.update(i, now_mono_ns, now_real_ns);
 }
 
 std::string LiveModel::plot_frame(int64_t now_real_ns) {
@@ -320,9 +322,15 @@ std::string LiveModel::health_frame(int64_t now_mono_ns) {
                         {"latency_p99_us", static_cast<double>(r.last.latency_p99_ns) * 1e-3},
                         {"jitter_p99_us", static_cast<double>(r.last.jitter_p99_ns) * 1e-3},
                         {"missed_heartbeats", r.missed_heartbeats},
+                        {"clock_offset_ms", r.clock_offset_known ? json(static_cast<double>(r.clock_offset_ns) * 1e-6) : json()},
+                        {"clock_offset_exceeded", r.clock_offset_known && std::llabs(r.clock_offset_ns) > p_.max_clock_offset_ns},
                         {"status", r.last.status_text}});
   }
-  return json{{"t", "health"}, {"stale_ms", static_cast<double>(p_.stale_ns) * 1e-6}, {"rows", std::move(rows)}}.dump(
+  return json{{"t", "health"},
+              {"stale_ms", static_cast<double>(p_.stale_ns) * 1e-6},
+              {"max_clock_offset_ms", static_cast<double>(p_.max_clock_offset_ns) * 1e-6},
+              {"rows", std::move(rows)}}
+      .dump(
       -1, ' ', false, json::error_handler_t::replace);
 }
 

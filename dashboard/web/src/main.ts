@@ -412,7 +412,10 @@ function renderHealth() {
     const cls = !alive ? "dead" : r.healthy ? "" : "unhealthy";
     const what = r.role === "recorder" ? `${r.overruns} dropped` : `${r.overruns}`;
     const lat = (v: number) => (v > 0 ? us(v) : "-");
-    return `<tr class="${cls}" data-role="${esc(r.role)}" data-alive="${alive}" title="${esc(r.status)}"><td>${esc(r.role)} ${esc(r.instance)}<br><span class="muted">${esc(r.host)} pid ${r.pid}</span></td><td>${alive ? age.toFixed(0) + " ms" : "LOST " + (age / 1000).toFixed(1) + " s"}</td><td>${r.heartbeat_hz.toFixed(1)}</td><td>${r.tick_hz.toFixed(0)}</td><td>${lat(r.latency_p50_us)}</td><td>${lat(r.latency_p99_us)}</td><td>${what}</td></tr>`;
+    const clock = r.clock_offset_ms == null ? "" : r.clock_offset_exceeded
+      ? ` <span class="clock-off" data-clock="off">clock ${r.clock_offset_ms.toFixed(1)} ms off</span>`
+      : ` <span class="muted">clock ${r.clock_offset_ms.toFixed(1)} ms</span>`;
+    return `<tr class="${cls}" data-role="${esc(r.role)}" data-alive="${alive}" title="${esc(r.status)}"><td>${esc(r.role)} ${esc(r.instance)}<br><span class="muted">${esc(r.host)} pid ${r.pid}</span>${clock}</td><td>${alive ? age.toFixed(0) + " ms" : "LOST " + (age / 1000).toFixed(1) + " s"}</td><td>${r.heartbeat_hz.toFixed(1)}</td><td>${r.tick_hz.toFixed(0)}</td><td>${lat(r.latency_p50_us)}</td><td>${lat(r.latency_p99_us)}</td><td>${what}</td></tr>`;
   }).join("");
   const rec = healthRows.find((r) => r.role === "recorder");
   const t = [["trial folder", trialDir || "-"], ["recorder", rec ? rec.status : "not running"]];

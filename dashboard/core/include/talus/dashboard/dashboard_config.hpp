@@ -28,6 +28,7 @@ struct DashboardConfig {
   int plot_columns = 1000;
   double frame_hz = 30;
   double health_stale_ms = 500;
+  double health_max_clock_offset_ms = 5;
   // Clients
   int max_clients = 128;
   int client_queue_frames = 64;

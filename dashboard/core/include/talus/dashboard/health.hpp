@@ -2,8 +2,12 @@
 // Loop health per process from its Heartbeats (talus/heartbeat, 10 Hz): age of the newest
 // heartbeat, heartbeat and tick rates, latency percentiles, overruns (the recorder reports its
 // dropped samples there). A process whose newest heartbeat is older than `stale_ns` is not
-// alive (the page shows it red); one silent for `forget_ns` is removed. Pure: time passed in
-// (local CLOCK_MONOTONIC of reception), fixed capacity.
+// alive (the page shows it red); one silent for `forget_ns` is removed. The sender's clock
+// offset: the smallest (receive CLOCK_REALTIME - Heartbeat.publish_time_ns) over each rate
+// window, i.e. the other host's clock behind ours plus the shortest network delay (well under
+// a millisecond on a lab LAN); a process on another machine whose clock is off by more than a
+// bound is flagged instead of silently skewing recordings (docs/deployment.md, Clocks). Pure:
+// times passed in (local CLOCK_MONOTONIC and CLOCK_REALTIME of reception), fixed capacity.
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -24,6 +28,7 @@ struct HeartbeatInfo {
   uint64_t overruns = 0;
   int64_t latency_p50_ns = 0, latency_p99_ns = 0, latency_max_ns = 0;
   int64_t jitter_p99_ns = 0;
+  int64_t publish_time_ns = 0;  // the sender's CLOCK_REALTIME stamp
 };
 
 struct HealthRow {
@@ -33,12 +38,15 @@ struct HealthRow {
   double heartbeat_hz = 0;  // heartbeats per second over the last rate window
   double tick_hz = 0;       // loop cycles per second over the same window
   uint64_t missed_heartbeats = 0;  // counter gaps
+  bool clock_offset_known = false;
+  int64_t clock_offset_ns = 0;     // our clock minus the sender's (+ the shortest delay), see above
 };
 
 class HealthTable {
  public:
   HealthTable(std::size_t capacity, int64_t stale_ns, int64_t forget_ns);
-  void update(const HeartbeatInfo& hb, int64_t now_ns);
+  // `rx_real_ns`: our CLOCK_REALTIME at reception (0: unknown, no clock offset).
+  void update(const HeartbeatInfo& hb, int64_t now_ns, int64_t rx_real_ns = 0);
   std::vector<HealthRow> rows(int64_t now_ns);
   int64_t stale_ns() const { return stale_ns_; }
 
@@ -48,6 +56,8 @@ class HealthTable {
     int64_t last_rx_ns = 0;
     int64_t rate_t0_ns = 0;
     uint64_t rate_counter0 = 0, rate_cycles0 = 0;
+    int64_t window_min_offset_ns = 0;
+    bool window_has_offset = false;
   };
   std::size_t capacity_;
   int64_t stale_ns_, forget_ns_;

@@ -27,6 +27,7 @@ struct ModelParams {
   std::size_t window_columns = 1000;  // live window = column_ns * window_columns (10 s)
   int64_t stale_ns = 500'000'000;     // heartbeat age that turns a process red
   int64_t forget_ns = 60'000'000'000; // a process silent this long leaves the table
+  int64_t max_clock_offset_ns = 5'000'000;  // a sender's clock further off is flagged
   std::size_t event_history = 200;
 };
 
@@ -48,7 +49,7 @@ class LiveModel {
   void on_event(const msg::SafetyEvent& e);
   void on_request(const msg::OperatorRequest& r);   // anyone's: names the operator of a response
   void on_response(const msg::OperatorResponse& r);
-  void on_heartbeat(const msg::Heartbeat& h, int64_t now_mono_ns);
+  void on_heartbeat(const msg::Heartbeat& h, int64_t now_mono_ns, int64_t now_real_ns = 0);
 
   // New plot columns since the last call (closing columns older than `now_real_ns`), or "" when
   // there are none. {"t":"plot","d":{"left":{"reference":[[t_s,min,max],...],...}}}

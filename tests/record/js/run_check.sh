@@ -16,33 +16,47 @@ mkdir -p "$WORK"
 # Modules resolve next to the script, so the check runs from the work dir.
 cp "$HERE/package.json" "$HERE/package-lock.json" "$HERE/check_mcap.mjs" "$HERE/check_sim_mcap.mjs" "$WORK/"
 if ! cmp -s "$HERE/package-lock.json" "$WORK/node_modules/.talus-lock" 2>/dev/null; then
-  (cd "$WORK" && npm ci --no-audit --no-fund --loglevel=error)
+  (cd "$WORK" && timeout 300 npm ci --no-audit --no-fund --loglevel=error) || { echo "npm ci failed or timed out ($?)"; exit 1; }
   cp "$HERE/package-lock.json" "$WORK/node_modules/.talus-lock"
 fi
 
-export TALUS_DOMAIN_ID="${TALUS_DOMAIN_ID:-$(( 100 + (RANDOM + $$) % 130 ))}"
+# A domain of its own, claimed as tests/support's unique_domain_id() does (an exclusive lock on
+# /tmp/talus-domain-<id>.lock held for the script's lifetime), so no parallel test shares it.
+if [ -z "${TALUS_DOMAIN_ID:-}" ]; then
+  start=$(( (RANDOM + $$) % 130 ))
+  for i in $(seq 0 129); do
+    id=$(( 100 + (start + i) % 130 ))
+    exec {lockfd}>"/tmp/talus-domain-$id.lock"
+    if flock -n "$lockfd"; then TALUS_DOMAIN_ID=$id; break; fi
+    exec {lockfd}>&-
+  done
+  export TALUS_DOMAIN_ID="${TALUS_DOMAIN_ID:-$(( 100 + start ))}"
+fi
+# Every step bounded, so a hang names itself instead of running into ctest's timeout.
+step() { local limit="$1"; shift; echo "-- $*" | cut -c1-160; timeout --kill-after=5 "$limit" "$@" || { rc=$?; echo "FAILED (exit $rc; 124 = timed out after $limit s): $*"; exit 1; }; }
 export TALUS_CONFIG_DIR="${TALUS_CONFIG_DIR:-$HERE/../../../config}"
 FILE="$WORK/live.mcap"
 rm -f "$FILE" "$WORK"/live-*.mcap
-"$BIN/talus-record" --output "$FILE" --subject S-js --weight 71.5 --law pid --gain kp=1200 --gain kd=35 \
+timeout --kill-after=5 60 "$BIN/talus-record" --output "$FILE" --subject S-js --weight 71.5 --law pid --gain kp=1200 --gain kd=35 \
   --duration 7 > "$WORK/record.log" 2>&1 &
 REC=$!
 trap 'kill $REC 2>/dev/null || true' EXIT
 sleep 1.5
-"$BIN/talus-contract-probe" publish --seconds 3 > "$WORK/probe.log" 2>&1
-wait $REC || { echo "talus-record failed:"; cat "$WORK/record.log"; exit 1; }
+timeout --kill-after=5 60 "$BIN/talus-contract-probe" publish --seconds 3 > "$WORK/probe.log" 2>&1 ||
+  { echo "talus-contract-probe failed ($?):"; cat "$WORK/probe.log"; exit 1; }
+wait $REC || { echo "talus-record failed ($?):"; cat "$WORK/record.log"; exit 1; }
 trap - EXIT
 cat "$WORK/record.log"
 ROUNDS=$(sed -n 's/.*published \([0-9]*\) rounds.*/\1/p' "$WORK/probe.log")
-"$BIN/talus-record-expected" --count "$ROUNDS" > "$WORK/expected.json"
+timeout 60 "$BIN/talus-record-expected" --count "$ROUNDS" > "$WORK/expected.json"
 
 cd "$WORK"
-node check_mcap.mjs --file "$FILE" --expected expected.json --subject S-js --min-per-topic 20
+step 60 node check_mcap.mjs --file "$FILE" --expected expected.json --subject S-js --min-per-topic 20
 for c in lz4 none; do
-  "$BIN/talus-mcap" recover "$FILE" "live-$c.mcap" --compression "$c" > /dev/null
-  node check_mcap.mjs --file "live-$c.mcap" --expected expected.json --subject S-js --min-per-topic 20
+  step 60 "$BIN/talus-mcap" recover "$FILE" "live-$c.mcap" --compression "$c" > /dev/null
+  step 60 node check_mcap.mjs --file "live-$c.mcap" --expected expected.json --subject S-js --min-per-topic 20
 done
 
 rm -f "$WORK/sim.mcap" "$WORK/sim.csv"
-"$BIN/talus-sim" --rig --ticks 1500 --mcap "$WORK/sim.mcap" --out "$WORK/sim.csv" --quiet
-node check_sim_mcap.mjs --file "$WORK/sim.mcap" --csv "$WORK/sim.csv" --ticks 1500
+step 120 "$BIN/talus-sim" --rig --ticks 1500 --mcap "$WORK/sim.mcap" --out "$WORK/sim.csv" --quiet
+step 60 node check_sim_mcap.mjs --file "$WORK/sim.mcap" --csv "$WORK/sim.csv" --ticks 1500

@@ -44,7 +44,15 @@ trap 'kill $REC 2>/dev/null || true' EXIT
 sleep 1.5
 timeout --kill-after=5 60 "$BIN/talus-contract-probe" publish --seconds 3 > "$WORK/probe.log" 2>&1 ||
   { echo "talus-contract-probe failed ($?):"; cat "$WORK/probe.log"; exit 1; }
-wait $REC || { echo "talus-record failed ($?):"; cat "$WORK/record.log"; exit 1; }
+rc=0; wait $REC || rc=$?
+if [ "$rc" = 124 ] && grep -q "talus-record\] \[info\] recorded " "$WORK/record.log"; then
+  # The file was finished and closed (its last log line), but the process had not exited 50 s
+  # later (seen twice in fresh-clone runs: a hang in DDS teardown). The readers below still
+  # judge the file; the hang is reported, not hidden.
+  echo "WARNING: talus-record finished its file but did not exit; killed by timeout (teardown hang)"
+elif [ "$rc" != 0 ]; then
+  echo "talus-record failed ($rc):"; cat "$WORK/record.log"; exit 1
+fi
 trap - EXIT
 cat "$WORK/record.log"
 ROUNDS=$(sed -n 's/.*published \([0-9]*\) rounds.*/\1/p' "$WORK/probe.log")

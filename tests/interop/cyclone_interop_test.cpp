@@ -148,17 +148,25 @@ TEST(Interop, CycloneDiscoversEveryEndpointOfARunningDemo) {
   ASSERT_NE(fast, nullptr);
 
   ChildProcess demo({bin("talus-launch"), "demo", "--duration", "40", "--trials-dir", dir}, env);
-  // Wait until the demo's endpoint set stops changing (every process up and discovered).
+  // Wait until every process has endpoints and the set stops changing (the bridge creates its
+  // writers only after listening for another bridge of its device, bridge.yaml duplicate_check_ms).
+  const std::vector<const char*> processes = {"talus-record", "talus-supervisor", "talus-bridge-left",
+                                              "talus-controller-left", "talus-launch"};
+  auto has = [](const std::multiset<std::string>& lines, const char* who) {
+    return std::any_of(lines.begin(), lines.end(),
+                       [&](const std::string& l) { return l.find(std::string(" ") + who + " ") != std::string::npos; });
+  };
   std::multiset<std::string> expected;
   int stable = 0;
-  for (int i = 0; i < 300 && stable < 20; ++i) {
+  for (int i = 0; i < 450 && stable < 20; ++i) {
     std::this_thread::sleep_for(100ms);
     const auto now = seen.lines();
-    stable = now == expected && !now.empty() ? stable + 1 : 0;
+    const bool all = std::all_of(processes.begin(), processes.end(), [&](const char* w) { return has(now, w); });
+    stable = now == expected && all ? stable + 1 : 0;
     expected = now;
   }
   ASSERT_GE(stable, 20) << "the demo's endpoints never settled\n" << demo.output();
-  for (const char* who : {"talus-record", "talus-supervisor", "talus-bridge-left", "talus-controller-left", "talus-launch"}) {
+  for (const char* who : processes) {
     EXPECT_TRUE(std::any_of(expected.begin(), expected.end(),
                             [&](const std::string& l) { return l.find(std::string(" ") + who + " ") != std::string::npos; }))
         << who << " not discovered by Fast DDS: is it running?\n" << demo.output();

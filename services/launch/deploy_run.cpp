@@ -15,24 +15,12 @@
 #include "talus/child_process.hpp"
 #include "talus/clock.hpp"
 #include "talus/enum_names.hpp"
+#include "trial_text.hpp"
 
 namespace talus::deploy {
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string timestamp() {
-  char buf[32];
-  const std::time_t t = std::time(nullptr);
-  std::strftime(buf, sizeof buf, "%Y%m%d-%H%M%S", std::localtime(&t));
-  return buf;
-}
-
-std::string fmt(const char* f, double a) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, a);
-  return buf;
-}
 
 // Where the rig stands, from the supervisor's status and everybody's heartbeats.
 class RigView {
@@ -158,7 +146,7 @@ int run_host(const CommonOptions& common, const DeployManifest& m, const HostRun
   }
   const SystemConfig sys = deploy_system(common, m);
   const fs::path bin_dir = fs::canonical("/proc/self/exe").parent_path();
-  const fs::path trial = fs::absolute(fs::path(opt.trials_dir) / (timestamp() + "-" + m.name + "-" + host->name));
+  const fs::path trial = fs::absolute(fs::path(opt.trials_dir) / (launch::trial_timestamp() + "-" + m.name + "-" + host->name));
 
   // Everything is checked before anything starts.
   std::vector<Managed> procs;
@@ -279,7 +267,7 @@ int run_host(const CommonOptions& common, const DeployManifest& m, const HostRun
     }
     if (now - last_line > 5'000'000'000LL) {
       last_line = now;
-      std::string line = fmt("talus-launch: t=%.0fs ", (now - t0) * 1e-9) + host->name + ": ";
+      std::string line = launch::format_number("talus-launch: t=%.0fs ", (now - t0) * 1e-9) + host->name + ": ";
       for (const auto& p : procs) {
         line += p.spec.name + (p.child && p.child->running() ? " up" : p.given_up ? " DOWN" : " restarting") + ", ";
       }
@@ -329,14 +317,14 @@ int show_status(const CommonOptions& common, const DeployManifest& m, double lis
           const double age_ms = (monotonic_ns() - s->rx_mono_ns) * 1e-6;
           const double offset_ms = s->min_offset_ns * 1e-6;
           line += std::string("up on ") + s->last.host().c_str() + " pid " + std::to_string(s->last.pid()) +
-                  (s->last.healthy() ? ", healthy" : ", UNHEALTHY") + fmt(", last %.0f ms ago", age_ms) +
-                  fmt(", clock %+.2f ms", offset_ms) + (std::abs(offset_ms) > bound_ms ? fmt(" OFF BY MORE THAN %.2f ms", bound_ms) : "") +
+                  (s->last.healthy() ? ", healthy" : ", UNHEALTHY") + launch::format_number(", last %.0f ms ago", age_ms) +
+                  launch::format_number(", clock %+.2f ms", offset_ms) + (std::abs(offset_ms) > bound_ms ? launch::format_number(" OFF BY MORE THAN %.2f ms", bound_ms) : "") +
                   ", " + s->last.status_text().c_str();
           // The bridge times sample -> command on its own monotonic clock: a round trip across
           // hosts that no clock offset skews (the controller's latency subtracts two hosts' stamps).
           if (s->last.role() == msg::ROLE_BRIDGE && s->last.loop().latency_p99_ns() > 0) {
-            line += fmt(", round trip p50 %.2f", s->last.loop().latency_p50_ns() * 1e-6) +
-                    fmt(" / p99 %.2f ms", s->last.loop().latency_p99_ns() * 1e-6);
+            line += launch::format_number(", round trip p50 %.2f", s->last.loop().latency_p50_ns() * 1e-6) +
+                    launch::format_number(" / p99 %.2f ms", s->last.loop().latency_p99_ns() * 1e-6);
           }
           line += "; ";
           if (std::abs(offset_ms) > bound_ms) ++problems;

@@ -24,6 +24,7 @@
 #include "talus/child_process.hpp"
 #include "talus/clock.hpp"
 #include "talus/enum_names.hpp"
+#include "trial_text.hpp"
 #include "talus/process.hpp"
 
 using namespace talus;
@@ -31,19 +32,6 @@ using namespace talus::launch;
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string timestamp() {
-  char buf[32];
-  const std::time_t t = std::time(nullptr);
-  std::strftime(buf, sizeof buf, "%Y%m%d-%H%M%S", std::localtime(&t));
-  return buf;
-}
-
-std::string num(const char* f, double a) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, a);
-  return buf;
-}
 
 // One orthosis as the launcher sees it.
 struct DeviceView {
@@ -181,10 +169,10 @@ std::string count_text(const char* what, uint64_t n, const LoopCounts& l) {
 const char* kHowToGoOn = "fix the cause, then ./talus reset and ./talus arm";
 
 std::string interruption_text(const Interruption& i) {
-  std::string s = num("t=%.1f s ", i.at_s) + short_name(i.state) + ": " + short_name(i.reason) + ": " + i.detail;
+  std::string s = launch::format_number("t=%.1f s ", i.at_s) + short_name(i.state) + ": " + short_name(i.reason) + ": " + i.detail;
   if (i.from_earlier_run) s += " (latched from an earlier run)";
-  if (i.reset_at_s >= 0) s += num("; reset at t=%.1f s", i.reset_at_s);
-  if (i.rearmed_at_s >= 0) s += num(", re-armed at t=%.1f s", i.rearmed_at_s);
+  if (i.reset_at_s >= 0) s += launch::format_number("; reset at t=%.1f s", i.reset_at_s);
+  if (i.rearmed_at_s >= 0) s += launch::format_number(", re-armed at t=%.1f s", i.rearmed_at_s);
   if (!i.is_failure()) s += i.from_earlier_run ? "" : " (operator e-stop: not a failure)";
   return s;
 }
@@ -253,7 +241,7 @@ int main(int argc, char** argv) {
       }
       to_start.push_back(p);
     }
-    const fs::path trial = fs::path(trials_dir) / (timestamp() + "-" + m.name);
+    const fs::path trial = fs::path(trials_dir) / (launch::trial_timestamp() + "-" + m.name);
     fs::create_directories(trial / "logs");
     std::cerr << "talus-launch: trial folder " << fs::absolute(trial).string() << "\n";
     for (const auto& p : missing) std::cerr << "talus-launch: not there yet, skipped: " << p << "\n";
@@ -376,18 +364,18 @@ int main(int argc, char** argv) {
       const int64_t now = monotonic_ns();
       if (now - last_line > (tty ? 250'000'000 : 2'000'000'000)) {
         last_line = now;
-        std::string line = num("t=%6.1fs ", (now - start) * 1e-9) + short_name(session.state());
+        std::string line = launch::format_number("t=%6.1fs ", (now - start) * 1e-9) + short_name(session.state());
         if (session.latched()) {
           line += " | " + session.reason_text() + " | output 0 A | " + kHowToGoOn;
         } else {
           for (auto& d : view.devices()) {
             line += std::string(" | ") + lower_name(d->id) + ": " + d->tracking.window_text() +
-                    num(", %.1f ticks/s", d->loop.window_ticks_per_s()) + ", " +
+                    launch::format_number(", %.1f ticks/s", d->loop.window_ticks_per_s()) + ", " +
                     count_text("missed", d->loop.missed_deadlines(), d->loop) + ", " +
                     count_text("missing", d->loop.missing(), d->loop) + ", " +
                     count_text("late", d->loop.answers_late(), d->loop) +
-                    num(", lat p50/p99 %.2f", d->latency_p50_ns * 1e-6) + num("/%.2f ms", d->latency_p99_ns * 1e-6) +
-                    num(", %5.2f A", d->applied_a);
+                    launch::format_number(", lat p50/p99 %.2f", d->latency_p50_ns * 1e-6) + launch::format_number("/%.2f ms", d->latency_p99_ns * 1e-6) +
+                    launch::format_number(", %5.2f A", d->applied_a);
           }
         }
         std::cerr << (tty ? "\r\033[K" : "") << line << (tty ? "" : "\n") << std::flush;
@@ -422,25 +410,25 @@ int main(int argc, char** argv) {
 
     std::cout << "\n== talus-launch summary: " << m.name << "\n"
               << "  trial folder      " << fs::absolute(trial).string() << "\n"
-              << "  duration          " << num("%.1f s", (monotonic_ns() - start) * 1e-9) << "\n";
+              << "  duration          " << launch::format_number("%.1f s", (monotonic_ns() - start) * 1e-9) << "\n";
     for (auto& d : view.devices()) {
       const LoopCounts& l = d->loop;
       std::cout << "  " << lower_name(d->id) << " loop         " << l.ticks() << " ticks, "
-                << num("%.1f ticks/s", l.ticks_per_s())
-                << (in.configured_rate_hz > 0 ? num(" (configured %.0f)", in.configured_rate_hz) : std::string(" (lockstep)"))
+                << launch::format_number("%.1f ticks/s", l.ticks_per_s())
+                << (in.configured_rate_hz > 0 ? launch::format_number(" (configured %.0f)", in.configured_rate_hz) : std::string(" (lockstep)"))
                 << ", " << count_text("missed deadlines", l.missed_deadlines(), l) << ", "
                 << count_text("missing by sequence", l.missing(), l) << ", "
                 << count_text("answers late", l.answers_late(), l) << "\n";
       for (const auto& q : d->tracking.quantities()) {
         if (!q.n) continue;
-        std::cout << "  " << lower_name(d->id) << " tracking     " << q.name << num(" rms %.3g ", q.rms()) << q.unit
-                  << num(", max %.3g ", q.max_abs * q.scale) << q.unit << " over " << q.n << " armed samples, "
+        std::cout << "  " << lower_name(d->id) << " tracking     " << q.name << launch::format_number(" rms %.3g ", q.rms()) << q.unit
+                  << launch::format_number(", max %.3g ", q.max_abs * q.scale) << q.unit << " over " << q.n << " armed samples, "
                   << d->tracking.strides() << " strides\n";
       }
       const std::string sub = d->tracking.sublaw_text(in.configured_rate_hz > 0 ? 1.0 / in.configured_rate_hz : 0.0);
       if (!sub.empty()) std::cout << "  " << lower_name(d->id) << " sub-laws     " << sub << "\n";
       std::cout << "  " << lower_name(d->id) << " latency      sample->command p50 "
-                << num("%.3f ms", d->latency_p50_ns * 1e-6) << ", p99 " << num("%.3f ms", d->latency_p99_ns * 1e-6)
+                << launch::format_number("%.3f ms", d->latency_p50_ns * 1e-6) << ", p99 " << launch::format_number("%.3f ms", d->latency_p99_ns * 1e-6)
                 << "\n";
     }
     std::cout << "  interruptions     " << session.interruptions().size() << "\n";

@@ -1,6 +1,7 @@
 // A distributed run in lockstep (talus-bridge and talus-controller as separate processes over
-// real DDS) integrates the same heel trajectory as talus-sim --rig, the same software ticked in
-// one process without DDS, for the same configuration: to 1e-9 m at every observed sample.
+// real DDS) integrates the same trajectory as talus-sim --rig, the same software ticked in one
+// process without DDS, for the same configuration: to 1e-9 m (heel) and 1e-9 rad / 1e-9 N
+// (the cable device's ankle and tension) at every observed sample, for each law and rig.
 // What this pins: every sample is answered by the command computed from that very sample,
 // nothing is lost or reordered between the processes, CDR round-trips doubles exactly, and
 // the bridge's gate and hold add nothing the offline run does not have.
@@ -31,9 +32,24 @@ constexpr uint64_t kTicks = 4000;  // four 1 s strides at 1 kHz
 
 struct Observed {
   double heel_truth_m = 0.0;
+  double ankle_truth_rad = 0.0;  // the cable device's plant state (0 on the series-elastic one)
+  double tension_truth_n = 0.0;
   double applied_current_a = 0.0;
   msg::OutputGate gate = msg::GATE_NO_COMMAND;
 };
+
+Observed observed(const msg::SensorSample& s) {
+  return {s.truth().heel_position_m(), s.truth().ankle_angle_rad(), s.truth().cable_tension_n(), s.applied_current_a(),
+          s.output_gate()};
+}
+
+// One run: the law the controller is told to run and the rig profile (config/rigs/) of both sides.
+struct Case {
+  std::string name;
+  std::string law;
+  std::string rig;  // "" = talus.yaml's own devices (the series-elastic orthosis)
+};
+void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
 
 std::string read_file(const fs::path& p) {
   std::ifstream in(p);
@@ -50,10 +66,10 @@ void edit(const fs::path& p, const std::string& from, const std::string& to) {
   std::ofstream(p) << text;
 }
 
-class LockstepEquivalence : public ::testing::TestWithParam<std::string> {
+class LockstepEquivalence : public ::testing::TestWithParam<Case> {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("talus-lockstep-" + std::to_string(::getpid()) + "-" + GetParam());
+    dir_ = fs::temp_directory_path() / ("talus-lockstep-" + std::to_string(::getpid()) + "-" + GetParam().name);
     fs::remove_all(dir_);
     fs::copy(fs::path(TALUS_SOURCE_DIR) / "config", dir_, fs::copy_options::recursive);
     // The shipped configuration (realistic plant, the demo's disturbance, FSR reference), with
@@ -64,13 +80,17 @@ class LockstepEquivalence : public ::testing::TestWithParam<std::string> {
     ASSERT_NO_FATAL_FAILURE(edit(dir_ / "controller.yaml", "follow_supervisor: true", "follow_supervisor: false"));
     domain_ = unique_domain_id();
     env_ = test_env(domain_);
+    if (!GetParam().rig.empty()) env_["TALUS_RIG"] = GetParam().rig;
     for (const auto& [k, v] : env_) setenv(k.c_str(), v.c_str(), 1);
   }
-  void TearDown() override { fs::remove_all(dir_); }
+  void TearDown() override {
+    fs::remove_all(dir_);
+    unsetenv("TALUS_RIG");
+  }
 
   std::map<uint64_t, Observed> offline() {
     const std::string mcap = (dir_ / "offline.mcap").string();
-    ChildProcess sim({bin("talus-sim"), "--rig", "--config-dir", dir_.string(), "--law", GetParam(), "--ticks",
+    ChildProcess sim({bin("talus-sim"), "--rig", "--config-dir", dir_.string(), "--law", GetParam().law, "--ticks",
                       std::to_string(kTicks), "--mcap", mcap, "--quiet"},
                      env_);
     const int rc = sim.wait(120'000ms);
@@ -83,7 +103,7 @@ class LockstepEquivalence : public ::testing::TestWithParam<std::string> {
     msg::SensorSample s;
     while (cursor.next(m)) {
       talus::wire::decode(m, s);
-      out[s.sequence_number()] = {s.truth().heel_position_m(), s.applied_current_a(), s.output_gate()};
+      out[s.sequence_number()] = observed(s);
     }
     return out;
   }
@@ -110,18 +130,18 @@ TEST_P(LockstepEquivalence, DistributedRunMatchesTalusSimToOneNanometre) {
   while (samples->status().matched == 0 && std::chrono::steady_clock::now() < match_deadline) std::this_thread::sleep_for(10ms);
   ASSERT_GT(samples->status().matched, 0) << bridge.output();
   std::this_thread::sleep_for(100ms);  // the bridge's side of the match
-  ChildProcess controller({bin("talus-controller"), "--config-dir", dir_.string(), "--law", GetParam()}, env_);
+  ChildProcess controller({bin("talus-controller"), "--config-dir", dir_.string(), "--law", GetParam().law}, env_);
 
   std::map<uint64_t, Observed> got;
   msg::SensorSample s;
   const auto deadline = std::chrono::steady_clock::now() + 120s;
   while (std::chrono::steady_clock::now() < deadline) {
     if (samples->wait(50ms)) {
-      while (samples->take(s)) got[s.sequence_number()] = {s.truth().heel_position_m(), s.applied_current_a(), s.output_gate()};
+      while (samples->take(s)) got[s.sequence_number()] = observed(s);
     }
     if (!bridge.running()) break;
   }
-  while (samples->take(s)) got[s.sequence_number()] = {s.truth().heel_position_m(), s.applied_current_a(), s.output_gate()};
+  while (samples->take(s)) got[s.sequence_number()] = observed(s);
   ASSERT_EQ(bridge.wait(10'000ms), 0) << bridge.output();
   EXPECT_EQ(controller.stop(), 0) << controller.output();
   const std::string bridge_log = bridge.output();
@@ -131,24 +151,30 @@ TEST_P(LockstepEquivalence, DistributedRunMatchesTalusSimToOneNanometre) {
   // Every sample this test saw (best-effort to the test; the lockstep itself loses nothing).
   ASSERT_GE(got.size(), kTicks * 9 / 10) << "too few samples observed to compare";
   ASSERT_GE(got.rbegin()->first, kTicks - kTicks / 100) << "the end of the run was not observed";
-  double max_diff = 0.0;
+  double max_heel = 0.0, max_ankle = 0.0, max_tension = 0.0, motion = 0.0;
   uint64_t compared = 0, open = 0;
   for (const auto& [seq, o] : got) {
     ASSERT_TRUE(expected.count(seq)) << "sample " << seq << " beyond the offline run";
     const auto& e = expected.at(seq);
-    const double diff = std::abs(o.heel_truth_m - e.heel_truth_m);
-    max_diff = std::max(max_diff, diff);
-    ASSERT_LE(diff, 1e-9) << "heel trajectories part at sample " << seq << ": " << o.heel_truth_m << " vs "
-                          << e.heel_truth_m;
+    max_heel = std::max(max_heel, std::abs(o.heel_truth_m - e.heel_truth_m));
+    max_ankle = std::max(max_ankle, std::abs(o.ankle_truth_rad - e.ankle_truth_rad));
+    max_tension = std::max(max_tension, std::abs(o.tension_truth_n - e.tension_truth_n));
+    motion = std::max({motion, std::abs(e.heel_truth_m), std::abs(e.ankle_truth_rad)});
+    ASSERT_LE(max_heel, 1e-9) << "heel trajectories part at sample " << seq << ": " << o.heel_truth_m << " vs "
+                              << e.heel_truth_m;
+    ASSERT_LE(max_ankle, 1e-9) << "ankle angles part at sample " << seq;
+    ASSERT_LE(max_tension, 1e-9) << "cable tensions part at sample " << seq;
     ASSERT_EQ(o.applied_current_a, e.applied_current_a) << "applied current at sample " << seq;
     ASSERT_EQ(o.gate, e.gate) << "gate at sample " << seq;
     open += o.gate == msg::GATE_OPEN;
     ++compared;
   }
   EXPECT_GT(open, compared * 9 / 10) << "the law was not driving the plant";
-  std::printf("[ measured ] %s: %llu of %llu samples compared, max |heel difference| %.3g m, gate open in %llu\n",
-              GetParam().c_str(), static_cast<unsigned long long>(compared), static_cast<unsigned long long>(kTicks),
-              max_diff, static_cast<unsigned long long>(open));
+  EXPECT_GT(motion, 1e-3) << "the plant did not move: the comparison would prove nothing";
+  std::printf("[ measured ] %s: %llu of %llu samples compared, max |difference| heel %.3g m, ankle %.3g rad, "
+              "tension %.3g N; gate open in %llu\n",
+              GetParam().name.c_str(), static_cast<unsigned long long>(compared), static_cast<unsigned long long>(kTicks),
+              max_heel, max_ankle, max_tension, static_cast<unsigned long long>(open));
 }
 
 // The controller's half of the lockstep resend: a sample published again is answered with the
@@ -224,7 +250,9 @@ TEST(LockstepRepeat, RepeatedSampleGetsTheSameAnswerAndZeroOnceDisarmed) {
   EXPECT_EQ(controller.stop(), 0) << controller.output();
 }
 
-INSTANTIATE_TEST_SUITE_P(Laws, LockstepEquivalence, ::testing::Values("adaptive", "pid"),
-                         [](const auto& info) { return info.param; });
+INSTANTIATE_TEST_SUITE_P(Laws, LockstepEquivalence,
+                         ::testing::Values(Case{"adaptive", "adaptive", ""}, Case{"pid", "pid", ""},
+                                           Case{"cable", "switched-cable", "cable"}),
+                         [](const auto& info) { return info.param.name; });
 
 }  // namespace

@@ -63,6 +63,9 @@ class SeaDeviceLaw : public DeviceLaw {
     st.stride_period_s(period);
     st.stride_count(strides_);
     st.active_sublaw(msg::SUBLAW_NONE);
+    st.healthy_reference(0.0);
+    st.perturbation_prescribed(0.0);
+    st.cable_slack(false);
     st.disturbance_estimate(step.disturbance_estimate_n);
     st.adaptive_estimates().clear();
     for (int i = 0; i < step.n_estimates; ++i) st.adaptive_estimates().push_back(step.estimates[static_cast<std::size_t>(i)]);
@@ -141,6 +144,9 @@ class CableDeviceLaw : public DeviceLaw {
       case cable_law::SubLaw::Swing: st.active_sublaw(msg::SUBLAW_SWING); break;
       default: st.active_sublaw(msg::SUBLAW_NONE);
     }
+    st.healthy_reference(ls.healthy_angle_rad);
+    st.perturbation_prescribed(o.sublaw == cable_law::SubLaw::Perturbation ? ls.perturbation.prescribed_rad : 0.0);
+    st.cable_slack(ls.slack);
     st.force_command_n(0.0);
     return out;
   }

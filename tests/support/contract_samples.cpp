@@ -123,6 +123,9 @@ void fill(msg::ControllerState& m, uint64_t n) {
   m.stride_period_s(v(n, 6));
   m.stride_count(static_cast<uint32_t>(n + 3));
   m.active_sublaw(msg::SUBLAW_TENSIONING);
+  m.healthy_reference(v(n, 10));
+  m.perturbation_prescribed(v(n, 11));
+  m.cable_slack(true);
   m.disturbance_estimate(v(n, 7));
   m.adaptive_estimates().clear();
   for (int k = 0; k < 7; ++k) m.adaptive_estimates().push_back(v(n, 30 + k));

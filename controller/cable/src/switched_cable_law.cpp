@@ -135,6 +135,7 @@ CableLawOutput step(const SwitchedCableParams& p, CableLawState& s, const CableL
   const auto ref = gait::ankle_reference(s.phase.phase, s.phase.period_in_use_s);
   const AngleTrajectory healthy{ref.theta_rad[0], ref.theta_rad[1], ref.theta_rad[2]};
   s.healthy_angle_rad = healthy.q_rad;
+  s.slack = in.cable_tension_n < p.tensioning.slack_threshold_n;
 
   const SubLaw previous = s.active;
   double i_cmd = 0.0;
@@ -146,6 +147,9 @@ CableLawOutput step(const SwitchedCableParams& p, CableLawState& s, const CableL
     }
     ps.desired = perturbation_reference(p.perturbation, healthy, t - ps.onset_time_s, ps.onset_offset_rad);
     ps.bump_rad = ps.desired.q_rad - healthy.q_rad;
+    ps.prescribed_rad = raised_cosine_bump(p.perturbation.bump_amplitude_rad, p.perturbation.bump_delay_s,
+                                           p.perturbation.bump_duration_s, t - ps.onset_time_s)
+                            .q_rad;
     ps.terms = perturbation_control(p.perturbation, ps.desired, in.ankle_angle_rad, in.ankle_velocity_radps);  // eq. 15
     i_cmd = ps.terms.u_e_a;
     const auto& pp = p.perturbation;

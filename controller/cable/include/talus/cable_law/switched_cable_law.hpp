@@ -47,6 +47,7 @@ struct PerturbationState {
   AngleTrajectory desired{};         // q_d, q_d', q_d''
   PerturbationTerms terms{};
   double bump_rad = 0.0;             // q_d - q_h (perturbation actually requested)
+  double prescribed_rad = 0.0;       // the raised-cosine bump alone (bump_rad without the onset blend)
   bool guard_active = false;         // slack guard: pretension follower in charge instead of eq. 15
 };
 
@@ -75,6 +76,7 @@ struct CableLawState {
   double measured = 0.0;
   double error = 0.0;                // reference - measured
   double healthy_angle_rad = 0.0;    // controller's estimate of the healthy trajectory
+  bool slack = false;                // measured tension below tensioning.slack_threshold_n
   double current_unsaturated_a = 0.0;
   double current_a = 0.0;
   bool saturated = false;

@@ -4,7 +4,7 @@
 #   talus-record, talus-replay, talus-export, talus-mcap (info | check | recover | cat)
 add_library(talus_record_dds STATIC dds/src/raw_type.cpp dds/src/recorder.cpp dds/src/trial_config.cpp)
 target_include_directories(talus_record_dds PUBLIC dds/include)
-target_link_libraries(talus_record_dds PUBLIC talus_trialfile talus_runtime)
+target_link_libraries(talus_record_dds PUBLIC talus_trialfile talus_runtime PRIVATE talus_launch_session talus_enum_names)
 
 add_executable(talus-record app/record_main.cpp)
 target_link_libraries(talus-record PRIVATE talus_record_dds)

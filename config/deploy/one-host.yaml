@@ -16,7 +16,7 @@ hosts:
     processes:
       - name: recorder
         program: talus-record
-        args: ["--output-dir", "${TRIAL_DIR}", "--trial", "demo", "--subject", "simulated", "--weight", "80",
+        args: ["--output-dir", "${TRIAL_DIR}", "--trial", "demo", "--subject", "simulated",
                "--operator", "talus-launch"]
         optional: true
         record: true

@@ -5,7 +5,7 @@ name: demo-secured
 processes:
   - name: recorder
     program: talus-record
-    args: ["--output-dir", "${TRIAL_DIR}", "--trial", "demo", "--subject", "simulated", "--weight", "80",
+    args: ["--output-dir", "${TRIAL_DIR}", "--trial", "demo", "--subject", "simulated",
            "--operator", "talus-launch"]
     optional: true
     record: true          # dropped by --no-record

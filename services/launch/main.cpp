@@ -73,7 +73,10 @@ class SystemView {
           d->latency_p50_ns = hb.loop().latency_p50_ns();
           d->latency_p99_ns = hb.loop().latency_p99_ns();
         }
-        if (hb.role() == msg::ROLE_BRIDGE) d->bridge_period_ns = hb.loop().period_ns();
+        if (hb.role() == msg::ROLE_BRIDGE) {
+          d->bridge_period_ns = hb.loop().period_ns();
+          if (d->bridge_period_ns > 0) d->tracking.set_period_s(static_cast<double>(d->bridge_period_ns) * 1e-9);
+        }
       }
       // The dashboard names its page in its heartbeat ("http://host:port/ ..."): wherever the
       // manifest placed it, the operator learns where to point a browser.
@@ -427,6 +430,8 @@ int main(int argc, char** argv) {
       }
       const std::string sub = d->tracking.sublaw_text(in.configured_rate_hz > 0 ? 1.0 / in.configured_rate_hz : 0.0);
       if (!sub.empty()) std::cout << "  " << lower_name(d->id) << " sub-laws     " << sub << "\n";
+      const std::string strides = d->tracking.stride_text();
+      if (!strides.empty()) std::cout << "  " << lower_name(d->id) << " per stride   " << strides << "\n";
       std::cout << "  " << lower_name(d->id) << " latency      sample->command p50 "
                 << launch::format_number("%.3f ms", d->latency_p50_ns * 1e-6) << ", p99 " << launch::format_number("%.3f ms", d->latency_p99_ns * 1e-6)
                 << "\n";

@@ -11,6 +11,10 @@ namespace talus::launch {
 
 double TrackingStats::Quantity::rms() const { return n ? std::sqrt(sum_sq / static_cast<double>(n)) * scale : NAN; }
 
+void TrackingStats::set_period_s(double period_s) {
+  settle_samples_ = period_s > 0 ? static_cast<uint64_t>(std::ceil(kTensionSettleS / period_s - 1e-9)) : 30;
+}
+
 void TrackingStats::on_state(const msg::ControllerState& s, bool armed) {
   strides_ = s.stride_count();
   seen_ = true;
@@ -19,14 +23,19 @@ void TrackingStats::on_state(const msg::ControllerState& s, bool armed) {
     fault_ = true;
     fault_text_ = s.fault_reason().to_string();
   }
-  if (!armed || s.mode() != msg::MODE_TRACKING || !std::isfinite(s.error())) return;
+  if (!armed || s.mode() != msg::MODE_TRACKING || !std::isfinite(s.error())) {
+    in_window_ = false;  // a window cut by a disarm or trip is not a stride's measure
+    last_reference_n_ = NAN;
+    return;
+  }
+  if (cable_) on_cable(s);
   const int k = static_cast<int>(s.tracked());
   if (k < 0 || k >= static_cast<int>(q_.size())) return;
   const msg::SubLaw sub_law = s.active_sublaw();
   const int sub = static_cast<int>(sub_law);
   if (sub >= 0 && sub < static_cast<int>(sublaw_.size())) ++sublaw_[static_cast<std::size_t>(sub)];
   if (s.tracked() == msg::TRACKED_CABLE_TENSION_N) {
-    const bool slack = s.measured() < kSlackTensionN;
+    const bool slack = s.cable_slack();
     if (slack && !slack_) ++slack_events_;
     slack_ = slack;
     if (slack && sub_law == msg::SUBLAW_TENSIONING) ++slack_tensioning_;
@@ -42,6 +51,104 @@ void TrackingStats::on_state(const msg::ControllerState& s, bool armed) {
   q.window_sum_sq += e * e;
   ++q.window_n;
   last_tracked_ = k;
+}
+
+void TrackingStats::on_cable(const msg::ControllerState& s) {
+  const msg::SubLaw sub = s.active_sublaw();
+  if (sub == msg::SUBLAW_TENSIONING && s.tracked() == msg::TRACKED_CABLE_TENSION_N) {
+    const double td = s.reference();
+    settled_for_ = td == last_reference_n_ ? settled_for_ + 1 : 0;
+    last_reference_n_ = td;
+    if (settled_for_ >= settle_samples_ && td > 0.0) {
+      const double rel = std::fabs(s.error()) / td;
+      band_.max_relative_error = band_.samples ? std::max(band_.max_relative_error, rel) : rel;
+      ++band_.samples;
+      band_.within_20_percent += rel <= 0.20;
+    }
+  } else {
+    last_reference_n_ = NAN;
+  }
+  if (sub != msg::SUBLAW_PERTURBATION) {
+    close_perturbation_window();
+    return;
+  }
+  if (!in_window_) {
+    in_window_ = true;
+    window_prescribed_ = 0.0;
+    window_achieved_ = -INFINITY;
+  }
+  // q_d = q_h + b + blend (IFAC eq. 15 with Talus's onset blend): once the blend is gone the ankle's
+  // own perturbation is q - q_h.
+  const double b = s.perturbation_prescribed();
+  const double blend = s.reference() - s.healthy_reference() - b;
+  if (b > 0.0 && std::fabs(blend) < 1e-6) {
+    window_prescribed_ = std::max(window_prescribed_, b);
+    window_achieved_ = std::max(window_achieved_, s.measured() - s.healthy_reference());
+  }
+}
+
+void TrackingStats::close_perturbation_window() {
+  if (!in_window_) return;
+  in_window_ = false;
+  if (!(window_prescribed_ > 1e-3)) return;  // the bump had not begun (a window cut short)
+  const double ratio = window_achieved_ / window_prescribed_;
+  peaks_.min_ratio = peaks_.windows ? std::min(peaks_.min_ratio, ratio) : ratio;
+  ratio_sum_ += ratio;
+  ++peaks_.windows;
+  peaks_.mean_ratio = ratio_sum_ / peaks_.windows;
+}
+
+std::string TrackingStats::stride_text() const {
+  if (!cable_) return "";
+  char buf[192];
+  std::string out;
+  if (band_.samples) {
+    std::snprintf(buf, sizeof buf, "tension within +-20 %% of T_d in %.1f %% of %llu settled samples (max %.1f %%)",
+                  100.0 * static_cast<double>(band_.within_20_percent) / static_cast<double>(band_.samples),
+                  static_cast<unsigned long long>(band_.samples), 100.0 * band_.max_relative_error);
+  } else {
+    std::snprintf(buf, sizeof buf, "tension: no settled T_d yet");
+  }
+  out = buf;
+  if (peaks_.windows) {
+    std::snprintf(buf, sizeof buf, "; perturbation peak %.0f %% of the prescribed at least (mean %.0f %%) over %u strides",
+                  100.0 * peaks_.min_ratio, 100.0 * peaks_.mean_ratio, peaks_.windows);
+  } else {
+    std::snprintf(buf, sizeof buf, "; perturbation: no complete bump yet");
+  }
+  return out + buf;
+}
+
+std::vector<TrackingStats::Figure> TrackingStats::figures(double period_s) const {
+  std::vector<Figure> f;
+  const char* keys[] = {"heel_error_mm", "ankle_error_perturbation_deg", "tension_error_tensioning_n"};
+  for (std::size_t i = 0; i < q_.size(); ++i) {
+    const auto& q = q_[i];
+    if (!q.n) continue;
+    f.push_back({std::string(keys[i]) + ".rms", q.rms()});
+    f.push_back({std::string(keys[i]) + ".max", q.max_abs * q.scale});
+    f.push_back({std::string(keys[i]) + ".samples", static_cast<double>(q.n), true});
+  }
+  f.push_back({"strides", static_cast<double>(strides_), true});
+  if (!cable_) return f;
+  const char* subs[] = {"none", "perturbation", "tensioning", "swing"};
+  for (std::size_t i = 1; i < sublaw_.size(); ++i) {
+    f.push_back({std::string("sublaw_s.") + subs[i], static_cast<double>(sublaw_[i]) * period_s});
+  }
+  f.push_back({"slack_events", static_cast<double>(slack_events_), true});
+  f.push_back({"slack_samples_tensioning", static_cast<double>(slack_tensioning_), true});
+  f.push_back({"tension_band.settled_samples", static_cast<double>(band_.samples), true});
+  if (band_.samples) {
+    f.push_back({"tension_band.within_20_percent_fraction",
+                 static_cast<double>(band_.within_20_percent) / static_cast<double>(band_.samples), true});
+    f.push_back({"tension_band.max_relative_error", band_.max_relative_error});
+  }
+  f.push_back({"perturbation_peak.strides", static_cast<double>(peaks_.windows), true});
+  if (peaks_.windows) {
+    f.push_back({"perturbation_peak.min_ratio", peaks_.min_ratio});
+    f.push_back({"perturbation_peak.mean_ratio", peaks_.mean_ratio});
+  }
+  return f;
 }
 
 std::string TrackingStats::sublaw_text(double period_s) const {

@@ -5,6 +5,7 @@
 // the device's own terms. Pure: messages and times come in, the verdict goes out; talus-launch
 // wires it to DDS, the tests drive it directly.
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -20,12 +21,17 @@ using talus::LoopCounts;
 // device's own terms: the series-elastic device's heel error [mm]; the cable device's ankle-angle
 // error [deg] while the perturbation law (sigma_p) runs, its tension error against T_d [N] while
 // the tensioning law (sigma_m) runs (the swing follower's tension is not counted), the time in
-// each sub-law and the slack events (measured tension below kSlackTensionN while a tension law runs).
+// each sub-law, the slack events (the law's own cable_slack while a tension law runs) and two
+// per-stride measures of issue 19: the tension band once T_d has settled, and how much of each
+// prescribed perturbation the ankle really made.
 class TrackingStats {
  public:
-  // The cable law's tensioning.slack_threshold_n (config/controller/switched-cable.yaml): below it
-  // the cable counts as slack.
-  static constexpr double kSlackTensionN = 2.0;
+  // "After the early-stance transient": T_d (the tensioning reference) has been constant this
+  // long (the 30 ms of tests/cable after the law's own ramp).
+  static constexpr double kTensionSettleS = 0.03;
+  // `period_s`: the time between two ControllerStates (the bridge's tick).
+  explicit TrackingStats(double period_s = 0.001) { set_period_s(period_s); }
+  void set_period_s(double period_s);
   void on_state(const msg::ControllerState& s, bool armed);
   struct Quantity {
     const char* name = "";   // "heel error", "ankle error (perturbation)", "tension error (tensioning)"
@@ -45,6 +51,32 @@ class TrackingStats {
   // samples slack during tensioning (the issue's "never slack while tensioning").
   uint64_t slack_events() const { return slack_events_; }
   uint64_t slack_samples_tensioning() const { return slack_tensioning_; }
+  // Tensioning once T_d has settled: the largest |T - T_d| / T_d and the share of samples within
+  // +-20 % (NaN / 0 before any).
+  struct TensionBand {
+    uint64_t samples = 0, within_20_percent = 0;
+    double max_relative_error = NAN;
+  };
+  const TensionBand& tension_band() const { return band_; }
+  // Each perturbation window (sigma_p) whose prescribed bump began: the achieved peak of q - q_h
+  // over the prescribed peak, both once the onset blend is over; the smallest ratio of all.
+  struct PerturbationPeaks {
+    uint32_t windows = 0;
+    double min_ratio = NAN, mean_ratio = NAN;
+  };
+  const PerturbationPeaks& perturbation_peaks() const { return peaks_; }
+  // "tension within +-20 % of T_d in 99.1 % of settled samples (max 23.0 %); perturbation peak
+  // >= 84 % of the prescribed in every one of 30 strides (mean 97 %)". Empty for a series-elastic device.
+  std::string stride_text() const;
+  // Every figure above under a key naming its unit ("heel_error_mm.rms", "sublaw_s.tensioning",
+  // "tension_band.max_relative_error", ...), the quantities not tracked left out: talus-sim --json
+  // and the recorder's trial_end metadata. `period_s` = the bridge's tick.
+  struct Figure {
+    std::string key;
+    double value;
+    bool count = false;  // a number of samples, strides or events
+  };
+  std::vector<Figure> figures(double period_s) const;
   bool cable() const { return cable_; }  // a cable-law ControllerState was seen
   // "perturbation 25.1 % (7.5 s), tensioning ..., swing ...; slack 0 events" for the summary,
   // `period_s` = the bridge's tick (0: samples instead of seconds). Empty for a series-elastic device.
@@ -59,7 +91,17 @@ class TrackingStats {
   std::array<Quantity, 3> q_{{{"heel error", "mm", 1e3},
                               {"ankle error (perturbation)", "deg", 57.29577951308232},
                               {"tension error (tensioning)", "N", 1.0}}};
+  void on_cable(const msg::ControllerState& s);
+  void close_perturbation_window();
+  uint64_t settle_samples_;
   std::array<uint64_t, 4> sublaw_{};
+  TensionBand band_;
+  double last_reference_n_ = NAN;
+  uint64_t settled_for_ = 0;
+  PerturbationPeaks peaks_;
+  double ratio_sum_ = 0.0;
+  bool in_window_ = false;
+  double window_prescribed_ = 0.0, window_achieved_ = -INFINITY;
   uint64_t slack_events_ = 0, slack_tensioning_ = 0;
   bool slack_ = false, cable_ = false, seen_ = false;
   int last_tracked_ = 0;

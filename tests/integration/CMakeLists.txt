@@ -38,7 +38,7 @@ add_dependencies(talus_trial_session_test talus-launch talus-bridge talus-contro
 # processes: run alone.
 talus_add_gtest(talus_cable_rig_test
   SOURCES cable_rig_test.cpp
-  LIBS talus_test_support talus_runtime nlohmann_json::nlohmann_json
+  LIBS talus_test_support talus_runtime talus_launch_session talus_trialfile nlohmann_json::nlohmann_json
   LABELS integration
   RUN_SERIAL)
 add_dependencies(talus_cable_rig_test talus-launch talus-bridge talus-controller talus-supervisor talus-record talus-sim)

@@ -184,6 +184,11 @@ TEST_F(OperatorSession, ThreeEstopsResetAndRearmInOneLaunchAndOneRecording) {
       for (const char* k : {"ticks", "ticks_per_s", "missed_deadlines", "missing_by_sequence", "answers_late"}) {
         EXPECT_EQ(m.metadata.count(std::string("talus/left/sensor_sample.") + k), 1u) << k;
       }
+      // The tracking figures in the device's terms (the series-elastic heel error in mm).
+      for (const char* k : {"heel_error_mm.rms", "heel_error_mm.max", "heel_error_mm.samples", "strides"}) {
+        EXPECT_EQ(m.metadata.count(std::string("talus/left/controller_state.") + k), 1u) << k;
+      }
+      EXPECT_EQ(m.metadata.count("talus/left/controller_state.ankle_error_perturbation_deg.rms"), 0u);
     }
   }
   EXPECT_EQ(stops, 3);

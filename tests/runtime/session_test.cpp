@@ -156,6 +156,7 @@ TEST(TrackingStats, TheCableDeviceInItsOwnTerms) {
     cs.reference(reference);
     cs.measured(measured);
     cs.error(reference - measured);
+    cs.cable_slack(v == msg::TRACKED_CABLE_TENSION_N && measured < 2.0);  // the law's own judgement
     t.on_state(cs, true);
   };
   // Tensioning: 40 N wanted, 36 N and 44 N measured, then the cable slack once (1 N).
@@ -191,4 +192,69 @@ TEST(TrackingStats, TheCableDeviceInItsOwnTerms) {
   cs.mode(msg::MODE_ZERO_OUTPUT);
   idle.on_state(cs, false);  // a cable law, disarmed
   EXPECT_NE(idle.window_text().find("ankle error (perturbation) rms     - deg"), std::string::npos) << idle.window_text();
+}
+
+// Issue 19's per-stride measures from the contracts alone: the tension band once T_d has been
+// constant for 30 ms, and per perturbation window the ankle's own bump (q - q_h, once the onset
+// blend is over) against the prescribed one.
+TEST(TrackingStats, PerStrideTensionBandAndPerturbationPeak) {
+  TrackingStats t(0.001);
+  msg::ControllerState cs;
+  cs.mode(msg::MODE_TRACKING);
+  cs.law(msg::LAW_SWITCHED_CABLE);
+  auto tension = [&](double td, double measured) {
+    cs.active_sublaw(msg::SUBLAW_TENSIONING);
+    cs.tracked(msg::TRACKED_CABLE_TENSION_N);
+    cs.reference(td);
+    cs.measured(measured);
+    cs.error(td - measured);
+    t.on_state(cs, true);
+  };
+  // The ramp (T_d rising) and the first 30 ms of the plateau are the transient: never counted.
+  for (int k = 0; k < 30; ++k) tension(10.0 + k, 0.0);
+  for (int k = 0; k < 30; ++k) tension(40.0, 0.0);
+  EXPECT_EQ(t.tension_band().samples, 0u) << "still the transient";
+  for (int k = 0; k < 90; ++k) tension(40.0, 36.0);  // 10 % low
+  tension(40.0, 50.0);                                 // 25 % high: outside the band
+  EXPECT_EQ(t.tension_band().samples, 91u);
+  EXPECT_EQ(t.tension_band().within_20_percent, 90u);
+  EXPECT_NEAR(t.tension_band().max_relative_error, 0.25, 1e-12);
+
+  auto perturbation = [&](double qh, double bump, double blend, double q) {
+    cs.active_sublaw(msg::SUBLAW_PERTURBATION);
+    cs.tracked(msg::TRACKED_ANKLE_ANGLE_RAD);
+    cs.healthy_reference(qh);
+    cs.perturbation_prescribed(bump);
+    cs.reference(qh + bump + blend);
+    cs.measured(q);
+    cs.error(qh + bump + blend - q);
+    t.on_state(cs, true);
+  };
+  auto swing = [&] {
+    cs.active_sublaw(msg::SUBLAW_SWING);
+    cs.tracked(msg::TRACKED_CABLE_TENSION_N);
+    cs.reference(10.0);
+    cs.measured(10.0);
+    cs.error(0.0);
+    t.on_state(cs, true);
+  };
+  // Stride 1: a 4 deg bump made to 3 deg (75 %); a large q - q_h while the onset blend runs does not count.
+  perturbation(0.1, 0.0, 0.2, 0.3);
+  perturbation(0.1, 0.02, 0.01, 0.35);
+  perturbation(0.1, 0.0698, 0.0, 0.1 + 0.75 * 0.0698);
+  perturbation(0.1, 0.03, 0.0, 0.12);
+  swing();
+  // Stride 2: made to 85 %. Stride 3: cut by a disarm before it ended: not a stride's measure.
+  perturbation(0.05, 0.0698, 0.0, 0.05 + 0.85 * 0.0698);
+  swing();
+  perturbation(0.05, 0.0698, 0.0, 0.05);
+  t.on_state(cs, false);
+  swing();
+  ASSERT_EQ(t.perturbation_peaks().windows, 2u);
+  EXPECT_NEAR(t.perturbation_peaks().min_ratio, 0.75, 1e-9);
+  EXPECT_NEAR(t.perturbation_peaks().mean_ratio, 0.8, 1e-9);
+  EXPECT_EQ(t.stride_text(),
+            "tension within +-20 % of T_d in 98.9 % of 91 settled samples (max 25.0 %); perturbation peak 75 % of the "
+            "prescribed at least (mean 80 %) over 2 strides");
+  EXPECT_EQ(TrackingStats().stride_text(), "") << "the series-elastic device has no strides of this kind";
 }

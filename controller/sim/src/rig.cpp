@@ -170,7 +170,7 @@ int run_rig(const RigOptions& o) {
   std::string end_reason;
   // The tracking error in the device's terms, as talus-launch reports it (services/launch/session.hpp):
   // heel [mm]; or ankle [deg] in perturbation, tension [N] in tensioning, sub-laws, slack.
-  launch::TrackingStats tracking;
+  launch::TrackingStats tracking(static_cast<double>(period) * 1e-9);
   double max_current = 0.0;
   uint64_t done = 0, open_ticks = 0;
   const uint64_t progress_every = std::max<uint64_t>(1, n_ticks / 10);
@@ -230,23 +230,15 @@ int run_rig(const RigOptions& o) {
                      {"backend", bc.backend},
                      {"law", controller::law_name(cc.law)},
                      {"max_applied_current_a", max_current},
-                     {"gate_open_ticks", open_ticks},
-                     {"strides", tracking.strides()}};
-    // One entry per tracked quantity, its unit in the key: heel_error_mm, ankle_error_perturbation_deg,
-    // tension_error_tensioning_n {rms, max, samples}.
-    const char* keys[] = {"heel_error_mm", "ankle_error_perturbation_deg", "tension_error_tensioning_n"};
-    for (std::size_t i = 0; i < tracking.quantities().size(); ++i) {
-      const auto& q = tracking.quantities()[i];
-      if (q.n) j[keys[i]] = {{"rms", q.rms()}, {"max", q.max_abs * q.scale}, {"samples", q.n}};
-    }
-    if (tracking.cable()) {
-      const auto& sub = tracking.sublaw_samples();
-      const double dt = static_cast<double>(period) * 1e-9;
-      j["sublaw_s"] = {{"perturbation", static_cast<double>(sub[msg::SUBLAW_PERTURBATION]) * dt},
-                       {"tensioning", static_cast<double>(sub[msg::SUBLAW_TENSIONING]) * dt},
-                       {"swing", static_cast<double>(sub[msg::SUBLAW_SWING]) * dt}};
-      j["slack_events"] = tracking.slack_events();
-      j["slack_samples_tensioning"] = tracking.slack_samples_tensioning();
+                     {"gate_open_ticks", open_ticks}};
+    // The figures in the device's terms, each key naming its unit (TrackingStats::figures):
+    // heel_error_mm / ankle_error_perturbation_deg / tension_error_tensioning_n {rms, max, samples},
+    // sublaw_s, slack_*, tension_band, perturbation_peak.
+    for (const auto& f : tracking.figures(static_cast<double>(period) * 1e-9)) {
+      const nlohmann::json v = f.count ? nlohmann::json(static_cast<uint64_t>(f.value)) : nlohmann::json(f.value);
+      const auto dot = f.key.find('.');
+      if (dot == std::string::npos) j[f.key] = v;
+      else j[f.key.substr(0, dot)][f.key.substr(dot + 1)] = v;
     }
     if (fault) j["fault"] = fault_reason;
     if (!end_reason.empty()) j["ended"] = end_reason;
@@ -264,6 +256,8 @@ int run_rig(const RigOptions& o) {
     }
     const std::string sub = tracking.sublaw_text(static_cast<double>(period) * 1e-9);
     if (!sub.empty()) std::printf("  sub-laws: %s\n", sub.c_str());
+    const std::string strides = tracking.stride_text();
+    if (!strides.empty()) std::printf("  per stride: %s\n", strides.c_str());
     std::printf("  %u strides; max applied current %.2f A; gate open %llu of %llu ticks\n", tracking.strides(), max_current,
                 static_cast<unsigned long long>(open_ticks), static_cast<unsigned long long>(done));
     if (!o.mcap_path.empty()) std::printf("  recording: %s\n", o.mcap_path.c_str());

@@ -23,7 +23,9 @@
 #include <spdlog/spdlog.h>
 
 #include "talus/bus.hpp"
+#include "session.hpp"
 #include "talus/clock.hpp"
+#include "talus/enum_names.hpp"
 #include "talus/loop_counts.hpp"
 #include "talus/mcap/contracts.hpp"
 #include "talus/mcap/writer.hpp"
@@ -129,6 +131,10 @@ struct Recorder::Impl {
     bool reliable = false;
     std::map<std::array<uint8_t, 16>, Reorder> reorder;
     LoopCounts loop;  // sensor_sample topics: the bridge's loop, as talus-launch reports it
+    // controller_state topics: the tracking error in the device's terms, as talus-launch reports it.
+    launch::TrackingStats tracking;
+    bool tracked = false;
+    std::size_t device = 0;  // msg::DeviceId of a controller_state topic
   };
 
   Impl(const SystemConfig& sys_, RecorderOptions o)
@@ -377,6 +383,11 @@ struct Recorder::Impl {
       } else if (type == "talus::msg::ControllerState") {
         c::deserialize(b.data(), b.size(), state);
         check_sequence(t, writer, "", state.sequence_number());
+        const auto d = static_cast<std::size_t>(state.device_id());
+        if (d < bridge_period_s.size() && bridge_period_s[d] > 0) t.tracking.set_period_s(bridge_period_s[d]);
+        t.tracking.on_state(state, safety_state == msg::SAFETY_STATE_ARMED);
+        t.tracked = true;
+        t.device = d;
       } else if (type == "talus::msg::SafetyStatus") {
         c::deserialize(b.data(), b.size(), status);
         check_sequence(t, writer, "", status.sequence_number());
@@ -408,6 +419,13 @@ struct Recorder::Impl {
         check_sequence(t, writer, std::to_string(heartbeat.role()) + "/" + heartbeat.instance().to_string() + "/" + heartbeat.host().to_string() + "/" +
                               std::to_string(heartbeat.pid()),
                        heartbeat.counter());
+        if (heartbeat.role() == msg::ROLE_BRIDGE && heartbeat.loop().period_ns() > 0) {
+          for (const msg::DeviceId d : {msg::DEVICE_LEFT, msg::DEVICE_RIGHT}) {
+            if (heartbeat.instance().to_string() == lower_name(d)) {
+              bridge_period_s[static_cast<std::size_t>(d)] = static_cast<double>(heartbeat.loop().period_ns()) * 1e-9;
+            }
+          }
+        }
       } else if (type == "talus::msg::OperatorRequest") {
         c::deserialize(b.data(), b.size(), request);
         operator_event(t.info.name, log,
@@ -649,6 +667,17 @@ struct Recorder::Impl {
         m.metadata[p + "answers_late"] = std::to_string(l.answers_late());
         m.metadata[p + "answers_late_fraction"] = std::to_string(l.fraction(l.answers_late()));
       }
+      if (t->tracked) {
+        // The trial's tracking figures in the device's terms, while ARMED (keys name their units).
+        const std::size_t d = t->device;
+        const double period_s = d < bridge_period_s.size() && bridge_period_s[d] > 0 ? bridge_period_s[d] : 0.001;
+        for (const auto& f : t->tracking.figures(period_s)) {
+          std::ostringstream v;
+          v.precision(f.count ? 20 : 6);
+          v << f.value;
+          m.metadata[p + f.key] = v.str();
+        }
+      }
       uint64_t late = 0;
       for (const auto& [g, r] : t->reorder) late += r.late();
       if (late) m.metadata[p + "out_of_order"] = std::to_string(late);
@@ -760,6 +789,7 @@ struct Recorder::Impl {
   msg::SensorSample sensor;
   msg::ActuatorCommand command;
   msg::ControllerState state;
+  std::array<double, 2> bridge_period_s{};  // by msg::DeviceId, from the bridges' heartbeats
   msg::SafetyStatus status;
   msg::SafetyEvent event;
   msg::Heartbeat heartbeat;

@@ -76,6 +76,9 @@ int main(int argc, char** argv) {
     o.instance = std::filesystem::path(output).stem().string();
     o.duration_s = duration;
     record::Recorder recorder(sys, std::move(o));
-    return recorder.run();
+    const int rc = recorder.run();
+    // The file is closed and synced by now; a hanging DDS teardown must not keep the recorder.
+    exit_if_teardown_hangs("talus-record", rc, std::chrono::seconds(10));
+    return rc;
   });
 }

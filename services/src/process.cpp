@@ -1,6 +1,8 @@
 #include "talus/process.hpp"
 
 #include <csignal>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <iostream>
 #include <thread>
@@ -90,6 +92,16 @@ int run_cli(const std::string& process_name, CLI::App& app, int argc, char** arg
     std::cerr << process_name << ": error: " << e.what() << "\n";
     return 1;
   }
+}
+
+void exit_if_teardown_hangs(const std::string& process_name, int rc, std::chrono::milliseconds limit) {
+  std::thread([process_name, rc, limit] {
+    std::this_thread::sleep_for(limit);
+    std::fprintf(stderr, "%s: shutdown did not finish within %lld ms after the work was done; exiting with %d\n",
+                 process_name.c_str(), static_cast<long long>(limit.count()), rc);
+    std::fflush(stderr);
+    std::_Exit(rc);
+  }).detach();
 }
 
 std::string hostname() {

@@ -47,6 +47,12 @@ void request_shutdown();
 // Sleeps up to `d`, returning early (true) if shutdown was requested.
 bool sleep_or_shutdown(std::chrono::nanoseconds d);
 
+// Called once a process's work is done and its outputs are safe (files closed, actuators at
+// zero): if what is left (DDS teardown, static destructors) has not ended the process within
+// `limit`, it exits with `rc` anyway, saying so. Fast DDS 2.9 teardown has been seen to hang on
+// loaded hosts after the work was complete; a finished process must not linger.
+void exit_if_teardown_hangs(const std::string& process_name, int rc, std::chrono::milliseconds limit);
+
 // Parses argv with `app` and runs `body`; maps errors to exit codes and messages.
 int run_cli(const std::string& process_name, CLI::App& app, int argc, char** argv, const std::function<int()>& body);
 

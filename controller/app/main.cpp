@@ -9,6 +9,7 @@
 #include "controller_config.hpp"
 #include "device_controller.hpp"
 #include "device_law.hpp"
+#include "law_requests.hpp"
 #include "talus/bus.hpp"
 #include "talus/clock.hpp"
 #include "talus/heartbeat.hpp"
@@ -30,6 +31,7 @@ class Controller {
         samples_(participant_.reader(topics::sensor_sample(cfg.device.id))),
         status_(participant_.reader(topics::safety_status())),
         requests_(participant_.reader(topics::operator_request())),
+        responses_(participant_.reader(topics::operator_response())),
         commands_(participant_.writer(topics::actuator_command(cfg.device.id))),
         states_(participant_.writer(topics::controller_state(cfg.device.id))),
         heartbeat_(participant_, msg::ROLE_CONTROLLER, cfg.device.name) {
@@ -62,23 +64,40 @@ class Controller {
       }
     }
     if (supervisors.count > 1) armed_now_ = false;
+    // SELECT_LAW: held until the supervisor accepts it (law_requests.hpp); answers count only
+    // from the sole OperatorResponse writer, as the status does.
+    const int64_t now = monotonic_ns();
     msg::OperatorRequest& r = request_msg_;
     while (requests_->take(r)) {
       if (r.command() != msg::OPERATOR_SELECT_LAW || r.device_id() != cfg_.device.id) continue;
-      if (motion_enabled()) {
-        spdlog::warn("law change to {} refused: the system is armed", law_name(r.law()));
-        continue;
-      }
-      const bool cable = cfg_.device.kind == msg::DEVICE_KIND_CABLE;
-      const bool fits = cable ? r.law() == msg::LAW_SWITCHED_CABLE
-                              : (r.law() == msg::LAW_ADAPTIVE_BACKSTEPPING || r.law() == msg::LAW_PID);
-      if (!fits) {
-        spdlog::warn("law {} does not fit device {}", law_name(r.law()), cfg_.device.name);
-        continue;
-      }
-      law_.select(r.law());
-      spdlog::info("law selected by {}: {}", r.operator_id(), law_name(r.law()));
+      if (const auto law = law_requests_.on_request(r.request_id(), {r.origin().c_str(), r.origin().size()}, r.law(), now)) select_law(*law);
     }
+    const MatchedWriters answerers = responses_->matched_writers();
+    msg::OperatorResponse& a = response_msg_;
+    while (responses_->take(a, &meta)) {
+      if (a.command() != msg::OPERATOR_SELECT_LAW) continue;
+      if (classify_source(meta.writer, answerers) != SampleSource::Sole) {
+        spdlog::warn("a SELECT_LAW answer from a second OperatorResponse writer is ignored: no law change");
+        continue;
+      }
+      if (const auto law = law_requests_.on_response(a.request_id(), {a.origin().c_str(), a.origin().size()}, a.accepted(), now)) select_law(*law);
+    }
+  }
+
+  // Only between trials: the supervisor refuses SELECT_LAW while ARMED; this is the second layer.
+  void select_law(msg::ControlLaw law) {
+    if (motion_enabled()) {
+      spdlog::warn("law change to {} refused: the system is armed", law_name(law));
+      return;
+    }
+    const bool cable = cfg_.device.kind == msg::DEVICE_KIND_CABLE;
+    const bool fits = cable ? law == msg::LAW_SWITCHED_CABLE : (law == msg::LAW_ADAPTIVE_BACKSTEPPING || law == msg::LAW_PID);
+    if (!fits) {
+      spdlog::warn("law {} does not fit device {}", law_name(law), cfg_.device.name);
+      return;
+    }
+    law_.select(law);
+    spdlog::info("law selected (accepted by the supervisor): {}", law_name(law));
   }
 
   bool motion_enabled() const { return armed_now_ || !cfg_.follow_supervisor; }
@@ -135,6 +154,8 @@ class Controller {
   std::unique_ptr<bus::Reader<msg::SensorSample>> samples_;
   std::unique_ptr<bus::Reader<msg::SafetyStatus>> status_;
   std::unique_ptr<bus::Reader<msg::OperatorRequest>> requests_;
+  std::unique_ptr<bus::Reader<msg::OperatorResponse>> responses_;
+  LawRequests law_requests_;
   std::unique_ptr<bus::Writer<msg::ActuatorCommand>> commands_;
   std::unique_ptr<bus::Writer<msg::ControllerState>> states_;
   HeartbeatPublisher heartbeat_;
@@ -143,6 +164,7 @@ class Controller {
   // lookups, allocation), which has no place in the per-sample path.
   msg::SafetyStatus status_msg_;
   msg::OperatorRequest request_msg_;
+  msg::OperatorResponse response_msg_;
   msg::ControllerState state_msg_;
   msg::ActuatorCommand command_msg_;
   bool armed_now_ = false, was_enabled_ = false;

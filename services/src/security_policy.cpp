@@ -24,8 +24,9 @@ std::vector<Grant> grants(const std::vector<DeviceConfig>& devices) {
     // hardware_bridge/app/main.cpp: samples and its heartbeat out; its commands and the status in,
     // and the heartbeats (at start-up it refuses to run beside another bridge of its device).
     out.push_back({"bridge-" + d.name, {sample, heartbeat}, {command, status, heartbeat}});
-    // controller/app/main.cpp: commands, state, heartbeat out; its samples, status, requests (SELECT_LAW) in.
-    out.push_back({"controller-" + d.name, {command, state, heartbeat}, {sample, status, request}});
+    // controller/app/main.cpp: commands, state, heartbeat out; its samples, status, requests (SELECT_LAW)
+    // and the supervisor's answers (a law changes only once the supervisor accepted it) in.
+    out.push_back({"controller-" + d.name, {command, state, heartbeat}, {sample, status, request, response}});
   }
   // supervisor/app/node.cpp: status_watch reads safety/status to see other writers of it.
   Grant sup{"supervisor", {status, event, response, heartbeat}, {}};

@@ -13,7 +13,10 @@
 #   realistic  every fidelity layer on: RE 40 motor + NI 9505 current loop (bus-voltage
 #              saturation, back-EMF), ball screw (eq. 3.1, 90 %) with reflected inertia,
 #              friction, end stops, noisy quantised sensors with the ch. 5 estimators.
-#              Input is the motor current command, like the real hardware.
+#              Input is the motor current command, like the real hardware. (f) the wearer:
+#              the subject's ankle drives the foot along their gait by an impedance from the
+#              gait-biomechanics literature (sources at the keys), the orthosis carries the
+#              ground reaction only while the heel is loaded (thesis §8).
 
 thesis:
   plant:
@@ -28,6 +31,7 @@ thesis:
       screw: false                   # (b) ball-screw efficiency (eq. 3.1) + screw inertia
       friction: false                # (c) viscous + tanh-smoothed Coulomb friction
       end_stops: false               # (d) ankle range of motion and nut travel stops
+      wearer: false                  # (f) the subject's own ankle drives the foot (section wearer below)
     motor:                           # Maxon RE 40 150 W 24 V (148877), thesis §3.1 + Fig. A.1
       terminal_resistance_ohm: 0.317    # datasheet
       terminal_inductance_h: 0.0000823  # datasheet: 0.0823 mH
@@ -97,6 +101,16 @@ thesis:
       window: 10                        # estimate
       order: mean_then_difference
     seed: 1
+  wearer:                          # (f) the subject walking in the orthosis (thesis §6.2 treadmill, §8); talus_world
+    ankle:                           # sagittal ankle impedance per kg body mass along the stride (gait::ankle_impedance)
+      heel_strike_stiffness_nm_per_rad_per_kg: 1.14   # J. Med. Devices 12(1) 011010 (2018): 1.14 at 7 % of stance
+      stance_stiffness_nm_per_rad_per_kg: 5.43        # ibid.: 5.43 at 31 % of stance; Rouse et al. TNSRE 22(4) 2014: rises through stance
+      swing_stiffness_nm_per_rad_per_kg: 0.3          # estimate: "low" in swing (Lee & Hogan TNSRE 23(5) 2015; Lee, Rouse, Krebs JTEHM 2016)
+      heel_strike_damping_nms_per_rad_per_kg: 0.016   # J. Med. Devices 2018: minimum 0.016
+      stance_damping_nms_per_rad_per_kg: 0.08         # ibid.: maximum 0.080 at 38 % of stance
+      swing_damping_nms_per_rad_per_kg: 0.016         # estimate: low in swing (Lee & Hogan 2015)
+    lever_m: 0.086                   # heel lever of the reference, App. C line 133 (K_heel = k_theta W / L^2)
+    heel_contact_only: true          # thesis §8: the orthosis carries d(t) only while the heel is on the ground
 
 realistic:
   plant:
@@ -111,6 +125,7 @@ realistic:
       screw: true
       friction: true
       end_stops: true
+      wearer: true
     motor:
       terminal_resistance_ohm: 0.317
       terminal_inductance_h: 0.0000823
@@ -180,3 +195,13 @@ realistic:
       window: 10
       order: mean_then_difference
     seed: 1
+  wearer:
+    ankle:
+      heel_strike_stiffness_nm_per_rad_per_kg: 1.14
+      stance_stiffness_nm_per_rad_per_kg: 5.43
+      swing_stiffness_nm_per_rad_per_kg: 0.3
+      heel_strike_damping_nms_per_rad_per_kg: 0.016
+      stance_damping_nms_per_rad_per_kg: 0.08
+      swing_damping_nms_per_rad_per_kg: 0.016
+    lever_m: 0.086
+    heel_contact_only: true

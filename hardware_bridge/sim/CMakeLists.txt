@@ -7,4 +7,5 @@ add_library(talus_plant STATIC
   src/sea_plant.cpp
   src/sea_sensors.cpp)
 target_include_directories(talus_plant PUBLIC include)
+target_link_libraries(talus_plant PUBLIC talus_gait)  # the wearer layer: ankle impedance parameters
 target_compile_features(talus_plant PUBLIC cxx_std_17)

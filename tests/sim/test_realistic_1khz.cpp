@@ -2,7 +2,7 @@
 // period (docs/controllers.md sec. 7, "Realistic plant at 1 kHz"): RE 40 behind the drive's PI
 // current loop with 24 V / 5 A, 2 mm screw (~168 kg reflected at the nut), friction, end stops,
 // quantised noisy sensors with the ch. 5 velocity filters; FSR-synchronised reference; the
-// recommended demo world (80 kg, orthosis carries grf_scale = 0.2 of the ankle-moment disturbance);
+// recommended demo world without the wearer layer (80 kg, orthosis carries grf_scale = 0.2 of the ankle-moment disturbance);
 // 2 warm-up + 10 strides at 0.6 / 0.8 / 1.0 Hz, both laws.
 //
 // Checked: no law fault / divergence; the heel stays inside the end stops (touching the lower one,
@@ -53,6 +53,7 @@ RunConfig demo_world(msg::ControlLaw law, double freq_hz) {
   c.warmup_strides = 2;
   c.world.start_at_rest = true;
   c.world.seed = 1;
+  c.world.layers.wearer = 0;  // the orthosis alone: this world is the one without the wearer (docs sec. 7)
   return c;
 }
 

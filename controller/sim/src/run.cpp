@@ -64,6 +64,7 @@ world::SeaWorldParams world_params(const RunConfig& c) {
   apply(o.screw, pl.layers.screw);
   apply(o.friction, pl.layers.friction);
   apply(o.end_stops, pl.layers.end_stops);
+  apply(o.wearer, pl.layers.wearer);
   apply(o.noise, w.sim.sensors.noise);
   apply(o.quantization, w.sim.sensors.quantization);
   apply(o.estimate_velocities, w.sim.sensors.estimate_velocities);

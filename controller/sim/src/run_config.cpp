@@ -21,6 +21,7 @@ void read_layers(const ConfigNode& n, LayerOverrides& o) {
   layer("noise", o.noise);
   layer("quantization", o.quantization);
   layer("estimate_velocities", o.estimate_velocities);
+  layer("wearer", o.wearer);
 }
 
 void read_world(const ConfigNode& root, WorldConfig& w) {
@@ -112,6 +113,7 @@ void apply_layer_override(const std::string& a, LayerOverrides& o) {
   else if (name == "noise") o.noise = v;
   else if (name == "quantization") o.quantization = v;
   else if (name == "estimate_velocities") o.estimate_velocities = v;
+  else if (name == "wearer") o.wearer = v;
   else throw std::runtime_error("unknown layer '" + name + "'");
 }
 

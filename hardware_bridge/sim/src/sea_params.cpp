@@ -18,7 +18,7 @@ SeaSimParams seaThesisPreset() {
 SeaSimParams seaRealisticPreset() {
   SeaSimParams p;
   p.plant.input_mode = SeaInputMode::Current;
-  p.plant.layers = SeaLayers{true, true, true, true};
+  p.plant.layers = SeaLayers{true, true, true, true, true};
   p.sensors.noise = true;
   p.sensors.quantization = true;
   p.sensors.estimate_velocities = true;

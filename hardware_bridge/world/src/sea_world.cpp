@@ -2,7 +2,9 @@
 
 #include <cmath>
 
+#include "talus/gait/ankle_impedance.hpp"
 #include "talus/gait/ankle_reference.hpp"
+#include "talus/gait/foot_load.hpp"
 
 namespace talus::world {
 namespace {
@@ -26,14 +28,31 @@ SeaWorld::SeaWorld(const SeaWorldParams& p)
       sensors_(p.sim.sensors, p.sim.plant.screw.lead_m),
       internal_dt_s_(1.0 / p.sim.plant.internal_rate_hz) {}
 
-double SeaWorld::heel_load_n(double phase) const {
-  double d = p_.disturbance_on ? gait::ground_disturbance_n(phase, p_.disturbance) : 0.0;
-  if (p_.wearer_stiffness_npm > 0.0 || p_.wearer_damping_nspm > 0.0) {
-    const auto user = gait::heel_reference(phase, clock_.period_s());
-    const auto& t = plant_.truth();
-    d += p_.wearer_stiffness_npm * (user.z_m - t.x2_m) + p_.wearer_damping_nspm * (user.dz_mps - t.v2_mps);
+double SeaWorld::ground_load_n(double phase) const {
+  if (!p_.disturbance_on) return 0.0;
+  if (p_.sim.plant.layers.wearer && p_.sim.wearer.heel_contact_only) {
+    // Thesis §8: the heel is on the ground for a little portion of the stride; the wearer's
+    // muscles carry the rest of the ankle moment and their own foot in swing.
+    const double heel = gait::foot_loads(phase, p_.foot_loads).heel;
+    return heel > 0.0 ? heel * gait::ground_disturbance_n(phase, p_.disturbance) : 0.0;
   }
-  return d;
+  return gait::ground_disturbance_n(phase, p_.disturbance);
+}
+
+double SeaWorld::wearer_force_n(double phase) const {
+  double k = p_.wearer_stiffness_npm, b = p_.wearer_damping_nspm;
+  if (p_.sim.plant.layers.wearer) {
+    // Joint impedance k_theta, b_theta [per kg] -> heel: z = -L sin(theta), dz = -L dtheta, so a
+    // torque k_theta (theta_u - theta) is the heel force (k_theta / L^2)(z_u - z_h).
+    const auto a = gait::ankle_impedance(phase, p_.sim.wearer.ankle);
+    const double per_kg_to_heel = p_.disturbance.weight_kg / (p_.sim.wearer.lever_m * p_.sim.wearer.lever_m);
+    k += a.stiffness_nm_per_rad_per_kg * per_kg_to_heel;
+    b += a.damping_nms_per_rad_per_kg * per_kg_to_heel;
+  }
+  if (k == 0.0 && b == 0.0) return 0.0;
+  const auto user = gait::heel_reference(phase, clock_.period_s());
+  const auto& t = plant_.truth();
+  return k * (user.z_m - t.x2_m) + b * (user.dz_mps - t.v2_mps);
 }
 
 void SeaWorld::step(double u, double dt_s) {
@@ -43,9 +62,12 @@ void SeaWorld::step(double u, double dt_s) {
   const int n = std::max(1, static_cast<int>(std::lround(dt_s / internal_dt_s_)));
   const double h = dt_s / n;
   const bool held = p_.disturbance_sampling == SeaWorldParams::DisturbanceSampling::PerStep;
-  const double d_step = heel_load_n(clock_.phase());
+  const double d_step = ground_load_n(clock_.phase());
   for (int i = 0; i < n; ++i) {
-    in.disturbance_n = held ? d_step : heel_load_n(clock_.phase());  // d at the start of the substep
+    // d at the start of the substep (or held over the step); the wearer is a stiff impedance on
+    // the heel and is evaluated at every substep whatever the sampling of d.
+    const double phase = clock_.phase();
+    in.disturbance_n = (held ? d_step : ground_load_n(phase)) + wearer_force_n(phase);
     last_disturbance_n_ = in.disturbance_n;
     plant_.step(in, h);
     clock_.advance(h);

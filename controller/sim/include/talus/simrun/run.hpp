@@ -28,6 +28,7 @@ bool parse(const char* s, PlantKind& out);
 struct LayerOverrides {
   int motor = -1, screw = -1, friction = -1, end_stops = -1;
   int noise = -1, quantization = -1, estimate_velocities = -1;
+  int wearer = -1;  // (f) the subject's ankle (sim.plant.layers.wearer)
 };
 
 // The simulated orthosis on a subject, as talus-sim sets up talus_world. The plant's masses and

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 
+#include "talus/gait/ankle_impedance.hpp"
 #include "talus/sim/sensors.hpp"
 
 namespace talus::sim {
@@ -30,6 +31,9 @@ struct SeaLayers {
   bool screw = false;      // (b) ball-screw efficiency (eq. 3.1) + screw/coupling inertia
   bool friction = false;   // (c) viscous + smoothed Coulomb friction
   bool end_stops = false;  // (d) ankle range-of-motion and nut travel stops
+  // (f) the wearer: the subject's own ankle drives the foot along their gait (SeaWearerParams).
+  // Read by talus_world (the composition with the gait), not by SeaPlant.
+  bool wearer = false;
 };
 
 // Maxon RE 40, 40 mm, graphite brushes, 150 W, 24 V winding (order no. 148877), catalogue
@@ -136,14 +140,33 @@ struct SeaSensorParams {
   std::uint64_t seed = 1;
 };
 
+// (f) The wearer (not in the thesis model; thesis §6.2: the prototype worn by a person walking on a
+// treadmill; §8: "the heel is in contact with the ground for a little portion of the gait cycle").
+// With the layer on, talus_world adds to the heel force of eq. 4.2:
+//   * the subject's ankle as an impedance towards their healthy trajectory z_u(phase) (the gait
+//     reference of the true phase): K (z_u - z_h) + B (dz_u - dz_h), with the joint impedance of
+//     gait::ankle_impedance (literature, per kg) mapped to the heel by z = -L sin(theta):
+//     K = k_theta * W / L^2, B = b_theta * W / L^2;
+//   * of the ground-reaction disturbance d(t) (eq. 4.2, App. C `cog`), only the part the orthosis
+//     carries while the heel is on the ground: d(t) * heel_load(phase) (foot_loads' heel window)
+//     when heel_contact_only; the wearer's muscles carry the rest of the ankle moment, and hold
+//     their own foot in swing (the App. C swing value is not applied).
+struct SeaWearerParams {
+  gait::AnkleImpedanceParams ankle{};  // literature values, sources in ankle_impedance.hpp
+  double lever_m = 0.086;              // heel lever of the reference (App. C line 133)
+  bool heel_contact_only = true;       // thesis §8
+};
+
 struct SeaSimParams {
   SeaPlantParams plant{};
   SeaSensorParams sensors{};
+  SeaWearerParams wearer{};
 };
 
 // Presets (see config/plant/sim-sea.yaml):
 //   thesis:    eq. 4.1-4.2 only, force input, ideal sensors - reproduces Appendix C.
-//   realistic: all layers on, current input, noisy quantised sensors with ch. 5 filters.
+//   realistic: all layers on (the wearer included), current input, noisy quantised sensors with
+//              ch. 5 filters.
 SeaSimParams seaThesisPreset();
 SeaSimParams seaRealisticPreset();
 

@@ -41,6 +41,7 @@ void forEachField(P& p, V&& v) {
   v("plant.layers.screw", pl.layers.screw);
   v("plant.layers.friction", pl.layers.friction);
   v("plant.layers.end_stops", pl.layers.end_stops);
+  v("plant.layers.wearer", pl.layers.wearer);
   v("plant.motor.terminal_resistance_ohm", pl.motor.terminal_resistance_ohm);
   v("plant.motor.terminal_inductance_h", pl.motor.terminal_inductance_h);
   v("plant.motor.torque_constant_nm_per_a", pl.motor.torque_constant_nm_per_a);
@@ -99,6 +100,16 @@ void forEachField(P& p, V&& v) {
   v("sensors.deflection_velocity.window", s.deflection_velocity.window);
   v("sensors.deflection_velocity.order", s.deflection_velocity.order);
   v("sensors.seed", s.seed);
+
+  auto& w = p.wearer;
+  v("wearer.ankle.heel_strike_stiffness_nm_per_rad_per_kg", w.ankle.heel_strike_stiffness_nm_per_rad_per_kg);
+  v("wearer.ankle.stance_stiffness_nm_per_rad_per_kg", w.ankle.stance_stiffness_nm_per_rad_per_kg);
+  v("wearer.ankle.swing_stiffness_nm_per_rad_per_kg", w.ankle.swing_stiffness_nm_per_rad_per_kg);
+  v("wearer.ankle.heel_strike_damping_nms_per_rad_per_kg", w.ankle.heel_strike_damping_nms_per_rad_per_kg);
+  v("wearer.ankle.stance_damping_nms_per_rad_per_kg", w.ankle.stance_damping_nms_per_rad_per_kg);
+  v("wearer.ankle.swing_damping_nms_per_rad_per_kg", w.ankle.swing_damping_nms_per_rad_per_kg);
+  v("wearer.lever_m", w.lever_m);
+  v("wearer.heel_contact_only", w.heel_contact_only);
 }
 
 }  // namespace talus::sim

@@ -26,9 +26,11 @@ struct SeaWorldParams {
   // the spring with the heel at rest_heel_m (NaN: the healthy reference of phase 0).
   bool start_at_rest = true;
   double rest_heel_m = std::numeric_limits<double>::quiet_NaN();
-  // The wearer's own ankle (not in the thesis model; docs/controllers.md, "Realistic plant"):
-  // pulls the heel towards the healthy trajectory of the true gait phase through a joint
-  // impedance, adding K (z_user - z_h) + B (dz_user - dz_h) to d(t). 0 = no wearer.
+  // The wearer is the plant's layer (f) (sim.plant.layers.wearer, sim.wearer): the subject's
+  // ankle impedance of gait::ankle_impedance towards their healthy trajectory, scaled by
+  // disturbance.weight_kg, and d(t) only while the heel is loaded. On top of it (or alone), an
+  // extra constant heel impedance towards the same trajectory, K (z_user - z_h) +
+  // B (dz_user - dz_h) (0 = none; talus-sim --wearer-stiffness, for experiments).
   double wearer_stiffness_npm = 0.0;
   double wearer_damping_nspm = 0.0;
   // How d(t) is sampled inside one step(): at every internal RK4 substep (physical), or once at
@@ -52,14 +54,18 @@ class SeaWorld {
   const gait::GaitPhase& gait() const { return clock_.state(); }
   double disturbance_n() const { return last_disturbance_n_; }
   // The force on the heel the next step() starts with: d(t) of eq. 4.2 plus the wearer.
-  double heel_load_now_n() const { return heel_load_n(clock_.phase()); }
+  double heel_load_now_n() const { return ground_load_n(clock_.phase()) + wearer_force_n(clock_.phase()); }
+  // The wearer's ankle force on the heel now (0 without the wearer layer).
+  double wearer_force_now_n() const { return wearer_force_n(clock_.phase()); }
+  bool wearer_on() const { return p_.sim.plant.layers.wearer; }
   double arch_load_n() const;
   const sim::SeaPlant& plant() const { return plant_; }
   const SeaWorldParams& params() const { return p_; }
   bool force_input() const { return p_.sim.plant.input_mode == sim::SeaInputMode::Force; }
 
  private:
-  double heel_load_n(double phase) const;
+  double ground_load_n(double phase) const;   // d(t) (gated by the heel load with the wearer)
+  double wearer_force_n(double phase) const;  // the wearer's impedance (state-dependent)
 
   SeaWorldParams p_;
   gait::GaitClock clock_;

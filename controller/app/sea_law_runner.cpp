@@ -11,10 +11,11 @@ class AdaptiveRunner : public SeaLawRunner {
   msg::ControlLaw id() const override { return msg::LAW_ADAPTIVE_BACKSTEPPING; }
   void reset(double applied_force_n) override { law_.reset(applied_force_n); }
   void observe(const laws::SeaMeasurement& m) override { law_.observe({m.x1_m, m.v1_mps, m.x2_m, m.v2_mps}); }
-  LawStep step(const laws::SeaMeasurement& m, const laws::HeelReference& r, double, const laws::ActuatorFeedback&) override {
+  LawStep step(const laws::SeaMeasurement& m, const laws::HeelReference& r, double,
+               const laws::ActuatorFeedback& fb) override {
     const adaptive::SeaMeasurement am{m.x1_m, m.v1_mps, m.x2_m, m.v2_mps};
     const adaptive::HeelReference ar{r.z_m, r.dz_mps, r.d2z_mps2, r.d3z_mps3, r.d4z_mps4};
-    const auto o = law_.step(am, ar);
+    const auto o = law_.step(am, ar, fb.saturated);
     LawStep s;
     s.force_n = o.force_n;
     s.heel_error_m = o.e1_m;

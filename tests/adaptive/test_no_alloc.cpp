@@ -54,7 +54,10 @@ using namespace talus::adaptive::harness;
 
 TEST(NoAlloc, StepDoesNotAllocateForQ123) {
   for (int q = 1; q <= kMaxQ; ++q) {
-    AdaptiveBacksteppingLaw law(recommended_params(q));  // design may allocate
+    AdaptiveLawParams prm = recommended_params(q);
+    prm.gains.theta_bound_relative = 0.5;  // the robust update's projection and anti-windup paths too
+    prm.gains.freeze_on_saturation = true;
+    AdaptiveBacksteppingLaw law(prm);  // design may allocate
     PlantState x{};
     const PlantModel pm;
     const double dt = law.params().dt_s;
@@ -66,7 +69,7 @@ TEST(NoAlloc, StepDoesNotAllocateForQ123) {
     g_mallocs = 0;
     g_counting = true;
     for (std::size_t i = 0; i < refs.size(); ++i) {
-      const AdaptiveLawOutput o = law.step(SeaMeasurement{x.z1, x.v1, x.z2, x.v2}, refs[i]);
+      const AdaptiveLawOutput o = law.step(SeaMeasurement{x.z1, x.v1, x.z2, x.v2}, refs[i], i % 3 == 0);
       forces[i] = o.force_n;
       // cheap Euler plant inside the window (no allocation there either)
       const double spring = pm.k_npm * (x.z1 - x.z2);

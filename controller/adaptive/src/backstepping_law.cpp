@@ -1,7 +1,9 @@
 #include "talus/adaptive/backstepping_law.hpp"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace talus::adaptive {
@@ -116,6 +118,18 @@ AdaptiveBacksteppingLaw::AdaptiveBacksteppingLaw(const AdaptiveLawParams& p)
   for (int i = 1; i <= p.observer.q; ++i) w_nom.push_back(2.0 * M_PI * i);
   th_nom_ = theta_for_frequencies(pair_, w_nom);
   theta_fault_abs_ = p.theta_fault_factor * std::max(1.0, th_nom_.cwiseAbs().maxCoeff());
+  if (!(p.gains.theta_bound_relative >= 0.0)) throw std::invalid_argument("theta_bound_relative must be >= 0");
+  th_lo_ = VecN::Constant(n, -std::numeric_limits<double>::infinity());
+  th_hi_ = VecN::Constant(n, std::numeric_limits<double>::infinity());
+  if (p.gains.theta_bound_relative > 0.0) {
+    const double floor = 1e-3 * th_nom_.cwiseAbs().maxCoeff();
+    for (int i = 0; i < n; ++i) {
+      const double w = p.gains.theta_bound_relative * std::max({std::abs(th_nom_(i)), std::abs(th0_(i)), floor});
+      th_lo_(i) = th0_(i) - w;
+      th_hi_(i) = th0_(i) + w;
+    }
+  }
+  th_next_ = VecN::Zero(n);
 
   // Nonlinear damping weights relative to the nominal (theta_hat = 0, zero error) values of
   // beta = theta_hat^T l - K B and mu = d alpha_2 / d varpi.
@@ -143,6 +157,7 @@ AdaptiveBacksteppingLaw::AdaptiveBacksteppingLaw(const AdaptiveLawParams& p)
 void AdaptiveBacksteppingLaw::reset(double applied_force_n) {
   start_force_n_ = applied_force_n;
   th_ = th0_;
+  th_next_ = th0_;
   tick_ = 0;
   started_ = false;
   fault_ = AdaptiveFault::None;
@@ -174,7 +189,19 @@ AdaptiveLawOutput AdaptiveBacksteppingLaw::faulted_output(AdaptiveFault why) {
   return o;
 }
 
-AdaptiveLawOutput AdaptiveBacksteppingLaw::step(const SeaMeasurement& m, const HeelReference& ref_in) {
+bool project_update(const VecN& th, const VecN& thdot, double dt, const VecN& lo, const VecN& hi, VecN& out) {
+  bool clipped = false;
+  for (Eigen::Index i = 0; i < th.size(); ++i) {
+    const double v = th(i) + dt * thdot(i);
+    const double c = std::min(std::max(v, lo(i)), hi(i));
+    clipped = clipped || c != v;
+    out(i) = c;
+  }
+  return clipped;
+}
+
+AdaptiveLawOutput AdaptiveBacksteppingLaw::step(const SeaMeasurement& m, const HeelReference& ref_in,
+                                                bool actuator_saturated) {
   if (fault_ != AdaptiveFault::None) return faulted_output(fault_);
   const double z1 = m.x1_m, v1 = m.v1_mps, z2 = m.x2_m, v2 = m.v2_mps;
   if (!std::isfinite(z1) || !std::isfinite(v1) || !std::isfinite(z2) || !std::isfinite(v2) ||
@@ -270,6 +297,16 @@ AdaptiveLawOutput AdaptiveBacksteppingLaw::step(const SeaMeasurement& m, const H
   // --- update law, eq. 4.22: dtheta_hat/dt = Gamma tau_3, tau_3 = tau_2 - mu e_3 zeta ----------
   tau3_ = (c - mu * e3) * zeta_;
   thdot_ = gamma_.cwiseProduct(tau3_);
+  // Robust modifications: hold while saturated (anti-windup), project onto the box. The rate used
+  // below (tuning-function term of u) is the one actually applied.
+  if (actuator_saturated && p_.gains.freeze_on_saturation && (thdot_.array() != 0.0).any()) {
+    thdot_.setZero();
+    ++frozen_ticks_;
+  }
+  if (project_update(th_, thdot_, p_.dt_s, th_lo_, th_hi_, th_next_)) {
+    thdot_ = (th_next_ - th_) / p_.dt_s;
+    ++projected_ticks_;
+  }
 
   // --- step 3: force, eq. 4.21 re-derived -------------------------------------------------------
   const double u = Dalpha2 + dA2_.dot(thdot_) - e2 + mu * e2 * zGz - (ke3 + k3 * mu * mu) * e3;
@@ -284,7 +321,7 @@ AdaptiveLawOutput AdaptiveBacksteppingLaw::step(const SeaMeasurement& m, const H
 
   // --- advance estimator states to the next tick ---------------------------------------------
   obs_.advance(v2, z1 - z2);
-  th_ += p_.dt_s * thdot_;
+  th_ = th_next_;
   ++tick_;
   if (!th_.allFinite()) return faulted_output(AdaptiveFault::NonFiniteState);
   if (th_.cwiseAbs().maxCoeff() > theta_fault_abs_) return faulted_output(AdaptiveFault::EstimateBlowUp);

@@ -50,6 +50,18 @@ struct BacksteppingGains {
   // nominal gains: kappa_2 beta^2 = rho_2 K_e2 and kappa_3 mu^2 = rho_3 K_e3 at theta_hat = 0.
   double rho2 = 0.0;
   double rho3 = 0.0;
+  // Robust adaptation (not in the thesis; docs/controllers-adaptive.md, "Robust adaptation"):
+  // * Projection of theta_hat onto the box |theta_hat_i - theta_hat(0)_i| <= w_i, w_i =
+  //   theta_bound_relative * max(|theta_nominal_i|, |theta_hat(0)_i|, 1e-3 |theta_nominal|_inf)
+  //   (theta_nominal: theta of a 1 s stride, the components' own scale). The discrete update is
+  //   theta_hat+ = clamp(theta_hat + dt Gamma tau_3): for a diagonal Gamma that is the projection in
+  //   the Gamma^-1 norm of V's term theta~^T Gamma^-1 theta~ (eq. 4.19), so it never increases that
+  //   term when theta lies in the box, and theta_hat stays bounded whatever the excitation.
+  //   0 = no projection (thesis eq. 4.22).
+  double theta_bound_relative = 0.0;
+  // Anti-windup: hold theta_hat while the actuator saturated on the previous tick (the applied force
+  // is not the law's F, so the gradient would learn the saturation as a disturbance).
+  bool freeze_on_saturation = false;
 };
 
 struct AdaptiveLawParams {
@@ -114,7 +126,8 @@ class AdaptiveBacksteppingLaw {
   // instead of demanding tens of kN to "stop" an acceleration that is not there. Allocation-free.
   void observe(const SeaMeasurement& m);
   // One control period. Allocation-free. `ref` is the raw heel reference at this tick.
-  AdaptiveLawOutput step(const SeaMeasurement& m, const HeelReference& ref);
+  // `actuator_saturated`: the actuator clipped the previous command (anti-windup of theta_hat).
+  AdaptiveLawOutput step(const SeaMeasurement& m, const HeelReference& ref, bool actuator_saturated = false);
 
   // Design results (for tests, logs and docs).
   const Eigen::RowVector2d& K() const { return K_; }
@@ -124,6 +137,12 @@ class AdaptiveBacksteppingLaw {
   const VecN& theta_hat() const { return th_; }
   const VecN& zeta() const { return zeta_; }
   const VecN& theta_nominal() const { return th_nom_; }  // theta for w = 2 pi k rad/s (1 s stride)
+  // The projection box (lo = hi = +-inf without projection).
+  const VecN& theta_lower() const { return th_lo_; }
+  const VecN& theta_upper() const { return th_hi_; }
+  // Ticks on which the update was held (saturation) or clipped by the projection.
+  std::uint64_t adaptation_frozen_ticks() const { return frozen_ticks_; }
+  std::uint64_t adaptation_projected_ticks() const { return projected_ticks_; }
   double kappa2() const { return kappa2_; }
   double kappa3() const { return kappa3_; }
   const AdaptiveLawParams& params() const { return p_; }
@@ -140,7 +159,8 @@ class AdaptiveBacksteppingLaw {
   ReferenceBlend blend_;
   Eigen::RowVector2d K_;
   Eigen::Matrix2d A_, Ac_, P_;
-  VecN gamma_, th0_, zeta0_, th_, th_nom_, zeta_, Gz_, Xi_, tau3_, thdot_, dA2_;
+  VecN gamma_, th0_, zeta0_, th_, th_nom_, zeta_, Gz_, Xi_, tau3_, thdot_, dA2_, th_lo_, th_hi_, th_next_;
+  std::uint64_t frozen_ticks_ = 0, projected_ticks_ = 0;
   double kappa2_ = 0.0, kappa3_ = 0.0, theta_fault_abs_ = 0.0;
   std::uint64_t tick_ = 0;
   bool started_ = false;
@@ -164,6 +184,10 @@ AdaptiveLawParams thesis_params(int q);
 // gains without working adaptation: ~10x smaller tracking error at half the feedback bandwidth,
 // same peak force (set by the disturbance itself), and d_hat tracks d.
 AdaptiveLawParams recommended_params(int q);
+
+// theta_hat + dt * thdot clipped to [lo, hi] componentwise (the projection of the update law). Writes
+// the result to `out` and returns true when a component was clipped. Allocation-free.
+bool project_update(const VecN& theta_hat, const VecN& thdot, double dt_s, const VecN& lo, const VecN& hi, VecN& out);
 
 // Two-by-two helpers used at design time (exposed for tests).
 // K with eig(A + B K) = poles for A = [0 1; -a3 0], B = [0 1]^T.

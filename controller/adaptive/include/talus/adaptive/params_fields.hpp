@@ -33,6 +33,8 @@ std::enable_if_t<std::is_same_v<std::remove_const_t<P>, AdaptiveLawParams>> forE
   v("gamma", p.gains.gamma, 0.0, 1e6);                              // adaptation gain, eq. 4.22 (0 = off)
   v("rho2", p.gains.rho2, 0.0, 1e6);                                // nonlinear damping
   v("rho3", p.gains.rho3, 0.0, 1e6);
+  v("theta_bound_relative", p.gains.theta_bound_relative, 0.0, 1e6);  // projection box half-width / |theta_nominal| (0 = none)
+  v("freeze_on_saturation", p.gains.freeze_on_saturation);           // anti-windup: hold theta_hat while saturated
   v("blend_time_s", p.blend_time_s, 0.0, 10.0);                     // start-up blend (0 = thesis start)
   v("theta_prior_period_s", p.theta_prior_period_s, 0.0, 10.0);     // theta_hat(0) for this stride (0 = none)
   v("force_fault_n", p.force_fault_n, 1.0, 1e15);                   // |F| fault limit

@@ -169,6 +169,68 @@ int print_table72(const RunConfig& base, int threads, bool progress, bool as_jso
   return 0;
 }
 
+json law_rms_json(const LawRms& l) {
+  json j{{"ok", l.ok}, {"rms_m", l.rms_m}, {"max_abs_m", l.max_abs_m}, {"saturated_fraction", l.saturated_fraction}};
+  if (!l.ok) j["failure"] = l.failure;
+  return j;
+}
+
+int print_table73(const Table73Options& o, bool as_json) {
+  const Table73Result t = run_table73(o);
+  if (as_json) {
+    json subjects = json::array(), sweep = json::array();
+    for (const auto& r : t.subjects) {
+      subjects.push_back({{"subject", r.subject.number},
+                          {"weight_kg", r.subject.weight_kg},
+                          {"adaptive", law_rms_json(r.adaptive)},
+                          {"pid", law_rms_json(r.pid)},
+                          {"thesis", {{"adaptive_rms_m", r.subject.thesis_adaptive_rms_m},
+                                      {"pid_rms_m", r.subject.thesis_pid_rms_m}}}});
+    }
+    for (const auto& r : t.sweep) {
+      sweep.push_back({{"stride_hz", r.stride_hz}, {"subject", o.sweep_subject}, {"adaptive", law_rms_json(r.adaptive)},
+                       {"pid", law_rms_json(r.pid)}});
+    }
+    json out{{"subjects", subjects},
+             {"sweep", sweep},
+             {"settings",
+              {{"plant", "realistic"}, {"wearer", true}, {"stride_hz", o.stride_hz}, {"stride_cv", o.stride_cv},
+               {"strides", o.strides}, {"warmup_strides", o.warmup_strides},
+               {"control_period_s", o.base.controller.control_period_s},
+               {"gamma", o.base.controller.adaptive.gains.gamma},
+               {"grf_scale", o.base.world.grf_scale},
+               {"saturated_fraction", "of all ticks of the run, warm-up included"}}}};
+    std::cout << out.dump(2) << "\n";
+    return 0;
+  }
+  std::printf("Table 7.3: realistic plant + wearer, %.2f Hz stride (cv %.2f), %d strides after %d warm-up, "
+              "RMS of z_h - z_ref [mm]; gamma = %g\n\n",
+              o.stride_hz, o.stride_cv, o.strides, o.warmup_strides, o.base.controller.adaptive.gains.gamma);
+  std::printf("%7s %5s | %-26s | %-26s | %8s | %-15s\n", "subject", "kg", "  adaptive: RMS  max  sat", "  PID: RMS  max  sat",
+              "PID/ad.", "thesis ad. | PID");
+  auto cell = [](const LawRms& l) {
+    static thread_local char b[64];
+    if (!l.ok) std::snprintf(b, sizeof b, "%26s", "FAILED");
+    else std::snprintf(b, sizeof b, "%8.2f %7.2f %7.1f%%", l.rms_m * 1e3, l.max_abs_m * 1e3, 100 * l.saturated_fraction);
+    return std::string(b);
+  };
+  for (const auto& r : t.subjects) {
+    std::printf("%7d %5.0f | %s | %s | %8.2f | %6.2f | %5.2f\n", r.subject.number, r.subject.weight_kg,
+                cell(r.adaptive).c_str(), cell(r.pid).c_str(), ratio(r.pid.rms_m, r.adaptive.rms_m),
+                r.subject.thesis_adaptive_rms_m * 1e3, r.subject.thesis_pid_rms_m * 1e3);
+  }
+  std::printf("\nFig. 7.6: subject %d at varying stride frequency\n", o.sweep_subject);
+  for (const auto& r : t.sweep) {
+    std::printf("%5.2f Hz      | %s | %s | %8.2f\n", r.stride_hz, cell(r.adaptive).c_str(), cell(r.pid).c_str(),
+                ratio(r.pid.rms_m, r.adaptive.rms_m));
+  }
+  for (const auto& r : t.subjects) {
+    if (!r.adaptive.ok) std::printf("subject %d adaptive: %s\n", r.subject.number, r.adaptive.failure.c_str());
+    if (!r.pid.ok) std::printf("subject %d pid: %s\n", r.subject.number, r.pid.failure.c_str());
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -182,8 +244,8 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 0;
   bool as_json = false, quiet = false, printed_derivs = false, exact_derivs = false;
 
-  app.add_option("--table", table, "Reproduce a thesis table: 6.1 (= 7.1 norms) or 7.2 (step responses)")
-      ->check(CLI::IsMember({"6.1", "7.1", "7.2"}));
+  app.add_option("--table", table, "Reproduce a thesis table: 6.1 (= 7.1 norms), 7.2 (step responses) or 7.3 (treadmill subjects + Fig. 7.6 sweep)")
+      ->check(CLI::IsMember({"6.1", "7.1", "7.2", "7.3"}));
   app.add_option("--config", config_path, "YAML file with a single-run configuration (see config/sim/)")
       ->check(CLI::ExistingFile);
   app.add_option("--law", law, "pid | adaptive (--rig: also switched-cable)")
@@ -278,6 +340,8 @@ int main(int argc, char** argv) {
   app.add_flag("--json", as_json, "Machine-readable output on stdout");
   app.add_flag("--quiet", quiet, "No progress on stderr");
   CLI11_PARSE(app, argc, argv);
+  // Table 7.3 runs the product's law configuration unless told otherwise.
+  if (table == "7.3" && controller_config.empty()) controller_config = "config/controller.yaml";
 
   try {
     if (rig_mode) {
@@ -389,6 +453,21 @@ int main(int argc, char** argv) {
       o.threads = threads;
       o.progress = !quiet;
       return print_table71(o, as_json);
+    }
+    if (table == "7.3") {
+      // The product's law configuration (config/controller.yaml unless --controller-config), the
+      // realistic plant with the wearer, the FSR reference; flags and a run file on top.
+      Table73Options o;
+      o.base = cfg;
+      o.base.controller.reference.source = talus::controller::ReferenceSource::Fsr;
+      if (grf_scale < 0) o.base.world.grf_scale = 1.0;
+      if (stride_cv >= 0) o.stride_cv = stride_cv;
+      if (app.count("--cycles")) o.strides = cfg.cycles;
+      if (warmup >= 0) o.warmup_strides = warmup;
+      if (app.count("--stride")) o.stride_hz = 1.0 / stride;
+      o.threads = threads;
+      o.progress = !quiet;
+      return print_table73(o, as_json);
     }
     if (table == "7.2") {
       if (plant.empty() && config_path.empty()) w.plant = PlantKind::kRealistic;  // it is an experiment

@@ -109,3 +109,74 @@ std::vector<StepRow> run_table72(const RunConfig& base, int threads, bool progre
 }
 
 }  // namespace talus::simrun
+
+namespace talus::simrun {
+
+RunConfig table73_config(const Table73Options& o, double weight_kg, double stride_hz, msg::ControlLaw law) {
+  RunConfig c = o.base;
+  c.controller.law = law;
+  c.world.plant = PlantKind::kRealistic;
+  c.world.layers.wearer = 1;
+  c.world.weight_kg = weight_kg;
+  c.world.start_at_rest = true;
+  const double T = 1.0 / stride_hz;
+  const int n = o.warmup_strides + o.strides;
+  c.world.strides = o.stride_cv > 0.0 ? gait::varying_strides(T, o.stride_cv, n + 2, c.world.seed)
+                                      : gait::StrideSchedule::constant(T);
+  c.cycles = n;
+  c.duration_s = 0.0;
+  c.warmup_strides = o.warmup_strides;
+  c.progress = false;
+  return c;
+}
+
+namespace {
+LawRms law_rms(const RunResult& r, int warmup) {
+  LawRms l;
+  l.ok = r.ok;
+  l.failure = r.failure;
+  l.rms_m = r.rms_m;
+  double mx = 0.0;
+  for (std::size_t i = static_cast<std::size_t>(warmup); i < r.strides.size(); ++i) mx = std::max(mx, r.strides[i].max_abs_m);
+  l.max_abs_m = mx;
+  l.saturated_fraction = r.saturated_fraction;
+  return l;
+}
+}  // namespace
+
+Table73Result run_table73(const Table73Options& o) {
+  struct Job {
+    double weight_kg, hz;
+    msg::ControlLaw law;
+    LawRms* out;
+  };
+  Table73Result t;
+  for (int s : o.subjects) {
+    if (s < 1 || s > 3) throw std::invalid_argument("Table 7.3 has subjects 1-3");
+    t.subjects.push_back({kTable73[static_cast<std::size_t>(s - 1)], {}, {}});
+  }
+  for (double hz : o.sweep_hz) t.sweep.push_back({hz, {}, {}});
+  std::vector<Job> jobs;
+  for (auto& r : t.subjects) {
+    jobs.push_back({r.subject.weight_kg, o.stride_hz, msg::LAW_ADAPTIVE_BACKSTEPPING, &r.adaptive});
+    jobs.push_back({r.subject.weight_kg, o.stride_hz, msg::LAW_PID, &r.pid});
+  }
+  const double w_sweep = kTable73[static_cast<std::size_t>(std::clamp(o.sweep_subject, 1, 3) - 1)].weight_kg;
+  for (auto& r : t.sweep) {
+    jobs.push_back({w_sweep, r.stride_hz, msg::LAW_ADAPTIVE_BACKSTEPPING, &r.adaptive});
+    jobs.push_back({w_sweep, r.stride_hz, msg::LAW_PID, &r.pid});
+  }
+  std::atomic<int> done{0};
+  parallel_for(static_cast<int>(jobs.size()), o.threads, [&](int i) {
+    const Job& j = jobs[static_cast<std::size_t>(i)];
+    *j.out = law_rms(run(table73_config(o, j.weight_kg, j.hz, j.law)), o.warmup_strides);
+    const int d = ++done;
+    if (o.progress) {
+      std::fprintf(stderr, "table 7.3: %d/%zu runs (%.0f kg, %.2f Hz, %s)\n", d, jobs.size(), j.weight_kg, j.hz,
+                   j.law == msg::LAW_PID ? "pid" : "adaptive");
+    }
+  });
+  return t;
+}
+
+}  // namespace talus::simrun

@@ -81,3 +81,54 @@ std::vector<StepRow> run_table72(const RunConfig& base, int threads, bool progre
 void parallel_for(int n_jobs, int threads, const std::function<void(int)>& job);
 
 }  // namespace talus::simrun
+
+namespace talus::simrun {
+
+// Table 7.3 (thesis §6.2, §7): three subjects in the orthosis on a treadmill at 1.7 km/h
+// (0.67 Hz stride), 30 consecutive strides, RMS error of each law; Fig. 7.6: subject 2 at 0.6, 0.8
+// and 1.0 Hz. Here on the realistic plant with the wearer layer, the product's law configuration.
+struct Table73Subject {
+  int number;
+  double weight_kg;
+  double thesis_adaptive_rms_m, thesis_pid_rms_m;
+};
+inline constexpr std::array<Table73Subject, 3> kTable73{{{1, 68.0, 0.87e-3, 2.3e-3},
+                                                         {2, 58.0, 0.89e-3, 1.92e-3},
+                                                         {3, 56.0, 0.84e-3, 1.95e-3}}};
+
+struct Table73Options {
+  RunConfig base;                 // law configuration (controller.yaml) and world; plant etc. set below
+  double stride_hz = 0.67;        // thesis §6.2: 1.7 km/h
+  double stride_cv = 0.0;         // stride-to-stride variation (coefficient of variation)
+  int strides = 30;               // thesis: 30 consecutive gait cycles
+  int warmup_strides = 2;         // thesis §6.2: "after two heel strikes the system adapts itself"
+  std::vector<double> sweep_hz{0.6, 0.8, 1.0};  // Fig. 7.6
+  int sweep_subject = 2;
+  std::vector<int> subjects{1, 2, 3};
+  int threads = 2;
+  bool progress = false;
+};
+
+struct LawRms {
+  bool ok = false;
+  std::string failure;
+  double rms_m = 0.0, max_abs_m = 0.0, saturated_fraction = 0.0;
+};
+struct Table73Row {
+  Table73Subject subject;
+  LawRms adaptive, pid;
+};
+struct SweepRow {
+  double stride_hz;
+  LawRms adaptive, pid;
+};
+struct Table73Result {
+  std::vector<Table73Row> subjects;
+  std::vector<SweepRow> sweep;
+};
+
+// The run for one subject weight, stride frequency and law (exposed for tests and the CLI).
+RunConfig table73_config(const Table73Options& o, double weight_kg, double stride_hz, msg::ControlLaw law);
+Table73Result run_table73(const Table73Options& o);
+
+}  // namespace talus::simrun

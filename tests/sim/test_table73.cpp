@@ -1,0 +1,97 @@
+// Table 7.3 / Fig. 7.6 on the realistic plant with the wearer (talus-sim --table 7.3): the setup,
+// and what holds of the shipped configuration. The thesis's orderings (adaptive <= PID / 2; error
+// rising with stride frequency) are checked where they hold and reported where they do not
+// (docs/controllers.md, "Table 7.3"; /work numbers in the closing note). Short runs: 8 strides.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "talus/simrun/run_config.hpp"
+#include "talus/simrun/tables.hpp"
+
+using namespace talus::simrun;
+
+namespace {
+Table73Options short_options() {
+  Table73Options o;
+  apply_controller_file(std::string(TALUS_SOURCE_DIR) + "/config/controller.yaml", o.base);
+  o.base.controller.reference.source = talus::controller::ReferenceSource::Fsr;
+  o.base.world.grf_scale = 1.0;
+  o.strides = 6;
+  return o;
+}
+}  // namespace
+
+TEST(Table73, SubjectsAreTheThesisThree) {
+  EXPECT_EQ(kTable73[0].weight_kg, 68.0);
+  EXPECT_EQ(kTable73[1].weight_kg, 58.0);
+  EXPECT_EQ(kTable73[2].weight_kg, 56.0);
+  const auto c = table73_config(short_options(), 58.0, 0.67, talus::msg::LAW_PID);
+  EXPECT_EQ(c.world.plant, PlantKind::kRealistic);
+  EXPECT_EQ(c.world.layers.wearer, 1);
+  EXPECT_NEAR(c.world.strides.period(0), 1.0 / 0.67, 1e-12);
+  EXPECT_EQ(c.cycles, 8);
+  EXPECT_EQ(c.warmup_strides, 2);
+}
+
+TEST(Table73, BothLawsStableWithTenPercentStrideVariability) {
+  // ±10 % stride variability (cv 0.05, clipped at 0.6-1.0 Hz): no fault, bounded, no growth.
+  Table73Options o = short_options();
+  o.stride_cv = 0.05;
+  o.strides = 10;
+  for (auto law : {talus::msg::LAW_ADAPTIVE_BACKSTEPPING, talus::msg::LAW_PID}) {
+    const RunResult r = run(table73_config(o, 58.0, 0.67, law));
+    ASSERT_TRUE(r.ok) << r.failure;
+    EXPECT_LT(r.rms_m, 0.02);
+    ASSERT_GE(r.strides.size(), 10u);
+    const double first = r.strides[3].rms_m, last = r.strides.back().rms_m;
+    EXPECT_LT(last, 2.0 * first + 1e-3) << "error grows";
+  }
+}
+
+TEST(Table73, CliJsonHasThePromisedShape) {
+  // One stride after one warm-up stride: the shape, not the numbers.
+  const std::string cmd = std::string(TALUS_BIN_DIR) + "/talus-sim --table 7.3 --json --quiet --cycles 1 --warmup-strides 1 " +
+                          "--controller-config " + TALUS_SOURCE_DIR + "/config/controller.yaml 2>/dev/null";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (p && std::fgets(buf.data(), buf.size(), p)) out += buf.data();
+  ASSERT_EQ(p ? WEXITSTATUS(pclose(p)) : -1, 0) << out;
+  const auto j = nlohmann::json::parse(out);
+  ASSERT_EQ(j["subjects"].size(), 3u);
+  EXPECT_EQ(j["subjects"][0]["subject"], 1);
+  EXPECT_EQ(j["subjects"][0]["weight_kg"], 68);
+  EXPECT_EQ(j["subjects"][2]["weight_kg"], 56);
+  for (const auto& s : j["subjects"]) {
+    for (const char* law : {"adaptive", "pid"}) {
+      EXPECT_TRUE(s[law]["rms_m"].is_number());
+      EXPECT_TRUE(s[law]["saturated_fraction"].is_number());
+    }
+  }
+  EXPECT_EQ(j["subjects"][1]["thesis"]["adaptive_rms_m"], 0.89e-3);
+  ASSERT_EQ(j["sweep"].size(), 3u);
+  EXPECT_EQ(j["sweep"][0]["stride_hz"], 0.6);
+  EXPECT_TRUE(j["sweep"][2]["adaptive"]["rms_m"].is_number());
+}
+
+TEST(Table73, RobustAdaptationOnBetterThanOff) {
+  // Subject 2, 0.67 Hz: gamma 1e-11 with projection and anti-windup against gamma = 0 (the shipped
+  // observer-only law). Without the anti-windup the same gamma faults (the estimate learns the
+  // saturation; docs/controllers-adaptive.md "Robust adaptation").
+  Table73Options o = short_options();
+  RunConfig off = table73_config(o, 58.0, 0.67, talus::msg::LAW_ADAPTIVE_BACKSTEPPING);
+  off.controller.adaptive.gains.gamma = 0.0;
+  RunConfig on = off;
+  on.controller.adaptive.gains.gamma = 1e-11;
+  on.controller.adaptive.gains.theta_bound_relative = 1.0;
+  on.controller.adaptive.gains.freeze_on_saturation = true;
+  const RunResult a = run(off), b = run(on);
+  ASSERT_TRUE(a.ok) << a.failure;
+  ASSERT_TRUE(b.ok) << b.failure;
+  std::printf("adaptation off %.2f mm, on %.2f mm\n", a.rms_m * 1e3, b.rms_m * 1e3);
+  EXPECT_LT(b.rms_m, 0.8 * a.rms_m);
+}

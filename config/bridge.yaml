@@ -54,6 +54,9 @@ sim_sea:                            # the thesis's series-elastic orthosis (docs
   disturbance_scale: 0.2            # fraction of d(t) the orthosis carries (App. C grfconst = 1): 0.2 = 200 N peak at 80 kg, within the 427 N the RE 40 gives at 5 A (docs/controllers.md "Realistic plant at 1 kHz")
   disturbance_sampling: substep     # substep (physical) | tick (held per tick, as talus-sim and Appendix C)
   hardware_estop_file: ""           # simulated e-stop input: active while this file exists
+  layers:                           # override the preset's layers
+    wearer: false                   # the demo's world: the orthosis alone (the realistic preset has the wearer on; with it the shipped
+                                    # laws track worse: 7.2 mm RMS against 5.6 without, docs/controllers-adaptive.md "Reference shaping")
 
 sim_cable:                          # the IFAC 2024 cable orthosis on a virtual human (docs/backends/sim-cable.md)
   plant_file: plant/sim-cable.yaml  # every plant and sensor parameter, with sources

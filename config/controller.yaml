@@ -21,6 +21,17 @@ reference:
   arch_fsr_full_load_n: 40.0      # FSR force counted as full arch load
   strike_on_load: 0.30            # normalised load for contact, with hysteresis
   strike_off_load: 0.15
+  shaping:                        # the reference reshaped to what the actuator can follow (docs/controllers-adaptive.md, "Reference shaping")
+    enabled: false                # true: both laws track the shaped reference (ControllerState still reports the error against the
+                                  # original). Off: it meets <= 5 % saturation (PID) but the heel then tracks the original reference
+                                  # worse (the spring and the wearer let the heel go faster than the nut), measured in the doc
+    motor_file: plant/sim-sea.yaml  # the drive's bus voltage and the motor's resistance (datasheet); kt, lead, eta, current limit: actuator:
+    motor_preset: realistic
+    speed_margin: 1.0             # of the back-EMF nut speed (U_bus - R force_margin I_max) / kt * lead / 2 pi
+    force_margin: 1.0             # of the 5 A force, for accelerating m1 + the reflected mass (smaller margins: the bound grows, table in the doc)
+    bandwidth_radps: 60           # tracker: double pole
+    smoothing_radps: 80           # low-pass: double pole (the law differentiates the reference 4 times)
+    preview_s: -1                 # look-ahead; -1: 2 / smoothing_radps, the low-pass delay
 
 model:                            # plant model of thesis eq. 4.1-4.2 the laws are designed on
   m1_kg: 0.5                      # transmission mass (thesis 6.1): nut + coupling, has weight
@@ -54,7 +65,9 @@ adaptive:
   ke3: 15                         # thesis 3800
   observer_poles_radps: [-22.0, -19.0, -20.0]  # thesis (App. C) [-220.2, -190.4, -190.7]
   theta_prior_period_s: 1.0       # theta_hat(0) for a 1 s stride: d_hat from the first tick. thesis: 0
-  gamma: 0.0                      # adaptation off: no benefit here, >= 3e-11 drifts into a fault. thesis 1.0e-11
+  gamma: 1.0e-11                  # thesis 1.0e-11; safe here with the anti-windup below (without it >= 3e-11 drifts into a fault)
+  theta_bound_relative: 1         # projection of theta_hat onto a box around theta_hat(0) (docs/controllers-adaptive.md). thesis: 0
+  freeze_on_saturation: true      # theta_hat held while the actuator saturates: no learning of the saturation as a disturbance. thesis: false
   blend_time_s: 0.2               # start-up blend from the measured state (no force spike)
   # |F| the law may ask for before it is a fault. With ~168 kg reflected at the nut the law asks
   # for tens of kN whenever the plant is far from its reference (arming while the unpowered nut

@@ -66,6 +66,32 @@ void forEachField(ReferenceConfig& r, V&& v) {
   v("printed_derivatives", r.printed_derivatives);
   laws::forEachField(r.gait, v);
   laws::forEachField(r.step, Prefixed<V>{"step.", v});
+  Prefixed<V> sh{"shaping.", v};
+  sh("enabled", r.shaping.enabled);
+  sh("motor_file", r.shaping_motor_file);          // the drive's bus voltage, the motor's resistance
+  sh("motor_preset", r.shaping_motor_preset);
+  sh("speed_margin", r.shaping.speed_margin, 0.05, 1.0);    // of the back-EMF speed limit
+  sh("force_margin", r.shaping.force_margin, 0.05, 1.0);    // of the force limit, for accelerating the nut
+  sh("bandwidth_radps", r.shaping.bandwidth_radps, 1.0, 2000.0);
+  sh("smoothing_radps", r.shaping.smoothing_radps, 1.0, 2000.0);
+  sh("preview_s", r.shaping.preview_s, -1.0, 0.5);          // < 0: 2 / smoothing_radps
+}
+
+// reference.shaping.motor_file: the motor and drive numbers of the envelope, from the plant file
+// (one source: the datasheet values there), relative to the file that names it.
+void read_shaping_motor(const ConfigNode& ref, ReferenceConfig& r) {
+  namespace fs = std::filesystem;
+  const ConfigNode sh = ref.child("shaping");
+  if (r.shaping_motor_file.empty()) sh.fail("motor_file", "needed when shaping is enabled (the plant file with the drive's bus voltage)");
+  fs::path p(r.shaping_motor_file);
+  if (p.is_relative()) p = fs::path(ref.file()).parent_path() / p;
+  if (!fs::exists(p)) sh.fail("motor_file", "file '" + p.string() + "' does not exist");
+  const ConfigNode plant = ConfigNode::load_file(p.string());
+  if (!plant.has(r.shaping_motor_preset)) sh.fail("motor_preset", "no preset '" + r.shaping_motor_preset + "' in " + p.string());
+  const ConfigNode pl = plant.child(r.shaping_motor_preset).child("plant");
+  r.shaping.actuator.bus_voltage_v = pl.child("drive").required<double>("bus_voltage_v", Range<double>{1.0, 1000.0});
+  r.shaping.actuator.terminal_resistance_ohm =
+      pl.child("motor").required<double>("terminal_resistance_ohm", Range<double>{1e-4, 100.0});
 }
 
 // `output:`: the current command after the law (device_controller.hpp).
@@ -99,6 +125,17 @@ laws::TwoLoopPidParams pid_params(const ControllerConfig& c) {
   return p;
 }
 
+laws::ReferenceShaperParams shaping_params(const ControllerConfig& c) {
+  laws::ReferenceShaperParams p = c.reference.shaping;
+  auto& a = p.actuator;
+  a.torque_constant_nm_per_a = c.actuator.torque_constant_nm_per_a;
+  a.lead_m = c.actuator.lead_m;
+  a.efficiency = c.actuator.efficiency;
+  a.current_limit_a = c.actuator.current_limit_a;
+  a.moving_mass_kg = c.model.design().m1_kg;
+  return p;
+}
+
 msg::ControlLaw parse_law(const std::string& name) {
   if (name == "adaptive") return msg::LAW_ADAPTIVE_BACKSTEPPING;
   if (name == "pid") return msg::LAW_PID;
@@ -125,6 +162,10 @@ void read_law_sections(const ConfigNode& root, ControllerConfig& c) {
   read_section(root, "pid", c.pid, [](auto& p, auto&& v) { laws::forEachField(p, v); });
   // What one key's bounds cannot say.
   if (auto ref = root.optional_child("reference")) {
+    // Read whenever named, so that turning shaping on (a run file, a test) finds the envelope.
+    if (ref->optional_child("shaping") && (c.reference.shaping.enabled || !c.reference.shaping_motor_file.empty())) {
+      read_shaping_motor(*ref, c.reference);
+    }
     const auto& s = c.reference.gait.strike;
     if (s.off_threshold >= s.on_threshold) ref->fail("strike_off_load", "must be below strike_on_load (hysteresis)");
   }

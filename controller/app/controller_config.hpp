@@ -11,6 +11,7 @@
 #include "talus/contracts.hpp"
 #include "talus/laws/force_to_current.hpp"
 #include "talus/laws/gait_reference.hpp"
+#include "talus/laws/reference_shaper.hpp"
 #include "talus/laws/step_reference.hpp"
 #include "talus/laws/two_loop_pid.hpp"
 #include "talus/realtime.hpp"
@@ -33,6 +34,13 @@ struct ReferenceConfig {
   double arch_fsr_full_load_n = 40.0;   // fsr: FSR force counted as full arch load
   bool printed_derivatives = false;     // sim-truth: Appendix C's derivative formulas (docs/controllers.md)
   laws::StepReferenceParams step{};     // step
+  // `reference.shaping`: the reference reshaped to what the actuator can follow, for either law
+  // (reference_shaper.hpp). Its actuator envelope: bus voltage and terminal resistance from
+  // `shaping.motor_file` (the plant file, preset `shaping.motor_preset`); torque constant, lead,
+  // efficiency, current limit and moving mass from actuator: / model: (SeaDeviceLaw).
+  laws::ReferenceShaperParams shaping{};
+  std::string shaping_motor_file;       // relative to the file that names it
+  std::string shaping_motor_preset = "realistic";
 };
 
 // The series-elastic model both laws are designed on (thesis eq. 4.1-4.2). On the realistic
@@ -72,6 +80,9 @@ struct ControllerConfig {
 // The laws' parameters as the laws are built from them: with the design model and the period.
 adaptive::AdaptiveLawParams adaptive_params(const ControllerConfig& c);
 laws::TwoLoopPidParams pid_params(const ControllerConfig& c);
+// The reference shaper with its actuator envelope: the motor file's bus voltage and resistance,
+// torque constant, lead, efficiency and current limit from actuator:, the moving mass from model:.
+laws::ReferenceShaperParams shaping_params(const ControllerConfig& c);
 
 // The sections of the series-elastic laws in `root` onto `c`: law, control_period_s, reference,
 // model, actuator, adaptive, pid. A key present overwrites, an absent one keeps c's value; every

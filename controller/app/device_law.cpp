@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "sea_law_runner.hpp"
 #include "talus/cable_law/switched_cable_law.hpp"
 #include "talus/gait/ankle_reference.hpp"
 #include "talus/laws/force_to_current.hpp"
 #include "talus/laws/gait_reference.hpp"
+#include "talus/laws/reference_shaper.hpp"
 #include "talus/laws/step_reference.hpp"
 #include "talus/sim/sensors.hpp"
 
@@ -19,6 +21,11 @@ class SeaDeviceLaw : public DeviceLaw {
   SeaDeviceLaw(const ControllerConfig& c, msg::ControlLaw law)
       : cfg_(c), runner_(law == msg::LAW_PID ? make_pid_runner(pid_params(c)) : make_adaptive_runner(adaptive_params(c))) {
     laws::gait_reference_reset(cfg_.reference.gait, gait_);
+    shaping_ = shaping_params(cfg_);
+    if (shaping_.enabled && !shaping_.actuator.complete()) {
+      throw std::invalid_argument(cfg_.file + ": reference.shaping.enabled needs reference.shaping.motor_file "
+                                  "(bus voltage, terminal resistance) and a complete actuator: section");
+    }
   }
   msg::ControlLaw id() const override { return runner_->id(); }
   void reset() override {
@@ -30,7 +37,11 @@ class SeaDeviceLaw : public DeviceLaw {
   double current_limit_a() const override { return cfg_.actuator.current_limit_a; }
   LawOutput step(const msg::SensorSample& s, bool enabled, const CurrentWindow& w, msg::ControllerState& st) override {
     double phase = 0, period = 0;
-    const laws::HeelReference ref = reference(s, phase, period);
+    const laws::HeelReference target = reference(s, phase, period);
+    // The reference the law tracks: the target reshaped to what the actuator can follow.
+    const laws::HeelReference ref =
+        shaping_.enabled ? laws::reference_shaper_step(shaping_, shaper_, reference_at(s, shaping_.preview()), cfg_.control_period_s)
+                         : target;
     const laws::SeaMeasurement m{s.transmission_position_m(), s.transmission_velocity_mps(), s.heel_position_m(),
                                  s.heel_velocity_mps()};
     LawOutput out;
@@ -55,10 +66,12 @@ class SeaDeviceLaw : public DeviceLaw {
       }
     }
     out.reference = ref;
+    out.target = target;
+    // The state reports the target (the gait the wearer should get), and the error against it.
     st.tracked(msg::TRACKED_HEEL_POSITION_M);
-    st.reference(ref.z_m);
+    st.reference(target.z_m);
     st.measured(m.x2_m);
-    st.error(ref.z_m - m.x2_m);
+    st.error(target.z_m - m.x2_m);
     st.gait_phase(phase);
     st.stride_period_s(period);
     st.stride_count(strides_);
@@ -90,7 +103,24 @@ class SeaDeviceLaw : public DeviceLaw {
     return o.ref;
   }
 
+  // The target reference `ahead_s` after this sample, as the reference generator's state has it now.
+  laws::HeelReference reference_at(const msg::SensorSample& s, double ahead_s) const {
+    const auto& r = cfg_.reference;
+    const double t_s = static_cast<double>(s.hw_time_ns()) * 1e-9 + ahead_s;
+    if (r.source == ReferenceSource::SimTruth) {
+      const double period = s.truth().stride_period_s();
+      double phase = s.truth().gait_phase() + ahead_s / period;
+      phase -= std::floor(phase);
+      return r.printed_derivatives ? gait::heel_reference_thesis_printed(phase)
+                                   : gait::heel_reference(phase, period, r.gait.lever_arm_m);
+    }
+    if (r.source == ReferenceSource::Step) return laws::step_reference(r.step, t_s);
+    return laws::gait_reference_at(r.gait, gait_, t_s);
+  }
+
   ControllerConfig cfg_;
+  laws::ReferenceShaperParams shaping_{};
+  laws::ReferenceShaperState shaper_{};
   std::unique_ptr<SeaLawRunner> runner_;
   laws::GaitReferenceState gait_{};
   laws::ActuatorFeedback feedback_{};

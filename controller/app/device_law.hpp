@@ -18,7 +18,8 @@ struct LawOutput {
   bool saturated = false;
   bool fault = false;
   std::string fault_reason;
-  laws::HeelReference reference{};  // series-elastic: the heel reference of this sample
+  laws::HeelReference reference{};  // series-elastic: the heel reference the law tracked (shaped, if shaping is on)
+  laws::HeelReference target{};     // series-elastic: the gait reference before shaping
 };
 
 // The current the law may command this step [A], lo <= hi (rate limit and arming ramp,

@@ -5,7 +5,8 @@ add_library(talus_laws
   src/two_loop_pid.cpp
   src/force_to_current.cpp
   src/gait_reference.cpp
-  src/step_reference.cpp)
+  src/step_reference.cpp
+  src/reference_shaper.cpp)
 target_include_directories(talus_laws PUBLIC include)
 target_link_libraries(talus_laws PUBLIC talus_gait)
 target_compile_features(talus_laws PUBLIC cxx_std_17)

@@ -48,6 +48,7 @@ void read_layers(const ConfigNode& n, sim::SeaSimParams& p) {
   l.screw = n.optional<bool>("screw", l.screw);
   l.friction = n.optional<bool>("friction", l.friction);
   l.end_stops = n.optional<bool>("end_stops", l.end_stops);
+  l.wearer = n.optional<bool>("wearer", l.wearer);
   p.sensors.noise = n.optional<bool>("sensor_noise", p.sensors.noise);
   p.sensors.quantization = n.optional<bool>("quantization", p.sensors.quantization);
   p.sensors.estimate_velocities = n.optional<bool>("estimate_velocities", p.sensors.estimate_velocities);

@@ -190,6 +190,9 @@ TEST(SimConfig, TypoInARunFileNamesFileLineAndKeyAsInControllerYaml) {
   const std::string cable = "params_file: controller/switched-cable.yaml";
   ASSERT_NE(controller_text.find(cable), std::string::npos);
   controller_text.replace(controller_text.find(cable), cable.size(), "params_file: " + src + "controller/switched-cable.yaml");
+  const std::string motor = "motor_file: plant/sim-sea.yaml";
+  ASSERT_NE(controller_text.find(motor), std::string::npos);
+  controller_text.replace(controller_text.find(motor), motor.size(), "motor_file: " + src + "plant/sim-sea.yaml");
   const auto controller_file = with_typo(controller_text, "  blend_time_s:", "  blend_tme_s:", "controller-typo.yaml", line);
   ASSERT_FALSE(controller_file.empty());
   const auto sys = talus::load_system_config(src + "talus.yaml");
@@ -233,7 +236,11 @@ TEST(SimConfig, CableLawValuesAreCheckedAgainstTheirBounds) {
                                "cable-bounds.yaml", line);
   ASSERT_FALSE(cable.empty());
   int unused = 0;
-  const auto controller_file = with_typo(read_text(src + "controller.yaml"), "params_file: controller/switched-cable.yaml",
+  std::string controller_text = read_text(src + "controller.yaml");
+  const std::string motor = "motor_file: plant/sim-sea.yaml";
+  ASSERT_NE(controller_text.find(motor), std::string::npos);
+  controller_text.replace(controller_text.find(motor), motor.size(), "motor_file: " + src + "plant/sim-sea.yaml");
+  const auto controller_file = with_typo(controller_text, "params_file: controller/switched-cable.yaml",
                                          "params_file: " + cable, "controller-cable-bounds.yaml", unused);
   ASSERT_FALSE(controller_file.empty());
   const auto sys = talus::load_system_config(src + "talus.yaml");

@@ -70,12 +70,51 @@ TEST(Table73, CliJsonHasThePromisedShape) {
     for (const char* law : {"adaptive", "pid"}) {
       EXPECT_TRUE(s[law]["rms_m"].is_number());
       EXPECT_TRUE(s[law]["saturated_fraction"].is_number());
+      EXPECT_TRUE(s[law]["saturated_fraction_after_warmup"].is_number());
+      EXPECT_TRUE(s[law]["rms_shaped_m"].is_number());
+      EXPECT_TRUE(s[law]["rms_bound_m"].is_number());
     }
   }
   EXPECT_EQ(j["subjects"][1]["thesis"]["adaptive_rms_m"], 0.89e-3);
   ASSERT_EQ(j["sweep"].size(), 3u);
   EXPECT_EQ(j["sweep"][0]["stride_hz"], 0.6);
   EXPECT_TRUE(j["sweep"][2]["adaptive"]["rms_m"].is_number());
+  EXPECT_TRUE(j["settings"]["shaping"]["enabled"].is_boolean());
+}
+
+TEST(Table73, ShapingLimitsComeFromThePlantFileAndController) {
+  const Table73Options o = short_options();
+  auto c = o.base.controller;
+  c.reference.shaping.enabled = true;
+  const auto p = talus::controller::shaping_params(c);
+  ASSERT_TRUE(p.actuator.complete());
+  EXPECT_EQ(p.actuator.bus_voltage_v, 24.0);               // config/plant/sim-sea.yaml realistic.plant.drive
+  EXPECT_EQ(p.actuator.terminal_resistance_ohm, 0.317);    // realistic.plant.motor
+  EXPECT_EQ(p.actuator.current_limit_a, c.actuator.current_limit_a);
+  EXPECT_NEAR(p.actuator.moving_mass_kg, c.model.plant.m1_kg + c.model.reflected_mass_kg, 1e-12);
+}
+
+TEST(Table73, ShapedReferenceKeepsPidSaturationUnderFivePercent) {
+  // Subject 2, 0.67 Hz, PID: the unshaped reference saturates ~17 % of the stride (push-off); on
+  // the shaped one <= 5 %. The shaped reference's own deviation is > 0 and the error against it
+  // is what the law is judged on; against the original the heel does worse (docs).
+  Table73Options o = short_options();
+  RunConfig plain = table73_config(o, 58.0, 0.67, talus::msg::LAW_PID);
+  plain.controller.reference.shaping.enabled = false;
+  RunConfig shaped = plain;
+  shaped.controller.reference.shaping.enabled = true;
+  const RunResult a = run(plain), b = run(shaped);
+  ASSERT_TRUE(a.ok) << a.failure;
+  ASSERT_TRUE(b.ok) << b.failure;
+  std::printf("saturated %.1f %% -> %.1f %%, RMS %.2f -> %.2f mm (vs shaped %.2f, bound %.2f)\n",
+              100 * a.saturated_fraction_after_warmup, 100 * b.saturated_fraction_after_warmup, a.rms_m * 1e3,
+              b.rms_m * 1e3, b.rms_tracked_m * 1e3, b.rms_bound_m * 1e3);
+  EXPECT_GT(a.saturated_fraction_after_warmup, 0.10);
+  EXPECT_LE(b.saturated_fraction_after_warmup, 0.05);
+  EXPECT_EQ(a.rms_bound_m, 0.0);
+  EXPECT_EQ(a.rms_tracked_m, a.rms_m);
+  EXPECT_GT(b.rms_bound_m, 0.001);
+  EXPECT_LT(b.rms_bound_m, b.rms_m);
 }
 
 TEST(Table73, RobustAdaptationOnBetterThanOff) {

@@ -125,6 +125,14 @@ void gait_reference_reset(const GaitReferenceParams& p, GaitReferenceState& s) n
   s.switch_s[0] = -1e300;
 }
 
+HeelReference gait_reference_at(const GaitReferenceParams& p, const GaitReferenceState& s, double t_s) noexcept {
+  HeelReference r = eval_segment(p, s.seg[0], t_s);
+  for (int j = 1; j < s.n_seg; ++j) {
+    r = blend_references(r, eval_segment(p, s.seg[j], t_s), t_s, s.switch_s[j], p.blend_s);
+  }
+  return r;
+}
+
 GaitReferenceOutput gait_reference_step(const GaitReferenceParams& p, GaitReferenceState& s, double t_s,
                                         double load) noexcept {
   GaitReferenceOutput out;
@@ -145,11 +153,7 @@ GaitReferenceOutput gait_reference_step(const GaitReferenceParams& p, GaitRefere
   out.period_s = s.stride.period_s;
   const ReferenceSegment& cur = s.current();
   out.phase = cur.hold ? (s.started ? 1.0 : p.phase_at_detection) : std::fmod(segment_phase(p, cur, t_s), 1.0);
-  HeelReference r = eval_segment(p, s.seg[0], t_s);
-  for (int j = 1; j < s.n_seg; ++j) {
-    r = blend_references(r, eval_segment(p, s.seg[j], t_s), t_s, s.switch_s[j], p.blend_s);
-  }
-  out.ref = r;
+  out.ref = gait_reference_at(p, s, t_s);
   if (s.n_seg > 1 && p.blend_s > 0.0) {
     double w[5];
     smoothstep9((t_s - s.switch_s[s.n_seg - 1]) / p.blend_s, w);

@@ -170,9 +170,30 @@ int print_table72(const RunConfig& base, int threads, bool progress, bool as_jso
 }
 
 json law_rms_json(const LawRms& l) {
-  json j{{"ok", l.ok}, {"rms_m", l.rms_m}, {"max_abs_m", l.max_abs_m}, {"saturated_fraction", l.saturated_fraction}};
+  json j{{"ok", l.ok},
+         {"rms_m", l.rms_m},
+         {"max_abs_m", l.max_abs_m},
+         {"saturated_fraction", l.saturated_fraction},
+         {"saturated_fraction_after_warmup", l.saturated_fraction_after_warmup},
+         {"rms_shaped_m", l.rms_tracked_m},
+         {"rms_bound_m", l.rms_bound_m}};
   if (!l.ok) j["failure"] = l.failure;
   return j;
+}
+
+json shaping_json(const talus::controller::ControllerConfig& c) {
+  const auto p = talus::controller::shaping_params(c);
+  if (!p.enabled) return json{{"enabled", false}};
+  const auto l = talus::laws::reference_shaper_limits(p.actuator);
+  return json{{"enabled", true},
+              {"max_speed_mps", p.max_speed_mps()},
+              {"max_accel_mps2", p.max_accel_mps2()},
+              {"actuator_speed_mps", l.speed_mps},
+              {"actuator_force_n", l.force_n},
+              {"moving_mass_kg", p.actuator.moving_mass_kg},
+              {"bandwidth_radps", p.bandwidth_radps},
+              {"smoothing_radps", p.smoothing_radps},
+              {"preview_s", p.preview()}};
 }
 
 int print_table73(const Table73Options& o, bool as_json) {
@@ -199,30 +220,46 @@ int print_table73(const Table73Options& o, bool as_json) {
                {"control_period_s", o.base.controller.control_period_s},
                {"gamma", o.base.controller.adaptive.gains.gamma},
                {"grf_scale", o.base.world.grf_scale},
-               {"saturated_fraction", "of all ticks of the run, warm-up included"}}}};
+               {"saturated_fraction", "of all ticks of the run, warm-up included"},
+               {"rms_m", "z_h - the original (target) reference"},
+               {"rms_shaped_m", "z_h - the shaped reference the law tracked"},
+               {"rms_bound_m", "shaped - original reference: no law on this actuator does better"},
+               {"shaping", shaping_json(o.base.controller)}}}};
     std::cout << out.dump(2) << "\n";
     return 0;
   }
   std::printf("Table 7.3: realistic plant + wearer, %.2f Hz stride (cv %.2f), %d strides after %d warm-up, "
-              "RMS of z_h - z_ref [mm]; gamma = %g\n\n",
+              "RMS of z_h - z_ref [mm]; gamma = %g\n",
               o.stride_hz, o.stride_cv, o.strides, o.warmup_strides, o.base.controller.adaptive.gains.gamma);
-  std::printf("%7s %5s | %-26s | %-26s | %8s | %-15s\n", "subject", "kg", "  adaptive: RMS  max  sat", "  PID: RMS  max  sat",
-              "PID/ad.", "thesis ad. | PID");
+  const auto sp = talus::controller::shaping_params(o.base.controller);
+  if (sp.enabled) {
+    std::printf("reference shaping: |dz| <= %.3f m/s, |d2z| <= %.2f m/s^2 (actuator %.3f m/s, %.0f N on %.1f kg), "
+                "preview %.0f ms\n", sp.max_speed_mps(), sp.max_accel_mps2(),
+                talus::laws::reference_shaper_limits(sp.actuator).speed_mps,
+                talus::laws::reference_shaper_limits(sp.actuator).force_n, sp.actuator.moving_mass_kg, sp.preview() * 1e3);
+  } else {
+    std::printf("reference shaping: off\n");
+  }
+  std::printf("RMS: against the original reference; shaped: against the shaped reference the law tracked; bound: "
+              "shaped - original (no law does better); sat: of the strides after warm-up\n\n");
+  std::printf("%7s %5s | %-32s | %-32s | %6s | %7s | %-13s\n", "subject", "kg", " adaptive: RMS shaped  max  sat",
+              " PID: RMS shaped  max  sat", "bound", "PID/ad.", "thesis ad.|PID");
   auto cell = [](const LawRms& l) {
     static thread_local char b[64];
-    if (!l.ok) std::snprintf(b, sizeof b, "%26s", "FAILED");
-    else std::snprintf(b, sizeof b, "%8.2f %7.2f %7.1f%%", l.rms_m * 1e3, l.max_abs_m * 1e3, 100 * l.saturated_fraction);
+    if (!l.ok) std::snprintf(b, sizeof b, "%32s", "FAILED");
+    else std::snprintf(b, sizeof b, "%7.2f %6.2f %6.2f %6.1f%%", l.rms_m * 1e3, l.rms_tracked_m * 1e3, l.max_abs_m * 1e3,
+                       100 * l.saturated_fraction_after_warmup);
     return std::string(b);
   };
   for (const auto& r : t.subjects) {
-    std::printf("%7d %5.0f | %s | %s | %8.2f | %6.2f | %5.2f\n", r.subject.number, r.subject.weight_kg,
-                cell(r.adaptive).c_str(), cell(r.pid).c_str(), ratio(r.pid.rms_m, r.adaptive.rms_m),
+    std::printf("%7d %5.0f | %s | %s | %6.2f | %7.2f | %5.2f | %5.2f\n", r.subject.number, r.subject.weight_kg,
+                cell(r.adaptive).c_str(), cell(r.pid).c_str(), r.pid.rms_bound_m * 1e3, ratio(r.pid.rms_m, r.adaptive.rms_m),
                 r.subject.thesis_adaptive_rms_m * 1e3, r.subject.thesis_pid_rms_m * 1e3);
   }
   std::printf("\nFig. 7.6: subject %d at varying stride frequency\n", o.sweep_subject);
   for (const auto& r : t.sweep) {
-    std::printf("%5.2f Hz      | %s | %s | %8.2f\n", r.stride_hz, cell(r.adaptive).c_str(), cell(r.pid).c_str(),
-                ratio(r.pid.rms_m, r.adaptive.rms_m));
+    std::printf("%5.2f Hz      | %s | %s | %6.2f | %7.2f\n", r.stride_hz, cell(r.adaptive).c_str(), cell(r.pid).c_str(),
+                r.pid.rms_bound_m * 1e3, ratio(r.pid.rms_m, r.adaptive.rms_m));
   }
   for (const auto& r : t.subjects) {
     if (!r.adaptive.ok) std::printf("subject %d adaptive: %s\n", r.subject.number, r.adaptive.failure.c_str());

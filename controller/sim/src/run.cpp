@@ -105,7 +105,8 @@ class Csv {
         "t_s,stride,phase,period_s,ref_z_m,ref_dz_mps,ref_d2z_mps2,ref_d3z_mps3,ref_d4z_mps4,"
         "x1_m,v1_mps,x2_m,v2_mps,meas_x1_m,meas_v1_mps,meas_x2_m,meas_v2_mps,e_m,"
         "force_cmd_n,force_applied_n,current_cmd_a,saturated,disturbance_n,d_hat_n,"
-        "arch_load_n,arch_load_est_n,heel_strike,period_est_s,motor_current_a,motor_voltage_v\n",
+        "arch_load_n,arch_load_est_n,heel_strike,period_est_s,motor_current_a,motor_voltage_v,target_z_m,"
+        "current_limit_a\n",
         f_);
   }
   ~Csv() {
@@ -167,8 +168,8 @@ RunResult run(const RunConfig& cfg) {
   const std::size_t delay_n = static_cast<std::size_t>(std::max(0, cfg.actuator_delay_ticks));
   std::vector<double> delayed(std::max<std::size_t>(1, delay_n), 0.0);
   double sum_e2 = 0.0, sum_e2_cycle = 0.0, last_cycle_e2 = 0.0;
-  double sum_e2_rms = 0.0, sum_f2 = 0.0;
-  std::int64_t n_rms = 0, n_sat = 0;
+  double sum_e2_rms = 0.0, sum_f2 = 0.0, sum_tracked2 = 0.0, sum_bound2 = 0.0;
+  std::int64_t n_rms = 0, n_sat = 0, n_sat_rms = 0;
   uint32_t strikes = 0;
   res.strides.reserve(static_cast<std::size_t>(duration / 0.4) + 8);
   StrideStats cur{0.0, world.gait().period_s, 0.0, 0.0};
@@ -205,13 +206,14 @@ RunResult run(const RunConfig& cfg) {
     if (csv && i % cfg.csv_every == 0) {
       std::fprintf(csv.get(),
                    "%.7f,%lld,%.6f,%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,"
-                   "%.6g,%.6g,%.6g,%d,%.6g,%.6g,%.5g,%.5g,%d,%.6f,%.6g,%.6g\n",
+                   "%.6g,%.6g,%.6g,%d,%.6g,%.6g,%.5g,%.5g,%d,%.6f,%.6g,%.6g,%.9g,%.4g\n",
                    g.time_s, static_cast<long long>(g.stride_index), g.phase, g.period_s, ref.z_m, ref.dz_mps,
                    ref.d2z_mps2, ref.d3z_mps3, ref.d4z_mps4, tr.x1_m, tr.v1_mps, tr.x2_m, tr.v2_mps,
                    s.transmission_position_m(), s.transmission_velocity_mps(), s.heel_position_m(),
                    s.heel_velocity_mps(), e, law_force_n, a.out.force_n, current_cmd, a.out.saturated ? 1 : 0,
                    world.heel_load_now_n(), st.disturbance_estimate(), world.arch_load_n(), f.arch_load_estimate_n,
-                   strike ? 1 : 0, st.stride_period_s(), tr.motor_current_a, tr.motor_voltage_v);
+                   strike ? 1 : 0, st.stride_period_s(), tr.motor_current_a, tr.motor_voltage_v, st.reference(),
+                   lc.actuator.current_limit_a);
     }
 
     if (law.faulted() || !std::isfinite(e) || std::abs(e) > kDivergenceLimitM) {
@@ -229,6 +231,10 @@ RunResult run(const RunConfig& cfg) {
     res.norminf_m = std::max(res.norminf_m, std::abs(e));
     if (g.stride_index >= cfg.warmup_strides) {
       sum_e2_rms += e2;
+      const double et = tr.x2_m - ref.z_m, eb = ref.z_m - st.reference();
+      sum_tracked2 += et * et;
+      sum_bound2 += eb * eb;
+      n_sat_rms += a.out.saturated;
       ++n_rms;
     }
     cur.max_abs_m = std::max(cur.max_abs_m, std::abs(e));
@@ -269,6 +275,9 @@ RunResult run(const RunConfig& cfg) {
   res.norm2 = std::sqrt(sum_e2) / norm_cycles;
   res.norm2_last_cycle = std::sqrt(res.cycles > 0 ? last_cycle_e2 : sum_e2);
   res.rms_m = n_rms > 0 ? std::sqrt(sum_e2_rms / static_cast<double>(n_rms)) : 0.0;
+  res.rms_tracked_m = n_rms > 0 ? std::sqrt(sum_tracked2 / static_cast<double>(n_rms)) : 0.0;
+  res.rms_bound_m = n_rms > 0 ? std::sqrt(sum_bound2 / static_cast<double>(n_rms)) : 0.0;
+  res.saturated_fraction_after_warmup = n_rms > 0 ? static_cast<double>(n_sat_rms) / static_cast<double>(n_rms) : 0.0;
   res.rms_force_n = res.ticks > 0 ? std::sqrt(sum_f2 / static_cast<double>(res.ticks)) : 0.0;
   res.saturated_fraction = res.ticks > 0 ? static_cast<double>(n_sat) / static_cast<double>(res.ticks) : 0.0;
   if (step_mode) {

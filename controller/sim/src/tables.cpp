@@ -140,6 +140,9 @@ LawRms law_rms(const RunResult& r, int warmup) {
   for (std::size_t i = static_cast<std::size_t>(warmup); i < r.strides.size(); ++i) mx = std::max(mx, r.strides[i].max_abs_m);
   l.max_abs_m = mx;
   l.saturated_fraction = r.saturated_fraction;
+  l.rms_tracked_m = r.rms_tracked_m;
+  l.rms_bound_m = r.rms_bound_m;
+  l.saturated_fraction_after_warmup = r.saturated_fraction_after_warmup;
   return l;
 }
 }  // namespace

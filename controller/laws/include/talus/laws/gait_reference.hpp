@@ -108,6 +108,10 @@ void gait_reference_reset(const GaitReferenceParams& p, GaitReferenceState& s) n
 GaitReferenceOutput gait_reference_step(const GaitReferenceParams& p, GaitReferenceState& s, double t_s,
                                         double load) noexcept;
 
+// The reference the current state gives at time t_s (>= the last step's time): no new strike
+// assumed, blends continue. For a preview r(t + tau) (reference_shaper.hpp); the state is not changed.
+HeelReference gait_reference_at(const GaitReferenceParams& p, const GaitReferenceState& s, double t_s) noexcept;
+
 // s(tau) = 126 tau^5 - 420 tau^6 + 540 tau^7 - 315 tau^8 + 70 tau^9 and its derivatives d^k s/dtau^k,
 // k = 0..4 (zero derivatives up to 4th order at both ends); clamped outside [0, 1].
 void smoothstep9(double tau, double out[5]) noexcept;

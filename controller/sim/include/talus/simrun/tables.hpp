@@ -112,7 +112,10 @@ struct Table73Options {
 struct LawRms {
   bool ok = false;
   std::string failure;
-  double rms_m = 0.0, max_abs_m = 0.0, saturated_fraction = 0.0;
+  double rms_m = 0.0, max_abs_m = 0.0, saturated_fraction = 0.0;  // against the original reference
+  double rms_tracked_m = 0.0;  // against the shaped reference the law tracked (= rms_m without shaping)
+  double rms_bound_m = 0.0;    // shaped - original: the best any law on this actuator does
+  double saturated_fraction_after_warmup = 0.0;
 };
 struct Table73Row {
   Table73Subject subject;

@@ -241,7 +241,7 @@ int print_table73(const Table73Options& o, bool as_json) {
     std::printf("reference shaping: off\n");
   }
   std::printf("RMS: against the original reference; shaped: against the shaped reference the law tracked; bound: "
-              "shaped - original (no law does better); sat: of the strides after warm-up\n\n");
+              "shaped - original (what the nut cannot follow within the limits; the heel, on a spring and pulled by the wearer, can beat it); sat: of the strides after warm-up\n\n");
   std::printf("%7s %5s | %-32s | %-32s | %6s | %7s | %-13s\n", "subject", "kg", " adaptive: RMS shaped  max  sat",
               " PID: RMS shaped  max  sat", "bound", "PID/ad.", "thesis ad.|PID");
   auto cell = [](const LawRms& l) {

@@ -20,7 +20,9 @@
 //     with the four time derivatives the backstepping law needs (eq. 4.13-4.21 differentiate
 //     z_ref four times); its derivatives up to the 2nd never exceed the tracker's (non-negative
 //     impulse response), its group delay 2 / w_f is what the preview cancels.
-// r_s - r is the part of the reference no controller on this actuator follows: the lower bound.
+// r_s - r is the part of the reference the nut cannot follow within the limits: a lower bound for a
+// heel rigid on the nut. The real heel sits on a spring and the wearer pulls it along their gait, so
+// it can beat that bound (docs/controllers-adaptive.md, "Reference shaping").
 #include "talus/laws/sea_law.hpp"
 
 namespace talus::laws {

@@ -96,7 +96,7 @@ struct RunResult {
   // With reference shaping (controller.yaml reference.shaping): e above is against the original
   // (target) reference; these over the same samples:
   double rms_tracked_m = 0.0;     // RMS of z_h - the shaped reference the law tracked         [m]
-  double rms_bound_m = 0.0;       // RMS of shaped - target: what no law on this actuator beats [m]
+  double rms_bound_m = 0.0;       // RMS of shaped - target: what the nut cannot follow         [m]
   double saturated_fraction_after_warmup = 0.0;  // of ticks in strides >= warmup_strides
   double max_force_n = 0.0, rms_force_n = 0.0;  // the law's force F (eq. 4.21 / 4.26)
   double max_current_a = 0.0;

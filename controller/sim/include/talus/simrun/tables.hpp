@@ -114,7 +114,7 @@ struct LawRms {
   std::string failure;
   double rms_m = 0.0, max_abs_m = 0.0, saturated_fraction = 0.0;  // against the original reference
   double rms_tracked_m = 0.0;  // against the shaped reference the law tracked (= rms_m without shaping)
-  double rms_bound_m = 0.0;    // shaped - original: the best any law on this actuator does
+  double rms_bound_m = 0.0;    // shaped - original: what the nut cannot follow within the limits
   double saturated_fraction_after_warmup = 0.0;
 };
 struct Table73Row {

@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# One stride of Table 7.3's subject 2 (58 kg, 0.67 Hz, realistic plant + wearer, FSR reference) per
+# law, from talus-sim CSV traces: the original reference, the shaped reference, the heel with the
+# shipped configuration (shaping off) and with reference.shaping on, and the motor current against
+# its limit. Needs gnuplot (Debian: gnuplot-nox); the tests do not.
+#   scripts/plot-stride.sh [BUILD_DIR] [OUT_DIR]     (defaults build/release, docs/img)
+set -euo pipefail
+ROOT="$(cd "$(dirname "$0")/.." && pwd)"
+BUILD="${1:-$ROOT/build/release}"
+OUT="${2:-$ROOT/docs/img}"
+SIM="$BUILD/bin/talus-sim"
+command -v gnuplot >/dev/null || { echo "plot-stride.sh: gnuplot not found (apt-get install gnuplot-nox)" >&2; exit 2; }
+[[ -x "$SIM" ]] || { echo "plot-stride.sh: $SIM not built" >&2; exit 2; }
+TMP="$(mktemp -d)"
+trap 'rm -rf "$TMP"' EXIT
+mkdir -p "$OUT"
+CFG="$ROOT/config/controller.yaml"
+# The shipped controller.yaml with shaping on (file paths made absolute for the copy).
+sed -e 's|^\(    enabled:\) false|\1 true|' -e "s|motor_file: plant/|motor_file: $ROOT/config/plant/|" \
+    -e "s|params_file: controller/|params_file: $ROOT/config/controller/|" "$CFG" > "$TMP/shaped.yaml"
+grep -q '^    enabled: true' "$TMP/shaped.yaml" || { echo "plot-stride.sh: reference.shaping.enabled not found in $CFG" >&2; exit 2; }
+STRIDE=4  # the 5th stride (0-based), after the start and the FSR's first two heel strikes
+run() {  # law config out.csv
+  "$SIM" --controller-config "$2" --law "$1" --plant realistic --layer wearer=1 --weight 58 --stride 1.4925 \
+    --cycles 6 --start-at-rest --grf-scale 1 --reference fsr --dt 0.001 --warmup-strides 2 --quiet --out "$TMP/full.csv" >/dev/null
+  # One stride: phase [%], target, shaped, heel, current [A], limit [A]
+  awk -F, -v s="$STRIDE" 'NR==1{for(i=1;i<=NF;i++)c[$i]=i; next}
+       $c["stride"]==s {printf "%.3f %.6f %.6f %.6f %.4f %.4f\n", 100*$c["phase"], 1e3*$c["target_z_m"], 1e3*$c["ref_z_m"],
+                        1e3*$c["x2_m"], $c["motor_current_a"], $c["current_limit_a"]}' "$TMP/full.csv" > "$3"
+}
+for law in adaptive pid; do
+  run "$law" "$CFG" "$TMP/$law-plain.dat"
+  run "$law" "$TMP/shaped.yaml" "$TMP/$law-shaped.dat"
+  gnuplot <<GP
+set terminal pngcairo size 1000,760 font ",11"
+set output "$OUT/stride-$law.png"
+set multiplot layout 2,1 title "Table 7.3 subject 2 (58 kg, 0.67 Hz, wearer): one stride, law $law"
+set grid
+set key outside right
+set ylabel "heel z [mm]"
+set xrange [0:100]
+plot "$TMP/$law-plain.dat" u 1:2 w l lw 2 lc rgb "black" t "reference", \
+     "$TMP/$law-shaped.dat" u 1:3 w l lw 2 dt 2 lc rgb "gray40" t "shaped reference", \
+     "$TMP/$law-plain.dat" u 1:4 w l lw 1.5 lc rgb "#1f77b4" t "heel (shipped)", \
+     "$TMP/$law-shaped.dat" u 1:4 w l lw 1.5 lc rgb "#d62728" t "heel (shaped ref.)"
+set xlabel "gait phase [% of the stride, from the FSR's heel strike]"
+set ylabel "motor current [A]"
+set yrange [-6:6]
+plot "$TMP/$law-plain.dat" u 1:5 w l lw 1.5 lc rgb "#1f77b4" t "shipped", \
+     "$TMP/$law-shaped.dat" u 1:5 w l lw 1.5 lc rgb "#d62728" t "shaped ref.", \
+     "$TMP/$law-plain.dat" u 1:6 w l lw 1 dt 3 lc rgb "black" t "+-limit", \
+     "$TMP/$law-plain.dat" u 1:(-\$6) w l lw 1 dt 3 lc rgb "black" notitle
+unset multiplot
+GP
+  echo "wrote $OUT/stride-$law.png"
+done

@@ -134,3 +134,22 @@ TEST(Table73, RobustAdaptationOnBetterThanOff) {
   std::printf("adaptation off %.2f mm, on %.2f mm\n", a.rms_m * 1e3, b.rms_m * 1e3);
   EXPECT_LT(b.rms_m, 0.8 * a.rms_m);
 }
+
+TEST(DemoWorld, ShippedRigTracksNoWorseThanBeforeTheWearerBranch) {
+  // ./talus demo's world offline (bridge.yaml + controller.yaml, as talus-sim --rig): the bridge's
+  // sim_sea world keeps the wearer off (layers.wearer: false), the controller ships gamma 1e-11
+  // with projection + anti-windup. Before this branch: 5.55 mm RMS (gamma 0, no wearer layer).
+  const std::string cmd = std::string(TALUS_BIN_DIR) + "/talus-sim --rig --config-dir " + TALUS_SOURCE_DIR +
+                          "/config --duration 20 --json --quiet 2>/dev/null";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (p && std::fgets(buf.data(), buf.size(), p)) out += buf.data();
+  ASSERT_EQ(p ? WEXITSTATUS(pclose(p)) : -1, 0) << out;
+  const auto j = nlohmann::json::parse(out);
+  const auto& t = j.contains("tracking") ? j["tracking"] : j;
+  ASSERT_TRUE(t["ok"].get<bool>()) << out;
+  const double rms_mm = t["heel_error_mm"]["rms"].get<double>();
+  std::printf("demo world: heel error %.2f mm RMS, max %.1f mm\n", rms_mm, t["heel_error_mm"]["max"].get<double>());
+  EXPECT_LE(rms_mm, 5.55);
+}

@@ -56,7 +56,7 @@ sim_sea:                            # the thesis's series-elastic orthosis (docs
   hardware_estop_file: ""           # simulated e-stop input: active while this file exists
   layers:                           # override the preset's layers
     wearer: false                   # the demo's world: the orthosis alone (the realistic preset has the wearer on; with it the shipped
-                                    # laws track worse: 7.2 mm RMS against 5.6 without, docs/controllers-adaptive.md "Reference shaping")
+                                    # laws track worse: 7.2 mm RMS against 5.3 without, docs/backends/sim-sea.md "Fidelity layers")
 
 sim_cable:                          # the IFAC 2024 cable orthosis on a virtual human (docs/backends/sim-cable.md)
   plant_file: plant/sim-cable.yaml  # every plant and sensor parameter, with sources

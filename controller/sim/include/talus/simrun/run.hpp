@@ -28,6 +28,7 @@ bool parse(const char* s, PlantKind& out);
 struct LayerOverrides {
   int motor = -1, screw = -1, friction = -1, end_stops = -1;
   int noise = -1, quantization = -1, estimate_velocities = -1;
+  int wearer = -1;  // (f) the subject's ankle (sim.plant.layers.wearer)
 };
 
 // The simulated orthosis on a subject, as talus-sim sets up talus_world. The plant's masses and
@@ -92,6 +93,11 @@ struct RunResult {
   double norm2_last_cycle = 0.0;  // ||e||_2 over the samples of the last full cycle          [m]
   double norminf_m = 0.0;         // max |e| over the run                                     [m]
   double rms_m = 0.0;             // RMS of e over strides >= warmup_strides                  [m]
+  // With reference shaping (controller.yaml reference.shaping): e above is against the original
+  // (target) reference; these over the same samples:
+  double rms_tracked_m = 0.0;     // RMS of z_h - the shaped reference the law tracked         [m]
+  double rms_bound_m = 0.0;       // RMS of shaped - target: what the nut cannot follow         [m]
+  double saturated_fraction_after_warmup = 0.0;  // of ticks in strides >= warmup_strides
   double max_force_n = 0.0, rms_force_n = 0.0;  // the law's force F (eq. 4.21 / 4.26)
   double max_current_a = 0.0;
   double saturated_fraction = 0.0;  // of ticks

@@ -1,0 +1,155 @@
+// Table 7.3 / Fig. 7.6 on the realistic plant with the wearer (talus-sim --table 7.3): the setup,
+// and what holds of the shipped configuration. The thesis's orderings (adaptive <= PID / 2; error
+// rising with stride frequency) are checked where they hold and reported where they do not
+// (docs/controllers.md, "Table 7.3"; /work numbers in the closing note). Short runs: 8 strides.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "talus/simrun/run_config.hpp"
+#include "talus/simrun/tables.hpp"
+
+using namespace talus::simrun;
+
+namespace {
+Table73Options short_options() {
+  Table73Options o;
+  apply_controller_file(std::string(TALUS_SOURCE_DIR) + "/config/controller.yaml", o.base);
+  o.base.controller.reference.source = talus::controller::ReferenceSource::Fsr;
+  o.base.world.grf_scale = 1.0;
+  o.strides = 6;
+  return o;
+}
+}  // namespace
+
+TEST(Table73, SubjectsAreTheThesisThree) {
+  EXPECT_EQ(kTable73[0].weight_kg, 68.0);
+  EXPECT_EQ(kTable73[1].weight_kg, 58.0);
+  EXPECT_EQ(kTable73[2].weight_kg, 56.0);
+  const auto c = table73_config(short_options(), 58.0, 0.67, talus::msg::LAW_PID);
+  EXPECT_EQ(c.world.plant, PlantKind::kRealistic);
+  EXPECT_EQ(c.world.layers.wearer, 1);
+  EXPECT_NEAR(c.world.strides.period(0), 1.0 / 0.67, 1e-12);
+  EXPECT_EQ(c.cycles, 8);
+  EXPECT_EQ(c.warmup_strides, 2);
+}
+
+TEST(Table73, BothLawsStableWithTenPercentStrideVariability) {
+  // ±10 % stride variability (cv 0.05, clipped at 0.6-1.0 Hz): no fault, bounded, no growth.
+  Table73Options o = short_options();
+  o.stride_cv = 0.05;
+  o.strides = 10;
+  for (auto law : {talus::msg::LAW_ADAPTIVE_BACKSTEPPING, talus::msg::LAW_PID}) {
+    const RunResult r = run(table73_config(o, 58.0, 0.67, law));
+    ASSERT_TRUE(r.ok) << r.failure;
+    EXPECT_LT(r.rms_m, 0.02);
+    ASSERT_GE(r.strides.size(), 10u);
+    const double first = r.strides[3].rms_m, last = r.strides.back().rms_m;
+    EXPECT_LT(last, 2.0 * first + 1e-3) << "error grows";
+  }
+}
+
+TEST(Table73, CliJsonHasThePromisedShape) {
+  // One stride after one warm-up stride: the shape, not the numbers.
+  const std::string cmd = std::string(TALUS_BIN_DIR) + "/talus-sim --table 7.3 --json --quiet --cycles 1 --warmup-strides 1 " +
+                          "--controller-config " + TALUS_SOURCE_DIR + "/config/controller.yaml 2>/dev/null";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (p && std::fgets(buf.data(), buf.size(), p)) out += buf.data();
+  ASSERT_EQ(p ? WEXITSTATUS(pclose(p)) : -1, 0) << out;
+  const auto j = nlohmann::json::parse(out);
+  ASSERT_EQ(j["subjects"].size(), 3u);
+  EXPECT_EQ(j["subjects"][0]["subject"], 1);
+  EXPECT_EQ(j["subjects"][0]["weight_kg"], 68);
+  EXPECT_EQ(j["subjects"][2]["weight_kg"], 56);
+  for (const auto& s : j["subjects"]) {
+    for (const char* law : {"adaptive", "pid"}) {
+      EXPECT_TRUE(s[law]["rms_m"].is_number());
+      EXPECT_TRUE(s[law]["saturated_fraction"].is_number());
+      EXPECT_TRUE(s[law]["saturated_fraction_after_warmup"].is_number());
+      EXPECT_TRUE(s[law]["rms_shaped_m"].is_number());
+      EXPECT_TRUE(s[law]["rms_bound_m"].is_number());
+    }
+  }
+  EXPECT_EQ(j["subjects"][1]["thesis"]["adaptive_rms_m"], 0.89e-3);
+  ASSERT_EQ(j["sweep"].size(), 3u);
+  EXPECT_EQ(j["sweep"][0]["stride_hz"], 0.6);
+  EXPECT_TRUE(j["sweep"][2]["adaptive"]["rms_m"].is_number());
+  EXPECT_TRUE(j["settings"]["shaping"]["enabled"].is_boolean());
+}
+
+TEST(Table73, ShapingLimitsComeFromThePlantFileAndController) {
+  const Table73Options o = short_options();
+  auto c = o.base.controller;
+  c.reference.shaping.enabled = true;
+  const auto p = talus::controller::shaping_params(c);
+  ASSERT_TRUE(p.actuator.complete());
+  EXPECT_EQ(p.actuator.bus_voltage_v, 24.0);               // config/plant/sim-sea.yaml realistic.plant.drive
+  EXPECT_EQ(p.actuator.terminal_resistance_ohm, 0.317);    // realistic.plant.motor
+  EXPECT_EQ(p.actuator.current_limit_a, c.actuator.current_limit_a);
+  EXPECT_NEAR(p.actuator.moving_mass_kg, c.model.plant.m1_kg + c.model.reflected_mass_kg, 1e-12);
+}
+
+TEST(Table73, ShapedReferenceKeepsPidSaturationUnderFivePercent) {
+  // Subject 2, 0.67 Hz, PID: the unshaped reference saturates ~17 % of the stride (push-off); on
+  // the shaped one <= 5 %. The shaped reference's own deviation is > 0 and the error against it
+  // is what the law is judged on; against the original the heel does worse (docs).
+  Table73Options o = short_options();
+  RunConfig plain = table73_config(o, 58.0, 0.67, talus::msg::LAW_PID);
+  plain.controller.reference.shaping.enabled = false;
+  RunConfig shaped = plain;
+  shaped.controller.reference.shaping.enabled = true;
+  const RunResult a = run(plain), b = run(shaped);
+  ASSERT_TRUE(a.ok) << a.failure;
+  ASSERT_TRUE(b.ok) << b.failure;
+  std::printf("saturated %.1f %% -> %.1f %%, RMS %.2f -> %.2f mm (vs shaped %.2f, bound %.2f)\n",
+              100 * a.saturated_fraction_after_warmup, 100 * b.saturated_fraction_after_warmup, a.rms_m * 1e3,
+              b.rms_m * 1e3, b.rms_tracked_m * 1e3, b.rms_bound_m * 1e3);
+  EXPECT_GT(a.saturated_fraction_after_warmup, 0.10);
+  EXPECT_LE(b.saturated_fraction_after_warmup, 0.05);
+  EXPECT_EQ(a.rms_bound_m, 0.0);
+  EXPECT_EQ(a.rms_tracked_m, a.rms_m);
+  EXPECT_GT(b.rms_bound_m, 0.001);
+  EXPECT_LT(b.rms_bound_m, b.rms_m);
+}
+
+TEST(Table73, RobustAdaptationOnBetterThanOff) {
+  // Subject 2, 0.67 Hz: gamma 1e-11 with projection and anti-windup against gamma = 0 (the shipped
+  // observer-only law). Without the anti-windup the same gamma faults (the estimate learns the
+  // saturation; docs/controllers-adaptive.md "Robust adaptation").
+  Table73Options o = short_options();
+  RunConfig off = table73_config(o, 58.0, 0.67, talus::msg::LAW_ADAPTIVE_BACKSTEPPING);
+  off.controller.adaptive.gains.gamma = 0.0;
+  RunConfig on = off;
+  on.controller.adaptive.gains.gamma = 1e-11;
+  on.controller.adaptive.gains.theta_bound_relative = 1.0;
+  on.controller.adaptive.gains.freeze_on_saturation = true;
+  const RunResult a = run(off), b = run(on);
+  ASSERT_TRUE(a.ok) << a.failure;
+  ASSERT_TRUE(b.ok) << b.failure;
+  std::printf("adaptation off %.2f mm, on %.2f mm\n", a.rms_m * 1e3, b.rms_m * 1e3);
+  EXPECT_LT(b.rms_m, 0.8 * a.rms_m);
+}
+
+TEST(DemoWorld, ShippedRigTracksNoWorseThanBeforeTheWearerBranch) {
+  // ./talus demo's world offline (bridge.yaml + controller.yaml, as talus-sim --rig): the bridge's
+  // sim_sea world keeps the wearer off (layers.wearer: false), the controller ships gamma 1e-11
+  // with projection + anti-windup. Before this branch: 5.55 mm RMS (gamma 0, no wearer layer).
+  const std::string cmd = std::string(TALUS_BIN_DIR) + "/talus-sim --rig --config-dir " + TALUS_SOURCE_DIR +
+                          "/config --duration 20 --json --quiet 2>/dev/null";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (p && std::fgets(buf.data(), buf.size(), p)) out += buf.data();
+  ASSERT_EQ(p ? WEXITSTATUS(pclose(p)) : -1, 0) << out;
+  const auto j = nlohmann::json::parse(out);
+  const auto& t = j.contains("tracking") ? j["tracking"] : j;
+  ASSERT_TRUE(t["ok"].get<bool>()) << out;
+  const double rms_mm = t["heel_error_mm"]["rms"].get<double>();
+  std::printf("demo world: heel error %.2f mm RMS, max %.1f mm\n", rms_mm, t["heel_error_mm"]["max"].get<double>());
+  EXPECT_LE(rms_mm, 5.55);
+}

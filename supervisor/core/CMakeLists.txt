@@ -6,6 +6,7 @@ add_library(talus_safety STATIC
   src/params.cpp
   src/thermal.cpp
   src/trip_list.cpp
+  src/checks.cpp
   src/monitor.cpp
   src/state_machine.cpp
   src/supervisor.cpp)

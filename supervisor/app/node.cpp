@@ -12,6 +12,7 @@
 #include "talus/origin.hpp"
 #include "talus/process.hpp"
 #include "talus/safety/names.hpp"
+#include "talus/safety/requests.hpp"
 
 namespace talus::supervisor {
 namespace {
@@ -174,22 +175,61 @@ struct SupervisorNode::Impl {
                 {"latched_only", t.latched_only}};
   }
 
-  static json request_json(const msg::OperatorRequest& r) {
-    return json{{"request_id", r.request_id()},
-                {"origin", r.origin().c_str()},
-                {"operator", r.operator_id().c_str()},
-                {"command", safety::command_name(r.command())},
-                {"reason", r.reason().c_str()},
-                {"publish_time_ns", r.publish_time_ns()}};
+  static json request_json(const safety::OperatorInput& r) {
+    return json{{"request_id", r.request_id},
+                {"origin", r.origin},
+                {"operator", r.operator_id},
+                {"command", safety::command_name(r.command)},
+                {"reason", r.reason},
+                {"publish_time_ns", r.publish_time_ns}};
   }
 
   // Appends; a failure becomes the RECORDER_FAULT condition (evaluated by the caller).
   bool write_log(const json& rec, bool durable = true) {
-    const bool ok = log.append(rec, durable);
+    const bool ok = append_log(rec, durable);
     sup.on_log_result(ok, ok ? "" : log.error().c_str(), monotonic_ns());
+    return ok;
+  }
+  bool append_log(const json& rec, bool durable) {
+    const bool ok = log.append(rec, durable);
     if (!ok) spdlog::error("event log: {}", log.error());
     return ok;
   }
+
+  // The request protocol's event sink (talus/safety/requests.hpp): its records as JSON lines.
+  struct RequestLog final : safety::EventSink {
+    Impl& n;
+    explicit RequestLog(Impl& i) : n(i) {}
+    bool write(const safety::RequestRecord& r) override {
+      const bool transition = r.kind == safety::RequestRecord::Kind::Transition;
+      json rec{{"kind", transition ? "transition" : "request"},
+               {"time_ns", r.time_ns},
+               {"pid", n.pid},
+               {"state", safety::state_name(r.state->state)},
+               {"latched", latched_to_json(r.state->latched)},
+               {"request", request_json(*r.request)}};
+      if (transition) {
+        rec["transition"] = transition_json(*r.transition);
+      } else {
+        rec["accepted"] = r.accepted;
+        rec["response"] = r.response;
+      }
+      return n.append_log(rec, /*durable=*/true);
+    }
+    const char* error() const override { return n.log.error().c_str(); }
+  };
+  // What the node does around a request: its clocks, evaluation, inputs and publications.
+  struct RequestHost final : safety::RequestHost {
+    Impl& n;
+    explicit RequestHost(Impl& i) : n(i) {}
+    int64_t monotonic_ns() override { return talus::monotonic_ns(); }
+    int64_t realtime_ns() override { return talus::realtime_ns(); }
+    void evaluate(bool publish) override { n.evaluate_and_handle(publish); }
+    void take_inputs() override { n.drain_inputs(); }
+    void publish_status() override { n.publish_status(); }
+    void announce(const Transition& t) override { n.announce(t); }
+    void publish_event(const Transition& t) override { n.publish_event(t); }
+  };
 
   void publish_event(const Transition& t) {
     msg::SafetyEvent e;
@@ -361,16 +401,6 @@ struct SupervisorNode::Impl {
 
   void handle_request(const msg::OperatorRequest& r, const WriterId& writer) {
     if (retransmission(r)) return;
-    if (const std::string why = origin_refusal(r, writer); !why.empty()) {
-      json rec = record("request");
-      rec["request"] = request_json(r);
-      rec["accepted"] = false;
-      rec["response"] = why;
-      write_log(rec);
-      respond(r, false, sup.state(), why);
-      return;
-    }
-    evaluate_and_handle(false);  // decide on the freshest conditions
     safety::OperatorInput in;
     in.command = r.command();
     in.request_id = r.request_id();
@@ -378,70 +408,13 @@ struct SupervisorNode::Impl {
     in.operator_id = r.operator_id().c_str();
     in.origin = r.origin().c_str();
     in.reason = r.reason().c_str();
-    const Decision d = sup.decide(in, monotonic_ns(), realtime_ns());
-    std::string reason = d.reason.data();
-
-    if (!d.accepted || !d.transition.happened) {
-      json rec = record("request");
-      rec["request"] = request_json(r);
-      rec["accepted"] = d.accepted;
-      rec["response"] = reason;
-      if (!write_log(rec)) {
-        evaluate_and_handle(true);
-        if (d.accepted) reason += " (event log write failed: " + log.error() + ")";
-      }
-      respond(r, d.accepted, sup.state(), reason);
-      return;
-    }
-
-    if (d.permissive) {
-      // Durable first: the record states the result it will have once committed.
-      safety::MachineState after = sup.machine();
-      safety::StateMachine::commit(after, d, realtime_ns(), sup.conditions());
-      json rec = record("transition");
-      rec["state"] = safety::state_name(after.state);
-      rec["latched"] = latched_to_json(after.latched);
-      rec["transition"] = transition_json(d.transition);
-      rec["request"] = request_json(r);
-      if (!write_log(rec)) {
-        evaluate_and_handle(true);
-        respond(r, false, sup.state(), std::string(safety::command_name(r.command())) +
-                                           " refused: event log write failed: " + log.error());
-        return;
-      }
-      // The fsync may have taken long (a busy disk): take what arrived meanwhile and decide
-      // again on it, so the permission rests on the freshest data.
-      drain_inputs();
-      const Decision again = sup.decide(in, monotonic_ns(), realtime_ns());
-      if (!again.accepted || !again.transition.happened || again.transition.to != d.transition.to) {
-        const std::string why = std::string("withdrawn after logging: ") + again.reason.data();
-        json w = record("request");
-        w["request"] = request_json(r);
-        w["accepted"] = false;
-        w["response"] = why;
-        write_log(w);
-        respond(r, false, sup.state(), why);
-        return;
-      }
-      sup.commit(again, realtime_ns());
-      announce(again.transition);
-      evaluate_and_handle(true);
-      publish_event(again.transition);
-      respond(r, true, sup.state(), reason);
-      return;
-    }
-
-    // Restrictive (disarm, e-stop): in force at once, then recorded.
-    sup.commit(d, realtime_ns());
-    publish_status();
-    announce(d.transition);
-    json rec = record("transition");
-    rec["transition"] = transition_json(d.transition);
-    rec["request"] = request_json(r);
-    if (!write_log(rec)) reason += " (event log write failed: " + log.error() + ")";
-    publish_event(d.transition);
-    evaluate_and_handle(true);
-    respond(r, true, sup.state(), reason);
+    RequestLog sink(*this);
+    RequestHost around(*this);
+    const std::string why = origin_refusal(r, writer);
+    const safety::RequestResult res =
+        why.empty() ? safety::handle_request(sup, in, sink, around)
+                    : safety::refuse_request(sup, in, why.c_str(), sink, around);
+    respond(r, res.accepted, res.resulting, res.reason.data());
   }
 
   void drain_inputs() {

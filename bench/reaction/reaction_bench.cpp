@@ -31,6 +31,7 @@
 
 #include "talus/bus.hpp"
 #include "talus/clock.hpp"
+#include "talus/heartbeat.hpp"
 #include "talus/process.hpp"
 
 extern char** environ;
@@ -105,7 +106,7 @@ class Bench {
         samples_(participant_.reader(topics::sensor_sample(msg::DEVICE_LEFT), bus::ReaderRole::Record)),
         status_(participant_.reader(topics::safety_status())),
         commands_(participant_.writer(topics::actuator_command(msg::DEVICE_LEFT))),
-        heartbeat_(participant_.writer(topics::heartbeat())),
+        heartbeat_(participant_, msg::ROLE_CONTROLLER, "left"),
         requests_(participant_.writer(topics::operator_request())),
         responses_(participant_.reader(topics::operator_response())) {}
 
@@ -154,21 +155,7 @@ class Bench {
     commands_->write(c);
   }
 
-  void heartbeat() {
-    const int64_t now = monotonic_ns();
-    if (now - last_hb_ < 100'000'000) return;
-    last_hb_ = now;
-    msg::Heartbeat hb;
-    hb.role(msg::ROLE_CONTROLLER);
-    hb.instance("left");
-    hb.pid(static_cast<uint32_t>(getpid()));
-    hb.host(hostname().substr(0, 64));
-    hb.counter(++hb_count_);
-    hb.publish_time_ns(realtime_ns());
-    hb.healthy(true);
-    hb.status_text("talus-bench-reaction");
-    heartbeat_->write(hb);
-  }
+  void heartbeat() { heartbeat_.tick(true, "talus-bench-reaction", 0, nullptr, nullptr); }
 
   bool request(msg::OperatorCommand cmd) {
     msg::OperatorRequest r;
@@ -281,7 +268,7 @@ class Bench {
   std::unique_ptr<bus::Reader<msg::SensorSample>> samples_;
   std::unique_ptr<bus::Reader<msg::SafetyStatus>> status_;
   std::unique_ptr<bus::Writer<msg::ActuatorCommand>> commands_;
-  std::unique_ptr<bus::Writer<msg::Heartbeat>> heartbeat_;
+  HeartbeatPublisher heartbeat_;
   std::unique_ptr<bus::Writer<msg::OperatorRequest>> requests_;
   std::unique_ptr<bus::Reader<msg::OperatorResponse>> responses_;
   double current_ = 0.0;
@@ -290,8 +277,7 @@ class Bench {
   double answer_delay_ms_ = 0.0;
 
  private:
-  uint64_t cmd_seq_ = 0, hb_count_ = 0;
-  int64_t last_hb_ = 0;
+  uint64_t cmd_seq_ = 0;
   msg::SafetyState state_ = msg::SAFETY_STATE_BOOT;
   bool prearm_ok_ = false;
   std::string reason_;

@@ -40,6 +40,7 @@
 #include "talus/dashboard/live_model.hpp"
 #include "talus/dashboard/request.hpp"
 #include "talus/dashboard/trial.hpp"
+#include "talus/heartbeat.hpp"
 #include "talus/mcap/contracts.hpp"
 #include "talus/process.hpp"
 #include "talus/record/raw_type.hpp"
@@ -145,18 +146,8 @@ class DdsSide {
   int32_t supervisors_matched() const { return request_matches_.matched; }
 
   void publish_heartbeat(const std::string& url, bool healthy, uint64_t cycles, const std::string& extra) {
-    msg::Heartbeat hb;
-    hb.role(msg::ROLE_DASHBOARD);
-    hb.instance("main");
-    hb.pid(static_cast<uint32_t>(getpid()));
-    hb.host(hostname().substr(0, 63));
-    hb.counter(++heartbeats_);
-    hb.publish_time_ns(realtime_ns());
-    hb.healthy(healthy);
-    hb.status_text((url + " " + extra).substr(0, 127));
-    hb.loop().cycles(cycles);
     record::RawSample s;
-    s.bytes = wire::serialize(hb);
+    s.bytes = wire::serialize(heartbeat_.next(healthy, url + " " + extra, cycles, nullptr, nullptr));
     heartbeat_writer_->write(&s);
   }
 
@@ -262,7 +253,7 @@ class DdsSide {
   fdds::DataWriter* request_writer_ = nullptr;
   fdds::DataWriter* heartbeat_writer_ = nullptr;
   MatchCounter request_matches_;
-  uint64_t heartbeats_ = 0;
+  HeartbeatBuilder heartbeat_{msg::ROLE_DASHBOARD, "main"};
   std::thread thread_;
   std::atomic<bool> stop_{false};
   std::mutex raw_mutex_;

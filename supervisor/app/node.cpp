@@ -9,6 +9,7 @@
 #include <spdlog/spdlog.h>
 
 #include "talus/clock.hpp"
+#include "talus/heartbeat.hpp"
 #include "talus/origin.hpp"
 #include "talus/process.hpp"
 #include "talus/safety/names.hpp"
@@ -46,7 +47,7 @@ struct SupervisorNode::Impl {
   std::unique_ptr<bus::Writer<msg::SafetyStatus>> status_writer;
   std::unique_ptr<bus::Writer<msg::SafetyEvent>> event_writer;
   std::unique_ptr<bus::Writer<msg::OperatorResponse>> response_writer;
-  std::unique_ptr<bus::Writer<msg::Heartbeat>> heartbeat_writer;
+  HeartbeatPublisher heartbeat;
   fdds::WaitSet waitset;
 
   msg::SafetyStatus status;
@@ -55,20 +56,19 @@ struct SupervisorNode::Impl {
   msg::Heartbeat hb_in;
   msg::OperatorRequest request;
   TransitionList transitions;
-  uint64_t status_seq = 0, event_seq = 0, heartbeat_count = 0, cycles = 0;
+  uint64_t status_seq = 0, event_seq = 0, cycles = 0;
   int64_t period_ns;
-  int64_t last_heartbeat_ns = 0;
   LatencyHistogram verdict_latency;  // sample publish -> status publish (same host clocks)
   safety::ConditionList known_warnings;
   std::array<std::array<int64_t, 2>, 32> warning_logged_ns{};
   std::deque<msg::OperatorResponse> answered;  // bounded at kDedupDepth
   std::vector<msg::Trip> trip_pool;
-  std::string host = hostname();
   std::vector<uint32_t> local_addresses = local_ipv4_addresses();
   uint32_t pid = static_cast<uint32_t>(getpid());
 
   Impl(const SystemConfig& s, const SafetyConfig& c, EventLog& l)
       : sys(s), cfg(c), log(l), sup(c.params), participant(s, "talus-supervisor"),
+        heartbeat(participant, msg::ROLE_SUPERVISOR, "main"),
         period_ns(static_cast<int64_t>(1e9 / c.tick_hz)) {
     for (const auto& d : sys.devices) {
       const int i = safety::device_index(d.id);
@@ -85,7 +85,6 @@ struct SupervisorNode::Impl {
     status_watch = participant.reader(topics::safety_status());  // matched only: never taken
     event_writer = participant.writer(topics::safety_event());
     response_writer = participant.writer(topics::operator_response());
-    heartbeat_writer = participant.writer(topics::heartbeat());
     status.active_trips().reserve(16);
     status.latched_trips().reserve(16);
     trip_pool.resize(16);  // default-constructed once: generated types register type objects then
@@ -431,27 +430,13 @@ struct SupervisorNode::Impl {
 
   // ------------------------------------------------------------ heartbeat, loop
 
-  void maybe_heartbeat(int64_t now) {
-    if (now - last_heartbeat_ns < 100'000'000) return;
-    last_heartbeat_ns = now;
-    msg::Heartbeat hb;
-    hb.role(msg::ROLE_SUPERVISOR);
-    hb.instance("main");
-    hb.pid(pid);
-    hb.host(host.substr(0, 64));
-    hb.counter(++heartbeat_count);
-    hb.publish_time_ns(realtime_ns());
-    hb.healthy(!sup.conditions().find(msg::TRIP_RECORDER_FAULT));
+  void maybe_heartbeat() {
+    if (!heartbeat.due()) return;
     char reason[129];
     sup.state_reason(reason, sizeof(reason));
-    hb.status_text((std::string(safety::state_name(sup.state())) + ": " + reason).substr(0, 128));
-    auto& l = hb.loop();
-    l.period_ns(period_ns);
-    l.cycles(cycles);
-    l.latency_p50_ns(verdict_latency.percentile(50));
-    l.latency_p99_ns(verdict_latency.percentile(99));
-    l.latency_max_ns(verdict_latency.max());
-    heartbeat_writer->write(hb);
+    heartbeat.tick(!sup.conditions().find(msg::TRIP_RECORDER_FAULT),
+                   std::string(safety::state_name(sup.state())) + ": " + reason, cycles, nullptr, &verdict_latency,
+                   period_ns);
   }
 
   int run() {
@@ -469,7 +454,7 @@ struct SupervisorNode::Impl {
       if (t >= next_tick) {
         ++cycles;
         evaluate_and_handle(true);
-        maybe_heartbeat(t);
+        maybe_heartbeat();
         next_tick += period_ns;
         if (next_tick < t) next_tick = t + period_ns;  // late: do not run ticks back to back
       }

@@ -22,6 +22,7 @@
 
 #include "talus/bus.hpp"
 #include "talus/clock.hpp"
+#include "talus/heartbeat.hpp"
 #include "talus/process.hpp"
 
 using namespace talus;
@@ -63,17 +64,15 @@ int main(int argc, char** argv) {
     bus::Participant participant(sys, "talus-test-controller");
     auto samples = participant.reader(topics::sensor_sample(dev->id));
     auto commands = participant.writer(topics::actuator_command(dev->id));
-    auto heartbeats = participant.writer(topics::heartbeat());
+    HeartbeatPublisher heartbeat(participant, msg::ROLE_CONTROLLER, device);
     msg::SensorSample s;
     msg::ActuatorCommand c;
     c.device_id(dev->id);
     c.law(msg::LAW_PID);
     c.mode(msg::MODE_TRACKING);
-    uint64_t seq = 0, hb_count = 0;
+    uint64_t seq = 0;
     bool have_origin = false;
     double x1_origin = 0.0;
-    int64_t last_hb = 0;
-    const std::string host = hostname();
     while (!shutdown_requested()) {
       if (samples->wait(20ms)) {
         while (samples->take(s)) {
@@ -100,19 +99,9 @@ int main(int argc, char** argv) {
           commands->write(c);
         }
       }
-      const int64_t now = monotonic_ns();
-      if (now - last_hb >= 100'000'000) {
-        last_hb = now;
-        msg::Heartbeat hb;
-        hb.role(msg::ROLE_CONTROLLER);
-        hb.instance(device);
-        hb.pid(static_cast<uint32_t>(getpid()));
-        hb.host(host.substr(0, 64));
-        hb.counter(++hb_count);
-        hb.publish_time_ns(realtime_ns());
-        hb.healthy(healthy);
-        hb.status_text(std::string("test controller, ") + (g_fault ? "emitting " + emit : std::string("normal")));
-        heartbeats->write(hb);
+      if (heartbeat.due()) {
+        heartbeat.tick(healthy, std::string("test controller, ") + (g_fault ? "emitting " + emit : std::string("normal")), 0,
+                       nullptr, nullptr);
       }
     }
     return 0;

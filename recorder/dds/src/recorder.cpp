@@ -24,6 +24,7 @@
 
 #include "talus/bus.hpp"
 #include "talus/clock.hpp"
+#include "talus/heartbeat.hpp"
 #include "talus/loop_counts.hpp"
 #include "talus/mcap/contracts.hpp"
 #include "talus/mcap/writer.hpp"
@@ -70,7 +71,6 @@ int64_t to_ns(const eprosima::fastrtps::rtps::Time_t& t) {
   return static_cast<int64_t>(t.seconds()) * 1'000'000'000 + static_cast<int64_t>(t.nanosec());
 }
 
-std::string clip(const std::string& s, std::size_t max_chars) { return s.size() <= max_chars ? s : s.substr(0, max_chars); }
 
 const char* bool_text(bool b) { return b ? "true" : "false"; }
 
@@ -586,18 +586,9 @@ struct Recorder::Impl {
 
   void publish_heartbeat() {
     if (!heartbeat_writer) return;
-    msg::Heartbeat hb;
-    hb.role(msg::ROLE_RECORDER);
-    hb.instance(clip(opts.instance, 31));
-    hb.pid(static_cast<uint32_t>(getpid()));
-    hb.host(clip(hostname(), 63));
-    hb.counter(++heartbeats);
-    hb.publish_time_ns(realtime_ns());
-    hb.healthy(!failed);
-    hb.status_text(clip(status_text(), 127));
     uint64_t n = 0;
     for (const auto& t : topics_) n += t->c.received;
-    hb.loop().cycles(n);
+    msg::Heartbeat& hb = heartbeat_out.next(!failed, status_text(), n, nullptr, nullptr);
     hb.loop().overruns(dropped_total());
     RawSample s;
     s.bytes = wire::serialize(hb);
@@ -753,7 +744,7 @@ struct Recorder::Impl {
   int64_t start_ns = 0;
   bool failed = false;
   std::string failure;
-  uint64_t heartbeats = 0;
+  HeartbeatBuilder heartbeat_out{msg::ROLE_RECORDER, opts.instance};
   uint64_t reported_drops = 0;
   RawSample raw;
   std::vector<Reorder::Item> released;

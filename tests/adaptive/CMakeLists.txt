@@ -6,7 +6,7 @@ talus_add_gtest(talus_adaptive_tests
   LABELS unit)
 talus_add_gtest(talus_adaptive_noalloc_tests
   SOURCES test_no_alloc.cpp
-  LIBS talus_adaptive
+  LIBS talus_adaptive talus_alloc_counter
   LABELS unit)
 
 # The adaptation study behind docs/controllers-adaptive.md (not a test):

@@ -1,49 +1,21 @@
-// The 1 kHz paths allocate nothing: every operator new in this binary is counted, and the
-// offline composition of one device's software (tests/arming's: the bridge backend's read and
-// stamp, DeviceController::answer, fill_answer, the OutputGate, the backend's write) runs armed
-// for thousands of ticks after a warm-up with the count unchanged. For each shipped law and
+// The 1 kHz paths allocate nothing: every operator new in this binary is counted
+// (tests/support/alloc_counter.hpp), and the offline composition of one device's software
+// (tests/arming's: the bridge backend's read and stamp, DeviceController::answer, fill_answer,
+// the OutputGate, the backend's write) runs armed for thousands of ticks after a warm-up with the count unchanged. For each shipped law and
 // both simulated plants, and through a disarm/arm cycle and a law fault (restart paths).
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
 #include <string>
 
+#include "alloc_counter.hpp"
 #include "bridge_config.hpp"
 #include "bridge_tick.hpp"
 #include "controller_config.hpp"
 #include "device_controller.hpp"
 
-namespace {
-std::atomic<uint64_t> g_allocations{0};
-std::atomic<bool> g_counting{false};
-}  // namespace
-
-void* operator new(std::size_t n) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-
 using namespace talus;
 
 namespace {
-
-struct Counting {
-  Counting() {
-    start = g_allocations.load();
-    g_counting = true;
-  }
-  ~Counting() { g_counting = false; }
-  uint64_t count() const { return g_allocations.load() - start; }
-  uint64_t start;
-};
 
 class Device {
  public:
@@ -88,11 +60,11 @@ class Device {
 void expect_no_allocation(const std::string& law, bool cable) {
   Device d(law, cable);
   for (int k = 0; k < 2000; ++k) d.tick(k > 500);  // warm-up: buffers reach their size once
-  Counting c;
+  talus::test::CountingAllocations c;
   for (int k = 0; k < 3000; ++k) d.tick(true);      // armed tracking
   for (int k = 0; k < 700; ++k) d.tick(false);      // disarmed: the law observes
   for (int k = 0; k < 3000; ++k) d.tick(true);      // armed again: restart from the measured state
-  const uint64_t n = c.count();
+  const uint64_t n = c.news();
   EXPECT_FALSE(d.faulted()) << law;
   EXPECT_EQ(n, 0u) << law << (cable ? " on sim-cable" : " on sim-sea") << ": heap allocations in 6700 ticks";
 }
@@ -100,13 +72,13 @@ void expect_no_allocation(const std::string& law, bool cable) {
 }  // namespace
 
 TEST(OneKilohertzPath, CountingAllocatorSeesItWork) {
-  Counting c;
+  talus::test::CountingAllocations c;
   void* p = ::operator new(64);  // a direct call: never elided, unlike a new-expression
   ::operator delete(p);
   std::string grown(1000, 'x');  // as a library would allocate (std::string beyond SSO)
   volatile char sink = grown[999];
   (void)sink;
-  EXPECT_GE(c.count(), 2u) << "the counter must see allocations, or the tests below prove nothing";
+  EXPECT_GE(c.news(), 2u) << "the counter must see allocations, or the tests below prove nothing";
 }
 TEST(OneKilohertzPath, AdaptiveOnTheSeaPlantAllocatesNothing) { expect_no_allocation("adaptive", false); }
 TEST(OneKilohertzPath, PidOnTheSeaPlantAllocatesNothing) { expect_no_allocation("pid", false); }

@@ -6,7 +6,7 @@ talus_add_gtest(talus_plant_tests
 # Separate binary: it replaces the global operator new to count allocations.
 talus_add_gtest(talus_plant_noalloc_tests
   SOURCES test_no_alloc.cpp
-  LIBS talus_plant
+  LIBS talus_plant talus_alloc_counter
   LABELS unit)
 # config/plant/sim-sea.yaml against the C++ presets (yaml-cpp only in the test).
 talus_add_gtest(talus_plant_config_tests

@@ -1,36 +1,20 @@
-// step() and sample() must not allocate: count calls to a replaced global operator new.
+// step() and sample() must not allocate: count operator new (tests/support/alloc_counter.hpp).
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
+#include <cmath>
 
+#include "alloc_counter.hpp"
 #include "talus/sim/sea_plant.hpp"
 #include "talus/sim/sea_sensors.hpp"
 #include "talus/sim/sensors.hpp"
 
-namespace {
-std::atomic<long> g_allocations{0};
-}
-
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-
 using namespace talus::sim;
 
 TEST(NoAlloc, CounterSeesAllocations) {
-  const long before = g_allocations.load();
+  talus::test::CountingAllocations c;
   void* p = ::operator new(16);  // a direct call cannot be elided like a new-expression
   ::operator delete(p);
-  EXPECT_EQ(g_allocations.load() - before, 1);
+  EXPECT_EQ(c.news(), 1u);
 }
 
 TEST(NoAlloc, PlantStepAndSensorSampleDoNotAllocate) {
@@ -39,7 +23,7 @@ TEST(NoAlloc, PlantStepAndSensorSampleDoNotAllocate) {
   SeaSensors sensors(sim.sensors, sim.plant.screw.lead_m);
   MovingMean mean(32);
   Fsr402 fsr;
-  const long before = g_allocations.load();
+  talus::test::CountingAllocations c;
   double sink = 0.0;
   for (int k = 0; k < 200; ++k) {
     plant.step({10.0, 2.0, -30.0}, 1e-3);
@@ -47,9 +31,9 @@ TEST(NoAlloc, PlantStepAndSensorSampleDoNotAllocate) {
     sink += f.heel_position_m + mean.push(f.spring_deflection_m) + fsr.dividerVoltage(3.0);
   }
   SeaPlant thesis_plant(seaThesisPreset().plant);
-  const long mid = g_allocations.load();
+  const uint64_t mid = c.news();
   for (int k = 0; k < 200; ++k) thesis_plant.step({9.81, 0.0, 0.0}, 1e-3);
-  EXPECT_EQ(g_allocations.load() - before, 0);
-  EXPECT_EQ(g_allocations.load() - mid, 0);
+  EXPECT_EQ(mid, 0u) << "the realistic plant, its sensors, building the thesis plant";
+  EXPECT_EQ(c.news(), 0u) << "the thesis plant";
   EXPECT_TRUE(std::isfinite(sink));
 }

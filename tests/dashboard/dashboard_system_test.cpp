@@ -20,6 +20,7 @@
 #include <thread>
 
 #include "child_process.hpp"
+#include "test_config.hpp"
 #include "talus/bus.hpp"
 #include "talus/clock.hpp"
 #include "talus/safety/names.hpp"
@@ -31,18 +32,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string read_file(const std::string& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
-void replace_in(std::string& text, const std::string& a, const std::string& b) {
-  const auto pos = text.find(a);
-  ASSERT_NE(pos, std::string::npos) << "not in the shipped config: " << a;
-  text.replace(pos, a.size(), b);
-}
 
 struct SampleRec {
   int64_t rx_ns;  // CLOCK_REALTIME at reception here
@@ -64,28 +54,15 @@ class DashboardSystem : public ::testing::Test {
     domain_ = unique_domain_id();
     tag_ = std::to_string(getpid()) + "-" + ::testing::UnitTest::GetInstance()->current_test_info()->name();
     cfg_dir_ = "/tmp/talus-dash-test-" + tag_;
-    fs::remove_all(cfg_dir_);
-    fs::copy(std::string(TALUS_SOURCE_DIR) + "/config", cfg_dir_, fs::copy_options::recursive);
     // As tests/supervisor: a gait without the stance disturbance (which trips the 6 A peak in
     // simulation), a cold winding, liveness limits widened for a loaded CI host, UDP only. The
     // shipped -25 deg ankle limit stays: sim-sea cannot reach it, so nothing trips on its own.
-    std::string bridge = read_file(cfg_dir_ + "/bridge.yaml");
-    replace_in(bridge, "  disturbance: true", "  disturbance: false");
-    std::ofstream(cfg_dir_ + "/bridge.yaml") << bridge;
-    std::string safety = read_file(cfg_dir_ + "/safety.yaml");
-    replace_in(safety, "    initial_fraction: 1.0", "    initial_fraction: 0.0");
-    replace_in(safety, "  sample_stale_ms: 100 ", "  sample_stale_ms: 400 ");
-    replace_in(safety, "  command_stale_ms: 100 ", "  command_stale_ms: 400 ");
-    replace_in(safety, "  command_max_age_samples: 100 ", "  command_max_age_samples: 400 ");
-    replace_in(safety, "  heartbeat_timeout_ms: 500 ", "  heartbeat_timeout_ms: 1500 ");
-    replace_in(safety, "  dds_deadline_misses_max: 100 ", "  dds_deadline_misses_max: 180 ");
-    std::ofstream(cfg_dir_ + "/safety.yaml") << safety;
-    std::string profiles = read_file(cfg_dir_ + "/fastdds_profiles.xml");
-    replace_in(profiles, "          <transport_id>talus_shm</transport_id>\n", "");
-    std::ofstream(cfg_dir_ + "/fastdds_profiles.xml") << profiles;
-    std::string dash = read_file(cfg_dir_ + "/dashboard.yaml");
-    replace_in(dash, "    port: 8080 ", "    port: 0 ");
-    std::ofstream(cfg_dir_ + "/dashboard.yaml") << dash;
+    ASSERT_NO_FATAL_FAILURE(copy_config(cfg_dir_));
+    ASSERT_NO_FATAL_FAILURE(no_gait_disturbance(cfg_dir_));
+    ASSERT_NO_FATAL_FAILURE(cold_winding(cfg_dir_));
+    ASSERT_NO_FATAL_FAILURE(widen_liveness(cfg_dir_, kSupervisorTestLiveness));
+    ASSERT_NO_FATAL_FAILURE(udp_only(cfg_dir_));
+    ASSERT_NO_FATAL_FAILURE(free_dashboard_port(cfg_dir_));
 
     env_ = test_env(domain_);
     env_["TALUS_CONFIG_DIR"] = cfg_dir_;
@@ -172,7 +149,7 @@ class DashboardSystem : public ::testing::Test {
         artifacts_ + "/dashboard.log");
     ASSERT_TRUE(wait_until([&] { return fs::exists(url_file) || !dashboard_->running(); }, 60s));
     ASSERT_TRUE(dashboard_->running()) << dashboard_->output();
-    url_ = read_file(url_file);
+    url_ = read_text(url_file);
     url_.erase(url_.find_last_not_of("\n ") + 1);
     std::cerr << "dashboard at " << url_ << " (DDS domain " << domain_ << ")\n";
     ASSERT_TRUE(wait_until([&] { return last_state_ == msg::SAFETY_STATE_DISARMED && (!controller || prearm_ok_); }, 60s))
@@ -307,7 +284,7 @@ TEST_F(DashboardSystem, TlsFromConfigServesThePageAndTheEstop) {
                     "-out", cfg_dir_ + "/tls/cert.pem", "-days", "2", "-subj", "/CN=127.0.0.1"},
                    {}, cfg_dir_ + "/openssl.log");
   ASSERT_EQ(gen.wait(60s), 0) << gen.output();
-  std::string dash = read_file(cfg_dir_ + "/dashboard.yaml");
+  std::string dash = read_text(cfg_dir_ + "/dashboard.yaml");
   replace_in(dash, "    enabled: false", "    enabled: true");
   replace_in(dash, "    certificate: \"\" ", "    certificate: tls/cert.pem ");
   replace_in(dash, "    private_key: \"\" ", "    private_key: tls/key.pem ");

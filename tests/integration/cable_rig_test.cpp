@@ -18,6 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include "child_process.hpp"
+#include "test_config.hpp"
 
 using namespace talus;
 using namespace talus::testing;
@@ -26,15 +27,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string read_file(const std::string& p) {
-  std::ifstream in(p);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
 
-void replace_all(std::string& text, const std::string& from, const std::string& to) {
-  ASSERT_NE(text.find(from), std::string::npos) << from;
-  for (std::size_t pos; (pos = text.find(from)) != std::string::npos;) text.replace(pos, from.size(), to);
-}
 
 // The number after `prefix` on the summary line that starts with `line`.
 double number_after(const std::string& out, const std::string& line, const std::string& prefix) {
@@ -49,22 +42,9 @@ double number_after(const std::string& out, const std::string& line, const std::
 TEST(CableRig, TheShippedCableRigRunsOverDdsInTheDevicesTerms) {
   const std::string dir = "/tmp/talus-cable-rig-" + std::to_string(getpid());
   fs::remove_all(dir);
-  fs::create_directories(dir);
-  fs::copy(std::string(TALUS_SOURCE_DIR) + "/config", dir + "/config", fs::copy_options::recursive);
-  // A cold winding model (the shipped fail-safe start needs ~10 s of cooling before the first
-  // arm: the supervisor's business, not this test's), a free dashboard port, and liveness limits
-  // above a loaded CI host's hiccups (as tests/security/rogue_peer_test.cpp).
-  std::string safety = read_file(dir + "/config/safety.yaml");
-  replace_all(safety, "    initial_fraction: 1.0", "    initial_fraction: 0.0");
-  replace_all(safety, "  sample_stale_ms: 100 ", "  sample_stale_ms: 1000 ");
-  replace_all(safety, "  command_stale_ms: 100 ", "  command_stale_ms: 1000 ");
-  replace_all(safety, "  command_max_age_samples: 100 ", "  command_max_age_samples: 1000 ");
-  replace_all(safety, "  heartbeat_timeout_ms: 500 ", "  heartbeat_timeout_ms: 3000 ");
-  replace_all(safety, "  dds_deadline_misses_max: 100 ", "  dds_deadline_misses_max: 250 ");
-  std::ofstream(dir + "/config/safety.yaml") << safety;
-  std::string dash = read_file(dir + "/config/dashboard.yaml");
-  replace_all(dash, "    port: 8080 ", "    port: 0 ");
-  std::ofstream(dir + "/config/dashboard.yaml") << dash;
+  // A cold winding model, a free dashboard port, and liveness limits above a loaded CI host's
+  // hiccups (as tests/security/rogue_peer_test.cpp).
+  ASSERT_NO_FATAL_FAILURE(make_test_config(dir, /*wide=*/true));
 
   auto env = test_env(unique_domain_id());
   env["TALUS_CONFIG_DIR"] = dir + "/config";

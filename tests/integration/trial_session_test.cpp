@@ -18,6 +18,7 @@
 #include "talus/clock.hpp"
 #include "talus/mcap/contracts.hpp"
 #include "talus/mcap/reader.hpp"
+#include "test_config.hpp"
 
 using namespace talus;
 using namespace talus::testing;
@@ -32,25 +33,10 @@ class OperatorSession : public ::testing::Test {
     dir_ = "/tmp/talus-session-test-" + std::to_string(getpid()) + "-" +
            ::testing::UnitTest::GetInstance()->current_test_info()->name();
     fs::remove_all(dir_);
-    fs::create_directories(dir_);
-    fs::copy(std::string(TALUS_SOURCE_DIR) + "/config", dir_ + "/config", fs::copy_options::recursive);
-    // A cold winding model: the shipped fail-safe start (I2t load 1.0) needs ~9 s of cooling
-    // before the first arm, which is the supervisor's business, not this test's.
-    const std::string safety = dir_ + "/config/safety.yaml";
-    std::ifstream in(safety);
-    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    const std::string warm = "    initial_fraction: 1.0";
-    ASSERT_NE(text.find(warm), std::string::npos);
-    text.replace(text.find(warm), warm.size(), "    initial_fraction: 0.0");
-    std::ofstream(safety) << text;
-    // The demo's dashboard on any free port: tests beside this one run dashboards too.
-    const std::string dash = dir_ + "/config/dashboard.yaml";
-    std::ifstream din(dash);
-    std::string dtext((std::istreambuf_iterator<char>(din)), std::istreambuf_iterator<char>());
-    const std::string port = "    port: 8080 ";
-    ASSERT_NE(dtext.find(port), std::string::npos);
-    dtext.replace(dtext.find(port), port.size(), "    port: 0 ");
-    std::ofstream(dash) << dtext;
+    // A cold winding model (the shipped fail-safe start needs ~9 s of cooling before the first
+    // arm, which is the supervisor's business, not this test's), the demo's dashboard on any
+    // free port (tests beside this one run dashboards too).
+    ASSERT_NO_FATAL_FAILURE(make_test_config(dir_, /*wide=*/false));
     env_ = test_env(unique_domain_id());
     env_["TALUS_CONFIG_DIR"] = dir_ + "/config";
     for (const auto& [k, v] : env_) setenv(k.c_str(), v.c_str(), 1);

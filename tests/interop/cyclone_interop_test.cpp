@@ -25,6 +25,7 @@
 
 #include "child_process.hpp"
 #include "talus/topics.hpp"
+#include "test_config.hpp"
 
 using namespace talus::testing;
 using namespace std::chrono_literals;
@@ -128,20 +129,11 @@ TEST(Interop, CycloneDiscoversEveryEndpointOfARunningDemo) {
   auto env = test_env(domain);
   const std::string dir = "/tmp/talus-interop-demo-" + std::to_string(getpid());
   std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  // A private config copy: the supervisor's event log then lives in this test's folder.
-  std::filesystem::copy(std::string(TALUS_SOURCE_DIR) + "/config", dir + "/config",
-                        std::filesystem::copy_options::recursive);
+  // A private config copy: the supervisor's event log then lives in this test's folder; the
+  // demo's dashboard on any free port: tests beside this one run dashboards too.
+  ASSERT_NO_FATAL_FAILURE(copy_config(dir + "/config"));
+  ASSERT_NO_FATAL_FAILURE(free_dashboard_port(dir + "/config"));
   env["TALUS_CONFIG_DIR"] = dir + "/config";
-  {
-    // The demo's dashboard on any free port: tests beside this one run dashboards too.
-    std::ifstream din(dir + "/config/dashboard.yaml");
-    std::string dash((std::istreambuf_iterator<char>(din)), std::istreambuf_iterator<char>());
-    const std::string port = "    port: 8080 ";
-    ASSERT_NE(dash.find(port), std::string::npos);
-    dash.replace(dash.find(port), port.size(), "    port: 0 ");
-    std::ofstream(dir + "/config/dashboard.yaml") << dash;
-  }
   Discovered seen;
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipant* fast = factory->create_participant(domain, fdds::PARTICIPANT_QOS_DEFAULT, &seen);

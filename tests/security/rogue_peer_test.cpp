@@ -27,6 +27,7 @@
 
 #include "child_process.hpp"
 #include "documents.hpp"
+#include "test_config.hpp"
 #include "talus/bus.hpp"
 #include "talus/clock.hpp"
 #include "talus/security_policy.hpp"
@@ -41,18 +42,7 @@ namespace {
 namespace fs = std::filesystem;
 constexpr double kAmps = 1.2345;
 
-std::string read_file(const std::string& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
-void replace_in(std::string& text, const std::string& a, const std::string& b) {
-  const auto pos = text.find(a);
-  ASSERT_NE(pos, std::string::npos) << "not in the shipped config: " << a;
-  text.replace(pos, a.size(), b);
-}
 
 // The rogues' own Fast DDS logs every refused writer and permissions file as an error, hundreds
 // of lines that would bury a failure's message; this test counts them instead.
@@ -154,7 +144,7 @@ class SecuredSystem : public ::testing::Test {
     root_ = "/tmp/talus-sec-test-" + std::to_string(getpid());
     fs::remove_all(root_);
     fs::create_directories(root_);
-    std::string with_right = read_file(std::string(TALUS_SOURCE_DIR) + "/config/talus.yaml");
+    std::string with_right = read_text(std::string(TALUS_SOURCE_DIR) + "/config/talus.yaml");
     ASSERT_NO_FATAL_FAILURE(replace_in(with_right, "    kind: series_elastic\n",
                                        "    kind: series_elastic\n  - name: right\n    kind: series_elastic\n"));
     fs::copy(std::string(TALUS_SOURCE_DIR) + "/config/fastdds_profiles.xml", root_ + "/fastdds_profiles.xml");
@@ -188,22 +178,14 @@ class SecuredSystem : public ::testing::Test {
   void SetUp() override {
     domain_ = unique_domain_id();
     cfg_dir_ = root_ + "/config-" + std::to_string(domain_);
-    fs::copy(std::string(TALUS_SOURCE_DIR) + "/config", cfg_dir_, fs::copy_options::recursive);
     // As tests/supervisor: no gait disturbance (it trips the 6 A limit in simulation), a cold
     // winding. Liveness limits widened well beyond a loaded CI host's hiccups: every sample and
     // command is encrypted here (~2x the latency), and this test is about who may write, not
     // about timing.
-    std::string bridge = read_file(cfg_dir_ + "/bridge.yaml");
-    replace_in(bridge, "  disturbance: true", "  disturbance: false");
-    std::ofstream(cfg_dir_ + "/bridge.yaml") << bridge;
-    std::string safety = read_file(cfg_dir_ + "/safety.yaml");
-    replace_in(safety, "    initial_fraction: 1.0", "    initial_fraction: 0.0");
-    replace_in(safety, "  sample_stale_ms: 100 ", "  sample_stale_ms: 1000 ");
-    replace_in(safety, "  command_stale_ms: 100 ", "  command_stale_ms: 1000 ");
-    replace_in(safety, "  command_max_age_samples: 100 ", "  command_max_age_samples: 1000 ");
-    replace_in(safety, "  heartbeat_timeout_ms: 500 ", "  heartbeat_timeout_ms: 3000 ");
-    replace_in(safety, "  dds_deadline_misses_max: 100 ", "  dds_deadline_misses_max: 250 ");
-    std::ofstream(cfg_dir_ + "/safety.yaml") << safety;
+    ASSERT_NO_FATAL_FAILURE(copy_config(cfg_dir_));
+    ASSERT_NO_FATAL_FAILURE(no_gait_disturbance(cfg_dir_));
+    ASSERT_NO_FATAL_FAILURE(cold_winding(cfg_dir_));
+    ASSERT_NO_FATAL_FAILURE(widen_liveness(cfg_dir_, kWideLiveness));
 
     env_ = test_env(domain_);
     env_["TALUS_CONFIG_DIR"] = cfg_dir_;

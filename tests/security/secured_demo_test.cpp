@@ -10,6 +10,7 @@
 
 #include "child_process.hpp"
 #include "talus/mcap/reader.hpp"
+#include "test_config.hpp"
 
 using namespace talus;
 using namespace talus::testing;
@@ -18,23 +19,10 @@ namespace fs = std::filesystem;
 TEST(SecuredDemo, RecorderAndDashboardRunSecuredOnTheShippedRig) {
   const std::string dir = "/tmp/talus-secured-demo-" + std::to_string(getpid());
   fs::remove_all(dir);
-  fs::create_directories(dir);
-  fs::copy(std::string(TALUS_SOURCE_DIR) + "/config", dir + "/config", fs::copy_options::recursive);
+  // A cold winding (no 9 s cool-down before arming), a free dashboard port (tests beside this
+  // one run dashboards too), no shipped security folder.
+  ASSERT_NO_FATAL_FAILURE(make_test_config(dir, /*wide=*/false));
   fs::remove_all(dir + "/config/security");
-  {
-    std::ifstream in(dir + "/config/safety.yaml");
-    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    const std::string warm = "    initial_fraction: 1.0";
-    ASSERT_NE(text.find(warm), std::string::npos);
-    text.replace(text.find(warm), warm.size(), "    initial_fraction: 0.0");  // no 9 s cool-down before arming
-    std::ofstream(dir + "/config/safety.yaml") << text;
-    std::ifstream din(dir + "/config/dashboard.yaml");
-    std::string dash((std::istreambuf_iterator<char>(din)), std::istreambuf_iterator<char>());
-    const std::string port = "    port: 8080 ";
-    ASSERT_NE(dash.find(port), std::string::npos);
-    dash.replace(dash.find(port), port.size(), "    port: 0 ");  // tests beside this one run dashboards too
-    std::ofstream(dir + "/config/dashboard.yaml") << dash;
-  }
   auto env = test_env(unique_domain_id());
   env["TALUS_CONFIG_DIR"] = dir + "/config";
   env["TALUS_SECURITY_DIR"] = dir + "/config/security";

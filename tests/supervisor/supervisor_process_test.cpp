@@ -25,6 +25,7 @@
 #include <nlohmann/json.hpp>
 
 #include "child_process.hpp"
+#include "test_config.hpp"
 #include "talus/bus.hpp"
 #include "talus/clock.hpp"
 #include "talus/safety/ankle.hpp"
@@ -61,18 +62,7 @@ struct SampleRecord {
   double motor_current_a;
 };
 
-std::string read_file(const std::string& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
-void replace_in(std::string& text, const std::string& a, const std::string& b) {
-  const auto pos = text.find(a);
-  ASSERT_NE(pos, std::string::npos) << "not in the shipped config: " << a;
-  text.replace(pos, a.size(), b);
-}
 
 struct CliResult {
   int rc;
@@ -90,33 +80,27 @@ class SupervisorSystem : public ::testing::Test {
     estop_file_ = "/tmp/talus-sv-estop-" + tag_;
     ::unlink(estop_file_.c_str());
     cfg_dir_ = "/tmp/talus-sv-test-" + tag_;
-    fs::remove_all(cfg_dir_);
-    fs::copy(std::string(TALUS_SOURCE_DIR) + "/config", cfg_dir_, fs::copy_options::recursive);
+    ASSERT_NO_FATAL_FAILURE(copy_config(cfg_dir_));
     event_log_ = cfg_dir_ + "/events.jsonl";
 
-    std::string bridge = read_file(cfg_dir_ + "/bridge.yaml");
-    replace_in(bridge, "hardware_estop_file: \"\"", "hardware_estop_file: \"" + estop_file_ + "\"");
-    replace_in(bridge, "  disturbance: true", "  disturbance: false");
-    std::ofstream(cfg_dir_ + "/bridge.yaml") << bridge;
-    std::string safety = read_file(cfg_dir_ + "/safety.yaml");
-    replace_in(safety, "ankle_angle_min_deg: -25.0  #", "ankle_angle_min_deg: " + std::to_string(ankle_min_deg_) + "  #");
-    replace_in(safety, "    initial_fraction: 1.0", "    initial_fraction: 0.0");
-    if (!allowed_origins_.empty()) replace_in(safety, "  allowed_origins: [this-host]", "  allowed_origins: " + allowed_origins_);
-    replace_in(safety, "  sample_stale_ms: 100 ", "  sample_stale_ms: 400 ");
-    replace_in(safety, "  command_stale_ms: 100 ", "  command_stale_ms: 400 ");
-    replace_in(safety, "  command_max_age_samples: 100 ", "  command_max_age_samples: 400 ");
-    replace_in(safety, "  heartbeat_timeout_ms: 500 ", "  heartbeat_timeout_ms: 1500 ");
-    replace_in(safety, "  dds_deadline_misses_max: 100 ", "  dds_deadline_misses_max: 180 ");
-    std::ofstream(cfg_dir_ + "/safety.yaml") << safety;
+    ASSERT_NO_FATAL_FAILURE(replace_in_file(cfg_dir_ + "/bridge.yaml", "hardware_estop_file: \"\"",
+                                            "hardware_estop_file: \"" + estop_file_ + "\""));
+    ASSERT_NO_FATAL_FAILURE(no_gait_disturbance(cfg_dir_));
+    ASSERT_NO_FATAL_FAILURE(replace_in_file(cfg_dir_ + "/safety.yaml", "ankle_angle_min_deg: -25.0  #",
+                                            "ankle_angle_min_deg: " + std::to_string(ankle_min_deg_) + "  #"));
+    ASSERT_NO_FATAL_FAILURE(cold_winding(cfg_dir_));
+    if (!allowed_origins_.empty()) {
+      ASSERT_NO_FATAL_FAILURE(replace_in_file(cfg_dir_ + "/safety.yaml", "  allowed_origins: [this-host]",
+                                              "  allowed_origins: " + allowed_origins_));
+    }
+    ASSERT_NO_FATAL_FAILURE(widen_liveness(cfg_dir_, kSupervisorTestLiveness));
     // The tests' processes talk over UDPv4 only. Fast DDS's shared-memory transport (a) blocks a
     // writer in its port health check when the reader's process is stopped or dead (1 s by
     // default; supervisor stalls up to ~9 s seen after a kill -9), and (b) gives a process
     // started after a kill -9 the dead one's port, which the survivors keep writing into (the
     // restarted process hears nothing). These tests kill and stop processes on purpose; both
     // defects are reported (docs/safety.md, open items) and belong to config/fastdds_profiles.xml.
-    std::string profiles = read_file(cfg_dir_ + "/fastdds_profiles.xml");
-    replace_in(profiles, "          <transport_id>talus_shm</transport_id>\n", "");
-    std::ofstream(cfg_dir_ + "/fastdds_profiles.xml") << profiles;
+    ASSERT_NO_FATAL_FAILURE(udp_only(cfg_dir_));
 
     env_ = test_env(domain_);
     env_["TALUS_CONFIG_DIR"] = cfg_dir_;
@@ -917,7 +901,7 @@ TEST_F(ForeignOrigins, ArmAndResetAreRefusedEstopIsNot) {
   EXPECT_EQ(r.rc, 3) << r.out;
   EXPECT_THAT(r.out, HasSubstr("RESET refused: origin "));
   EXPECT_EQ(status().state(), msg::SAFETY_STATE_ESTOPPED);
-  const std::string log = read_file(event_log_);
+  const std::string log = read_text(event_log_);
   EXPECT_THAT(log, HasSubstr("not in allowed_origins [192.0.2.0/24]"));
   EXPECT_THAT(log, HasSubstr("from the wrong machine")) << "the refused request is logged with its reason";
 }

@@ -19,6 +19,7 @@
 #include "talus/mcap/contracts.hpp"
 #include "talus/mcap/reader.hpp"
 #include "test_config.hpp"
+#include "talus/topics.hpp"
 
 using namespace talus;
 using namespace talus::testing;
@@ -168,7 +169,7 @@ TEST_F(OperatorSession, ThreeEstopsResetAndRearmInOneLaunchAndOneRecording) {
       EXPECT_EQ(m.metadata.at("interruptions"), "3");
       // The same loop numbers as the launcher's summary.
       for (const char* k : {"ticks", "ticks_per_s", "missed_deadlines", "missing_by_sequence", "answers_late"}) {
-        EXPECT_EQ(m.metadata.count(std::string("talus/left/sensor_sample.") + k), 1u) << k;
+        EXPECT_EQ(m.metadata.count(topics::sensor_sample(msg::DEVICE_LEFT).name + "." + k), 1u) << k;
       }
     }
   }

@@ -12,6 +12,7 @@
 #include "talus/wire.hpp"
 #include "talus/mcap/crc32.hpp"
 #include "talus/mcap/reader.hpp"
+#include "talus/topics.hpp"
 
 using namespace talus;
 using namespace talus::mcap;
@@ -95,7 +96,7 @@ TEST(McapWriter, EveryCompressionRoundTripsAndValidates) {
       EXPECT_EQ(s.data.find('#'), std::string::npos) << s.name;
     }
     // Field by field through the generated types.
-    auto cur = r.messages({"talus/safety/status"});
+    auto cur = r.messages({topics::safety_status().name});
     MessageView m;
     uint64_t n = 0;
     while (cur.next(m)) {
@@ -242,7 +243,7 @@ TEST(McapRecover, RewritesATruncatedFileCompleteAndIndexed) {
   EXPECT_TRUE(noted);
   EXPECT_TRUE(trial);
   // What was recovered is intact.
-  auto c = r.messages({"talus/left/sensor_sample"});
+  auto c = r.messages({topics::sensor_sample(msg::DEVICE_LEFT).name});
   MessageView m;
   uint64_t n = 0;
   while (c.next(m)) {

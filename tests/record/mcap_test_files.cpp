@@ -3,6 +3,7 @@
 #include "contract_samples.hpp"
 #include "talus/mcap/contracts.hpp"
 #include "talus/wire.hpp"
+#include "talus/topics.hpp"
 
 namespace talus::testing {
 
@@ -18,14 +19,14 @@ TestFile contract_file(mcap::Compression c, int rounds, std::size_t chunk_size) 
     const uint16_t s = w.add_schema(type, k::kSchemaEncoding, k::find(type)->idl);
     return w.add_channel(s, topic, k::kMessageEncoding, {{"talus_qos_class", "test"}});
   };
-  const uint16_t ss = channel("talus::msg::SensorSample", "talus/left/sensor_sample");
-  const uint16_t st = channel("talus::msg::SafetyStatus", "talus/safety/status");
-  const uint16_t cs = channel("talus::msg::ControllerState", "talus/left/controller_state");
-  const uint16_t hb = channel("talus::msg::Heartbeat", "talus/heartbeat");
-  const uint16_t ac = channel("talus::msg::ActuatorCommand", "talus/left/actuator_command");
-  const uint16_t ev = channel("talus::msg::SafetyEvent", "talus/safety/event");
-  const uint16_t rq = channel("talus::msg::OperatorRequest", "talus/operator/request");
-  const uint16_t rs = channel("talus::msg::OperatorResponse", "talus/operator/response");
+  const uint16_t ss = channel("talus::msg::SensorSample", topics::sensor_sample(msg::DEVICE_LEFT).name);
+  const uint16_t st = channel("talus::msg::SafetyStatus", topics::safety_status().name);
+  const uint16_t cs = channel("talus::msg::ControllerState", topics::controller_state(msg::DEVICE_LEFT).name);
+  const uint16_t hb = channel("talus::msg::Heartbeat", topics::heartbeat().name);
+  const uint16_t ac = channel("talus::msg::ActuatorCommand", topics::actuator_command(msg::DEVICE_LEFT).name);
+  const uint16_t ev = channel("talus::msg::SafetyEvent", topics::safety_event().name);
+  const uint16_t rq = channel("talus::msg::OperatorRequest", topics::operator_request().name);
+  const uint16_t rs = channel("talus::msg::OperatorResponse", topics::operator_response().name);
   w.write_metadata({"trial", {{"subject_id", "S-test"}}});
   auto put = [&](uint16_t ch, const auto& m, uint64_t n) {
     const auto b = wire::serialize(m);

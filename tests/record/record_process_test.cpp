@@ -21,6 +21,7 @@
 #include "talus/mcap/reader.hpp"
 #include "talus/mcap/writer.hpp"
 #include "talus/system_config.hpp"
+#include "talus/topics.hpp"
 
 using namespace talus;
 using namespace talus::testing;
@@ -222,7 +223,7 @@ TEST(Record, LiveTrialIsRecordedFieldByFieldAndExports) {
   EXPECT_EQ(cell("valid.spring"), "0");
   uint64_t rows = 0;
   for (std::string l; std::getline(csv, l);) ++rows;
-  EXPECT_EQ(rows + 1, per_topic.at("talus/right/sensor_sample"));
+  EXPECT_EQ(rows + 1, per_topic.at(topics::sensor_sample(msg::DEVICE_RIGHT).name));
   const std::string cols = read_text(dir / "csv/columns.csv");
   EXPECT_NE(cols.find("talus__right__sensor_sample.csv,truth.heel_position_m,m,double"), std::string::npos);
   EXPECT_TRUE(fs::exists(dir / "csv/load_trial.m"));
@@ -259,8 +260,8 @@ TEST(Record, TwoWritersOnOneTopicAreTwoSequencesNotGaps) {
   EXPECT_EQ(end->metadata.at(event + ".writers"), "2");
   EXPECT_EQ(end->metadata.at(event + ".dropped"), "0");
   EXPECT_EQ(end->metadata.at(event + ".sequence_restarts"), "0");
-  EXPECT_EQ(end->metadata.at("talus/left/sensor_sample.writers"), "2");
-  EXPECT_EQ(end->metadata.at("talus/left/sensor_sample.sequence_restarts"), "0");
+  EXPECT_EQ(end->metadata.at(topics::sensor_sample(msg::DEVICE_LEFT).name + ".writers"), "2");
+  EXPECT_EQ(end->metadata.at(topics::sensor_sample(msg::DEVICE_LEFT).name + ".sequence_restarts"), "0");
 }
 
 // A recorder that joins a reliable, transient-local writer late gets its history as repairs
@@ -335,9 +336,9 @@ TEST(Record, KillNineLosesAtMostTheLastSecondAndRecovers) {
   mcap::McapReader r(dir / "recovered.mcap");
   EXPECT_TRUE(mcap::validate(r).empty());
   const auto per_topic = compare_with_contract_samples(r);
-  EXPECT_GE(per_topic.at("talus/left/sensor_sample"), 200u);  // ~2.5 s at 200 Hz before the kill
+  EXPECT_GE(per_topic.at(topics::sensor_sample(msg::DEVICE_LEFT).name), 200u);  // ~2.5 s at 200 Hz before the kill
   uint64_t last = 0;
-  auto cur = r.messages({"talus/left/sensor_sample"});
+  auto cur = r.messages({topics::sensor_sample(msg::DEVICE_LEFT).name});
   mcap::MessageView m;
   while (cur.next(m)) last = std::max(last, m.header.log_time);
   // Chunks reach the file at least once a second (+ the loop's 50 ms wake-up).
@@ -421,7 +422,7 @@ TEST(Record, BlackBoxWritesTheSecondsAroundATrip) {
   const auto* ev = find_metadata(md, "black_box_event");
   ASSERT_NE(ev, nullptr);
   EXPECT_NE(ev->metadata.at("reason").find("ARMED -> TRIPPED: test trip"), std::string::npos) << ev->metadata.at("reason");
-  auto cur = r.messages({"talus/left/sensor_sample"});
+  auto cur = r.messages({topics::sensor_sample(msg::DEVICE_LEFT).name});
   mcap::MessageView m;
   uint64_t n = 0, first = 0, last = 0, prev = 0, gaps = 0;
   while (cur.next(m)) {
@@ -453,7 +454,7 @@ TEST(Replay, RepublishesTheRecordedBytesExactly) {
   auto samples = p.reader(topics::sensor_sample(msg::DEVICE_RIGHT), bus::ReaderRole::Record);
   auto status = p.reader(topics::safety_status(), bus::ReaderRole::Record);
   std::this_thread::sleep_for(1000ms);
-  ChildProcess rep({bin("talus-replay"), a, "--speed", "2", "--exclude", "talus/heartbeat"}, env_b);
+  ChildProcess rep({bin("talus-replay"), a, "--speed", "2", "--exclude", topics::heartbeat().name}, env_b);
   uint64_t typed = 0, typed_bad = 0;
   auto drain = [&] {
     msg::SensorSample s;
@@ -487,7 +488,7 @@ TEST(Replay, RepublishesTheRecordedBytesExactly) {
     auto cur = r.messages();
     mcap::MessageView m;
     while (cur.next(m)) {
-      if (m.channel->topic == "talus/heartbeat") continue;
+      if (m.channel->topic == topics::heartbeat().name) continue;
       out[m.channel->topic].emplace_back(m.header.publish_time, std::vector<uint8_t>(m.data, m.data + m.size));
     }
     return out;
@@ -530,7 +531,7 @@ TEST(Tools, BadFilesGiveClearErrorsNeverACrash) {
     std::vector<uint8_t> bytes;
     mcap::McapWriter w(std::make_unique<mcap::MemorySink>(bytes), mcap::WriterOptions{});
     const auto s = w.add_schema("talus::msg::SensorSample", "omgidl", "module talus { struct Other { uint8 x; }; };");
-    const auto c = w.add_channel(s, "talus/left/sensor_sample", "cdr");
+    const auto c = w.add_channel(s, topics::sensor_sample(msg::DEVICE_LEFT).name, "cdr");
     const uint8_t payload[] = {0, 1, 0, 0, 7};
     w.write(c, 1, 10, 10, payload, sizeof payload);
     w.close();
@@ -548,7 +549,7 @@ TEST(Tools, BadFilesGiveClearErrorsNeverACrash) {
     mcap::McapWriter w(std::make_unique<mcap::MemorySink>(bytes), o);
     const auto* cs = mcap::contracts::find("talus::msg::ActuatorCommand");
     const auto s = w.add_schema(cs->type_name, "omgidl", cs->idl);
-    const auto c = w.add_channel(s, "talus/left/actuator_command", "cdr");
+    const auto c = w.add_channel(s, topics::actuator_command(msg::DEVICE_LEFT).name, "cdr");
     for (uint64_t n = 1; n <= 100; ++n) {
       msg::ActuatorCommand m;
       fill(m, n);

@@ -11,6 +11,7 @@
 #include "child_process.hpp"
 #include "talus/mcap/reader.hpp"
 #include "test_config.hpp"
+#include "talus/topics.hpp"
 
 using namespace talus;
 using namespace talus::testing;
@@ -54,7 +55,7 @@ TEST(SecuredDemo, RecorderAndDashboardRunSecuredOnTheShippedRig) {
   bool samples = false;
   for (const auto& m : r.metadata()) {
     if (m.name != "trial_end") continue;
-    const auto it = m.metadata.find("talus/left/sensor_sample.ticks");
+    const auto it = m.metadata.find(topics::sensor_sample(msg::DEVICE_LEFT).name + ".ticks");
     ASSERT_NE(it, m.metadata.end());
     samples = std::stoull(it->second) > 1000;
   }

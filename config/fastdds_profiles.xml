@@ -22,7 +22,8 @@
   samples per stop on each reliable topic; with 1000, none, also with 400 ms recorder stops.
   Consumers' readers of state and safety are VOLATILE and keep 1: they act on live samples
   only, never on a second of history replayed to a late joiner (a stale ARMED).
-  A "*.record" reader profile keeps a deep history for the recorder.
+  A "*.record" reader profile keeps a deep history for the recorder; a "*.replay" writer
+  profile is the class's writer as talus-replay uses it (KEEP_ALL, 20 ms heartbeat).
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
@@ -265,5 +266,80 @@
         <durability><kind>VOLATILE</kind></durability>
       </qos>
     </data_reader>
+
+    <!-- "*.replay": talus-replay's writers. The class's writer profile, but keeping every sample
+         (KEEP_ALL: a fast replay must not overwrite reliable samples not yet acknowledged) and
+         with a 20 ms reliable-writer heartbeat period. -->
+    <data_writer profile_name="sensor.replay">
+      <topic><historyQos><kind>KEEP_ALL</kind><depth>1</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><sec>0</sec><nanosec>2000000</nanosec></period></deadline>
+        <data_sharing><kind>AUTOMATIC</kind></data_sharing>
+      </qos>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod></times>
+    </data_writer>
+    <data_writer profile_name="command.replay">
+      <topic><historyQos><kind>KEEP_ALL</kind><depth>1</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><sec>0</sec><nanosec>2000000</nanosec></period></deadline>
+        <data_sharing><kind>AUTOMATIC</kind></data_sharing>
+      </qos>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod></times>
+    </data_writer>
+    <data_writer profile_name="state.replay">
+      <topic><historyQos><kind>KEEP_ALL</kind><depth>1000</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod></times>
+    </data_writer>
+    <data_writer profile_name="safety.replay">
+      <topic><historyQos><kind>KEEP_ALL</kind><depth>1000</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <deadline><period><sec>0</sec><nanosec>50000000</nanosec></period></deadline>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>1</sec></lease_duration>
+          <announcement_period><sec>0</sec><nanosec>250000000</nanosec></announcement_period>
+        </liveliness>
+      </qos>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod></times>
+    </data_writer>
+    <data_writer profile_name="event.replay">
+      <topic><historyQos><kind>KEEP_ALL</kind><depth>1000</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod></times>
+    </data_writer>
+    <data_writer profile_name="operator.replay">
+      <topic><historyQos><kind>KEEP_ALL</kind><depth>1000</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod></times>
+    </data_writer>
+    <data_writer profile_name="heartbeat.replay">
+      <topic><historyQos><kind>KEEP_ALL</kind><depth>1000</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>1</sec></lease_duration>
+          <announcement_period><sec>0</sec><nanosec>250000000</nanosec></announcement_period>
+        </liveliness>
+      </qos>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod></times>
+    </data_writer>
   </profiles>
 </dds>

@@ -100,18 +100,12 @@ int main(int argc, char** argv) {
         participant.register_type_support(fdds::TypeSupport(new record::RawType(type, max)));
         registered.insert(type);
       }
-      const std::string profile = std::string(qos_class_name(qos_of(ch.topic, ch))) + ".writer";
-      fdds::DataWriterQos q;
-      if (participant.publisher()->get_datawriter_qos_from_profile(profile, q) != ReturnCode_t::RETCODE_OK) {
-        throw bus::DdsError("no DDS profile " + profile);
-      }
-      // The recording's QoS class, but keep every sample: a fast replay must not overwrite
-      // reliable samples that are not yet acknowledged.
-      q.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
-      q.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 20'000'000);
+      // The recording's QoS class as replayed: "<class>.replay" keeps every sample (a fast replay
+      // must not overwrite reliable samples that are not yet acknowledged; config/fastdds_profiles.xml).
+      const std::string profile = std::string(qos_class_name(qos_of(ch.topic, ch))) + ".replay";
       Out o;
-      o.writer = participant.publisher()->create_datawriter(participant.topic(ch.topic, type), q);
-      if (!o.writer) throw bus::DdsError("cannot create a writer for " + ch.topic);
+      o.writer = participant.publisher()->create_datawriter_with_profile(participant.topic(ch.topic, type), profile);
+      if (!o.writer) throw bus::DdsError("cannot create a writer for " + ch.topic + " with profile '" + profile + "'");
       outs[id] = o;
     }
     // Give late subscribers a chance to match (reliable volatile topics lose what is sent before).

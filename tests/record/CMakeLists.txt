@@ -15,6 +15,8 @@ talus_add_gtest(talus_mcap_test
   LABELS unit)
 
 talus_add_gtest(talus_reorder_test SOURCES reorder_test.cpp LIBS talus_record_dds LABELS unit)
+# talus-replay's writer profiles against the classes' writer profiles (one participant, no traffic).
+talus_add_gtest(talus_replay_profile_test SOURCES replay_profile_test.cpp LIBS talus_test_support LABELS unit)
 
 talus_add_gtest(talus_record_test
   SOURCES record_process_test.cpp

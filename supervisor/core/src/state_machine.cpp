@@ -59,26 +59,31 @@ void latch_estop(MachineState& m, const Trip& cause) {
   m.state = msg::SAFETY_STATE_ESTOPPED;
 }
 
+// A decision that leaves the state as it is: refused, or accepted with nothing to do.
+Decision unchanged(const MachineState& m, bool accepted, const char* fmt, va_list ap)
+    __attribute__((format(printf, 3, 0)));
+Decision unchanged(const MachineState& m, bool accepted, const char* fmt, va_list ap) {
+  Decision d;
+  d.accepted = accepted;
+  d.resulting = m.state;
+  std::vsnprintf(d.reason.data(), d.reason.size(), fmt, ap);
+  return d;
+}
+
 Decision refuse(const MachineState& m, const char* fmt, ...) __attribute__((format(printf, 2, 3)));
 Decision refuse(const MachineState& m, const char* fmt, ...) {
-  Decision d;
-  d.accepted = false;
-  d.resulting = m.state;
   va_list ap;
   va_start(ap, fmt);
-  std::vsnprintf(d.reason.data(), d.reason.size(), fmt, ap);
+  const Decision d = unchanged(m, false, fmt, ap);
   va_end(ap);
   return d;
 }
 
 Decision accept_noop(const MachineState& m, const char* fmt, ...) __attribute__((format(printf, 2, 3)));
 Decision accept_noop(const MachineState& m, const char* fmt, ...) {
-  Decision d;
-  d.accepted = true;
-  d.resulting = m.state;
   va_list ap;
   va_start(ap, fmt);
-  std::vsnprintf(d.reason.data(), d.reason.size(), fmt, ap);
+  const Decision d = unchanged(m, true, fmt, ap);
   va_end(ap);
   return d;
 }

@@ -3,8 +3,8 @@
 // counts from 1, loop and latency statistics are copied when given.
 #include <gtest/gtest.h>
 
-#include <string>
 #include <unistd.h>
+#include <string>
 
 #include "talus/heartbeat.hpp"
 

@@ -59,7 +59,8 @@ TEST(Checks, SampleValidity) {
   // A cable device's channels are not needed on a series-elastic device, and the other way round.
   EXPECT_FALSE(check_sample_valid(s, msg::DEVICE_RIGHT, msg::DEVICE_KIND_CABLE, kAt, out));
   EXPECT_NE(std::string(out[0].detail.data()).find("series_elastic on the right topic (configured cable)"),
-            std::string::npos) << out[0].detail.data();
+            std::string::npos)
+      << out[0].detail.data();
   out.clear();
   EXPECT_FALSE(check_sample_valid(s, msg::DEVICE_LEFT, msg::DEVICE_KIND_SERIES_ELASTIC, kAt, out));
   out.clear();

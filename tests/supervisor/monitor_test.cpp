@@ -4,11 +4,11 @@
 
 #include <cmath>
 
+#include "safety_inputs.hpp"
 #include "talus/safety/ankle.hpp"
 #include "talus/safety/monitor.hpp"
 #include "talus/safety/names.hpp"
 #include "talus/safety/supervisor.hpp"
-#include "safety_inputs.hpp"
 
 using namespace talus;
 using namespace talus::safety;

@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
+#include "safety_inputs.hpp"
 #include "talus/safety/names.hpp"
 #include "talus/safety/requests.hpp"
-#include "safety_inputs.hpp"
 
 using namespace talus;
 using namespace talus::safety;
@@ -23,11 +23,11 @@ struct Rig final : EventSink, RequestHost {
   int64_t now = 1000 * kMs;
   uint64_t seq = 1;
   bool log_fails = false;
-  double next_theta_rad = 0.0;            // ankle angle of the samples take_inputs() brings
-  std::vector<std::string> journal;       // what happened, in order
-  std::vector<RequestRecord> records;     // what was written (pointers valid during the call only)
+  double next_theta_rad = 0.0;                       // ankle angle of the samples take_inputs() brings
+  std::vector<std::string> journal;                  // what happened, in order
+  std::vector<RequestRecord> records;                // what was written (pointers valid during the call only)
   std::vector<msg::SafetyState> state_when_written;  // the committed state at each write
-  std::vector<msg::SafetyState> state_recorded;       // the state each record states
+  std::vector<msg::SafetyState> state_recorded;      // the state each record states
 
   Rig() {
     sup.start({}, kReal);
@@ -167,7 +167,8 @@ TEST(Requests, ARefusedRequestIsLoggedAsRefusedAndChangesNothing) {
 TEST(Requests, ARefusalBeforeDecidingIsLoggedThenAnswered) {
   Rig rig;
   const auto in = rig.request(msg::OPERATOR_ARM);
-  const RequestResult r = refuse_request(rig.sup, in, "ARM refused: origin 10.0.0.9 not in allowed_origins []", rig, rig);
+  const RequestResult r =
+      refuse_request(rig.sup, in, "ARM refused: origin 10.0.0.9 not in allowed_origins []", rig, rig);
   EXPECT_FALSE(r.accepted);
   EXPECT_STREQ(r.reason.data(), "ARM refused: origin 10.0.0.9 not in allowed_origins []");
   EXPECT_EQ(joined(rig.journal), "log request; ");

@@ -5,8 +5,8 @@
 #include <cstdint>
 
 #include "talus/safety/ankle.hpp"
-#include "talus/safety/params.hpp"
 #include "talus/safety/monitor.hpp"
+#include "talus/safety/params.hpp"
 
 namespace talus::safety::test_inputs {
 

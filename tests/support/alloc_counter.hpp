@@ -16,10 +16,10 @@ struct AllocCounts {
 // False in sanitizer builds, where the sanitizer owns malloc.
 bool counts_malloc();
 
-void alloc_count_begin();          // resets the counts and starts counting
-std::size_t alloc_count_end();     // stops; operator new calls since begin()
-AllocCounts alloc_counts_end();    // stops; both counts since begin()
-AllocCounts alloc_counts();        // since begin(), still counting
+void alloc_count_begin();        // resets the counts and starts counting
+std::size_t alloc_count_end();   // stops; operator new calls since begin()
+AllocCounts alloc_counts_end();  // stops; both counts since begin()
+AllocCounts alloc_counts();      // since begin(), still counting
 
 // The window as a scope: counting from construction to destruction.
 class CountingAllocations {

@@ -30,7 +30,8 @@ inline void replace_in(std::string& text, const std::string& a, const std::strin
 }
 
 inline void replace_all(std::string& text, const std::string& a, const std::string& b) {
-  for (std::size_t pos = 0; (pos = text.find(a, pos)) != std::string::npos; pos += b.size()) text.replace(pos, a.size(), b);
+  for (std::size_t pos = 0; (pos = text.find(a, pos)) != std::string::npos; pos += b.size())
+    text.replace(pos, a.size(), b);
 }
 
 inline void replace_in_file(const std::string& file, const std::string& a, const std::string& b) {
@@ -57,10 +58,10 @@ inline void copy_config(const std::string& dest) {
 
 // safety.yaml's staleness, heartbeat and DDS-deadline limits for a test.
 struct LivenessLimits {
-  int stale_ms;              // sample_stale_ms and command_stale_ms (shipped 100)
+  int stale_ms;                 // sample_stale_ms and command_stale_ms (shipped 100)
   int command_max_age_samples;  // shipped 100
-  int heartbeat_timeout_ms;  // shipped 500
-  int deadline_misses_max;   // dds_deadline_misses_max (shipped 100)
+  int heartbeat_timeout_ms;     // shipped 500
+  int deadline_misses_max;      // dds_deadline_misses_max (shipped 100)
 };
 // Far past a loaded host's hiccups: tests about where processes run, who may write, what
 // happens when a link goes (deploy, security, the cable rig).
@@ -80,8 +81,9 @@ inline void widen_liveness(const std::string& config_dir, const LivenessLimits& 
   const std::string stale = std::to_string(l.stale_ms) + " ";
   ASSERT_NO_FATAL_FAILURE(replace_in_file(safety, "  sample_stale_ms: 100 ", "  sample_stale_ms: " + stale));
   ASSERT_NO_FATAL_FAILURE(replace_in_file(safety, "  command_stale_ms: 100 ", "  command_stale_ms: " + stale));
-  ASSERT_NO_FATAL_FAILURE(replace_in_file(safety, "  command_max_age_samples: 100 ",
-                                          "  command_max_age_samples: " + std::to_string(l.command_max_age_samples) + " "));
+  ASSERT_NO_FATAL_FAILURE(
+      replace_in_file(safety, "  command_max_age_samples: 100 ",
+                      "  command_max_age_samples: " + std::to_string(l.command_max_age_samples) + " "));
   ASSERT_NO_FATAL_FAILURE(replace_in_file(safety, "  heartbeat_timeout_ms: 500 ",
                                           "  heartbeat_timeout_ms: " + std::to_string(l.heartbeat_timeout_ms) + " "));
   ASSERT_NO_FATAL_FAILURE(replace_in_file(safety, "  dds_deadline_misses_max: 100 ",

@@ -11,6 +11,8 @@ struct SampleField {
   const char* name;
   double (*get)(const msg::SensorSample&);
 };
+// The field tables stay aligned as written.
+// clang-format off
 #define TALUS_FIELD(n) SampleField{#n, [](const msg::SensorSample& s) { return s.n(); }}
 constexpr SampleField kSampleFields[] = {
     TALUS_FIELD(transmission_position_m), TALUS_FIELD(transmission_velocity_mps), TALUS_FIELD(heel_position_m),
@@ -27,6 +29,7 @@ constexpr SampleField kTruthFields[] = {
     TALUS_TRUTH(gait_phase),      TALUS_TRUTH(stride_period_s),
 };
 #undef TALUS_TRUTH
+// clang-format on
 
 const SampleField* first_non_finite(const msg::SensorSample& s) {
   for (const auto& f : kSampleFields) {
@@ -69,8 +72,8 @@ void check_hardware_estop(const msg::SensorSample& s, const CheckSite& at, Condi
 bool check_sample_valid(const msg::SensorSample& s, msg::DeviceId device, msg::DeviceKind kind, const CheckSite& at,
                         ConditionList& out) {
   if (const SampleField* f = first_non_finite(s)) {
-    out.add(make_trip(msg::TRIP_NON_FINITE, at.device, f->get(s), 0.0, at.real_ns, at.seq, "sample %s: %s is not finite",
-                      at.label, f->name));
+    out.add(make_trip(msg::TRIP_NON_FINITE, at.device, f->get(s), 0.0, at.real_ns, at.seq,
+                      "sample %s: %s is not finite", at.label, f->name));
     return false;
   }
   if (s.device_id() != device || s.device_kind() != kind) {
@@ -207,8 +210,8 @@ void check_command_age(bool have, int64_t age_ns, uint64_t seq, bool have_sample
                       "no actuator command for %s yet", at.label));
   } else if (age_ns > T.command_stale_ns) {
     out.add(make_trip(msg::TRIP_COMMAND_STALE, at.device, seconds_of(age_ns), seconds_of(T.command_stale_ns),
-                      at.real_ns, seq, "newest command for %s is %.0f ms old (limit %.0f ms)", at.label,
-                      age_ns * 1e-6, T.command_stale_ns * 1e-6));
+                      at.real_ns, seq, "newest command for %s is %.0f ms old (limit %.0f ms)", at.label, age_ns * 1e-6,
+                      T.command_stale_ns * 1e-6));
   } else if (have_sample && newest > seq + T.command_max_age_samples) {
     out.add(make_trip(msg::TRIP_COMMAND_STALE, at.device, static_cast<double>(newest - seq),
                       static_cast<double>(T.command_max_age_samples), at.real_ns, newest,

@@ -253,8 +253,8 @@ void Monitor::evaluate(int64_t now_ns, int64_t real_ns, ConditionList& out, Cond
                         "no heartbeat from %s %s yet", role, inst));
     } else if (now_ns - pt.last_rx_ns > T.heartbeat_timeout_ns) {
       const int64_t age = now_ns - pt.last_rx_ns;
-      out.add(make_trip(msg::TRIP_HEARTBEAT_LOST, pt.device, seconds_of(age), seconds_of(T.heartbeat_timeout_ns), real_ns, 0,
-                        "no heartbeat from %s %s for %.2f s (limit %.2f s)", role, inst, seconds_of(age),
+      out.add(make_trip(msg::TRIP_HEARTBEAT_LOST, pt.device, seconds_of(age), seconds_of(T.heartbeat_timeout_ns),
+                        real_ns, 0, "no heartbeat from %s %s for %.2f s (limit %.2f s)", role, inst, seconds_of(age),
                         seconds_of(T.heartbeat_timeout_ns)));
     } else if (!pt.healthy) {
       const auto reason = pt.req.role == msg::ROLE_CONTROLLER ? msg::TRIP_CONTROLLER_FAULT : msg::TRIP_HEARTBEAT_LOST;
@@ -263,8 +263,9 @@ void Monitor::evaluate(int64_t now_ns, int64_t real_ns, ConditionList& out, Cond
     }
   }
   if (liveliness_.any() && now_ns - liveliness_.last_event_ns() <= T.liveliness_hold_ns) {
-    out.add(make_trip(msg::TRIP_LIVELINESS_LOST, msg::DEVICE_LEFT, liveliness_.count_within(now_ns, T.liveliness_hold_ns),
-                      0.0, real_ns, 0, "DDS liveliness of a heartbeat writer lost %.2f s ago",
+    out.add(make_trip(msg::TRIP_LIVELINESS_LOST, msg::DEVICE_LEFT,
+                      liveliness_.count_within(now_ns, T.liveliness_hold_ns), 0.0, real_ns, 0,
+                      "DDS liveliness of a heartbeat writer lost %.2f s ago",
                       seconds_of(now_ns - liveliness_.last_event_ns())));
   }
   // Bridges and controllers obey the sole SafetyStatus writer they have matched and zero the

@@ -25,8 +25,8 @@ bool write_request(Supervisor& sup, EventSink& log, RequestHost& host, const Ope
   return write(sup, log, host, r);
 }
 
-bool write_transition(Supervisor& sup, EventSink& log, RequestHost& host, const OperatorInput& in,
-                      const Transition& t, const MachineState& state) {
+bool write_transition(Supervisor& sup, EventSink& log, RequestHost& host, const OperatorInput& in, const Transition& t,
+                      const MachineState& state) {
   RequestRecord r;
   r.kind = RequestRecord::Kind::Transition;
   r.time_ns = host.realtime_ns();

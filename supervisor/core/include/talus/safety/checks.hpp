@@ -67,8 +67,8 @@ void check_command_age(bool have, int64_t age_ns, uint64_t answers_seq, bool hav
 // --- DDS status of the device's topics
 // Deadline misses of samples / commands within the window (skipped for a lockstep bridge, which
 // ticks when answered, not by the clock).
-void check_deadline_misses(uint32_t sample_misses, uint32_t command_misses, bool bridge_lockstep,
-                           const TimingLimits& T, const CheckSite& at, ConditionList& out);
+void check_deadline_misses(uint32_t sample_misses, uint32_t command_misses, bool bridge_lockstep, const TimingLimits& T,
+                           const CheckSite& at, ConditionList& out);
 // More than one writer of the device's samples (two bridges) or commands (two controllers);
 // -1: not known.
 void check_duplicate_publishers(int32_t sample_writers, int32_t command_writers, const CheckSite& at,

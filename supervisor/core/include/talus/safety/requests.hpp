@@ -24,13 +24,13 @@ namespace talus::safety {
 struct RequestRecord {
   enum class Kind { Request, Transition };
   Kind kind = Kind::Request;
-  int64_t time_ns = 0;                    // CLOCK_REALTIME when written
-  const MachineState* state = nullptr;    // the state the record states (for a permissive
-                                          // transition: the one it will have once committed)
+  int64_t time_ns = 0;                  // CLOCK_REALTIME when written
+  const MachineState* state = nullptr;  // the state the record states (for a permissive
+                                        // transition: the one it will have once committed)
   const OperatorInput* request = nullptr;
-  bool accepted = false;                  // Kind::Request: the answer
-  const char* response = "";              // Kind::Request: its reason
-  const Transition* transition = nullptr; // Kind::Transition
+  bool accepted = false;                   // Kind::Request: the answer
+  const char* response = "";               // Kind::Request: its reason
+  const Transition* transition = nullptr;  // Kind::Transition
 };
 
 class EventSink {

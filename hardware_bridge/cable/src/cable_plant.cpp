@@ -123,7 +123,11 @@ void CablePlant::set_state(const CablePlantState& s) {
   stored0_j_ = stored_energy_j(s);
   ankle_vel_.reset();
   motor_vel_.reset();
-  Inputs in{0.0, dist_now_nm_, healthy_, healthy_, time_s_};
+  settle(0.0);
+}
+
+void CablePlant::settle(double motor_current_a) {
+  const Inputs in{motor_current_a, dist_now_nm_, healthy_, healthy_, time_s_};
   Forces f{};
   derivative(x_, in, time_s_, &f);
   truth_.ankle_accel_radps2 = f.qdd;
@@ -277,16 +281,7 @@ const CableMeasurement& CablePlant::step(const CableCommand& cmd, const HealthyA
   time_s_ = static_cast<double>(tick_) * p_.tick_s;  // no drift from summing dt
   healthy_ = healthy_next;
 
-  Inputs end{cmd.motor_current_a, dist_now_nm_, healthy_, healthy_, time_s_};
-  Forces f{};
-  derivative(x_, end, time_s_, &f);
-  truth_.ankle_accel_radps2 = f.qdd;
-  truth_.motor_accel_radps2 = f.thdd;
-  if (p_.drive.current_time_constant_s <= 0.0) x_[kI] = f.i_a;
-  truth_.cable_tension_n = f.tension_n;
-  truth_.cable_tension_motor_side_n = f.tension_motor_n;
-  truth_.human_torque_nm = f.human_nm;
-  sense();
+  settle(cmd.motor_current_a);
   return meas_;
 }
 

@@ -138,6 +138,8 @@ class CablePlant {
   Vec derivative(const Vec& x, const Inputs& in, double t_s, Forces* out) const;
   double human_torque_nm(double q, double qd, const HealthyAnkleSample& h) const;
   void sense();
+  // The forces at the current state under `motor_current_a` into the truth, then the sensors.
+  void settle(double motor_current_a);
   double next_disturbance_nm();
 
   CablePlantParams p_;

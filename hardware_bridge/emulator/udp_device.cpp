@@ -18,7 +18,6 @@ namespace {
 namespace udp = bridge::udp;
 
 constexpr uint64_t kLogLines = 20;  // problems logged one by one; the rest only counted
-constexpr uint32_t kResyncRun = 16;  // the bridge's rule for a restarted sequence (docs/udp-frames.md)
 
 in_addr parse_ipv4(const std::string& text, const char* what) {
   in_addr a{};
@@ -91,9 +90,7 @@ void UdpDevice::receive_commands(int64_t now_ns) {
     auto a = command_tracker_.on_frame(cmd.sequence, missing);
     if (a == udp::Arrival::Late) {
       // As the bridge does for frames: a run of in-order "late" commands is a restarted bridge.
-      late_run_ = (late_run_ > 0 && cmd.sequence == late_run_last_ + 1) ? late_run_ + 1 : 1;
-      late_run_last_ = cmd.sequence;
-      if (late_run_ < kResyncRun) {
+      if (!restart_.late(cmd.sequence)) {
         ++c_.commands_late;
         continue;
       }
@@ -107,7 +104,7 @@ void UdpDevice::receive_commands(int64_t now_ns) {
       ++c_.commands_duplicate;
       continue;
     }
-    late_run_ = 0;
+    restart_.in_order();
     if (have) ++c_.commands_superseded;
     newest = cmd;
     have = true;

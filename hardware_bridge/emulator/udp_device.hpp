@@ -90,7 +90,7 @@ class UdpDevice {
   int fd_ = -1;
   sockaddr_in bridge_{};
   bridge::udp::SequenceTracker command_tracker_;
-  uint32_t late_run_ = 0, late_run_last_ = 0;  // in-order late commands in a row (bridge restarted)
+  bridge::udp::RestartDetector restart_;  // in-order late commands in a row: the bridge restarted
   bridge::udp::SequenceTracker shadow_;  // the receiver's view, for the expect_* counters
   bridge::ActuatorFrame held_{};
   bool have_command_ = false;

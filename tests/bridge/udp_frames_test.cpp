@@ -321,3 +321,17 @@ TEST(UdpSequence, WrapsAroundAtTwoToTheThirtyTwo) {
   EXPECT_EQ(u.on_frame(1u, missing), Arrival::Gap);  // skips FFFFFFFE, FFFFFFFF, 0
   EXPECT_EQ(missing, 3u);
 }
+
+TEST(RestartDetector, ARunOfInOrderLateFramesMeansARestartedSender) {
+  RestartDetector r;
+  // Late frames out of order among themselves (reordering, duplicates on the wire) never add up.
+  for (uint32_t k = 0; k < 3 * kResyncRun; ++k) EXPECT_FALSE(r.late(k % 2 == 0 ? 10 : 5));
+  // kResyncRun in-order late frames in a row: the sender restarted.
+  for (uint32_t k = 1; k < kResyncRun; ++k) EXPECT_FALSE(r.late(100 + k)) << k;
+  EXPECT_TRUE(r.late(100 + kResyncRun));
+  // A frame taken in order ends the run.
+  RestartDetector s;
+  for (uint32_t k = 1; k < kResyncRun; ++k) s.late(k);
+  s.in_order();
+  EXPECT_FALSE(s.late(kResyncRun));
+}

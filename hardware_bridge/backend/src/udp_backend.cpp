@@ -21,7 +21,6 @@ namespace {
 
 constexpr int64_t kMaxWaitNs = 20'000'000;          // read() polls should_stop at least this often
 constexpr int64_t kSilentCommandPeriodNs = 10'000'000;  // disabled zero commands while the device is silent
-constexpr uint32_t kResyncRun = 16;                 // in-order late frames in a row = the device restarted
 constexpr uint32_t kLogLinesPerSecond = 5;
 
 uint32_t saturate(uint64_t v) {
@@ -138,9 +137,7 @@ void UdpBackend::on_datagram(const uint8_t* data, std::size_t n, const sockaddr_
   uint32_t missing = 0;
   udp::Arrival a = tracker_.on_frame(f.sequence, missing);
   if (a == udp::Arrival::Late) {
-    late_run_ = (late_run_ > 0 && f.sequence == late_run_last_ + 1) ? late_run_ + 1 : 1;
-    late_run_last_ = f.sequence;
-    if (late_run_ < kResyncRun) {
+    if (!restart_.late(f.sequence)) {
       ++stats_.late;
       if (log_allowed(kLogLate, now_ns)) {
         spdlog::warn("udp: dropped late frame {} from {} (newest is {})", f.sequence, to_string(peer), tracker_.last);
@@ -161,7 +158,7 @@ void UdpBackend::on_datagram(const uint8_t* data, std::size_t n, const sockaddr_
     }
     return;
   }
-  late_run_ = 0;
+  restart_.in_order();
   if (missing) {
     stats_.missing += missing;
     if (log_allowed(kLogGap, now_ns)) {

@@ -96,8 +96,7 @@ class UdpBackend : public Backend {
   sockaddr_in device_{};
   uint16_t bound_port_ = 0;
   udp::SequenceTracker tracker_;
-  uint32_t late_run_ = 0;          // consecutive late frames that are themselves in order
-  uint32_t late_run_last_ = 0;
+  udp::RestartDetector restart_;  // the device restarted its sequence
   udp::SensorFrame candidate_{};
   bool have_candidate_ = false;
   bool started_ = false;           // a first sample was produced

@@ -79,4 +79,22 @@ struct SequenceTracker {
   Arrival on_frame(uint32_t seq, uint32_t& missing);
 };
 
+// A run of frames all classified Late (behind the newest) but in order among themselves means
+// the sender restarted its counter (docs/udp-frames.md): after kResyncRun of them in a row the
+// receiver starts a new sequence. Used by the bridge for sensor frames and by the emulator for
+// commands.
+constexpr uint32_t kResyncRun = 16;
+struct RestartDetector {
+  uint32_t run = 0;   // consecutive Late frames that are themselves in order
+  uint32_t last = 0;  // the newest of them
+  // A Late frame `seq`: true when it completes a run of kResyncRun (resynchronise then).
+  bool late(uint32_t seq) {
+    run = (run > 0 && seq == last + 1) ? run + 1 : 1;
+    last = seq;
+    return run >= kResyncRun;
+  }
+  // A frame accepted in order (neither Late nor Duplicate) ends a run.
+  void in_order() { run = 0; }
+};
+
 }  // namespace talus::bridge::udp

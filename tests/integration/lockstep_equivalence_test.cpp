@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "child_process.hpp"
+#include "test_config.hpp"
 #include "talus/bus.hpp"
 #include "talus/mcap/contracts.hpp"
 #include "talus/wire.hpp"
@@ -51,33 +52,15 @@ struct Case {
 };
 void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
 
-std::string read_file(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-void edit(const fs::path& p, const std::string& from, const std::string& to) {
-  std::string text = read_file(p);
-  const auto pos = text.find(from);
-  ASSERT_NE(pos, std::string::npos) << p << ": '" << from << "' not found";
-  text.replace(pos, from.size(), to);
-  std::ofstream(p) << text;
-}
-
 class LockstepEquivalence : public ::testing::TestWithParam<Case> {
  protected:
   void SetUp() override {
     dir_ = fs::temp_directory_path() / ("talus-lockstep-" + std::to_string(::getpid()) + "-" + GetParam().name);
-    fs::remove_all(dir_);
-    fs::copy(fs::path(TALUS_SOURCE_DIR) / "config", dir_, fs::copy_options::recursive);
+    ASSERT_NO_FATAL_FAILURE(copy_config(dir_.string()));
     // The shipped configuration (realistic plant, the demo's disturbance, FSR reference), with
     // no supervisor: the bridge's test-only armed stand-in and a controller that does not wait
     // for ARMED. Everything else as shipped.
-    ASSERT_NO_FATAL_FAILURE(edit(dir_ / "bridge.yaml", "timing: realtime", "timing: lockstep"));
-    ASSERT_NO_FATAL_FAILURE(edit(dir_ / "bridge.yaml", "assume_armed_for_tests: false", "assume_armed_for_tests: true"));
-    ASSERT_NO_FATAL_FAILURE(edit(dir_ / "controller.yaml", "follow_supervisor: true", "follow_supervisor: false"));
+    ASSERT_NO_FATAL_FAILURE(lockstep_without_supervisor(dir_.string()));
     domain_ = unique_domain_id();
     env_ = test_env(domain_);
     if (!GetParam().rig.empty()) env_["TALUS_RIG"] = GetParam().rig;

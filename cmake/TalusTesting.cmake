@@ -1,8 +1,10 @@
-# talus_add_gtest(<name> SOURCES <files...> LIBS <targets...> [LABELS <labels...>] [RUN_SERIAL])
+# talus_add_gtest(<name> SOURCES <files...> LIBS <targets...> [LABELS <labels...>] [RUN_SERIAL]
+#                 [SERIAL_FILTER <gtest filter>])
 # One GoogleTest executable, its tests discovered into ctest. RUN_SERIAL: ctest runs each of
-# its tests with nothing beside it (a test that loads the CPU on purpose).
+# its tests with nothing beside it (a test that loads the CPU on purpose, or one that judges
+# 1 kHz tracking over DDS); SERIAL_FILTER: only the tests matching the filter.
 function(talus_add_gtest name)
-  cmake_parse_arguments(T "RUN_SERIAL" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "RUN_SERIAL" "SERIAL_FILTER" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main GTest::gmock)
   target_compile_definitions(${name} PRIVATE
@@ -10,6 +12,11 @@ function(talus_add_gtest name)
     TALUS_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
   if(T_RUN_SERIAL)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}" RUN_SERIAL TRUE)
+  elseif(T_SERIAL_FILTER)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "${T_SERIAL_FILTER}"
+                         PROPERTIES LABELS "${T_LABELS}" RUN_SERIAL TRUE)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "-${T_SERIAL_FILTER}"
+                         PROPERTIES LABELS "${T_LABELS}")
   else()
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}")
   endif()

@@ -8,10 +8,12 @@ talus_add_gtest(talus_safety_test
   LIBS talus_supervisor_app
   LABELS unit)
 
+# RepeatedArming judges the tracking one stride after each of 20 armings at 1 kHz: alone.
 talus_add_gtest(talus_supervisor_process_test
   SOURCES supervisor_process_test.cpp
   LIBS talus_test_support talus_safety nlohmann_json::nlohmann_json
-  LABELS integration)
+  LABELS integration
+  SERIAL_FILTER "RepeatedArming.*")
 add_dependencies(talus_supervisor_process_test
   talus-bridge talus-supervisor talus-test-controller talus-arm talus-disarm talus-reset talus-estop talus-status)
 if(TARGET talus-controller)

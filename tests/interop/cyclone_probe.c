@@ -229,7 +229,15 @@ int main(int argc, char** argv) {
   int answered = 0, accepted = 0, resulting = -1;
   state = -1;
   const dds_time_t deadline = dds_time() + DDS_SECS(10);
+  dds_time_t next_resend = dds_time() + DDS_MSECS(250);
   while (dds_time() < deadline && !(answered && state == talus_msg_SAFETY_STATE_ESTOPPED)) {
+    /* As Talus's own tools do (docs/safety.md): the same request again every 250 ms until it is
+     * answered. Discovery is asymmetric: this writer may see the supervisor's reader before that
+     * reader knows this writer, and Fast DDS drops data from a writer it has not matched yet. */
+    if (!answered && dds_time() >= next_resend) {
+      must(dds_write(w_req, &req), "write request again");
+      next_resend = dds_time() + DDS_MSECS(250);
+    }
     for (int i = 0; i < BATCH; ++i) ptrs[i] = &responses[i];
     int k = dds_take(r_resp, ptrs, infos, BATCH, BATCH);
     for (int i = 0; i < k; ++i) {

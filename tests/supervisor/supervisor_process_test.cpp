@@ -514,12 +514,27 @@ TEST_F(SupervisorSystem, AnkleDrivenPastItsLimitTrips) {
   const auto a = cli("arm");
   EXPECT_EQ(a.rc, 3) << a.out;
   EXPECT_THAT(a.out, HasSubstr("reset first"));
-  // While the heel rests beyond the limit (the plant may or may not bounce back), reset refuses.
-  const double theta = [&] {
+  // While the heel rests beyond the limit, reset refuses. The unpowered plant may swing back
+  // during the CLI's ~1 s round trip, so the verdict is judged against the samples the test saw
+  // while the request was in flight (and 50 ms before, the supervisor's view may lead the test's):
+  // an accepted reset needs one of them within the limit, a
+  // refused one must name the ankle angle.
+  const uint64_t before = latest_seq();
+  const auto r = cli("reset");
+  const uint64_t after = latest_seq();
+  double best = -1e9;  // the ankle angle closest to (or past) the limit, rad
+  {
     std::lock_guard<std::mutex> lock(m_);
-    return safety::ankle_angle_from_heel_position_rad(last_sample_.heel_position_m());
-  }();
-  if (theta < t.limit() - 0.01) expect_reset_refused("ankle angle");
+    for (const auto& s : recent_) {
+      if (s.seq + 50 >= before && s.seq <= after) best = std::max(best, safety::ankle_angle_from_heel_position_rad(s.heel_m));
+    }
+  }
+  if (r.rc == 0) {
+    EXPECT_GE(best, t.limit()) << "reset accepted although every sample during it was past the limit: " << r.out;
+  } else {
+    EXPECT_EQ(r.rc, 3) << r.out;
+    EXPECT_THAT(r.out, HasSubstr("ankle angle"));
+  }
   // A fresh simulated orthosis at rest (the foot put back) clears it.
   ASSERT_EQ(bridge_->stop(), 0);
   controller_->signal(SIGUSR2);

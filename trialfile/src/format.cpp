@@ -2,6 +2,7 @@
 
 #include <cstring>
 #include <limits>
+#include <type_traits>
 
 namespace talus::mcap {
 
@@ -66,54 +67,158 @@ void ByteWriter::finish_record(std::size_t start) {
   for (int i = 0; i < 8; ++i) out_[start + 1 + i] = static_cast<uint8_t>(len >> (8 * i));
 }
 
+// ------------------------------------------------------------------ record fields
+
+namespace {
+
+// Each record's fields in the order of the MCAP spec, written once for both directions: `io` is
+// Put (encode) or Get (decode), called as io(field, "name"). The names appear in decode errors.
+template <class R, class T>
+using If = std::enable_if_t<std::is_same_v<std::remove_const_t<R>, T>>;
+
+template <class Io, class R>
+If<R, Header> fields(Io& io, R& r) {
+  io(r.profile, "profile");
+  io(r.library, "library");
+}
+template <class Io, class R>
+If<R, Footer> fields(Io& io, R& r) {
+  io(r.summary_start, "summary_start");
+  io(r.summary_offset_start, "summary_offset_start");
+  io(r.summary_crc, "summary_crc");
+}
+template <class Io, class R>
+If<R, Schema> fields(Io& io, R& r) {
+  io(r.id, "id");
+  io(r.name, "name");
+  io(r.encoding, "encoding");
+  io(r.data, "data");  // uint32 length-prefixed bytes: same layout as a string
+}
+template <class Io, class R>
+If<R, Channel> fields(Io& io, R& r) {
+  io(r.id, "id");
+  io(r.schema_id, "schema_id");
+  io(r.topic, "topic");
+  io(r.message_encoding, "message_encoding");
+  io(r.metadata, "metadata");
+}
+template <class Io, class R>
+If<R, MessageHeader> fields(Io& io, R& r) {
+  io(r.channel_id, "channel_id");
+  io(r.sequence, "sequence");
+  io(r.log_time, "log_time");
+  io(r.publish_time, "publish_time");
+}
+template <class Io, class R>
+If<R, ChunkIndex> fields(Io& io, R& r) {
+  io(r.message_start_time, "message_start_time");
+  io(r.message_end_time, "message_end_time");
+  io(r.chunk_start_offset, "chunk_start_offset");
+  io(r.chunk_length, "chunk_length");
+  io(r.message_index_offsets, "message_index_offsets");
+  io(r.message_index_length, "message_index_length");
+  io(r.compression, "compression");
+  io(r.compressed_size, "compressed_size");
+  io(r.uncompressed_size, "uncompressed_size");
+}
+template <class Io, class R>
+If<R, Statistics> fields(Io& io, R& r) {
+  io(r.message_count, "message_count");
+  io(r.schema_count, "schema_count");
+  io(r.channel_count, "channel_count");
+  io(r.attachment_count, "attachment_count");
+  io(r.metadata_count, "metadata_count");
+  io(r.chunk_count, "chunk_count");
+  io(r.message_start_time, "message_start_time");
+  io(r.message_end_time, "message_end_time");
+  io(r.channel_message_counts, "channel_message_counts");
+}
+template <class Io, class R>
+If<R, Metadata> fields(Io& io, R& r) {
+  io(r.name, "name");
+  io(r.metadata, "metadata");
+}
+template <class Io, class R>
+If<R, MetadataIndex> fields(Io& io, R& r) {
+  io(r.offset, "offset");
+  io(r.length, "length");
+  io(r.name, "name");
+}
+template <class Io, class R>
+If<R, SummaryOffset> fields(Io& io, R& r) {
+  io(r.group_opcode, "group_opcode");
+  io(r.group_start, "group_start");
+  io(r.group_length, "group_length");
+}
+// The head of a Chunk, before its records.
+template <class Io, class R>
+If<R, Chunk> fields(Io& io, R& r) {
+  io(r.message_start_time, "message_start_time");
+  io(r.message_end_time, "message_end_time");
+  io(r.uncompressed_size, "uncompressed_size");
+  io(r.uncompressed_crc, "uncompressed_crc");
+  io(r.compression, "compression");
+}
+
+// Field types are exact: a struct member of another width does not compile.
+struct Put {
+  ByteWriter& w;
+  void operator()(const uint8_t& v, const char*) { w.u8(v); }
+  void operator()(const uint16_t& v, const char*) { w.u16(v); }
+  void operator()(const uint32_t& v, const char*) { w.u32(v); }
+  void operator()(const uint64_t& v, const char*) { w.u64(v); }
+  void operator()(const std::string& v, const char*) { w.str(v); }
+  void operator()(const KeyValues& v, const char*) { w.key_values(v); }
+  void operator()(const std::map<uint16_t, uint64_t>& v, const char*) { w.u16_u64_map(v); }
+};
+struct Get {
+  ByteReader& r;
+  void operator()(uint8_t& v, const char* f) { v = r.u8(f); }
+  void operator()(uint16_t& v, const char* f) { v = r.u16(f); }
+  void operator()(uint32_t& v, const char* f) { v = r.u32(f); }
+  void operator()(uint64_t& v, const char* f) { v = r.u64(f); }
+  void operator()(std::string& v, const char* f) { v = r.str(f); }
+  void operator()(KeyValues& v, const char* f) { v = r.key_values(f); }
+  void operator()(std::map<uint16_t, uint64_t>& v, const char* f) { v = r.u16_u64_map(f); }
+};
+
+template <class R>
+void encode_record(std::vector<uint8_t>& out, Op op, const R& r) {
+  ByteWriter w(out);
+  Put put{w};
+  const auto s = w.begin_record(op);
+  fields(put, r);
+  w.finish_record(s);
+}
+
+template <class R>
+R decode_record(ByteReader& r) {
+  R rec;
+  Get get{r};
+  fields(get, rec);
+  return rec;
+}
+
+}  // namespace
+
 // ------------------------------------------------------------------ encode
 
-void encode(std::vector<uint8_t>& out, const Header& r) {
-  ByteWriter w(out);
-  const auto s = w.begin_record(Op::Header);
-  w.str(r.profile);
-  w.str(r.library);
-  w.finish_record(s);
-}
-
-void encode(std::vector<uint8_t>& out, const Footer& r) {
-  ByteWriter w(out);
-  const auto s = w.begin_record(Op::Footer);
-  w.u64(r.summary_start);
-  w.u64(r.summary_offset_start);
-  w.u32(r.summary_crc);
-  w.finish_record(s);
-}
-
-void encode(std::vector<uint8_t>& out, const Schema& r) {
-  ByteWriter w(out);
-  const auto s = w.begin_record(Op::Schema);
-  w.u16(r.id);
-  w.str(r.name);
-  w.str(r.encoding);
-  w.str(r.data);  // uint32 length-prefixed bytes: same layout as a string
-  w.finish_record(s);
-}
-
-void encode(std::vector<uint8_t>& out, const Channel& r) {
-  ByteWriter w(out);
-  const auto s = w.begin_record(Op::Channel);
-  w.u16(r.id);
-  w.u16(r.schema_id);
-  w.str(r.topic);
-  w.str(r.message_encoding);
-  w.key_values(r.metadata);
-  w.finish_record(s);
-}
+void encode(std::vector<uint8_t>& out, const Header& r) { encode_record(out, Op::Header, r); }
+void encode(std::vector<uint8_t>& out, const Footer& r) { encode_record(out, Op::Footer, r); }
+void encode(std::vector<uint8_t>& out, const Schema& r) { encode_record(out, Op::Schema, r); }
+void encode(std::vector<uint8_t>& out, const Channel& r) { encode_record(out, Op::Channel, r); }
+void encode(std::vector<uint8_t>& out, const ChunkIndex& r) { encode_record(out, Op::ChunkIndex, r); }
+void encode(std::vector<uint8_t>& out, const Statistics& r) { encode_record(out, Op::Statistics, r); }
+void encode(std::vector<uint8_t>& out, const Metadata& r) { encode_record(out, Op::Metadata, r); }
+void encode(std::vector<uint8_t>& out, const MetadataIndex& r) { encode_record(out, Op::MetadataIndex, r); }
+void encode(std::vector<uint8_t>& out, const SummaryOffset& r) { encode_record(out, Op::SummaryOffset, r); }
 
 void encode_message(std::vector<uint8_t>& out, const MessageHeader& h, const void* data, std::size_t size) {
   ByteWriter w(out);
+  Put put{w};
   w.u8(static_cast<uint8_t>(Op::Message));
   w.u64(kMessageHeaderSize + size);
-  w.u16(h.channel_id);
-  w.u32(h.sequence);
-  w.u64(h.log_time);
-  w.u64(h.publish_time);
+  fields(put, h);
   w.bytes(data, size);
 }
 
@@ -129,62 +234,6 @@ void encode(std::vector<uint8_t>& out, const MessageIndex& r) {
   w.finish_record(s);
 }
 
-void encode(std::vector<uint8_t>& out, const ChunkIndex& r) {
-  ByteWriter w(out);
-  const auto s = w.begin_record(Op::ChunkIndex);
-  w.u64(r.message_start_time);
-  w.u64(r.message_end_time);
-  w.u64(r.chunk_start_offset);
-  w.u64(r.chunk_length);
-  w.u16_u64_map(r.message_index_offsets);
-  w.u64(r.message_index_length);
-  w.str(r.compression);
-  w.u64(r.compressed_size);
-  w.u64(r.uncompressed_size);
-  w.finish_record(s);
-}
-
-void encode(std::vector<uint8_t>& out, const Statistics& r) {
-  ByteWriter w(out);
-  const auto s = w.begin_record(Op::Statistics);
-  w.u64(r.message_count);
-  w.u16(r.schema_count);
-  w.u32(r.channel_count);
-  w.u32(r.attachment_count);
-  w.u32(r.metadata_count);
-  w.u32(r.chunk_count);
-  w.u64(r.message_start_time);
-  w.u64(r.message_end_time);
-  w.u16_u64_map(r.channel_message_counts);
-  w.finish_record(s);
-}
-
-void encode(std::vector<uint8_t>& out, const Metadata& r) {
-  ByteWriter w(out);
-  const auto s = w.begin_record(Op::Metadata);
-  w.str(r.name);
-  w.key_values(r.metadata);
-  w.finish_record(s);
-}
-
-void encode(std::vector<uint8_t>& out, const MetadataIndex& r) {
-  ByteWriter w(out);
-  const auto s = w.begin_record(Op::MetadataIndex);
-  w.u64(r.offset);
-  w.u64(r.length);
-  w.str(r.name);
-  w.finish_record(s);
-}
-
-void encode(std::vector<uint8_t>& out, const SummaryOffset& r) {
-  ByteWriter w(out);
-  const auto s = w.begin_record(Op::SummaryOffset);
-  w.u8(r.group_opcode);
-  w.u64(r.group_start);
-  w.u64(r.group_length);
-  w.finish_record(s);
-}
-
 void encode_data_end(std::vector<uint8_t>& out, uint32_t data_section_crc) {
   ByteWriter w(out);
   const auto s = w.begin_record(Op::DataEnd);
@@ -194,12 +243,9 @@ void encode_data_end(std::vector<uint8_t>& out, uint32_t data_section_crc) {
 
 void encode_chunk(std::vector<uint8_t>& out, const Chunk& h, const uint8_t* records, std::size_t size) {
   ByteWriter w(out);
+  Put put{w};
   const auto s = w.begin_record(Op::Chunk);
-  w.u64(h.message_start_time);
-  w.u64(h.message_end_time);
-  w.u64(h.uncompressed_size);
-  w.u32(h.uncompressed_crc);
-  w.str(h.compression);
+  fields(put, h);
   w.u64(size);
   w.bytes(records, size);
   w.finish_record(s);
@@ -280,56 +326,19 @@ std::map<uint16_t, uint64_t> ByteReader::u16_u64_map(const char* f) {
 
 // ------------------------------------------------------------------ decode
 
-Header decode_header(ByteReader& r) {
-  Header h;
-  h.profile = r.str("profile");
-  h.library = r.str("library");
-  return h;
-}
-
-Footer decode_footer(ByteReader& r) {
-  Footer f;
-  f.summary_start = r.u64("summary_start");
-  f.summary_offset_start = r.u64("summary_offset_start");
-  f.summary_crc = r.u32("summary_crc");
-  return f;
-}
-
-Schema decode_schema(ByteReader& r) {
-  Schema s;
-  s.id = r.u16("id");
-  s.name = r.str("name");
-  s.encoding = r.str("encoding");
-  s.data = r.str("data");
-  return s;
-}
-
-Channel decode_channel(ByteReader& r) {
-  Channel c;
-  c.id = r.u16("id");
-  c.schema_id = r.u16("schema_id");
-  c.topic = r.str("topic");
-  c.message_encoding = r.str("message_encoding");
-  c.metadata = r.key_values("metadata");
-  return c;
-}
-
-MessageHeader decode_message_header(ByteReader& r) {
-  MessageHeader h;
-  h.channel_id = r.u16("channel_id");
-  h.sequence = r.u32("sequence");
-  h.log_time = r.u64("log_time");
-  h.publish_time = r.u64("publish_time");
-  return h;
-}
+Header decode_header(ByteReader& r) { return decode_record<Header>(r); }
+Footer decode_footer(ByteReader& r) { return decode_record<Footer>(r); }
+Schema decode_schema(ByteReader& r) { return decode_record<Schema>(r); }
+Channel decode_channel(ByteReader& r) { return decode_record<Channel>(r); }
+MessageHeader decode_message_header(ByteReader& r) { return decode_record<MessageHeader>(r); }
+ChunkIndex decode_chunk_index(ByteReader& r) { return decode_record<ChunkIndex>(r); }
+Statistics decode_statistics(ByteReader& r) { return decode_record<Statistics>(r); }
+Metadata decode_metadata(ByteReader& r) { return decode_record<Metadata>(r); }
+MetadataIndex decode_metadata_index(ByteReader& r) { return decode_record<MetadataIndex>(r); }
+SummaryOffset decode_summary_offset(ByteReader& r) { return decode_record<SummaryOffset>(r); }
 
 Chunk decode_chunk(ByteReader& r) {
-  Chunk c;
-  c.message_start_time = r.u64("message_start_time");
-  c.message_end_time = r.u64("message_end_time");
-  c.uncompressed_size = r.u64("uncompressed_size");
-  c.uncompressed_crc = r.u32("uncompressed_crc");
-  c.compression = r.str("compression");
+  Chunk c = decode_record<Chunk>(r);
   c.records_size = r.u64("records length");
   if (c.records_size > r.remaining()) {
     r.fail("records length " + std::to_string(c.records_size) + " exceeds the " + std::to_string(r.remaining()) +
@@ -351,57 +360,6 @@ MessageIndex decode_message_index(ByteReader& r) {
     m.records.emplace_back(t, r.u64("offset"));
   }
   return m;
-}
-
-ChunkIndex decode_chunk_index(ByteReader& r) {
-  ChunkIndex c;
-  c.message_start_time = r.u64("message_start_time");
-  c.message_end_time = r.u64("message_end_time");
-  c.chunk_start_offset = r.u64("chunk_start_offset");
-  c.chunk_length = r.u64("chunk_length");
-  c.message_index_offsets = r.u16_u64_map("message_index_offsets");
-  c.message_index_length = r.u64("message_index_length");
-  c.compression = r.str("compression");
-  c.compressed_size = r.u64("compressed_size");
-  c.uncompressed_size = r.u64("uncompressed_size");
-  return c;
-}
-
-Statistics decode_statistics(ByteReader& r) {
-  Statistics s;
-  s.message_count = r.u64("message_count");
-  s.schema_count = r.u16("schema_count");
-  s.channel_count = r.u32("channel_count");
-  s.attachment_count = r.u32("attachment_count");
-  s.metadata_count = r.u32("metadata_count");
-  s.chunk_count = r.u32("chunk_count");
-  s.message_start_time = r.u64("message_start_time");
-  s.message_end_time = r.u64("message_end_time");
-  s.channel_message_counts = r.u16_u64_map("channel_message_counts");
-  return s;
-}
-
-Metadata decode_metadata(ByteReader& r) {
-  Metadata m;
-  m.name = r.str("name");
-  m.metadata = r.key_values("metadata");
-  return m;
-}
-
-MetadataIndex decode_metadata_index(ByteReader& r) {
-  MetadataIndex m;
-  m.offset = r.u64("offset");
-  m.length = r.u64("length");
-  m.name = r.str("name");
-  return m;
-}
-
-SummaryOffset decode_summary_offset(ByteReader& r) {
-  SummaryOffset s;
-  s.group_opcode = r.u8("group_opcode");
-  s.group_start = r.u64("group_start");
-  s.group_length = r.u64("group_length");
-  return s;
 }
 
 uint32_t decode_data_end(ByteReader& r) { return r.u32("data_section_crc"); }

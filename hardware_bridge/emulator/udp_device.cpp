@@ -86,25 +86,21 @@ void UdpDevice::receive_commands(int64_t now_ns) {
       if (logged_++ < kLogLines) spdlog::warn("refused command from {}: {} ({} bytes)", addr(peer), udp::to_string(e), n);
       continue;
     }
-    uint32_t missing = 0;
-    auto a = command_tracker_.on_frame(cmd.sequence, missing);
-    if (a == udp::Arrival::Late) {
+    const auto v = command_sequence_.on_frame(cmd.sequence);
+    if (v.resynced) {
       // As the bridge does for frames: a run of in-order "late" commands is a restarted bridge.
-      if (!restart_.late(cmd.sequence)) {
-        ++c_.commands_late;
-        continue;
-      }
       spdlog::warn("bridge {} restarted its command sequence ({} after {}); resynchronised", addr(peer), cmd.sequence,
-                   command_tracker_.last);
+                   v.previous);
       ++c_.command_resyncs;
-      command_tracker_ = udp::SequenceTracker{};
-      a = command_tracker_.on_frame(cmd.sequence, missing);
     }
-    if (a == udp::Arrival::Duplicate) {
+    if (v.arrival == udp::Arrival::Late) {
+      ++c_.commands_late;
+      continue;
+    }
+    if (v.arrival == udp::Arrival::Duplicate) {
       ++c_.commands_duplicate;
       continue;
     }
-    restart_.in_order();
     if (have) ++c_.commands_superseded;
     newest = cmd;
     have = true;

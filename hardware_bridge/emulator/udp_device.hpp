@@ -89,8 +89,7 @@ class UdpDevice {
   bridge::SimSeaBackend sim_;
   int fd_ = -1;
   sockaddr_in bridge_{};
-  bridge::udp::SequenceTracker command_tracker_;
-  bridge::udp::RestartDetector restart_;  // in-order late commands in a row: the bridge restarted
+  bridge::udp::FrameSequence command_sequence_;  // late, duplicate, or a restarted bridge
   bridge::udp::SequenceTracker shadow_;  // the receiver's view, for the expect_* counters
   bridge::ActuatorFrame held_{};
   bool have_command_ = false;

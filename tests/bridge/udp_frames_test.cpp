@@ -335,3 +335,31 @@ TEST(RestartDetector, ARunOfInOrderLateFramesMeansARestartedSender) {
   s.in_order();
   EXPECT_FALSE(s.late(kResyncRun));
 }
+
+TEST(FrameSequence, DropsLateAndDuplicateFramesAndResynchronisesOnARestartedSender) {
+  FrameSequence q;
+  EXPECT_EQ(q.on_frame(1000).arrival, Arrival::First);
+  EXPECT_EQ(q.on_frame(1001).arrival, Arrival::Next);
+  EXPECT_EQ(q.on_frame(1001).arrival, Arrival::Duplicate);
+  const auto gap = q.on_frame(1005);
+  EXPECT_EQ(gap.arrival, Arrival::Gap);
+  EXPECT_EQ(gap.missing, 3u);
+  EXPECT_EQ(q.on_frame(1003).arrival, Arrival::Late);
+  // The sender restarts at 1: late, in order, kResyncRun of them; the last one resynchronises.
+  for (uint32_t k = 1; k < kResyncRun; ++k) {
+    const auto v = q.on_frame(k);
+    EXPECT_EQ(v.arrival, Arrival::Late) << k;
+    EXPECT_FALSE(v.resynced) << k;
+  }
+  const auto v = q.on_frame(kResyncRun);
+  EXPECT_TRUE(v.resynced);
+  EXPECT_EQ(v.previous, 1005u);
+  EXPECT_EQ(v.arrival, Arrival::First) << "taken afresh after the resync";
+  EXPECT_EQ(q.on_frame(kResyncRun + 1).arrival, Arrival::Next);
+  // An in-order frame ends a run of late ones; a duplicate does not count as in order.
+  FrameSequence r;
+  r.on_frame(500);
+  for (uint32_t k = 1; k < kResyncRun; ++k) r.on_frame(k);
+  r.on_frame(501);
+  EXPECT_FALSE(r.on_frame(kResyncRun).resynced);
+}

@@ -134,35 +134,31 @@ void UdpBackend::on_datagram(const uint8_t* data, std::size_t n, const sockaddr_
     }
     return;
   }
-  uint32_t missing = 0;
-  udp::Arrival a = tracker_.on_frame(f.sequence, missing);
-  if (a == udp::Arrival::Late) {
-    if (!restart_.late(f.sequence)) {
-      ++stats_.late;
-      if (log_allowed(kLogLate, now_ns)) {
-        spdlog::warn("udp: dropped late frame {} from {} (newest is {})", f.sequence, to_string(peer), tracker_.last);
-      }
-      return;
-    }
+  const auto v = sequence_.on_frame(f.sequence);
+  if (v.resynced) {
     // A run of in-order frames all behind the newest: the device restarted its counter.
     spdlog::warn("udp: device {} restarted its sequence ({} after {}); resynchronised", to_string(peer), f.sequence,
-                 tracker_.last);
+                 v.previous);
     ++stats_.resyncs;
-    tracker_ = udp::SequenceTracker{};
-    a = tracker_.on_frame(f.sequence, missing);
   }
-  if (a == udp::Arrival::Duplicate) {
+  if (v.arrival == udp::Arrival::Late) {
+    ++stats_.late;
+    if (log_allowed(kLogLate, now_ns)) {
+      spdlog::warn("udp: dropped late frame {} from {} (newest is {})", f.sequence, to_string(peer), v.previous);
+    }
+    return;
+  }
+  if (v.arrival == udp::Arrival::Duplicate) {
     ++stats_.duplicate;
     if (log_allowed(kLogDuplicate, now_ns)) {
       spdlog::warn("udp: dropped duplicate frame {} from {}", f.sequence, to_string(peer));
     }
     return;
   }
-  restart_.in_order();
-  if (missing) {
-    stats_.missing += missing;
+  if (v.missing) {
+    stats_.missing += v.missing;
     if (log_allowed(kLogGap, now_ns)) {
-      spdlog::warn("udp: {} frame(s) missing before {} from {}", missing, f.sequence, to_string(peer));
+      spdlog::warn("udp: {} frame(s) missing before {} from {}", v.missing, f.sequence, to_string(peer));
     }
   }
   if (have_candidate_) {

@@ -95,8 +95,7 @@ class UdpBackend : public Backend {
   int fd_ = -1;
   sockaddr_in device_{};
   uint16_t bound_port_ = 0;
-  udp::SequenceTracker tracker_;
-  udp::RestartDetector restart_;  // the device restarted its sequence
+  udp::FrameSequence sequence_;  // gaps, duplicates, late frames and a restarted device
   udp::SensorFrame candidate_{};
   bool have_candidate_ = false;
   bool started_ = false;           // a first sample was produced

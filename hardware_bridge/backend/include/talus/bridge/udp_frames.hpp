@@ -97,4 +97,30 @@ struct RestartDetector {
   void in_order() { run = 0; }
 };
 
+// One receiver's sequence bookkeeping: the tracker's verdict with the restart rule applied.
+// After a resync the frame is classified afresh (First), so only Late and Duplicate are dropped.
+struct FrameSequence {
+  SequenceTracker tracker;
+  RestartDetector restart;
+  struct Verdict {
+    Arrival arrival = Arrival::First;
+    uint32_t missing = 0;    // frames lost before this one (Gap)
+    bool resynced = false;   // the sender restarted its counter; `previous` was its newest before
+    uint32_t previous = 0;   // the newest sequence number before this frame
+  };
+  Verdict on_frame(uint32_t seq) {
+    Verdict v;
+    v.previous = tracker.last;
+    v.arrival = tracker.on_frame(seq, v.missing);
+    if (v.arrival == Arrival::Late) {
+      if (!restart.late(seq)) return v;
+      v.resynced = true;
+      tracker = SequenceTracker{};
+      v.arrival = tracker.on_frame(seq, v.missing);
+    }
+    if (v.arrival != Arrival::Duplicate) restart.in_order();
+    return v;
+  }
+};
+
 }  // namespace talus::bridge::udp

@@ -134,7 +134,9 @@ void arm_at_random_moments(const Setup& s) {
       const double t = static_cast<double>(k) * dt;
       ASSERT_EQ(rig.fault(), "") << s.name << " arm " << arm << " at phase " << phase << ": fault " << k << " ticks after arming";
       ASSERT_LE(std::fabs(i - prev), step_max + 1e-9) << s.name << " arm " << arm << ": current step at +" << k;
-      if (t <= ramp) ASSERT_LE(std::fabs(i), rig.limit_a() * t / ramp + 1e-9) << s.name << " arm " << arm << ": outside the ramp at +" << k;
+      if (t <= ramp) {
+        ASSERT_LE(std::fabs(i), rig.limit_a() * t / ramp + 1e-9) << s.name << " arm " << arm << ": outside the ramp at +" << k;
+      }
       ASSERT_LE(std::fabs(i), rig.limit_a() + 1e-9);
       max_step = std::max(max_step, std::fabs(i - prev));
       max_abs = std::max(max_abs, std::fabs(i));

@@ -195,9 +195,17 @@ TEST(TableLayout, FlattensWithDottedNamesUnitsAndBoundedSequences) {
   t.row(cdr::decode(schema.root("talus::msg::SafetyStatus"), b.data(), b.size()), cells);
   ASSERT_EQ(cells.size(), cols.size());
   for (std::size_t i = 0; i < cols.size(); ++i) {
-    if (cols[i].name == "active_trips.length") EXPECT_EQ(cells[i], "3");
-    if (cols[i].name == "active_trips[3].detail") EXPECT_EQ(cells[i], "");  // past the length
-    if (cols[i].name == "state") EXPECT_EQ(cells[i], "SAFETY_STATE_TRIPPED");
-    if (cols[i].name == "limits.ankle_angle_min_rad") EXPECT_EQ(std::stod(cells[i]), m.limits().ankle_angle_min_rad());
+    if (cols[i].name == "active_trips.length") {
+      EXPECT_EQ(cells[i], "3");
+    }
+    if (cols[i].name == "active_trips[3].detail") {
+      EXPECT_EQ(cells[i], "");  // past the length
+    }
+    if (cols[i].name == "state") {
+      EXPECT_EQ(cells[i], "SAFETY_STATE_TRIPPED");
+    }
+    if (cols[i].name == "limits.ankle_angle_min_rad") {
+      EXPECT_EQ(std::stod(cells[i]), m.limits().ankle_angle_min_rad());
+    }
   }
 }

@@ -133,7 +133,9 @@ TEST(Monitor, AnkleAngleLimitsBothSidesAndWarningBand) {
       EXPECT_EQ(t->time_ns, kReal);
     }
     // The warning band blocks arming, without being a condition.
-    if (k.warn) EXPECT_FALSE(f.mon.prearm(f.now, f.c).ok);
+    if (k.warn) {
+      EXPECT_FALSE(f.mon.prearm(f.now, f.c).ok);
+    }
   }
 }
 
@@ -223,7 +225,9 @@ TEST(Monitor, CommandedCurrentAndControllerFault) {
     f.eval();
     const Trip* t = f.c.find(msg::TRIP_COMMANDED_CURRENT);
     EXPECT_EQ(t != nullptr, std::fabs(i) > lim) << i;
-    if (t) EXPECT_DOUBLE_EQ(t->value, i);
+    if (t) {
+      EXPECT_DOUBLE_EQ(t->value, i);
+    }
   }
   Fixture f;
   f.healthy_run(5);

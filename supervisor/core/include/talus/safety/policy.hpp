@@ -72,7 +72,7 @@ constexpr bool is_estop_reason(msg::TripReason r) {
 
 namespace detail {
 constexpr bool every_reason_once() {
-  for (int r = msg::TRIP_NONE + 1; r <= msg::TRIP_DUPLICATE_PUBLISHER; ++r) {
+  for (int r = static_cast<int>(msg::TRIP_NONE) + 1; r <= static_cast<int>(msg::TRIP_DUPLICATE_PUBLISHER); ++r) {
     int n = 0;
     for (const auto& p : kSafetyPolicy) n += p.reason == static_cast<msg::TripReason>(r);
     if (n != 1) return false;

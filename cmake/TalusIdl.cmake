@@ -2,7 +2,7 @@
 # Two libraries from the same IDL files, generated at build time into the build tree:
 #   <types_target>  the contract types as plain C++ (talus/msg/<Stem>.hpp, all of them in
 #                   talus/contracts.hpp), no DDS: talus-idl-cpp (trialfile/tools) writes them
-#                   with the API fastddsgen gives its classes, plus a field walk (forEachField)
+#                   with the API fastddsgen gives its classes, plus a field walk (for_each_field)
 #   <dds_target>    their DDS type support: fastddsgen's PubSubTypes and TypeObjects (-typeobject,
 #                   so generic DDS tools can discover the types), and the CDR (de)serialization
 #                   of each type with fastcdr (talus-idl-cpp, as fastddsgen writes it)

@@ -50,7 +50,7 @@ struct Prefixed {
 
 // `model:` (thesis eq. 4.1-4.2; units in the keys).
 template <class V>
-void forEachField(LawModel& m, V&& v) {
+void for_each_field(LawModel& m, V&& v) {
   v("m1_kg", m.plant.m1_kg, 1e-3, 1e4);                  // transmission mass: nut + coupling, has weight
   v("m2_kg", m.plant.m2_kg, 1e-3, 1e3);                  // heel mass
   v("k_npm", m.plant.k_npm, 1.0, 1e8);                   // series spring
@@ -60,12 +60,12 @@ void forEachField(LawModel& m, V&& v) {
 
 // `reference:`: the source and, per source, its parameters.
 template <class V>
-void forEachField(ReferenceConfig& r, V&& v) {
+void for_each_field(ReferenceConfig& r, V&& v) {
   v("source", r.source);                                        // fsr | sim-truth | step
   v("arch_fsr_full_load_n", r.arch_fsr_full_load_n, 0.5, 500.0);
   v("printed_derivatives", r.printed_derivatives);
-  laws::forEachField(r.gait, v);
-  laws::forEachField(r.step, Prefixed<V>{"step.", v});
+  laws::for_each_field(r.gait, v);
+  laws::for_each_field(r.step, Prefixed<V>{"step.", v});
   Prefixed<V> sh{"shaping.", v};
   sh("enabled", r.shaping.enabled);
   sh("motor_file", r.shaping_motor_file);          // the drive's bus voltage, the motor's resistance
@@ -96,7 +96,7 @@ void read_shaping_motor(const ConfigNode& ref, ReferenceConfig& r) {
 
 // `output:`: the current command after the law (device_controller.hpp).
 template <class V>
-void forEachField(OutputLimits& o, V&& v) {
+void for_each_field(OutputLimits& o, V&& v) {
   v("slew_a_per_s", o.slew_a_per_s, 1.0, 1e7);   // |dI/dt| at most [A/s]
   v("arming_ramp_s", o.arming_ramp_s, 0.0, 10.0);  // after arming |I| <= limit * t / ramp [s]
 }
@@ -155,11 +155,11 @@ const char* law_name(msg::ControlLaw law) {
 void read_law_sections(const ConfigNode& root, ControllerConfig& c) {
   if (root.has("law")) c.law = parse_law(root.required_choice("law", {"adaptive", "pid", "switched-cable"}));
   c.control_period_s = root.optional<double>("control_period_s", c.control_period_s, Range<double>{1e-5, 0.1});
-  read_section(root, "reference", c.reference, [](auto& p, auto&& v) { forEachField(p, v); });
-  read_section(root, "model", c.model, [](auto& p, auto&& v) { forEachField(p, v); });
-  read_section(root, "actuator", c.actuator, [](auto& p, auto&& v) { laws::forEachField(p, v); });
-  read_section(root, "adaptive", c.adaptive, [](auto& p, auto&& v) { adaptive::forEachField(p, v); });
-  read_section(root, "pid", c.pid, [](auto& p, auto&& v) { laws::forEachField(p, v); });
+  read_section(root, "reference", c.reference, [](auto& p, auto&& v) { for_each_field(p, v); });
+  read_section(root, "model", c.model, [](auto& p, auto&& v) { for_each_field(p, v); });
+  read_section(root, "actuator", c.actuator, [](auto& p, auto&& v) { laws::for_each_field(p, v); });
+  read_section(root, "adaptive", c.adaptive, [](auto& p, auto&& v) { adaptive::for_each_field(p, v); });
+  read_section(root, "pid", c.pid, [](auto& p, auto&& v) { laws::for_each_field(p, v); });
   // What one key's bounds cannot say.
   if (auto ref = root.optional_child("reference")) {
     // Read whenever named, so that turning shaping on (a run file, a test) finds the envelope.
@@ -200,7 +200,7 @@ ControllerConfig load_controller_config(const std::string& file, const SystemCon
   // `output:` (DeviceController: slew and arming ramp of every law's current) is the process's,
   // not a law section: talus-sim's single runs drive the law's current as it is.
   if (auto o = root.optional_child("output")) {
-    config::load_fields(*o, c.output, [](auto& p, auto&& v) { forEachField(p, v); }, /*require_all=*/true);
+    config::load_fields(*o, c.output, [](auto& p, auto&& v) { for_each_field(p, v); }, /*require_all=*/true);
   }
   if (auto sc = root.optional_child("switched_cable")) {
     namespace fs = std::filesystem;
@@ -208,7 +208,7 @@ ControllerConfig load_controller_config(const std::string& file, const SystemCon
     if (p.is_relative()) p = fs::path(file).parent_path() / p;
     if (!fs::exists(p)) sc->fail("params_file", "file '" + p.string() + "' does not exist");
     const ConfigNode params = ConfigNode::load_file(p.string());
-    config::load_fields(params, c.switched_cable, [](auto& x, auto&& v) { cable_law::forEachField(x, v); });
+    config::load_fields(params, c.switched_cable, [](auto& x, auto&& v) { cable_law::for_each_field(x, v); });
     params.finish();
     if (c.law == msg::LAW_SWITCHED_CABLE) {
       // IFAC 2024 Theorems 1-2: refuse to start with gains the stability argument does not cover.

@@ -1,7 +1,7 @@
 #pragma once
 // config/controller.yaml, validated before anything starts: one parameter struct per law
 // (talus_adaptive's AdaptiveLawParams, talus_laws' TwoLoopPidParams, ...), each loaded through its
-// forEachField visitor (talus/config_fields.hpp). talus-sim reads the same sections with the same
+// for_each_field visitor (talus/config_fields.hpp). talus-sim reads the same sections with the same
 // code (read_law_sections) from its run files and from controller.yaml.
 #include <string>
 

@@ -98,7 +98,7 @@ class SeaDeviceLaw : public DeviceLaw {
                                    : gait::heel_reference(phase, period, r.gait.lever_arm_m);
     }
     if (r.source == ReferenceSource::Step) return laws::step_reference(r.step, t_s);
-    const double load = fsr_.forceFromVoltage(s.arch_fsr_v()) / r.arch_fsr_full_load_n;
+    const double load = fsr_.force_from_voltage(s.arch_fsr_v()) / r.arch_fsr_full_load_n;
     const auto o = laws::gait_reference_step(r.gait, gait_, t_s, std::min(1.0, load));
     phase = o.phase;
     period = o.period_s;

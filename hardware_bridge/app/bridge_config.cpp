@@ -65,12 +65,12 @@ std::string sibling(const ConfigNode& n, const std::string& key) {
 
 void read_sim_sea(const ConfigNode& n, SimSeaOptions& o) {
   const std::string preset = n.required_choice("preset", {"thesis", "realistic"});
-  o.world.sim = preset == "thesis" ? sim::seaThesisPreset() : sim::seaRealisticPreset();
+  o.world.sim = preset == "thesis" ? sim::sea_thesis_preset() : sim::sea_realistic_preset();
   if (n.has("plant_file")) {
     // The preset's values come from the plant file: one place for every plant parameter.
     const ConfigNode file = ConfigNode::load_file(sibling(n, "plant_file"));
     const ConfigNode section = file.child(preset);
-    config::load_fields(section, o.world.sim, [](auto& p, auto&& v) { sim::forEachField(p, v); });
+    config::load_fields(section, o.world.sim, [](auto& p, auto&& v) { sim::for_each_field(p, v); });
     file.has("thesis");
     file.has("realistic");
     file.finish();
@@ -100,7 +100,7 @@ void read_sim_sea(const ConfigNode& n, SimSeaOptions& o) {
 
 void read_sim_cable(const ConfigNode& n, SimCableOptions& o) {
   const ConfigNode file = ConfigNode::load_file(sibling(n, "plant_file"));
-  config::load_fields(file, o.plant, [](auto& p, auto&& v) { cable_plant::forEachField(p, v); });
+  config::load_fields(file, o.plant, [](auto& p, auto&& v) { cable_plant::for_each_field(p, v); });
   file.finish();
   o.seed = n.optional<unsigned long>("seed", 1);
   const auto g = n.child("gait");

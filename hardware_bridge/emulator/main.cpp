@@ -56,7 +56,7 @@ int main(int argc, char** argv) {
     init_logging("talus-udp-emulator", log_level);
     o.watchdog_ns = static_cast<int64_t>(watchdog_ms * 1e6);
     sim.period_s = 1.0 / rate_hz;
-    sim.world.sim = preset == "thesis" ? sim::seaThesisPreset() : sim::seaRealisticPreset();
+    sim.world.sim = preset == "thesis" ? sim::sea_thesis_preset() : sim::sea_realistic_preset();
     sim.world.sim.sensors.seed = seed;
     sim.world.disturbance.weight_kg = weight_kg;
     sim.world.strides = gait::StrideSchedule::constant(stride_period_s);

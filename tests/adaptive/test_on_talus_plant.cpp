@@ -15,7 +15,7 @@ TEST(OnTalusPlant, RecommendedLawMatchesHarnessPlant) {
   ASSERT_FALSE(ref.faulted);
 
   AdaptiveBacksteppingLaw law(p);
-  talus::sim::SeaPlant plant(talus::sim::seaThesisPreset().plant, talus::sim::SeaState{});
+  talus::sim::SeaPlant plant(talus::sim::sea_thesis_preset().plant, talus::sim::SeaState{});
   const double dt = p.dt_s;
   const long n = std::lround(3.0 / dt), n_last = std::lround(1.0 / dt);
   double e_inf_last = 0, se = 0, sde = 0, sd = 0, fmax = 0;

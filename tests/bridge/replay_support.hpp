@@ -12,7 +12,7 @@ namespace talus::testing {
 
 inline std::vector<msg::SensorSample> recorded_trial(std::size_t n) {
   bridge::SimSeaOptions o;
-  o.world.sim = sim::seaThesisPreset();
+  o.world.sim = sim::sea_thesis_preset();
   bridge::SimSeaBackend sim(o);
   std::vector<msg::SensorSample> out;
   for (std::size_t i = 0; i < n; ++i) {

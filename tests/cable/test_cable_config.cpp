@@ -73,7 +73,7 @@ void check_file(const char* relative_path) {
   const YAML::Node root = YAML::LoadFile(std::string(TALUS_SOURCE_DIR) + "/" + relative_path);
   Params loaded;
   std::set<std::string> seen;
-  forEachField(loaded, Loader{root, &seen});
+  for_each_field(loaded, Loader{root, &seen});
   std::set<std::string> in_file;
   collect_leaves(root, "", in_file);
   for (const auto& k : in_file) EXPECT_TRUE(seen.count(k)) << relative_path << ": key " << k << " is not a field";
@@ -81,8 +81,8 @@ void check_file(const char* relative_path) {
 
   const Params defaults{};
   std::vector<std::pair<std::string, double>> a, b;
-  forEachField(loaded, Dump{&a});
-  forEachField(defaults, Dump{&b});
+  for_each_field(loaded, Dump{&a});
+  for_each_field(defaults, Dump{&b});
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t i = 0; i < a.size(); ++i) {
     EXPECT_NEAR(a[i].second, b[i].second, 1e-12 * std::max(1.0, std::abs(b[i].second)))
@@ -101,7 +101,7 @@ TEST(CableConfig, ControllerYamlMirrorsSwitchedCableParams) {
   const YAML::Node root = YAML::LoadFile(std::string(TALUS_SOURCE_DIR) + "/config/controller/switched-cable.yaml");
   talus::cable_law::SwitchedCableParams p;
   std::set<std::string> seen;
-  forEachField(p, Loader{root, &seen});
+  for_each_field(p, Loader{root, &seen});
   const auto g = talus::cable_law::check_gain_conditions(p);
   EXPECT_TRUE(g.ok) << g.message;
 }

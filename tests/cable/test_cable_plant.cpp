@@ -220,8 +220,8 @@ TEST(CablePlant, SensorsQuantiseAndTrackTheTruth) {
     rig.step({1.0});
     const auto& m = rig.plant().measurement();
     const auto& t = rig.plant().truth();
-    ASSERT_LE(std::abs(m.ankle_angle_rad - t.ankle_angle_rad), 0.5 * ankle.resolutionRad() + 1e-12);
-    ASSERT_LE(std::abs(m.motor_angle_rad - t.motor_angle_rad), 0.5 * motor.resolutionRad() + 1e-12);
+    ASSERT_LE(std::abs(m.ankle_angle_rad - t.ankle_angle_rad), 0.5 * ankle.resolution_rad() + 1e-12);
+    ASSERT_LE(std::abs(m.motor_angle_rad - t.motor_angle_rad), 0.5 * motor.resolution_rad() + 1e-12);
     ASSERT_NEAR(m.cable_tension_n, t.cable_tension_n, 1.5);  // 0.2 N rms noise
     ASSERT_NEAR(m.motor_current_a, t.motor_current_a, 0.05);
     ASSERT_EQ(m.hw_time_ns, static_cast<std::int64_t>(k + 1) * 1000000);
@@ -234,7 +234,7 @@ TEST(CablePlant, SensorsQuantiseAndTrackTheTruth) {
   }
   // FSR channel voltage rises with load.
   const talus::sim::Fsr402 fsr(p.sensors.fsr);
-  EXPECT_LT(fsr.dividerVoltage(0.1 * p.sensors.heel_full_load_force_n), fsr.dividerVoltage(0.5 * p.sensors.heel_full_load_force_n));
+  EXPECT_LT(fsr.divider_voltage(0.1 * p.sensors.heel_full_load_force_n), fsr.divider_voltage(0.5 * p.sensors.heel_full_load_force_n));
 }
 
 TEST(CablePlant, DeterministicPerSeed) {

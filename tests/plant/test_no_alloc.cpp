@@ -18,7 +18,7 @@ TEST(NoAlloc, CounterSeesAllocations) {
 }
 
 TEST(NoAlloc, PlantStepAndSensorSampleDoNotAllocate) {
-  const auto sim = seaRealisticPreset();
+  const auto sim = sea_realistic_preset();
   SeaPlant plant(sim.plant);
   SeaSensors sensors(sim.sensors, sim.plant.screw.lead_m);
   MovingMean mean(32);
@@ -28,9 +28,9 @@ TEST(NoAlloc, PlantStepAndSensorSampleDoNotAllocate) {
   for (int k = 0; k < 200; ++k) {
     plant.step({10.0, 2.0, -30.0}, 1e-3);
     const auto& f = sensors.sample(plant.truth(), 20.0, 1e-3);
-    sink += f.heel_position_m + mean.push(f.spring_deflection_m) + fsr.dividerVoltage(3.0);
+    sink += f.heel_position_m + mean.push(f.spring_deflection_m) + fsr.divider_voltage(3.0);
   }
-  SeaPlant thesis_plant(seaThesisPreset().plant);
+  SeaPlant thesis_plant(sea_thesis_preset().plant);
   const uint64_t mid = c.news();
   for (int k = 0; k < 200; ++k) thesis_plant.step({9.81, 0.0, 0.0}, 1e-3);
   EXPECT_EQ(mid, 0u) << "the realistic plant, its sensors, building the thesis plant";

@@ -27,18 +27,18 @@ YAML::Node lookup(const YAML::Node& root, const std::string& path) {
   return node;
 }
 
-void collectLeaves(const YAML::Node& node, const std::string& prefix, std::set<std::string>& out) {
+void collect_leaves(const YAML::Node& node, const std::string& prefix, std::set<std::string>& out) {
   for (const auto& kv : node) {
     const std::string key = prefix.empty() ? kv.first.as<std::string>() : prefix + "." + kv.first.as<std::string>();
     if (kv.second.IsMap()) {
-      collectLeaves(kv.second, key, out);
+      collect_leaves(kv.second, key, out);
     } else {
       out.insert(key);
     }
   }
 }
 
-// Loads a preset with forEachField (this is all a config loader needs to do).
+// Loads a preset with for_each_field (this is all a config loader needs to do).
 struct Loader {
   YAML::Node root;
   std::set<std::string>* seen;
@@ -56,26 +56,26 @@ struct Loader {
 };
 
 // Compares two parameter sets field by field.
-void expectEqual(const SeaSimParams& a, const SeaSimParams& b, const char* preset) {
+void expect_equal(const SeaSimParams& a, const SeaSimParams& b, const char* preset) {
   SeaSimParams copy = b;
   // Visit both in lockstep: collect b's values by path, then compare a's.
   std::map<std::string, std::string> values;
-  forEachField(copy, [&](const char* path, auto& f) {
+  for_each_field(copy, [&](const char* path, auto& f) {
     std::ostringstream os;
     os.precision(17);
     if constexpr (std::is_enum_v<std::decay_t<decltype(f)>>) {
-      os << toString(f);
+      os << to_string(f);
     } else {
       os << f;
     }
     values[path] = os.str();
   });
   SeaSimParams ca = a;
-  forEachField(ca, [&](const char* path, auto& f) {
+  for_each_field(ca, [&](const char* path, auto& f) {
     std::ostringstream os;
     os.precision(17);
     if constexpr (std::is_enum_v<std::decay_t<decltype(f)>>) {
-      os << toString(f);
+      os << to_string(f);
     } else {
       os << f;
     }
@@ -83,30 +83,30 @@ void expectEqual(const SeaSimParams& a, const SeaSimParams& b, const char* prese
   });
 }
 
-YAML::Node loadFile() { return YAML::LoadFile(std::string(TALUS_SOURCE_DIR) + "/config/plant/sim-sea.yaml"); }
+YAML::Node load_shipped_sea_yaml() { return YAML::LoadFile(std::string(TALUS_SOURCE_DIR) + "/config/plant/sim-sea.yaml"); }
 
 }  // namespace
 
 TEST(SeaConfig, EveryKeyIsAFieldAndEveryFieldAKey) {
-  const YAML::Node file = loadFile();
+  const YAML::Node file = load_shipped_sea_yaml();
   for (const char* preset : {"thesis", "realistic"}) {
     ASSERT_TRUE(file[preset]) << preset;
     std::set<std::string> fields, leaves;
     SeaSimParams p;
-    forEachField(p, Loader{file[preset], &fields});
-    collectLeaves(file[preset], "", leaves);
+    for_each_field(p, Loader{file[preset], &fields});
+    collect_leaves(file[preset], "", leaves);
     EXPECT_EQ(fields, leaves) << preset;
   }
 }
 
 TEST(SeaConfig, PresetsInYamlEqualCppPresets) {
-  const YAML::Node file = loadFile();
+  const YAML::Node file = load_shipped_sea_yaml();
   SeaSimParams thesis, realistic;
   std::set<std::string> seen;
-  forEachField(thesis, Loader{file["thesis"], &seen});
-  forEachField(realistic, Loader{file["realistic"], &seen});
-  expectEqual(thesis, seaThesisPreset(), "thesis");
-  expectEqual(realistic, seaRealisticPreset(), "realistic");
+  for_each_field(thesis, Loader{file["thesis"], &seen});
+  for_each_field(realistic, Loader{file["realistic"], &seen});
+  expect_equal(thesis, sea_thesis_preset(), "thesis");
+  expect_equal(realistic, sea_realistic_preset(), "realistic");
   EXPECT_STREQ(validate(thesis.plant), "");
   EXPECT_STREQ(validate(realistic.plant), "");
 }

@@ -13,8 +13,8 @@ constexpr double kPi = 3.14159265358979323846;
 
 // A plant whose nut barely accelerates (1e6 kg, no gravity): it moves at the imposed speed
 // for the few milliseconds the electrical transients take.
-SeaPlantParams speedClamped(bool motor, bool screw) {
-  SeaPlantParams p = seaThesisPreset().plant;
+SeaPlantParams speed_clamped(bool motor, bool screw) {
+  SeaPlantParams p = sea_thesis_preset().plant;
   p.transmission_mass_kg = 1.0e6;
   p.gravity_mps2 = 0.0;
   p.input_mode = SeaInputMode::Current;
@@ -23,13 +23,13 @@ SeaPlantParams speedClamped(bool motor, bool screw) {
   return p;
 }
 
-SeaState movingAt(double v1_mps) {
+SeaState moving_at(double v1_mps) {
   SeaState s;
   s.v1_mps = s.v2_mps = v1_mps;
   return s;
 }
 
-double screwN(const SeaPlantParams& p) { return 2.0 * kPi / p.screw.lead_m; }
+double screw_n(const SeaPlantParams& p) { return 2.0 * kPi / p.screw.lead_m; }
 }  // namespace
 
 TEST(SeaDrive, Eq31ThesisSizingNumber) {
@@ -44,7 +44,7 @@ TEST(SeaDrive, Eq31ThesisSizingNumber) {
 }
 
 TEST(SeaDrive, CurrentLoopIsFirstOrderAtItsBandwidth) {
-  auto p = speedClamped(true, false);
+  auto p = speed_clamped(true, false);
   SeaPlant plant(p);
   const double tau = 1.0 / (2.0 * kPi * p.drive.current_loop_bandwidth_hz);
   const SeaInput in{0.0, 2.0, 0.0};
@@ -56,7 +56,7 @@ TEST(SeaDrive, CurrentLoopIsFirstOrderAtItsBandwidth) {
 }
 
 TEST(SeaDrive, DriveCurrentLimitClampsCommand) {
-  auto p = speedClamped(true, false);
+  auto p = speed_clamped(true, false);
   SeaPlant plant(p);
   plant.step({0.0, 40.0, 0.0}, 5e-3);
   EXPECT_NEAR(plant.truth().current_ref_a, p.drive.current_limit_a, 1e-12);
@@ -66,14 +66,14 @@ TEST(SeaDrive, DriveCurrentLimitClampsCommand) {
 TEST(SeaDrive, BackEmfCapsCurrentAtSpeed) {
   // Steady state with V saturated at +V_bus: i = (V_bus - Ke*w)/R. Current achievable
   // falls with speed; when braking (w < 0) the back-EMF helps instead.
-  auto p = speedClamped(true, false);
+  auto p = speed_clamped(true, false);
   p.drive.current_limit_a = 100.0;
-  const double n = screwN(p), kt = p.motor.torque_constant_nm_per_a;
+  const double n = screw_n(p), kt = p.motor.torque_constant_nm_per_a;
   const double r = p.motor.terminal_resistance_ohm, vbus = p.drive.bus_voltage_v;
   const double i_cmd = 60.0;
   double prev = 1e9;
   for (double w : {0.0, 200.0, 400.0, 600.0, 700.0}) {
-    SeaPlant plant(p, movingAt(w / n));
+    SeaPlant plant(p, moving_at(w / n));
     plant.step({0.0, i_cmd, 0.0}, 5e-3);
     const double expect = std::min(i_cmd, (vbus - kt * w) / r);
     EXPECT_NEAR(plant.truth().motor_current_a, expect, 0.01 * expect + 0.01) << "w=" << w;
@@ -84,14 +84,14 @@ TEST(SeaDrive, BackEmfCapsCurrentAtSpeed) {
     }
     prev = plant.truth().motor_current_a;
   }
-  SeaPlant braking(p, movingAt(-400.0 / n));
+  SeaPlant braking(p, moving_at(-400.0 / n));
   braking.step({0.0, i_cmd, 0.0}, 5e-3);
   EXPECT_NEAR(braking.truth().motor_current_a, i_cmd, 0.05);
 }
 
 TEST(SeaDrive, NoLoadNutSpeedLimitedByBusVoltage) {
   // Full current up, no spring load on the far side: the nut cannot exceed V_bus/(Ke*n).
-  auto p = seaRealisticPreset().plant;
+  auto p = sea_realistic_preset().plant;
   p.layers.end_stops = false;
   SeaPlant plant(p);
   double v_max = 0.0;
@@ -99,7 +99,7 @@ TEST(SeaDrive, NoLoadNutSpeedLimitedByBusVoltage) {
     plant.step({0.0, 5.0, 0.0}, 1e-3);
     v_max = std::max(v_max, plant.truth().v1_mps);
   }
-  const double v_limit = p.drive.bus_voltage_v / (p.motor.torque_constant_nm_per_a * screwN(p));
+  const double v_limit = p.drive.bus_voltage_v / (p.motor.torque_constant_nm_per_a * screw_n(p));
   EXPECT_NEAR(v_limit, 0.253, 0.001);  // 24 V / 0.0302 V*s/rad = 795 rad/s = 7590 rpm
   EXPECT_LT(v_max, v_limit);
   EXPECT_GT(v_max, 0.8 * v_limit);
@@ -108,31 +108,31 @@ TEST(SeaDrive, NoLoadNutSpeedLimitedByBusVoltage) {
 TEST(SeaDrive, BallScrewForceFromCurrentMatchesEq31) {
   // Ideal current source (motor layer off) through the lossy screw, nut moving at 0.1 m/s.
   const double i = 5.0;
-  auto p = speedClamped(false, true);
+  auto p = speed_clamped(false, true);
   const double kt = p.motor.torque_constant_nm_per_a, lead = p.screw.lead_m;
   const double t = kt * i;
   {
-    SeaPlant up(p, movingAt(0.1));  // driving: F = 2*pi*eta*T/p (eq. 3.1)
+    SeaPlant up(p, moving_at(0.1));  // driving: F = 2*pi*eta*T/p (eq. 3.1)
     up.step({0.0, i, 0.0}, 1e-4);
     EXPECT_NEAR(up.truth().actuator_force_n, 2.0 * kPi * p.screw.efficiency * t / lead, 0.05);
     EXPECT_NEAR(up.truth().actuator_force_n, 426.9, 0.1);
   }
   {
-    SeaPlant down(p, movingAt(-0.1));  // back-driven: F = 2*pi*T/(p*eta')
+    SeaPlant down(p, moving_at(-0.1));  // back-driven: F = 2*pi*T/(p*eta')
     down.step({0.0, i, 0.0}, 1e-4);
     EXPECT_NEAR(down.truth().actuator_force_n,
                 2.0 * kPi * t / (lead * p.screw.backdrive_efficiency), 0.05);
   }
   {
-    auto q = speedClamped(true, true);  // through the real motor + current loop
-    SeaPlant up(q, movingAt(0.1));
+    auto q = speed_clamped(true, true);  // through the real motor + current loop
+    SeaPlant up(q, moving_at(0.1));
     up.step({0.0, i, 0.0}, 5e-3);
     EXPECT_NEAR(up.truth().actuator_force_n, 2.0 * kPi * q.screw.efficiency * t / lead, 0.5);
   }
   {
-    auto q = speedClamped(true, true);  // force command -> i_ref via eq. 3.1 inverted
+    auto q = speed_clamped(true, true);  // force command -> i_ref via eq. 3.1 inverted
     q.input_mode = SeaInputMode::Force;
-    SeaPlant up(q, movingAt(0.05));
+    SeaPlant up(q, moving_at(0.05));
     up.step({200.0, 0.0, 0.0}, 5e-3);
     EXPECT_NEAR(up.truth().current_ref_a, 200.0 * lead / (2.0 * kPi * 0.9 * kt), 1e-9);
     EXPECT_NEAR(up.truth().actuator_force_n, 200.0, 0.3);
@@ -140,18 +140,18 @@ TEST(SeaDrive, BallScrewForceFromCurrentMatchesEq31) {
 }
 
 TEST(SeaDrive, ReflectedInertiaOfRealisticTransmission) {
-  const auto p = seaRealisticPreset().plant;
+  const auto p = sea_realistic_preset().plant;
   SeaPlant plant(p);
   const double j = p.motor.rotor_inertia_kgm2 + p.screw.screw_inertia_kgm2 + p.screw.coupling_inertia_kgm2;
-  EXPECT_NEAR(plant.reflectedMassKg(), j * screwN(p) * screwN(p), 1e-9);
-  EXPECT_NEAR(plant.reflectedMassKg(), 186.2, 0.5);  // the 2 mm lead makes the rotor dominate
-  SeaPlant thesis_plant(seaThesisPreset().plant);
-  EXPECT_EQ(thesis_plant.reflectedMassKg(), 0.0);
+  EXPECT_NEAR(plant.reflected_mass_kg(), j * screw_n(p) * screw_n(p), 1e-9);
+  EXPECT_NEAR(plant.reflected_mass_kg(), 186.2, 0.5);  // the 2 mm lead makes the rotor dominate
+  SeaPlant thesis_plant(sea_thesis_preset().plant);
+  EXPECT_EQ(thesis_plant.reflected_mass_kg(), 0.0);
 }
 
 TEST(SeaDrive, EnergyBalanceClosesWithAllLayers) {
   // Bus work + disturbance work = stored + dissipated, every loss term positive.
-  auto p = seaRealisticPreset().plant;
+  auto p = sea_realistic_preset().plant;
   SeaPlant plant(p);
   double prev_diss = 0.0, scale = 0.0;
   for (int k = 0; k < 3000; ++k) {
@@ -172,8 +172,8 @@ TEST(SeaDrive, ZeroCurrentHoldCreepsNoFasterThanSmoothingPredicts) {
   // (m1 + m2) g = 9.81 N back-drives the screw against ~17.6 N of reflected Coulomb
   // friction (motor 4.14 mNm * n / eta' + nut 2 N + heel 1 N) and creeps at
   // v_s * atanh(9.81 / 17.6) = 0.13 mm/s instead of sticking.
-  auto p = seaRealisticPreset().plant;
-  SeaPlant plant(p, SeaPlant(p).hangingRestState(0.0));
+  auto p = sea_realistic_preset().plant;
+  SeaPlant plant(p, SeaPlant(p).hanging_rest_state(0.0));
   for (int k = 0; k < 3000; ++k) plant.step({}, 1e-3);
   const double n = 2.0 * kPi / p.screw.lead_m;
   const double fc = p.friction.motor_coulomb_nm * n / p.screw.backdrive_efficiency +

@@ -15,9 +15,9 @@ using namespace talus::sim;
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 
-SeaPlantParams thesis() { return seaThesisPreset().plant; }
+SeaPlantParams thesis() { return sea_thesis_preset().plant; }
 
-double weightN(const SeaPlantParams& p) {
+double weight_n(const SeaPlantParams& p) {
   return (p.transmission_mass_kg + p.heel_mass_kg) * p.gravity_mps2;
 }
 }  // namespace
@@ -60,8 +60,8 @@ TEST(SeaPlant, ForceAndDisturbanceActOnTheRightMassUpwards) {
 TEST(SeaPlant, StaticDeflectionUnderGravityIsM2gOverK) {
   const auto p = thesis();
   SeaPlant plant(p);
-  plant.reset(plant.hangingRestState(0.01));
-  const SeaInput hold{weightN(p), 0.0, 0.0};  // F = (m1 + m2) g holds the pair
+  plant.reset(plant.hanging_rest_state(0.01));
+  const SeaInput hold{weight_n(p), 0.0, 0.0};  // F = (m1 + m2) g holds the pair
   for (int k = 0; k < 1000; ++k) plant.step(hold, 1e-3);
   const double expected = -p.heel_mass_kg * p.gravity_mps2 / p.spring_stiffness_n_per_m;
   EXPECT_NEAR(expected, -1.8865e-4, 1e-8);  // 0.5*9.81/26000: heel hangs, spring stretched
@@ -78,7 +78,7 @@ TEST(SeaPlant, DampedSystemSettlesToStaticDeflection) {
   p.friction.heel_coulomb_n = 0.0;
   p.friction.heel_viscous_n_per_mps = 20.0;
   SeaPlant plant(p);  // released from the spring-neutral state
-  for (int k = 0; k < 3000; ++k) plant.step({weightN(p), 0.0, 0.0}, 1e-3);
+  for (int k = 0; k < 3000; ++k) plant.step({weight_n(p), 0.0, 0.0}, 1e-3);
   EXPECT_NEAR(plant.truth().spring_deflection_m, -p.heel_mass_kg * p.gravity_mps2 / 26000.0, 1e-9);
   EXPECT_NEAR(plant.truth().v2_mps, 0.0, 1e-9);
 }
@@ -89,11 +89,11 @@ TEST(SeaPlant, FreeOscillationFrequencyMatchesTwoMassFormula) {
   const double f_expected = std::sqrt(k * (m1 + m2) / (m1 * m2)) / (2.0 * kPi);  // 51.33 Hz
   EXPECT_NEAR(f_expected, 51.326, 1e-3);
   SeaPlant plant(p);
-  SeaState s = plant.hangingRestState(0.0);
+  SeaState s = plant.hanging_rest_state(0.0);
   const double d_static = s.x2_m - s.x1_m;
   s.x1_m += 1e-3;  // stretch the spring by 1 mm more and let go
   plant.reset(s);
-  const SeaInput hold{weightN(p), 0.0, 0.0};
+  const SeaInput hold{weight_n(p), 0.0, 0.0};
   const double dt = 1e-5;
   std::vector<double> crossings;
   double prev = plant.truth().spring_deflection_m - d_static;
@@ -123,7 +123,7 @@ TEST(SeaPlant, EnergyConservedWithoutFrictionRk4DriftBounded) {
   const double e0 = t0.kinetic_energy_j + t0.spring_energy_j + t0.gravity_energy_j;
   ASSERT_GT(t0.spring_energy_j, 0.1);
   double max_drift = 0.0;
-  const SeaInput hold{weightN(p), 0.0, 0.0};  // CoM at rest on average: bounded motion
+  const SeaInput hold{weight_n(p), 0.0, 0.0};  // CoM at rest on average: bounded motion
   for (int k = 0; k < 10000; ++k) {  // 10 s at a 1 kHz tick = 1e6 RK4 steps
     plant.step(hold, 1e-3);
     const auto& t = plant.truth();
@@ -198,7 +198,7 @@ TEST(SeaPlant, HeelEndStopHoldsAgainstLoadAndBouncesWithLoss) {
 }
 
 TEST(SeaPlant, DeterministicAndResettable) {
-  auto p = seaRealisticPreset().plant;
+  auto p = sea_realistic_preset().plant;
   SeaPlant a(p), b(p);
   for (int k = 0; k < 500; ++k) {
     const SeaInput in{0.0, 3.0 * std::sin(0.01 * k), -20.0 * std::cos(0.02 * k)};
@@ -218,11 +218,11 @@ namespace {
 //   z_m'' = -g - a_1 (z_m - z_h) + a_2 F,  z_h'' = a_3 (z_m - z_h) - g + a_4 d
 // (a_1 = k/m1, a_2 = 1/m1, a_3 = k/m2, a_4 = 1/m2), here with `sub` Euler substeps per 10 us
 // input sample. Returns the largest deviation from the SeaPlant trajectory.
-double appendixCDeviation(int sub) {
+double appendix_c_deviation(int sub) {
   const double m1 = 0.5, m2 = 0.5, k = 26e3, g = 9.81, dt = 1e-5, h = dt / sub;
   const double a_1 = k / m1, a_2 = 1 / m1, a_3 = k / m2, a_4 = 1 / m2;
   double z_m = 0, z_m_dot = 0, z_h = 0, z_h_dot = 0, max_diff = 0.0;
-  SeaPlant plant(seaThesisPreset().plant);
+  SeaPlant plant(sea_thesis_preset().plant);
   for (int i = 0; i < 20000; ++i) {  // 0.2 s
     const double t = i * dt;
     const double F = 12.0 + 3.0 * std::sin(2 * kPi * 2 * t);
@@ -247,7 +247,7 @@ TEST(SeaPlant, MatchesThesisAppendixCPlantIntegration) {
   // The thesis' first-order Euler converges to SeaPlant's RK4 trajectory: the deviation
   // shrinks 10x per 10x smaller Euler step (at the thesis dt = 1e-5 s it is 3.5 mm after
   // 0.2 s of this 80 m/s^2 forcing; that is Euler's error, not the model's).
-  const double e1 = appendixCDeviation(1), e10 = appendixCDeviation(10), e100 = appendixCDeviation(100);
+  const double e1 = appendix_c_deviation(1), e10 = appendix_c_deviation(10), e100 = appendix_c_deviation(100);
   EXPECT_LT(e100, 1e-4);
   EXPECT_NEAR(e1 / e10, 10.0, 2.0);
   EXPECT_NEAR(e10 / e100, 10.0, 2.0);
@@ -266,6 +266,6 @@ TEST(SeaPlant, RejectsUnusableParameters) {
   EXPECT_NE(std::string(validate(p)), "");
   p.internal_rate_hz = 100e3;
   EXPECT_STREQ(validate(p), "");
-  EXPECT_STREQ(validate(seaRealisticPreset().plant), "");
+  EXPECT_STREQ(validate(sea_realistic_preset().plant), "");
   EXPECT_STREQ(validate(thesis()), "");
 }

@@ -11,7 +11,7 @@ using namespace talus::sim;
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 
-SeaTruth truthAt(double x1, double x2, double v1 = 0.0, double v2 = 0.0, double i = 0.0) {
+SeaTruth truth_at(double x1, double x2, double v1 = 0.0, double v2 = 0.0, double i = 0.0) {
   SeaTruth t;
   t.x1_m = x1;
   t.x2_m = x2;
@@ -25,9 +25,9 @@ SeaTruth truthAt(double x1, double x2, double v1 = 0.0, double v2 = 0.0, double 
 }  // namespace
 
 TEST(SeaSensors, IdealThesisChainReturnsTruth) {
-  const auto p = seaThesisPreset();
+  const auto p = sea_thesis_preset();
   SeaSensors s(p.sensors, p.plant.screw.lead_m);
-  const auto& f = s.sample(truthAt(0.0123, 0.0101, 0.2, -0.1, 1.5), 10.0, 1e-3);
+  const auto& f = s.sample(truth_at(0.0123, 0.0101, 0.2, -0.1, 1.5), 10.0, 1e-3);
   EXPECT_NEAR(f.transmission_position_m, 0.0123, 1e-15);
   EXPECT_NEAR(f.spring_deflection_m, 0.0101 - 0.0123, 1e-15);
   EXPECT_NEAR(f.heel_position_m, 0.0101, 1e-15);
@@ -37,42 +37,42 @@ TEST(SeaSensors, IdealThesisChainReturnsTruth) {
 }
 
 TEST(SeaSensors, RawCountsAndResolutions) {
-  auto p = seaRealisticPreset();
+  auto p = sea_realistic_preset();
   p.sensors.noise = false;
   SeaSensors s(p.sensors, p.plant.screw.lead_m);
   // Nut at +1 mm: half a motor turn = 2048 quadrature counts; 0.49 um per count.
-  const auto& f = s.sample(truthAt(0.001, 0.001), 0.0, 1e-3);
+  const auto& f = s.sample(truth_at(0.001, 0.001), 0.0, 1e-3);
   EXPECT_EQ(f.encoder_count, 2048);
   EXPECT_NEAR(f.transmission_position_m, 0.001, 1e-12);
   // Zero deflection: wiper mid-travel, 2.5 V, code 2048.
   EXPECT_EQ(f.pot_code, 2048u);
   EXPECT_NEAR(f.spring_deflection_m, 0.0, 1e-12);
   // Pot LSB in deflection: 50 mm / 4096 = 12.2 um.
-  const auto& g = s.sample(truthAt(0.0, 0.00122), 0.0, 1e-3);
+  const auto& g = s.sample(truth_at(0.0, 0.00122), 0.0, 1e-3);
   EXPECT_EQ(g.pot_code, 2048u + 100u);
   EXPECT_NEAR(g.spring_deflection_m, 100 * 0.05 / 4096.0, 1e-12);
   // Heel below the nut (hanging): deflection negative, heel = x1 + deflection.
-  const auto& h = s.sample(truthAt(0.01, 0.01 - 1.8865e-4), 0.0, 1e-3);
+  const auto& h = s.sample(truth_at(0.01, 0.01 - 1.8865e-4), 0.0, 1e-3);
   EXPECT_NEAR(h.spring_deflection_m, -1.8865e-4, 0.5 * 0.05 / 4096 + 1e-12);
   EXPECT_NEAR(h.heel_position_m, 0.01 - 1.8865e-4, 0.5 * 0.05 / 4096 + 1e-6);
 }
 
 TEST(SeaSensors, PotentiometerSaturatesAtTravelEnds) {
-  auto p = seaRealisticPreset();
+  auto p = sea_realistic_preset();
   p.sensors.noise = false;
   SeaSensors s(p.sensors, p.plant.screw.lead_m);
-  EXPECT_EQ(s.sample(truthAt(0.0, 0.040), 0.0, 1e-3).pot_code, 4095u);
-  EXPECT_EQ(s.sample(truthAt(0.0, -0.040), 0.0, 1e-3).pot_code, 0u);
+  EXPECT_EQ(s.sample(truth_at(0.0, 0.040), 0.0, 1e-3).pot_code, 4095u);
+  EXPECT_EQ(s.sample(truth_at(0.0, -0.040), 0.0, 1e-3).pot_code, 0u);
   EXPECT_NEAR(s.frame().spring_deflection_m, -0.025, 1e-12);
 }
 
 TEST(SeaSensors, FsrChannelMonotoneAndDetectsHeelStrike) {
-  auto p = seaRealisticPreset();
+  auto p = sea_realistic_preset();
   SeaSensors s(p.sensors, p.plant.screw.lead_m);
-  EXPECT_LT(s.sample(truthAt(0, 0), 0.0, 1e-3).fsr_voltage_v, 0.02);  // unloaded: ~5 mV
+  EXPECT_LT(s.sample(truth_at(0, 0), 0.0, 1e-3).fsr_voltage_v, 0.02);  // unloaded: ~5 mV
   std::uint32_t prev = 0;
   for (double load : {0.5, 2.0, 10.0, 50.0, 400.0}) {
-    const auto code = s.sample(truthAt(0, 0), load, 1e-3).fsr_code;
+    const auto code = s.sample(truth_at(0, 0), load, 1e-3).fsr_code;
     EXPECT_GT(code, prev);
     prev = code;
   }
@@ -83,7 +83,7 @@ TEST(SeaSensors, VelocitiesFromCh5EstimatorsLagFiveSamples) {
   // 1 Hz gait-like motion: nut 20 mm, spring deflection 2 mm amplitude. Both ch. 5 paths
   // (difference->mean, mean->difference, N = 10 at 1 kHz) delay the velocity by 5 samples:
   // error amplitude ~ v_amp * w * 5 ms, plus pot noise differentiated over the window.
-  auto p = seaRealisticPreset();
+  auto p = sea_realistic_preset();
   SeaSensors s(p.sensors, p.plant.screw.lead_m);
   const double w = 2.0 * kPi, dt = 1e-3, a1 = 0.02, ad = 0.002;
   double e1 = 0.0, e2 = 0.0, e1_lag = 0.0;
@@ -92,7 +92,7 @@ TEST(SeaSensors, VelocitiesFromCh5EstimatorsLagFiveSamples) {
     const double t = k * dt;
     const double x1 = a1 * std::sin(w * t), d = ad * std::sin(w * t + 1.0);
     const double v1 = a1 * w * std::cos(w * t), v2 = v1 + ad * w * std::cos(w * t + 1.0);
-    const auto& f = s.sample(truthAt(x1, x1 + d, v1, v2), 0.0, dt);
+    const auto& f = s.sample(truth_at(x1, x1 + d, v1, v2), 0.0, dt);
     if (k > 100) {
       e1 += std::pow(f.transmission_velocity_mps - v1, 2);
       e2 += std::pow(f.heel_velocity_mps - v2, 2);
@@ -109,14 +109,14 @@ TEST(SeaSensors, VelocitiesFromCh5EstimatorsLagFiveSamples) {
 }
 
 TEST(SeaSensors, DeterministicForSeedAndResettable) {
-  auto p = seaRealisticPreset();
+  auto p = sea_realistic_preset();
   SeaSensors a(p.sensors, 0.002), b(p.sensors, 0.002);
   p.sensors.seed = 2;
   SeaSensors c(p.sensors, 0.002);
   bool differs = false;
   std::uint32_t first_pot = 0;
   for (int k = 0; k < 200; ++k) {
-    const auto t = truthAt(1e-3 * std::sin(0.01 * k), 2e-3, 0.0, 0.0, 1.0);
+    const auto t = truth_at(1e-3 * std::sin(0.01 * k), 2e-3, 0.0, 0.0, 1.0);
     const auto fa = a.sample(t, 5.0, 1e-3);
     const auto fb = b.sample(t, 5.0, 1e-3);
     const auto fc = c.sample(t, 5.0, 1e-3);
@@ -129,5 +129,5 @@ TEST(SeaSensors, DeterministicForSeedAndResettable) {
   }
   EXPECT_TRUE(differs);
   a.reset();
-  EXPECT_EQ(a.sample(truthAt(0.0, 2e-3, 0.0, 0.0, 1.0), 5.0, 1e-3).pot_code, first_pot);
+  EXPECT_EQ(a.sample(truth_at(0.0, 2e-3, 0.0, 0.0, 1.0), 5.0, 1e-3).pot_code, first_pot);
 }

@@ -171,7 +171,7 @@ std::string error_of(const std::function<void()>& f) {
 }  // namespace
 
 // A typo in a shipped run file names file, line and key, exactly as one in config/controller.yaml:
-// both go through controller::read_law_sections and the laws' forEachField visitors.
+// both go through controller::read_law_sections and the laws' for_each_field visitors.
 TEST(SimConfig, TypoInARunFileNamesFileLineAndKeyAsInControllerYaml) {
   const std::string src = std::string(TALUS_SOURCE_DIR) + "/config/";
   int line = 0;
@@ -227,7 +227,7 @@ TEST(SimConfig, RunFileValuesAreCheckedAgainstTheirBounds) {
             std::string::npos);
 }
 
-// The switched cable law's parameter file is checked against the bounds its forEachField
+// The switched cable law's parameter file is checked against the bounds its for_each_field
 // declares, with file:line:key, as every other law's section.
 TEST(SimConfig, CableLawValuesAreCheckedAgainstTheirBounds) {
   const std::string src = std::string(TALUS_SOURCE_DIR) + "/config/";

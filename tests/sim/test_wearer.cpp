@@ -15,13 +15,13 @@
 using namespace talus;
 
 TEST(Wearer, OnInRealisticOffInThesis) {
-  EXPECT_TRUE(sim::seaRealisticPreset().plant.layers.wearer);
-  EXPECT_FALSE(sim::seaThesisPreset().plant.layers.wearer);
+  EXPECT_TRUE(sim::sea_realistic_preset().plant.layers.wearer);
+  EXPECT_FALSE(sim::sea_thesis_preset().plant.layers.wearer);
 }
 
 TEST(Wearer, ImpedanceForceIsLiteratureStiffnessTimesWeightOverLeverSquared) {
   world::SeaWorldParams p;
-  p.sim = sim::seaThesisPreset();
+  p.sim = sim::sea_thesis_preset();
   p.sim.plant.layers.wearer = true;
   p.disturbance_on = false;
   p.disturbance.weight_kg = 58.0;
@@ -41,7 +41,7 @@ TEST(Wearer, ImpedanceForceIsLiteratureStiffnessTimesWeightOverLeverSquared) {
 
 TEST(Wearer, GroundReactionOnlyWhileTheHeelIsLoaded) {
   world::SeaWorldParams p;
-  p.sim = sim::seaThesisPreset();
+  p.sim = sim::sea_thesis_preset();
   p.sim.plant.layers.wearer = true;
   p.disturbance.weight_kg = 68.0;
   p.wearer_stiffness_npm = 0.0;
@@ -65,7 +65,7 @@ TEST(Wearer, SubjectAloneWalksTheHeelAlongTheirGait) {
   // No actuator force on a force-input plant with the nut free: the wearer's ankle moves the heel
   // (the 0.5 kg nut follows on the spring). The heel then tracks the healthy trajectory closely.
   world::SeaWorldParams p;
-  p.sim = sim::seaThesisPreset();
+  p.sim = sim::sea_thesis_preset();
   p.sim.plant.layers.wearer = true;
   p.disturbance_on = false;
   p.disturbance.weight_kg = 58.0;

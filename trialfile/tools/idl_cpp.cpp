@@ -216,7 +216,7 @@ std::string class_text(const Type& t) {
   o += "\n  // Every member in IDL order as v(name, member&): codecs that work by member name\n"
        "  // (talus_trialfile) and tests walk the type with it.\n";
   for (const char* cv : {"", " const"}) {
-    o += "  template <class V>\n  void forEachField(V&& v)" + std::string(cv) + " {\n";
+    o += "  template <class V>\n  void for_each_field(V&& v)" + std::string(cv) + " {\n";
     for (const auto& f : t.fields) o += "    v(\"" + f.name + "\", m_" + f.name + ");\n";
     o += "  }\n";
   }

@@ -50,7 +50,7 @@ world::SeaWorldParams world_params(const RunConfig& c) {
   const WorldConfig& wc = c.world;
   const auto& cc = c.controller;
   world::SeaWorldParams w;
-  w.sim = wc.plant == PlantKind::kRealistic ? sim::seaRealisticPreset() : sim::seaThesisPreset();
+  w.sim = wc.plant == PlantKind::kRealistic ? sim::sea_realistic_preset() : sim::sea_thesis_preset();
   auto& pl = w.sim.plant;
   pl.transmission_mass_kg = cc.model.plant.m1_kg;
   pl.heel_mass_kg = cc.model.plant.m2_kg;

@@ -53,7 +53,7 @@ void validate(const CablePlantParams& p) {
 }
 
 int bipolar_code(const sim::Adc& adc, std::uint32_t code) {
-  return static_cast<int>(code) - static_cast<int>((adc.maxCode() + 1u) / 2u);
+  return static_cast<int>(code) - static_cast<int>((adc.max_code() + 1u) / 2u);
 }
 
 }  // namespace
@@ -144,12 +144,12 @@ void CablePlant::reset(const HealthyAnkleSample& h, std::uint64_t seed) {
   tick_ = 0;
   healthy_ = h;
   const bool noise = p_.sensor_noise;
-  load_cell_adc_.reseed(sim::deriveSeed(seed, 1));
-  heel_adc_.reseed(sim::deriveSeed(seed, 2));
-  toe_adc_.reseed(sim::deriveSeed(seed, 3));
-  current_adc_.reseed(sim::deriveSeed(seed, 4));
-  for (sim::Adc* adc : {&load_cell_adc_, &heel_adc_, &toe_adc_, &current_adc_}) adc->setNoiseEnabled(noise);
-  dist_rng_.reseed(sim::deriveSeed(seed, 5));
+  load_cell_adc_.reseed(sim::derive_seed(seed, 1));
+  heel_adc_.reseed(sim::derive_seed(seed, 2));
+  toe_adc_.reseed(sim::derive_seed(seed, 3));
+  current_adc_.reseed(sim::derive_seed(seed, 4));
+  for (sim::Adc* adc : {&load_cell_adc_, &heel_adc_, &toe_adc_, &current_adc_}) adc->set_noise_enabled(noise);
+  dist_rng_.reseed(sim::derive_seed(seed, 5));
   dist_noise_state_ = 0.0;
   dist_now_nm_ = p_.disturbance.bias_nm;
 
@@ -316,25 +316,25 @@ void CablePlant::sense() {
   const auto motor_counts = motor_enc_.count(th);
   meas_.ankle_encoder_counts = static_cast<std::int32_t>(ankle_counts);
   meas_.motor_encoder_counts = static_cast<std::int32_t>(motor_counts);
-  meas_.ankle_angle_rad = ankle_enc_.angleFromCount(ankle_counts);
-  meas_.motor_angle_rad = motor_enc_.angleFromCount(motor_counts);
+  meas_.ankle_angle_rad = ankle_enc_.angle_from_count(ankle_counts);
+  meas_.motor_angle_rad = motor_enc_.angle_from_count(motor_counts);
   meas_.ankle_velocity_radps = ankle_vel_.update(meas_.ankle_angle_rad, p_.tick_s);
   meas_.motor_velocity_radps = motor_vel_.update(meas_.motor_angle_rad, p_.tick_s);
 
   const auto lc = load_cell_adc_.sample(sp.load_cell_gain_v_per_n * truth_.cable_tension_n + sp.load_cell_offset_v);
   meas_.load_cell_adc = bipolar_code(load_cell_adc_, lc);
-  meas_.cable_tension_n = (load_cell_adc_.codeToVolts(lc) - sp.load_cell_offset_v) / sp.load_cell_gain_v_per_n;
+  meas_.cable_tension_n = (load_cell_adc_.code_to_volts(lc) - sp.load_cell_offset_v) / sp.load_cell_gain_v_per_n;
 
-  const auto heel = heel_adc_.sample(fsr_.dividerVoltage(healthy_.heel_load * sp.heel_full_load_force_n));
-  const auto toe = toe_adc_.sample(fsr_.dividerVoltage(healthy_.toe_load * sp.toe_full_load_force_n));
+  const auto heel = heel_adc_.sample(fsr_.divider_voltage(healthy_.heel_load * sp.heel_full_load_force_n));
+  const auto toe = toe_adc_.sample(fsr_.divider_voltage(healthy_.toe_load * sp.toe_full_load_force_n));
   meas_.heel_fsr_adc = static_cast<std::uint16_t>(std::min<std::uint32_t>(heel, 0xFFFFu));
   meas_.toe_fsr_adc = static_cast<std::uint16_t>(std::min<std::uint32_t>(toe, 0xFFFFu));
-  meas_.heel_fsr_v = heel_adc_.codeToVolts(heel);
-  meas_.toe_fsr_v = toe_adc_.codeToVolts(toe);
+  meas_.heel_fsr_v = heel_adc_.code_to_volts(heel);
+  meas_.toe_fsr_v = toe_adc_.code_to_volts(toe);
 
   const auto ic = current_adc_.sample(sp.current_monitor_v_per_a * x_[kI]);
   meas_.motor_current_adc = static_cast<std::int16_t>(std::clamp(bipolar_code(current_adc_, ic), -32768, 32767));
-  meas_.motor_current_a = current_adc_.codeToVolts(ic) / sp.current_monitor_v_per_a;
+  meas_.motor_current_a = current_adc_.code_to_volts(ic) / sp.current_monitor_v_per_a;
 }
 
 }  // namespace talus::cable_plant

@@ -5,7 +5,7 @@
 
 namespace talus::sim {
 
-SeaSimParams seaThesisPreset() {
+SeaSimParams sea_thesis_preset() {
   SeaSimParams p;  // struct defaults are the thesis values with every layer off
   p.plant.input_mode = SeaInputMode::Force;
   p.plant.layers = SeaLayers{};
@@ -15,7 +15,7 @@ SeaSimParams seaThesisPreset() {
   return p;
 }
 
-SeaSimParams seaRealisticPreset() {
+SeaSimParams sea_realistic_preset() {
   SeaSimParams p;
   p.plant.input_mode = SeaInputMode::Current;
   p.plant.layers = SeaLayers{true, true, true, true, true};

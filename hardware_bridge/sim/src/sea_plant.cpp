@@ -48,7 +48,7 @@ SeaPlant::SeaPlant(const SeaPlantParams& params, const SeaState& initial) : p_(p
   reset(initial);
 }
 
-SeaState SeaPlant::hangingRestState(double x1_m) const {
+SeaState SeaPlant::hanging_rest_state(double x1_m) const {
   SeaState s;
   s.x1_m = x1_m;
   s.x2_m = x1_m - p_.heel_mass_kg * p_.gravity_mps2 / p_.spring_stiffness_n_per_m;
@@ -72,7 +72,7 @@ void SeaPlant::unpack(const Vec& y, SeaState& s) {
   s.energy_dissipated_j = y[ED];
 }
 
-double SeaPlant::storedEnergy(const Vec& y) const {
+double SeaPlant::stored_energy(const Vec& y) const {
   const double m1 = p_.transmission_mass_kg, m2 = p_.heel_mass_kg;
   const double defl = y[X1] - y[X2];
   double e = 0.5 * (m1 + j_total_ * n_ * n_) * y[V1] * y[V1] + 0.5 * m2 * y[V2] * y[V2];
@@ -203,14 +203,14 @@ void SeaPlant::derivative(const Vec& y, const SeaInput& in, Eval& out) const {
 void SeaPlant::reset(const SeaState& s) {
   state_ = s;
   const Vec y = pack(s);
-  initial_stored_j_ = storedEnergy(y) - y[WIN] - y[WD] + y[ED];
-  updateTruth(SeaInput{});
+  initial_stored_j_ = stored_energy(y) - y[WIN] - y[WD] + y[ED];
+  update_truth(SeaInput{});
 }
 
 void SeaPlant::step(const SeaInput& in, double dt_s) {
   if (!(dt_s > 0.0)) return;
   if (p_.integrator == SeaIntegrator::AppendixCEuler) {
-    stepAppendixC(in, dt_s);
+    step_appendix_c(in, dt_s);
     return;
   }
   const double steps_f = std::max(1.0, std::round(dt_s * p_.internal_rate_hz));
@@ -233,12 +233,12 @@ void SeaPlant::step(const SeaInput& in, double dt_s) {
   }
   unpack(y, state_);
   state_.time_s += dt_s;
-  updateTruth(in);
+  update_truth(in);
 }
 
 // Thesis Appendix C lines 214-219, statement for statement: the nut first, then the heel with
 // the nut's new position (semi-implicit Euler), at the control step.
-void SeaPlant::stepAppendixC(const SeaInput& in, double dt_s) {
+void SeaPlant::step_appendix_c(const SeaInput& in, double dt_s) {
   auto& s = state_;
   const double m1 = p_.transmission_mass_kg, m2 = p_.heel_mass_kg, k = p_.spring_stiffness_n_per_m;
   const double g = p_.gravity_mps2;
@@ -249,10 +249,10 @@ void SeaPlant::stepAppendixC(const SeaInput& in, double dt_s) {
   s.v2_mps += a2 * dt_s;
   s.x2_m += s.v2_mps * dt_s;
   s.time_s += dt_s;
-  updateTruth(in);
+  update_truth(in);
 }
 
-void SeaPlant::updateTruth(const SeaInput& in) {
+void SeaPlant::update_truth(const SeaInput& in) {
   const Vec y = pack(state_);
   Eval e;
   derivative(y, in, e);
@@ -284,7 +284,7 @@ void SeaPlant::updateTruth(const SeaInput& in) {
   t.spring_energy_j = 0.5 * p_.spring_stiffness_n_per_m * defl * defl;
   t.gravity_energy_j = (m1 * y[X1] + m2 * y[X2]) * p_.gravity_mps2;
   t.magnetic_energy_j = p_.layers.motor ? 0.5 * p_.motor.terminal_inductance_h * y[I] * y[I] : 0.0;
-  const double stored = storedEnergy(y);
+  const double stored = stored_energy(y);
   t.stop_energy_j = stored - t.kinetic_energy_j - t.spring_energy_j - t.gravity_energy_j -
                     t.magnetic_energy_j;
   t.work_input_j = y[WIN];

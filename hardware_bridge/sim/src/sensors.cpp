@@ -30,7 +30,7 @@ std::int64_t QuadratureEncoder::count(double angle_rad) const {
   return static_cast<std::int64_t>(std::llround(angle_rad / resolution_rad_));
 }
 
-double QuadratureEncoder::angleFromCount(std::int64_t count) const {
+double QuadratureEncoder::angle_from_count(std::int64_t count) const {
   return static_cast<double>(count) * resolution_rad_;
 }
 
@@ -41,7 +41,7 @@ Adc::Adc(const AdcParams& p, std::uint64_t seed)
       max_code_(static_cast<std::uint32_t>(std::ldexp(1.0, std::clamp(p.bits, 1, 31)) - 1.0)),
       rng_(seed) {}
 
-double Adc::addNoiseAndClip(double v_in) {
+double Adc::add_noise_and_clip(double v_in) {
   double v = v_in;
   if (noise_enabled_ && p_.noise_rms_v > 0.0) v += p_.noise_rms_v * rng_.normal();
   return std::clamp(v, p_.v_min_v, p_.v_max_v);
@@ -52,7 +52,7 @@ std::uint32_t Adc::quantize(double v) const {
   return static_cast<std::uint32_t>(std::clamp(code, 0.0, static_cast<double>(max_code_)));
 }
 
-double Adc::codeToVolts(std::uint32_t code) const {
+double Adc::code_to_volts(std::uint32_t code) const {
   return p_.v_min_v + static_cast<double>(code) * lsb_v_;
 }
 
@@ -63,7 +63,7 @@ constexpr std::array<double, 5> kLogF = {-1.0, -0.69897, 0.0, 1.0, 2.0};
 constexpr std::array<double, 5> kLogR = {5.0, 4.47712, 3.77815, 3.0, 2.39794};
 }  // namespace
 
-double Fsr402::resistanceOhm(double force_n) const {
+double Fsr402::resistance_ohm(double force_n) const {
   if (!(force_n >= p_.actuation_force_n)) return p_.open_resistance_ohm;  // also NaN
   const double lf = std::log10(force_n);
   if (lf <= kLogF.front()) return std::pow(10.0, kLogR.front());
@@ -74,12 +74,12 @@ double Fsr402::resistanceOhm(double force_n) const {
   return std::pow(10.0, kLogR[i - 1] + t * (kLogR[i] - kLogR[i - 1]));
 }
 
-double Fsr402::dividerVoltage(double force_n) const {
-  const double r = resistanceOhm(force_n);
+double Fsr402::divider_voltage(double force_n) const {
+  const double r = resistance_ohm(force_n);
   return p_.supply_v * p_.measuring_resistor_ohm / (p_.measuring_resistor_ohm + r);
 }
 
-double Fsr402::forceFromVoltage(double v_out) const {
+double Fsr402::force_from_voltage(double v_out) const {
   if (!(v_out > 0.0)) return 0.0;
   if (v_out >= p_.supply_v) return std::pow(10.0, kLogF.back());
   const double r = p_.measuring_resistor_ohm * (p_.supply_v - v_out) / v_out;

@@ -1,5 +1,5 @@
 #pragma once
-// Loads a parameter struct from YAML through its field visitor: forEachField(params, v) calls
+// Loads a parameter struct from YAML through its field visitor: for_each_field(params, v) calls
 // v("a.b.c", field&) for every leaf, or v("a.b.c", field&, min, max) for a leaf with bounds
 // (talus_plant, talus_cable_plant, the laws provide one; units are in the key names). Keys
 // present in the YAML overwrite the defaults; with `require_all` every field must be given.

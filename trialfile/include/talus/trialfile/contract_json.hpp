@@ -1,7 +1,7 @@
 #pragma once
 // A contract type (talus/contracts.hpp) <-> the JSON shape cdr::decode gives a message of its
 // schema (enums as numbers, NaN/inf as "nan"/"inf"/"-inf"), by the types' generated field walk
-// (forEachField): members are matched by name, so a recording whose schema is older or newer
+// (for_each_field): members are matched by name, so a recording whose schema is older or newer
 // than the build's decodes member by member; members the JSON lacks keep their value.
 //
 //   nlohmann::json j = cdr::decode(type, data, size, {/*enums_as_names=*/false});
@@ -30,7 +30,7 @@ struct ProbeVisitor {
 template <class T, class = void>
 struct has_fields : std::false_type {};
 template <class T>
-struct has_fields<T, std::void_t<decltype(std::declval<T&>().forEachField(ProbeVisitor{}))>> : std::true_type {};
+struct has_fields<T, std::void_t<decltype(std::declval<T&>().for_each_field(ProbeVisitor{}))>> : std::true_type {};
 
 template <class T>
 struct is_vector : std::false_type {};
@@ -55,7 +55,7 @@ template <class T>
 nlohmann::json to_json_value(const T& v) {
   if constexpr (has_fields<T>::value) {
     nlohmann::json o = nlohmann::json::object();
-    v.forEachField([&](const char* name, const auto& f) { o[name] = to_json_value(f); });
+    v.for_each_field([&](const char* name, const auto& f) { o[name] = to_json_value(f); });
     return o;
   } else if constexpr (is_vector<T>::value || is_array<T>::value) {
     nlohmann::json a = nlohmann::json::array();
@@ -85,7 +85,7 @@ template <class T>
 void from_json_value(const nlohmann::json& j, T& v, const std::string& path) {
   if constexpr (has_fields<T>::value) {
     if (!j.is_object()) mismatch(path, j, "an object");
-    v.forEachField([&](const char* name, auto& f) {
+    v.for_each_field([&](const char* name, auto& f) {
       const auto it = j.find(name);
       if (it != j.end()) from_json_value(*it, f, path.empty() ? std::string(name) : path + "." + name);
     });

@@ -1,7 +1,7 @@
 #pragma once
 // Every field of AdaptiveLawParams that a configuration sets, with its YAML key (the `adaptive:`
 // section of config/controller.yaml and of talus-sim's run files), unit (in the key) and bounds:
-// forEachField(params, v) calls v(key, field&, min, max) for numbers (lists: each element) and
+// for_each_field(params, v) calls v(key, field&, min, max) for numbers (lists: each element) and
 // v(key, field&) for the rest. The plant model and the control period are not here: they come
 // from the controller's `model:` and `control_period_s` when the law is built; warm starts and
 // the estimator fault factors are for tests and studies.
@@ -20,7 +20,7 @@ inline bool parse(const char* s, ObserverForm& out) {
 }
 
 template <class P, class V>  // P = AdaptiveLawParams or const AdaptiveLawParams
-std::enable_if_t<std::is_same_v<std::remove_const_t<P>, AdaptiveLawParams>> forEachField(P& p, V&& v) {
+std::enable_if_t<std::is_same_v<std::remove_const_t<P>, AdaptiveLawParams>> for_each_field(P& p, V&& v) {
   v("q", p.observer.q, 1, kMaxQ);                                   // disturbance frequencies (thesis Assumption 2)
   v("observer_form", p.observer.form);                              // modal | companion (Appendix C lines 12-15)
   v("observer_poles_radps", p.observer.poles_radps, -1e6, -1e-6);   // eig(G), 2q+1 values; [] = default_observer_poles(q)

@@ -1,6 +1,6 @@
 #pragma once
 // Every field of SwitchedCableParams with its dotted YAML path (config/controller/switched-cable.yaml),
-// unit (in the key) and bounds, for config loaders and tests: forEachField(params, visitor) calls
+// unit (in the key) and bounds, for config loaders and tests: for_each_field(params, visitor) calls
 // visitor(path, field&, min, max) for numbers and visitor(path, field&) for the flags. The bounds
 // only catch a nonsensical file (wrong sign, a unit mixed up); the stability conditions of the
 // gains are check_gain_conditions' (IFAC 2024 Theorems 1-2).
@@ -9,7 +9,7 @@
 namespace talus::cable_law {
 
 template <class P, class V>  // P = SwitchedCableParams or const SwitchedCableParams
-void forEachField(P& p, V&& v) {
+void for_each_field(P& p, V&& v) {
   v("switching.heel_on_v", p.switching.heel_on_v, 0.0, 10.0);
   v("switching.heel_off_v", p.switching.heel_off_v, 0.0, 10.0);
   v("switching.toe_on_v", p.switching.toe_on_v, 0.0, 10.0);

@@ -1,7 +1,7 @@
 #pragma once
 // Every field of the talus_laws parameter structs that a configuration sets, with its YAML key
 // (sections of config/controller.yaml and of talus-sim's run files), unit (in the key) and
-// bounds: forEachField(params, v) calls v(key, field&, min, max) for numbers (lists: each
+// bounds: for_each_field(params, v) calls v(key, field&, min, max) for numbers (lists: each
 // element) and v(key, field&) for the rest. The model the PID is designed on comes from the
 // controller's `model:` section when the law is built.
 #include <cstring>
@@ -34,7 +34,7 @@ inline bool parse(const char* s, LateStrikePolicy& out) {
 
 // `pid:` (thesis Sec. 4.4, eq. 4.26; docs/controllers.md sec. 3).
 template <class P, class V>  // P = TwoLoopPidParams or const TwoLoopPidParams
-std::enable_if_t<std::is_same_v<std::remove_const_t<P>, TwoLoopPidParams>> forEachField(P& p, V&& v) {
+std::enable_if_t<std::is_same_v<std::remove_const_t<P>, TwoLoopPidParams>> for_each_field(P& p, V&& v) {
   v("form", p.form);                                                       // appendix_c | consistent
   v("integral", p.integral);                                               // appendix_c | integrator
   v("outer_poles_radps", p.outer_poles_radps, -1e6, -1e-6);                // eig(A + B K)
@@ -49,7 +49,7 @@ std::enable_if_t<std::is_same_v<std::remove_const_t<P>, TwoLoopPidParams>> forEa
 
 // `actuator:` (force -> current, thesis eq. 3.1).
 template <class P, class V>  // P = ForceToCurrentParams or const ForceToCurrentParams
-std::enable_if_t<std::is_same_v<std::remove_const_t<P>, ForceToCurrentParams>> forEachField(P& p, V&& v) {
+std::enable_if_t<std::is_same_v<std::remove_const_t<P>, ForceToCurrentParams>> for_each_field(P& p, V&& v) {
   v("lead_m", p.lead_m, 1e-4, 0.1);
   v("efficiency", p.efficiency, 0.1, 1.0);
   v("torque_constant_nm_per_a", p.torque_constant_nm_per_a, 1e-4, 10.0);
@@ -60,7 +60,7 @@ std::enable_if_t<std::is_same_v<std::remove_const_t<P>, ForceToCurrentParams>> f
 
 // The FSR-synchronised reference, keys of the `reference:` section (thesis Sec. 6.2).
 template <class P, class V>  // P = GaitReferenceParams or const GaitReferenceParams
-std::enable_if_t<std::is_same_v<std::remove_const_t<P>, GaitReferenceParams>> forEachField(P& p, V&& v) {
+std::enable_if_t<std::is_same_v<std::remove_const_t<P>, GaitReferenceParams>> for_each_field(P& p, V&& v) {
   v("initial_period_s", p.stride.initial_period_s, 0.3, 3.0);     // stride guess until two heel strikes
   v("min_period_s", p.stride.min_period_s, 0.1, 5.0);             // measured strides outside are rejected
   v("max_period_s", p.stride.max_period_s, 0.1, 5.0);
@@ -78,7 +78,7 @@ std::enable_if_t<std::is_same_v<std::remove_const_t<P>, GaitReferenceParams>> fo
 
 // The position step of Table 7.2, keys of `reference.step`.
 template <class P, class V>  // P = StepReferenceParams or const StepReferenceParams
-std::enable_if_t<std::is_same_v<std::remove_const_t<P>, StepReferenceParams>> forEachField(P& p, V&& v) {
+std::enable_if_t<std::is_same_v<std::remove_const_t<P>, StepReferenceParams>> for_each_field(P& p, V&& v) {
   v("base_m", p.base_m, -0.1, 0.1);
   v("amplitude_m", p.amplitude_m, -0.1, 0.1);
   v("step_time_s", p.step_time_s, 0.0, 100.0);

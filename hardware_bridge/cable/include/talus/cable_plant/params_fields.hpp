@@ -1,6 +1,6 @@
 #pragma once
 // Every field of CablePlantParams with its dotted YAML path (config/plant/sim-cable.yaml), for
-// config loaders and tests: forEachField(params, visitor) calls visitor(path, field&) once per leaf,
+// config loaders and tests: for_each_field(params, visitor) calls visitor(path, field&) once per leaf,
 // field& being double, bool, int, std::size_t or sim::VelocityOrder (YAML spellings
 // difference_then_mean | mean_then_difference, see talus/sim/sea_params_fields.hpp parse()).
 #include "talus/cable_plant/params.hpp"
@@ -9,7 +9,7 @@
 namespace talus::cable_plant {
 
 template <class P, class V>  // P = CablePlantParams or const CablePlantParams
-void forEachField(P& p, V&& v) {
+void for_each_field(P& p, V&& v) {
   v("ankle.inertia_kgm2", p.ankle.inertia_kgm2);
   v("ankle.passive_k1_nm_per_rad", p.ankle.passive_k1_nm_per_rad);
   v("ankle.passive_k2_per_rad", p.ankle.passive_k2_per_rad);

@@ -18,7 +18,7 @@ inline std::uint64_t splitmix64(std::uint64_t x) {
 }
 
 // Seed for sensor stream `stream` derived from the frame seed `seed`.
-inline std::uint64_t deriveSeed(std::uint64_t seed, std::uint64_t stream) {
+inline std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t stream) {
   return splitmix64(seed ^ splitmix64(stream + 1));
 }
 

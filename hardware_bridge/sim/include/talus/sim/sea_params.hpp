@@ -167,8 +167,8 @@ struct SeaSimParams {
 //   thesis:    eq. 4.1-4.2 only, force input, ideal sensors - reproduces Appendix C.
 //   realistic: all layers on (the wearer included), current input, noisy quantised sensors with
 //              ch. 5 filters.
-SeaSimParams seaThesisPreset();
-SeaSimParams seaRealisticPreset();
+SeaSimParams sea_thesis_preset();
+SeaSimParams sea_realistic_preset();
 
 // Empty string if the parameters are usable, else a description of the first problem
 // (non-positive masses/lead/rates, efficiencies outside (0, 1], internal rate < 10 kHz,

@@ -1,11 +1,11 @@
 #pragma once
 // Every field of SeaSimParams with its dotted YAML path, for config loaders and tests:
-//   forEachField(params, visitor) calls visitor(path, field&) once per leaf field, where
+//   for_each_field(params, visitor) calls visitor(path, field&) once per leaf field, where
 //   path is e.g. "plant.motor.terminal_resistance_ohm" (the key path in
 //   config/plant/sim-sea.yaml below the preset name) and field& is double, bool, int,
 //   std::size_t, std::uint64_t, SeaInputMode or VelocityOrder.
 // Enum spellings in YAML: input_mode force | current; order difference_then_mean |
-// mean_then_difference (see toString / parse below).
+// mean_then_difference (see to_string / parse below).
 
 #include <cstring>
 
@@ -13,8 +13,8 @@
 
 namespace talus::sim {
 
-inline const char* toString(SeaInputMode m) { return m == SeaInputMode::Force ? "force" : "current"; }
-inline const char* toString(VelocityOrder o) {
+inline const char* to_string(SeaInputMode m) { return m == SeaInputMode::Force ? "force" : "current"; }
+inline const char* to_string(VelocityOrder o) {
   return o == VelocityOrder::DifferenceThenMean ? "difference_then_mean" : "mean_then_difference";
 }
 inline bool parse(const char* s, SeaInputMode& out) {
@@ -29,7 +29,7 @@ inline bool parse(const char* s, VelocityOrder& out) {
 }
 
 template <class P, class V>  // P = SeaSimParams or const SeaSimParams
-void forEachField(P& p, V&& v) {
+void for_each_field(P& p, V&& v) {
   auto& pl = p.plant;
   v("plant.transmission_mass_kg", pl.transmission_mass_kg);
   v("plant.heel_mass_kg", pl.heel_mass_kg);

@@ -94,9 +94,9 @@ class SeaPlant {
 
   // Reflected mass of motor rotor + screw + coupling at the nut, J*(2*pi/lead)^2 [kg]
   // (0 for inertias whose layer is off).
-  double reflectedMassKg() const { return j_total_ * n_ * n_; }
+  double reflected_mass_kg() const { return j_total_ * n_ * n_; }
   // Rest state with the nut at x1 and the heel hanging on the spring: x2 = x1 - m2*g/k.
-  SeaState hangingRestState(double x1_m) const;
+  SeaState hanging_rest_state(double x1_m) const;
 
  private:
   static constexpr std::size_t kN = 9;  // x1 v1 x2 v2 i z W_in W_d E_diss
@@ -104,11 +104,11 @@ class SeaPlant {
   struct Eval;  // full evaluation of the right-hand side at one point
 
   void derivative(const Vec& y, const SeaInput& in, Eval& out) const;
-  void updateTruth(const SeaInput& in);
-  void stepAppendixC(const SeaInput& in, double dt_s);
+  void update_truth(const SeaInput& in);
+  void step_appendix_c(const SeaInput& in, double dt_s);
   static Vec pack(const SeaState& s);
   static void unpack(const Vec& y, SeaState& s);
-  double storedEnergy(const Vec& y) const;
+  double stored_energy(const Vec& y) const;
 
   SeaPlantParams p_;
   SeaState state_;

@@ -32,9 +32,9 @@ class QuadratureEncoder {
   // count is round(angle / resolution): a zero-mean quantisation error within +-1/2 count.
   // (Which phase the counter starts in is arbitrary on real hardware.)
   std::int64_t count(double angle_rad) const;
-  double angleFromCount(std::int64_t count) const;  // count * resolution
-  double resolutionRad() const { return resolution_rad_; }
-  double countsPerRev() const { return counts_per_rev_; }
+  double angle_from_count(std::int64_t count) const;  // count * resolution
+  double resolution_rad() const { return resolution_rad_; }
+  double counts_per_rev() const { return counts_per_rev_; }
 
  private:
   double counts_per_rev_;
@@ -55,17 +55,17 @@ class Adc {
 
   // Converts one input sample: adds noise (if enabled), clips at the rails, quantises.
   // lsb = (v_max - v_min) / 2^bits; code = round((v - v_min) / lsb) clipped to
-  // [0, 2^bits - 1]; codeToVolts(code) = v_min + code * lsb.
-  std::uint32_t sample(double v_in) { return quantize(addNoiseAndClip(v_in)); }
+  // [0, 2^bits - 1]; code_to_volts(code) = v_min + code * lsb.
+  std::uint32_t sample(double v_in) { return quantize(add_noise_and_clip(v_in)); }
   // The two halves of sample(), for callers that need the analogue value as well.
-  double addNoiseAndClip(double v_in);      // draws one noise sample if noise is enabled
+  double add_noise_and_clip(double v_in);      // draws one noise sample if noise is enabled
   std::uint32_t quantize(double v) const;  // no noise
-  double codeToVolts(std::uint32_t code) const;
+  double code_to_volts(std::uint32_t code) const;
 
-  double lsbV() const { return lsb_v_; }
-  std::uint32_t maxCode() const { return max_code_; }
-  void setNoiseEnabled(bool on) { noise_enabled_ = on; }
-  bool noiseEnabled() const { return noise_enabled_; }
+  double lsb_v() const { return lsb_v_; }
+  std::uint32_t max_code() const { return max_code_; }
+  void set_noise_enabled(bool on) { noise_enabled_ = on; }
+  bool noise_enabled() const { return noise_enabled_; }
   void reseed(std::uint64_t seed) { rng_.reseed(seed); }
 
  private:
@@ -97,11 +97,11 @@ class Fsr402 {
  public:
   explicit Fsr402(const Fsr402Params& p = {}) : p_(p) {}
 
-  double resistanceOhm(double force_n) const;
-  double dividerVoltage(double force_n) const;
+  double resistance_ohm(double force_n) const;
+  double divider_voltage(double force_n) const;
   // Inverse of the curve (for load estimation from a measured voltage). Returns 0 below the
   // actuation voltage and saturates at the top of the table (100 N).
-  double forceFromVoltage(double v_out) const;
+  double force_from_voltage(double v_out) const;
   const Fsr402Params& params() const { return p_; }
 
  private:
@@ -152,7 +152,7 @@ class VelocityEstimator {
   // estimate. The first call (no previous sample) returns 0. dt_s <= 0 repeats the last value.
   double update(double position, double dt_s);
   // Mean-filtered position (MeanThenDifference only; else the raw last sample).
-  double filteredPosition() const { return last_filtered_; }
+  double filtered_position() const { return last_filtered_; }
   void reset();
 
  private:

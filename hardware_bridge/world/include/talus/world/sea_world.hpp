@@ -16,7 +16,7 @@
 namespace talus::world {
 
 struct SeaWorldParams {
-  sim::SeaSimParams sim = sim::seaRealisticPreset();
+  sim::SeaSimParams sim = sim::sea_realistic_preset();
   gait::StrideSchedule strides = gait::StrideSchedule::constant(1.0);
   gait::GroundDisturbanceParams disturbance{};
   bool disturbance_on = true;

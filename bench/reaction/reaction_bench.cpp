@@ -50,6 +50,7 @@ class Child {
  public:
   Child(const std::vector<std::string>& argv, const std::string& log) {
     std::vector<char*> args;
+    args.reserve(argv.size() + 1);
     for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
     args.push_back(nullptr);
     posix_spawn_file_actions_t fa;
@@ -142,7 +143,7 @@ class Bench {
   }
 
   void answer(const msg::SensorSample& s) {
-    if (answer_delay_ms_ > 0) std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(answer_delay_ms_));
+    if (answer_delay_ms > 0) std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(answer_delay_ms));
     msg::ActuatorCommand c;
     c.device_id(msg::DEVICE_LEFT);
     c.sequence_number(++cmd_seq_);
@@ -274,7 +275,7 @@ class Bench {
   double current_ = 0.0;
 
  public:
-  double answer_delay_ms_ = 0.0;
+  double answer_delay_ms = 0.0;
 
  private:
   uint64_t cmd_seq_ = 0;
@@ -328,7 +329,7 @@ int main(int argc, char** argv) {
     Child bridge_proc(bridge_argv, dir + "/bridge.log");
     Child supervisor_proc({bin + "/talus-supervisor", "--event-log", dir + "/events.jsonl"}, dir + "/supervisor.log");
     Bench bench(sys, lockstep);
-    bench.answer_delay_ms_ = answer_delay_ms;
+    bench.answer_delay_ms = answer_delay_ms;
     if (!bench.discover()) {
       std::fprintf(stderr, "bridge/supervisor not found; logs in %s\n", dir.c_str());
       return 1;

@@ -197,7 +197,7 @@ int main(int argc, char** argv) {
     const double file_mib = r.file_size() / 1048576.0;
     std::cout << "\nresults (" << elapsed << " s of publishing, recorder exit code " << rc << ")\n";
     std::printf("  published            %llu samples per topic, %llu in all (%.0f samples/s)\n",
-                static_cast<unsigned long long>(n), static_cast<unsigned long long>(n * pubs.size()),
+                static_cast<unsigned long long>(n), static_cast<unsigned long long>(n) * pubs.size(),
                 n * pubs.size() / elapsed);
     std::printf("  publisher            %.1f Hz per topic; woke late for %llu of %llu wake-ups (those cycles "
                 "published late, none skipped)\n",

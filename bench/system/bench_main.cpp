@@ -224,7 +224,7 @@ class Bench {
   // A private copy of config/ for one run: a cold winding model (the shipped fail-safe start
   // waits ~9 s before arming), the variant's realtime settings, and a bench manifest.
   fs::path make_config(const std::string& tag, const Variant& v) {
-    const fs::path dir = work_ / tag / "config";
+    fs::path dir = work_ / tag / "config";
     fs::create_directories(dir.parent_path());
     fs::copy(base_config_, dir, fs::copy_options::recursive);
     edit(dir / "safety.yaml", "    initial_fraction: 1.0", "    initial_fraction: 0.0");

@@ -171,7 +171,7 @@ void read_law_sections(const ConfigNode& root, ControllerConfig& c) {
   }
   if (auto ad = root.optional_child("adaptive")) {
     const auto& o = c.adaptive.observer;
-    const std::size_t n = static_cast<std::size_t>(2 * o.q + 1);
+    const std::size_t n = 2 * static_cast<std::size_t>(o.q) + 1;
     if (!o.poles_radps.empty() && o.poles_radps.size() != n) {
       ad->fail("observer_poles_radps", "needs 2q+1 = " + std::to_string(n) + " values for q = " + std::to_string(o.q) +
                                            ", got " + std::to_string(o.poles_radps.size()));

@@ -325,7 +325,7 @@ class Dashboard : public Handler {
         model_(model),
         model_mutex_(model_mutex),
         worker_(8),
-        limiter_(LoginLimiter_params(cfg)),
+        limiter_(login_limiter_params(cfg)),
         sessions_(64, static_cast<int64_t>(cfg.session_idle_s * 1e9), static_cast<int64_t>(cfg.session_max_s * 1e9)),
         timer_(io),
         origin_(("talus-dashboard@" + hostname()).substr(0, 64)),
@@ -335,7 +335,7 @@ class Dashboard : public Handler {
     dummy_hash_ = auth::hash_password(auth::new_token());
   }
 
-  static auth::LoginLimiter::Params LoginLimiter_params(const DashboardConfig& c) {
+  static auth::LoginLimiter::Params login_limiter_params(const DashboardConfig& c) {
     auth::LoginLimiter::Params p;
     p.free_attempts = c.login_free_attempts;
     p.base_delay_ns = static_cast<int64_t>(c.login_delay_s * 1e9);
@@ -402,7 +402,7 @@ class Dashboard : public Handler {
       const auto columns = static_cast<std::size_t>(std::clamp(num("columns", 1000), 10.0, 4000.0));
       const std::string what = req.path.substr(11);
       const int max_samples = cfg_.review_max_samples, max_rows = cfg_.csv_max_rows;
-      auto self_reply = [this, reply](HttpResponse r) { boost::asio::post(io_, [reply, r] { reply(r); }); };
+      auto self_reply = [this, reply](const HttpResponse& r) { boost::asio::post(io_, [reply, r] { reply(r); }); };
       std::shared_ptr<Trial> cached;
       if (trial_ && trial_path_ == full) cached = trial_;
       const bool queued = worker_.post([this, full, rel, what, t0, t1, columns, max_samples, max_rows, cached, self_reply] {

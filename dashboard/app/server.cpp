@@ -107,7 +107,7 @@ struct Server::Impl : std::enable_shared_from_this<Server::Impl> {
   // Per-client stall check hooks (the session registers a probe).
   std::map<uint64_t, std::function<bool(std::chrono::steady_clock::time_point)>> stall_probes;
 
-  Impl(net::io_context& io_, ServerOptions o, Handler& h) : io(io_), opts(std::move(o)), handler(h), acceptor(io_) {}
+  Impl(net::io_context& context, ServerOptions o, Handler& h) : io(context), opts(std::move(o)), handler(h), acceptor(context) {}
 
   void load_files() {
     if (opts.web_root.empty()) return;
@@ -186,10 +186,10 @@ struct Server::Impl : std::enable_shared_from_this<Server::Impl> {
 template <class Stream>
 class WsSession : public Client, public std::enable_shared_from_this<WsSession<Stream>> {
  public:
-  WsSession(std::shared_ptr<Server::Impl> srv, Stream&& stream, uint64_t id, std::string remote, bool foxglove)
+  WsSession(std::shared_ptr<Server::Impl> srv, Stream&& stream, uint64_t id, const std::string& remote, bool foxglove)
       : srv_(std::move(srv)), ws_(std::move(stream)), queue_(srv_->opts.queue_frames, srv_->opts.queue_bytes) {
     id_ = id;
-    remote_ = std::move(remote);
+    remote_ = remote;
     foxglove_ = foxglove;
   }
 

@@ -110,7 +110,7 @@ void read_sim_cable(const ConfigNode& n, SimCableOptions& o) {
 }
 
 std::string read_ipv4(const ConfigNode& n, const std::string& key) {
-  const auto text = n.required<std::string>(key);
+  auto text = n.required<std::string>(key);
   in_addr a{};
   if (::inet_pton(AF_INET, text.c_str(), &a) != 1) {
     n.fail(key, "'" + text + "' is not an IPv4 address (dotted quad such as 192.168.1.10)");

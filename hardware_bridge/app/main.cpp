@@ -216,7 +216,7 @@ class Bridge {
                           {"middleware_priority", cfg_.realtime.middleware_priority},
                           {"cpu", cfg_.realtime.cpu},
                           {"lock_memory", cfg_.realtime.lock_memory},
-                          {"applied", realtime_applied_}}},
+                          {"applied", realtime_applied}}},
             {"elapsed_s", elapsed_s},
             {"ticks", ticks},
             {"ticks_per_s", elapsed_s > 0 ? static_cast<double>(ticks) / elapsed_s : 0.0},
@@ -302,7 +302,7 @@ class Bridge {
   uint64_t stats_start_seq_ = 0, stats_start_late_ = 0;
 
  public:
-  bool realtime_applied_ = false;
+  bool realtime_applied = false;
 
  private:
   uint64_t lockstep_timeouts_ = 0;
@@ -344,7 +344,7 @@ int main(int argc, char** argv) {
     prepare_middleware_threads(cfg.realtime);  // before the participant: its threads inherit this
     Bridge bridge(cfg, sys);
     const RealtimeOutcome rt = apply_loop_realtime(cfg.realtime);
-    bridge.realtime_applied_ = rt.fifo && rt.complete;
+    bridge.realtime_applied = rt.fifo && rt.complete;
     bridge.set_limits(duration_s, ticks);
     bridge.set_stats_after(stats_after_s);
     spdlog::info("device {} backend {} at {:.0f} Hz, {} mode", cfg.device.name, cfg.backend, 1e9 / cfg.period_ns,

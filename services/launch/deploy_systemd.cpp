@@ -1,5 +1,6 @@
 #include "deploy_systemd.hpp"
 
+#include <cmath>
 #include <sstream>
 
 namespace talus::deploy {
@@ -87,7 +88,7 @@ std::map<std::string, std::vector<Unit>> systemd_units(const DeployManifest& m, 
         u << " " << quote(a);
       }
       u << "\nRestart=" << (p.max_restarts == 0 ? "no" : restart_value(p.restart)) << "\n"
-        << "RestartSec=" << static_cast<long>(p.restart_delay_s * 1000 + 0.5) << "ms\n"
+        << "RestartSec=" << std::lround(p.restart_delay_s * 1000) << "ms\n"
         // SIGTERM: the bridge zeroes its output and stops cleanly; SIGKILL only after 5 s.
         << "KillSignal=SIGTERM\nTimeoutStopSec=5\n";
       if (p.realtime) u << "LimitRTPRIO=99\nLimitMEMLOCK=infinity\n";

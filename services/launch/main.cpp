@@ -153,10 +153,10 @@ std::string resolve_manifest(const CommonOptions& common, const std::string& nam
   if (fs::is_regular_file(name)) return name;  // a file; a folder of that name is not a manifest
   // A launch manifest (config/launch/NAME.yaml), else a deployment (config/deploy/NAME.yaml,
   // or "deploy/NAME").
-  const std::string launch = config_path(common, "", "launch/" + name + ".yaml");
+  std::string launch = config_path(common, "", "launch/" + name + ".yaml");
   if (fs::is_regular_file(launch)) return launch;
   for (const std::string& alt : {name + ".yaml", "deploy/" + name + ".yaml"}) {
-    const std::string f = config_path(common, "", alt);
+    std::string f = config_path(common, "", alt);
     if (fs::is_regular_file(f)) return f;
   }
   return launch;

@@ -16,7 +16,7 @@ std::string find_openssl() {
   const char* path = std::getenv("PATH");
   std::stringstream dirs(path ? path : "/usr/bin:/bin");
   for (std::string d; std::getline(dirs, d, ':');) {
-    const std::string f = (d.empty() ? "." : d) + "/openssl";
+    std::string f = (d.empty() ? "." : d) + "/openssl";
     if (::access(f.c_str(), X_OK) == 0) return f;
   }
   throw std::runtime_error("openssl not found on PATH (Debian package openssl)");

@@ -209,7 +209,7 @@ bool Participant::peer_of(const WriterId& writer, PeerInfo& out) const {
 
 void Participant::register_type_support(fdds::TypeSupport ts) {
   std::lock_guard<std::mutex> lock(mutex_);
-  const std::string name = ts.get_type_name();
+  const std::string& name = ts.get_type_name();
   if (types_.count(name)) return;
   // No XTypes TypeInformation (PID 0x75) in discovery: Fast DDS 2.9 serializes it in a form
   // other vendors reject (Cyclone DDS 0.10 drops every Talus endpoint as "invalid qos/parameters"

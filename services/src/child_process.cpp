@@ -15,7 +15,8 @@
 
 namespace talus {
 
-ChildProcess::ChildProcess(std::vector<std::string> argv, std::map<std::string, std::string> env, std::string log_path) {
+ChildProcess::ChildProcess(std::vector<std::string> argv, const std::map<std::string, std::string>& env,
+                           const std::string& log_path) {
   int fd;
   if (log_path.empty()) {
     char tmpl[] = "/tmp/talus-child-XXXXXX";
@@ -42,6 +43,7 @@ ChildProcess::ChildProcess(std::vector<std::string> argv, std::map<std::string, 
     setpgid(0, 0);
     for (const auto& [k, v] : env) setenv(k.c_str(), v.c_str(), 1);
     std::vector<char*> args;
+    args.reserve(argv.size() + 1);
     for (auto& a : argv) args.push_back(a.data());
     args.push_back(nullptr);
     execv(args[0], args.data());

@@ -89,7 +89,7 @@ std::string show(const T& v) {
 }  // namespace
 
 ConfigNode::ConfigNode(YAML::Node node, std::string file, std::string path)
-    : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)), tracker_(std::make_shared<Tracker>()) {}
+    : node_(node), file_(std::move(file)), path_(std::move(path)), tracker_(std::make_shared<Tracker>()) {}
 
 ConfigNode& ConfigNode::operator=(const ConfigNode& other) {
   if (this != &other) {
@@ -164,7 +164,7 @@ T parse_scalar(const ConfigNode& parent, const std::string& key, const YAML::Nod
   if constexpr (std::is_same_v<T, std::string>) {
     return value.Scalar();
   } else if constexpr (std::is_same_v<T, bool>) {
-    const std::string s = value.Scalar();
+    const std::string& s = value.Scalar();
     if (s == "true") return true;
     if (s == "false") return false;
     parent.fail(key, std::string("expected ") + type_name<T>() + ", got '" + s + "'");
@@ -203,7 +203,7 @@ static void check_range(const ConfigNode& n, const std::string& key, const T& v,
 
 template <typename T>
 T ConfigNode::required(const std::string& key, Range<T> range) const {
-  const T v = parse_scalar<T>(*this, key, value_node(key));
+  T v = parse_scalar<T>(*this, key, value_node(key));
   check_range(*this, key, v, range);
   return v;
 }
@@ -216,7 +216,7 @@ T ConfigNode::optional(const std::string& key, T fallback, Range<T> range) const
 }
 
 std::string ConfigNode::required_choice(const std::string& key, const std::vector<std::string>& choices) const {
-  const std::string v = required<std::string>(key);
+  std::string v = required<std::string>(key);
   if (std::find(choices.begin(), choices.end(), v) == choices.end()) {
     std::string list;
     for (const auto& c : choices) list += (list.empty() ? "" : ", ") + c;

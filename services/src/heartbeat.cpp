@@ -39,7 +39,7 @@ msg::Heartbeat& HeartbeatBuilder::next(bool healthy, const std::string& status_t
   return hb_;
 }
 
-HeartbeatPublisher::HeartbeatPublisher(bus::Participant& p, msg::ProcessRole role, std::string instance, int64_t period_ns)
+HeartbeatPublisher::HeartbeatPublisher(bus::Participant& p, msg::ProcessRole role, const std::string& instance, int64_t period_ns)
     : writer_(p.writer(topics::heartbeat())), builder_(role, instance), period_ns_(period_ns) {}
 
 bool HeartbeatPublisher::due() const { return monotonic_ns() - last_ns_ >= period_ns_; }

@@ -170,7 +170,7 @@ bool is_controllable(const Eigen::MatrixXd& G, const Eigen::VectorXd& l) {
     v = G * v;
   }
   Eigen::JacobiSVD<Eigen::MatrixXd> svd(C);
-  const auto s = svd.singularValues();
+  const auto& s = svd.singularValues();
   return s(n - 1) > 1e-12 * s(0);
 }
 

@@ -48,11 +48,11 @@ HeelReference ReferenceBlend::apply(const HeelReference& r, double t) const {
                        -ey * (4 * y3 - y4) / 24 / (tau_ * tau_),
                        -ey * (12 * y2 - 8 * y3 + y4) / 24 / (tau_ * tau_ * tau_),
                        -ey * (24 * y - 36 * y2 + 12 * y3 - y4) / 24 / (tau_ * tau_ * tau_ * tau_)};
-  static constexpr double C[5][5] = {{1, 0, 0, 0, 0}, {1, 1, 0, 0, 0}, {1, 2, 1, 0, 0}, {1, 3, 3, 1, 0}, {1, 4, 6, 4, 1}};
+  static constexpr double kBinomial[5][5] = {{1, 0, 0, 0, 0}, {1, 1, 0, 0, 0}, {1, 2, 1, 0, 0}, {1, 3, 3, 1, 0}, {1, 4, 6, 4, 1}};
   double rs[5];
   for (int k = 0; k < 5; ++k) {
     double acc = 0.0;
-    for (int j = 0; j <= k; ++j) acc += C[k][j] * E[j] * cub[k - j];
+    for (int j = 0; j <= k; ++j) acc += kBinomial[k][j] * E[j] * cub[k - j];
     rs[k] = acc;
   }
   rs[0] += s0_.z_m;
@@ -62,7 +62,7 @@ HeelReference ReferenceBlend::apply(const HeelReference& r, double t) const {
   double out[5];
   for (int k = 0; k < 5; ++k) {  // Leibniz: (s * dlt)^(k)
     double acc = rs[k];
-    for (int j = 0; j <= k; ++j) acc += C[k][j] * s[j] * dlt[k - j];
+    for (int j = 0; j <= k; ++j) acc += kBinomial[k][j] * s[j] * dlt[k - j];
     out[k] = acc;
   }
   return HeelReference{out[0], out[1], out[2], out[3], out[4]};

@@ -347,10 +347,10 @@ int main(int argc, char** argv) {
   app.add_option("--mcap", rig.mcap_path, "--rig: write the trial as MCAP (the format talus-record writes)");
   std::vector<double> adaptive_poles, pid_outer, pid_inner;
   double ke2 = -1, ke3 = -1, gamma = -1, rho2 = -1, rho3 = -1, lyap_q = -1, x_zeta = -1, x_wn = -1;
-  double pid_zeta = -1, pid_wn = -1, theta_prior_T = -1;
+  double pid_zeta = -1, pid_wn = -1, theta_prior_period_s = -1;
   int delay_ticks = -1;
   app.add_option("--actuator-delay-ticks", delay_ticks, "Extra control periods before a command reaches the plant");
-  app.add_option("--theta-prior-period", theta_prior_T,
+  app.add_option("--theta-prior-period", theta_prior_period_s,
                  "Adaptive law: theta_hat(0) for the harmonics of this stride period [s] (0 = theta_hat(0) = 0)");
   std::vector<double> observer_poles;
   app.add_option("--x-damping", x_zeta,
@@ -423,7 +423,7 @@ int main(int argc, char** argv) {
     if (rho2 >= 0) ad.gains.rho2 = rho2;
     if (rho3 >= 0) ad.gains.rho3 = rho3;
     if (!observer_poles.empty()) ad.observer.poles_radps = observer_poles;
-    if (theta_prior_T >= 0) ad.theta_prior_period_s = theta_prior_T;
+    if (theta_prior_period_s >= 0) ad.theta_prior_period_s = theta_prior_period_s;
     if (app.count("--q")) ad.observer.q = q;
     if (blend >= 0) ad.blend_time_s = blend;
     if (fault_n == 0) ad.force_fault_n = talus::adaptive::AdaptiveLawParams{}.force_fault_n;  // library default

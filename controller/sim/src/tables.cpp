@@ -9,12 +9,12 @@
 namespace talus::simrun {
 
 ThesisNorms thesis_table71(int n) {
-  static constexpr ThesisNorms k[4] = {{0.48, 1.23, 0.007, 0.018},
+  static constexpr ThesisNorms kNorms[4] = {{0.48, 1.23, 0.007, 0.018},
                                        {0.36, 0.92, 0.005, 0.013},
                                        {0.42, 1.04, 0.007, 0.018},
                                        {0.32, 0.78, 0.005, 0.014}};
   if (n < 1 || n > 8) throw std::out_of_range("Table 6.1 has cases 1..8");
-  return k[(n - 1) % 4];
+  return kNorms[(n - 1) % 4];
 }
 
 void parallel_for(int n_jobs, int threads, const std::function<void(int)>& job) {
@@ -89,6 +89,7 @@ RunConfig table72_config(double amplitude_m, msg::ControlLaw law, const RunConfi
 
 std::vector<StepRow> run_table72(const RunConfig& base, int threads, bool progress) {
   std::vector<StepRow> rows;
+  rows.reserve(std::size(kTable72));
   for (const auto& t : kTable72) rows.push_back(StepRow{t, {}, {}, false});
   parallel_for(static_cast<int>(rows.size()) * 2, threads, [&](int j) {
     auto& row = rows[static_cast<std::size_t>(j / 2)];

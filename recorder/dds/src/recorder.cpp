@@ -158,14 +158,14 @@ struct Recorder::Impl {
         heartbeat_writer = participant.publisher()->create_datawriter_with_profile(t->topic, "heartbeat.writer");
         if (!heartbeat_writer) throw bus::DdsError("cannot create the heartbeat writer (profile heartbeat.writer)");
       }
-      topics_.push_back(std::move(t));
+      topic_states.push_back(std::move(t));
     }
     start_ns = realtime_ns();
     open_file();
   }
 
   ~Impl() {
-    for (auto& t : topics_) participant.subscriber()->delete_datareader(t->reader);
+    for (auto& t : topic_states) participant.subscriber()->delete_datareader(t->reader);
     if (heartbeat_writer) participant.publisher()->delete_datawriter(heartbeat_writer);
   }
 
@@ -312,7 +312,7 @@ struct Recorder::Impl {
   }
 
   void write(std::size_t ti, uint32_t seq, uint64_t log, uint64_t pub, const std::vector<uint8_t>& bytes) {
-    TopicState& t = *topics_[ti];
+    TopicState& t = *topic_states[ti];
     if (failed || !writer) {
       ++t.c.unwritten;
       return;
@@ -519,7 +519,7 @@ struct Recorder::Impl {
   }
 
   void on_sample(std::size_t ti, fdds::SampleInfo& info) {
-    TopicState& t = *topics_[ti];
+    TopicState& t = *topic_states[ti];
     ++t.c.received;
     const uint64_t rtps = info.sample_identity.sequence_number().to64long();
     std::array<uint8_t, 16> guid{};
@@ -548,8 +548,8 @@ struct Recorder::Impl {
   // Samples held for ordering whose wait is over (`all`: every one, at the end).
   void release_reordered(bool all) {
     const int64_t now = monotonic_ns();
-    for (std::size_t ti = 0; ti < topics_.size(); ++ti) {
-      for (auto& [guid, r] : topics_[ti]->reorder) {
+    for (std::size_t ti = 0; ti < topic_states.size(); ++ti) {
+      for (auto& [guid, r] : topic_states[ti]->reorder) {
         if (!r.held()) continue;
         released.clear();
         if (all) r.flush(released);
@@ -564,7 +564,7 @@ struct Recorder::Impl {
   // One sample, in its writer's order: contract checks, then the black-box ring or the file.
   void deliver(std::size_t ti, const std::array<uint8_t, 16>& guid, uint64_t rtps, int64_t log, int64_t pub,
                std::vector<uint8_t>&& bytes) {
-    TopicState& t = *topics_[ti];
+    TopicState& t = *topic_states[ti];
     inspect(t, guid, bytes, log);
     const auto seq = static_cast<uint32_t>(rtps);
     if (opts.config.black_box && log > window_until_ns) {
@@ -582,7 +582,7 @@ struct Recorder::Impl {
 
   uint64_t dropped_total() const {
     uint64_t n = 0;
-    for (const auto& t : topics_) n += dropped(*t);
+    for (const auto& t : topic_states) n += dropped(*t);
     return n;
   }
   static uint64_t dropped(const TopicState& t) {
@@ -596,7 +596,7 @@ struct Recorder::Impl {
   std::string status_text() const {
     if (failed) return "FAILED: " + failure;
     uint64_t n = 0;
-    for (const auto& t : topics_) n += t->c.received;
+    for (const auto& t : topic_states) n += t->c.received;
     return (opts.config.black_box ? "black box " : "recording ") +
            std::filesystem::path(opts.output_path).filename().string() + ": " + std::to_string(n) + " samples, " +
            std::to_string(dropped_total()) + " dropped";
@@ -605,7 +605,7 @@ struct Recorder::Impl {
   void publish_heartbeat() {
     if (!heartbeat_writer) return;
     uint64_t n = 0;
-    for (const auto& t : topics_) n += t->c.received;
+    for (const auto& t : topic_states) n += t->c.received;
     msg::Heartbeat& hb = heartbeat_out.next(!failed, status_text(), n, nullptr, nullptr);
     hb.loop().overruns(dropped_total());
     RawSample s;
@@ -614,12 +614,12 @@ struct Recorder::Impl {
   }
 
   void report_drops(bool final) {
-    for (auto& t : topics_) t->c.dds_lost = t->listener->lost.load();
+    for (auto& t : topic_states) t->c.dds_lost = t->listener->lost.load();
     const uint64_t d = dropped_total();
     if (d == reported_drops && !final) return;
     if (d != reported_drops) {
       std::string detail;
-      for (const auto& t : topics_) {
+      for (const auto& t : topic_states) {
         if (dropped(*t)) detail += " " + t->info.name + "=" + std::to_string(dropped(*t));
       }
       spdlog::warn("{} samples dropped so far:{}", d, detail);
@@ -634,7 +634,7 @@ struct Recorder::Impl {
     m.metadata["end_time_utc"] = iso8601_utc(end_ns);
     m.metadata["duration_s"] = std::to_string((end_ns - start_ns) * 1e-9);
     uint64_t rec = 0, wr = 0;
-    for (const auto& t : topics_) {
+    for (const auto& t : topic_states) {
       rec += t->c.received;
       wr += t->c.written;
       if (!t->c.received) continue;
@@ -705,9 +705,9 @@ struct Recorder::Impl {
       // taken by DDS when the sample arrives, and the reader histories hold a second of samples,
       // so a short sleep costs no accuracy and saves a thread wake-up per sample.
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
-      for (std::size_t i = 0; i < topics_.size(); ++i) {
+      for (std::size_t i = 0; i < topic_states.size(); ++i) {
         fdds::SampleInfo info;
-        while (topics_[i]->reader->take_next_sample(&raw, &info) == ReturnCode_t::RETCODE_OK) {
+        while (topic_states[i]->reader->take_next_sample(&raw, &info) == ReturnCode_t::RETCODE_OK) {
           if (info.valid_data) on_sample(i, info);
         }
       }
@@ -748,7 +748,7 @@ struct Recorder::Impl {
     }
     publish_heartbeat();
     uint64_t rec = 0, wr = 0;
-    for (const auto& t : topics_) {
+    for (const auto& t : topic_states) {
       rec += t->c.received;
       wr += t->c.written;
     }
@@ -767,7 +767,7 @@ struct Recorder::Impl {
   RecorderOptions opts;
   bus::Participant participant;
   std::set<std::string> registered;
-  std::vector<std::unique_ptr<TopicState>> topics_;
+  std::vector<std::unique_ptr<TopicState>> topic_states;
   fdds::DataWriter* heartbeat_writer = nullptr;
   std::unique_ptr<mcap::McapWriter> writer;
   int64_t start_ns = 0;

@@ -16,7 +16,8 @@ class ChildProcess {
  public:
   // Starts argv[0] with `env` added to the environment. stdout+stderr go to `log_path`, or to
   // a temporary file (removed on destruction) when empty.
-  ChildProcess(std::vector<std::string> argv, std::map<std::string, std::string> env = {}, std::string log_path = {});
+  ChildProcess(std::vector<std::string> argv, const std::map<std::string, std::string>& env = {},
+               const std::string& log_path = {});
   ~ChildProcess();  // SIGKILLs a child that is still running
   ChildProcess(const ChildProcess&) = delete;
   ChildProcess& operator=(const ChildProcess&) = delete;

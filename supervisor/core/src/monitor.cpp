@@ -68,7 +68,9 @@ uint32_t EventWindow::count_within(int64_t now_ns, int64_t window_ns) const {
 
 void StuckDetector::update(double watched, double mover, int64_t hw_ns, const StuckSensorParams& p) {
   // Bit-identical comparison on purpose: a live analogue channel flickers in its last bit.
-  const bool same = have_ && std::memcmp(&watched, &watched_, sizeof(double)) == 0 && hw_ns >= changed_hw_ns_;
+  const bool same =
+      have_ && std::memcmp(&watched, &watched_, sizeof(double)) == 0 &&  // NOLINT(bugprone-suspicious-memory-comparison)
+      hw_ns >= changed_hw_ns_;
   if (!same) {
     have_ = true;
     watched_ = watched;

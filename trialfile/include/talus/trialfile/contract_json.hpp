@@ -63,9 +63,7 @@ nlohmann::json to_json_value(const T& v) {
     return a;
   } else if constexpr (is_fixed_string<T>::value) {
     return v.to_string();
-  } else if constexpr (std::is_same_v<T, std::string>) {
-    return v;
-  } else if constexpr (std::is_same_v<T, bool>) {
+  } else if constexpr (std::is_same_v<T, std::string> || std::is_same_v<T, bool>) {
     return v;
   } else if constexpr (std::is_enum_v<T>) {
     return static_cast<uint64_t>(v);

@@ -105,17 +105,8 @@ TEST(Law, LyapunovFunctionDecreasesForInClassDisturbance) {
     const ObserverPair pr = design_observer(p.observer);
     std::vector<double> w{2 * M_PI};
     if (q == 2) w.push_back(5 * M_PI);
-    const Exosystem ex = make_exosystem(w);
-    const Eigen::MatrixXd M = solve_sylvester(ex.S, Eigen::MatrixXd(pr.G), Eigen::VectorXd(pr.l) * ex.h.transpose());
-    const double c = -300.0, g1 = 250.0, phi = 0.7;
-    Eigen::VectorXd w0 = Eigen::VectorXd::Zero(pr.n);  // a4 d = h^T w, see make_exosystem
-    w0(0) = pm.a4() * c;
-    w0(1) = pm.a4() * g1 * std::sin(phi);
-    w0(2) = pm.a4() * g1 * std::cos(phi);
-    const Eigen::VectorXd tau0 = M * w0;
-    p.zeta0.assign(tau0.data(), tau0.data() + tau0.size());
+    const auto d = harness::start_observer_on_disturbance(p, pr, w);
     const VecN theta = theta_for_frequencies(pr, w);
-    auto d = [&](double t) { return c + g1 * std::sin(w[0] * t + phi); };
 
     AdaptiveBacksteppingLaw law(p);
     const double dt = p.dt_s;

@@ -52,17 +52,8 @@ TEST(Projection, LyapunovFunctionStillDecreasesWithTheBoxActive) {
   const PlantModel& pm = p.plant;
   const ObserverPair pr = design_observer(p.observer);
   const std::vector<double> w{2 * M_PI};
-  const Exosystem ex = make_exosystem(w);
-  const Eigen::MatrixXd M = solve_sylvester(ex.S, Eigen::MatrixXd(pr.G), Eigen::VectorXd(pr.l) * ex.h.transpose());
-  const double c = -300.0, g1 = 250.0, phi = 0.7;
-  Eigen::VectorXd w0 = Eigen::VectorXd::Zero(pr.n);
-  w0(0) = pm.a4() * c;
-  w0(1) = pm.a4() * g1 * std::sin(phi);
-  w0(2) = pm.a4() * g1 * std::cos(phi);
-  const Eigen::VectorXd tau0 = M * w0;
-  p.zeta0.assign(tau0.data(), tau0.data() + tau0.size());
+  const auto d = harness::start_observer_on_disturbance(p, pr, w);
   const VecN theta = theta_for_frequencies(pr, w);
-  auto d = [&](double t) { return c + g1 * std::sin(w[0] * t + phi); };
   // theta_hat(0) = theta and a narrow box around it: the error transient (the heel starts 4 mm off)
   // drives the estimate away from theta and into the faces (the projection acts).
   p.theta0.assign(theta.data(), theta.data() + theta.size());
@@ -144,7 +135,9 @@ TEST(Projection, BoundsTheEstimateWhereTheRawUpdateBlowsUp) {
     // The box bounds theta_hat (asserted on every tick above); it does not make an absurd gamma
     // stable: at 1e-8 (1000x the useful range) the observer state still grows until d_hat faults.
     (void)blew_up;
-    if (!projected) EXPECT_GT(max_abs_theta, half_width);  // without the box the estimate leaves it
+    if (!projected) {
+      EXPECT_GT(max_abs_theta, half_width);  // without the box the estimate leaves it
+    }
   }
 }
 

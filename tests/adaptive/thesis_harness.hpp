@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "talus/adaptive/backstepping_law.hpp"
+#include "talus/adaptive/observer_design.hpp"
 
 namespace talus::adaptive::harness {
 
@@ -168,6 +169,29 @@ inline Metrics run_closed_loop(AdaptiveBacksteppingLaw& law, const Scenario& sc)
   mt.e_norm2_m = std::sqrt(se / nl * (sc.stride_s / 1e-5));
   mt.theta_drift = (law.theta_hat() - th_start).cwiseAbs().maxCoeff();
   return mt;
+}
+
+// An in-class disturbance d(t) = c + g1 sin(w[0] t + phi) and the observer state that starts on
+// it: zeta(0) = M w(0) with M the Sylvester solution of M S = G M + l h^T and a4 d = h^T w
+// (see make_exosystem), so the law's estimate is exact from t = 0. Sets p.zeta0.
+struct InClassDisturbance {
+  double c = -300.0, g1 = 250.0, phi = 0.7;  // [N], [N], [rad]
+  std::vector<double> w;                      // [rad/s]
+  double operator()(double t) const { return c + g1 * std::sin(w[0] * t + phi); }
+};
+inline InClassDisturbance start_observer_on_disturbance(AdaptiveLawParams& p, const ObserverPair& pr,
+                                                        const std::vector<double>& w) {
+  InClassDisturbance d;
+  d.w = w;
+  const Exosystem ex = make_exosystem(w);
+  const Eigen::MatrixXd M = solve_sylvester(ex.S, Eigen::MatrixXd(pr.G), Eigen::VectorXd(pr.l) * ex.h.transpose());
+  Eigen::VectorXd w0 = Eigen::VectorXd::Zero(pr.n);
+  w0(0) = p.plant.a4() * d.c;
+  w0(1) = p.plant.a4() * d.g1 * std::sin(d.phi);
+  w0(2) = p.plant.a4() * d.g1 * std::cos(d.phi);
+  const Eigen::VectorXd tau0 = M * w0;
+  p.zeta0.assign(tau0.data(), tau0.data() + tau0.size());
+  return d;
 }
 
 }  // namespace talus::adaptive::harness

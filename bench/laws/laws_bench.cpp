@@ -59,9 +59,7 @@ struct Rig {
     backend->read(s);
     bridge::stamp_sample(s, bc.device.id, k, last, *gate, *backend, 0);
   }
-  void answer() {
-    a = ctl->answer(s, true, st);
-  }
+  void answer() { a = ctl->answer(s, true, st); }
   void apply() {
     const int64_t now = static_cast<int64_t>(k) * bc.period_ns;
     controller::fill_answer(cc.device.id, s, k, ctl->law(), a, ctl->fault_reason(), s.hw_time_ns(), c, st);

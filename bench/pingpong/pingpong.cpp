@@ -126,7 +126,8 @@ int main(int argc, char** argv) {
   app.add_option("--seconds", seconds, "how long to ping (pong: stop after, 0 = until signalled)");
   app.add_option("--rate", rate_hz, "pings per second")->check(CLI::Range(1.0, 10000.0));
   app.add_option("--wait-ms", wait_ms, "how long ping waits for each answer (bridge.yaml mode.command_wait_ms)");
-  app.add_flag("--sched-fifo", fifo, "ping's loop thread at SCHED_FIFO, its DDS threads 10 below (as bridge.yaml realtime)");
+  app.add_flag("--sched-fifo", fifo,
+               "ping's loop thread at SCHED_FIFO, its DDS threads 10 below (as bridge.yaml realtime)");
   app.add_option("--priority", rt.priority, "SCHED_FIFO priority")->check(CLI::Range(1, 99));
   app.add_option("--cpu", rt.cpu, "pin ping's loop thread to this CPU");
   app.add_option("--stats-json", stats_json, "ping: write the numbers to this file");

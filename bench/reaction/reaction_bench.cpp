@@ -95,7 +95,8 @@ struct Stats {
   double pct(double p) {
     if (v.empty()) return NAN;
     std::sort(v.begin(), v.end());
-    const std::size_t i = std::min(v.size() - 1, static_cast<std::size_t>(std::ceil(p / 100.0 * v.size())) - (p > 0 ? 1 : 0));
+    const std::size_t i =
+        std::min(v.size() - 1, static_cast<std::size_t>(std::ceil(p / 100.0 * v.size())) - (p > 0 ? 1 : 0));
     return v[i];
   }
 };
@@ -103,7 +104,9 @@ struct Stats {
 class Bench {
  public:
   Bench(const SystemConfig& sys, bool lockstep)
-      : sys_(sys), lockstep_(lockstep), participant_(sys, "talus-bench-reaction"),
+      : sys_(sys),
+        lockstep_(lockstep),
+        participant_(sys, "talus-bench-reaction"),
         samples_(participant_.reader(topics::sensor_sample(msg::DEVICE_LEFT), bus::ReaderRole::Record)),
         status_(participant_.reader(topics::safety_status())),
         commands_(participant_.writer(topics::actuator_command(msg::DEVICE_LEFT))),
@@ -192,9 +195,12 @@ class Bench {
   }
 
   bool discover() {
-    return wait_for([&] { return requests_->status().matched > 0 && responses_->status().matched > 0 &&
-                                 commands_->status().matched > 0 && state_ == msg::SAFETY_STATE_DISARMED; },
-                    20s);
+    return wait_for(
+        [&] {
+          return requests_->status().matched > 0 && responses_->status().matched > 0 &&
+                 commands_->status().matched > 0 && state_ == msg::SAFETY_STATE_DISARMED;
+        },
+        20s);
   }
 
   // One trial; false if it could not be run (printed why).
@@ -291,7 +297,8 @@ class Bench {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"talus-bench-reaction: violating sample -> zero motor output at the bridge, on real processes (prints numbers)"};
+  CLI::App app{
+      "talus-bench-reaction: violating sample -> zero motor output at the bridge, on real processes (prints numbers)"};
   CommonOptions common;
   add_common_options(app, common);
   int trials = 100;
@@ -313,7 +320,8 @@ int main(int argc, char** argv) {
     if (sched_fifo) replace_in(bridge, "sched_fifo: false", "sched_fifo: true", "bridge.yaml");
     std::ofstream(dir + "/bridge.yaml") << bridge;
     std::string safety = read_file(dir + "/safety.yaml");
-    replace_in(safety, "motor_current_peak_a: 6.0", "motor_current_peak_a: " + std::to_string(kPeakLimitA), "safety.yaml");
+    replace_in(safety, "motor_current_peak_a: 6.0", "motor_current_peak_a: " + std::to_string(kPeakLimitA),
+               "safety.yaml");
     replace_in(safety, "    initial_fraction: 1.0", "    initial_fraction: 0.0", "safety.yaml");
     if (sched_fifo) replace_in(safety, "  sched_fifo: false", "  sched_fifo: true", "safety.yaml");
     std::ofstream(dir + "/safety.yaml") << safety;
@@ -342,15 +350,16 @@ int main(int argc, char** argv) {
     const std::size_t n = ticks.v.size();
     std::printf("talus-bench-reaction: %zu trials (%d incomplete), bridge %s at 1 kHz, domain %d\n", n, failed,
                 lockstep ? "lockstep" : "realtime", sys.domain_id);
-    std::printf("  violating sample -> zero output   ticks: p50 %.0f  p99 %.0f  max %.0f\n", ticks.pct(50), ticks.pct(99),
-                ticks.pct(100));
+    std::printf("  violating sample -> zero output   ticks: p50 %.0f  p99 %.0f  max %.0f\n", ticks.pct(50),
+                ticks.pct(99), ticks.pct(100));
     std::printf("                                     ms:    p50 %.3f  p99 %.3f  max %.3f\n", e2e.pct(50), e2e.pct(99),
                 e2e.pct(100));
     std::printf("  sample published -> trip detected (supervisor)  ms: p50 %.3f  p99 %.3f  max %.3f\n", verdict.pct(50),
                 verdict.pct(99), verdict.pct(100));
-    std::printf("  sample published -> verdict seen by the bench   ms: p50 %.3f  p99 %.3f  max %.3f\n", verdict_rx.pct(50),
-                verdict_rx.pct(99), verdict_rx.pct(100));
-    std::printf("  zero output by the supervisor's verdict (GATE_NOT_ARMED at j): %d of %zu\n", by_verdict, ticks.v.size());
+    std::printf("  sample published -> verdict seen by the bench   ms: p50 %.3f  p99 %.3f  max %.3f\n",
+                verdict_rx.pct(50), verdict_rx.pct(99), verdict_rx.pct(100));
+    std::printf("  zero output by the supervisor's verdict (GATE_NOT_ARMED at j): %d of %zu\n", by_verdict,
+                ticks.v.size());
     std::printf("  trials where the supervisor tripped on a later sample than the first violating one: %d\n", missed);
     std::size_t within2 = 0;
     for (double t : ticks.v) within2 += t <= 2.0;

@@ -124,12 +124,14 @@ int main(int argc, char** argv) {
       pubs.push_back(std::make_unique<TypedPublisher<msg::ActuatorCommand>>(p, topics::actuator_command(d), d, true));
       pubs.push_back(std::make_unique<TypedPublisher<msg::ControllerState>>(p, topics::controller_state(d), d, true));
     }
-    pubs.push_back(std::make_unique<TypedPublisher<msg::SafetyStatus>>(p, topics::safety_status(), msg::DEVICE_LEFT, false));
-    pubs.push_back(std::make_unique<TypedPublisher<msg::SafetyEvent>>(p, topics::safety_event(), msg::DEVICE_LEFT, false));
+    pubs.push_back(
+        std::make_unique<TypedPublisher<msg::SafetyStatus>>(p, topics::safety_status(), msg::DEVICE_LEFT, false));
+    pubs.push_back(
+        std::make_unique<TypedPublisher<msg::SafetyEvent>>(p, topics::safety_event(), msg::DEVICE_LEFT, false));
     pubs.push_back(
         std::make_unique<TypedPublisher<msg::OperatorRequest>>(p, topics::operator_request(), msg::DEVICE_LEFT, false));
-    pubs.push_back(
-        std::make_unique<TypedPublisher<msg::OperatorResponse>>(p, topics::operator_response(), msg::DEVICE_LEFT, false));
+    pubs.push_back(std::make_unique<TypedPublisher<msg::OperatorResponse>>(p, topics::operator_response(),
+                                                                           msg::DEVICE_LEFT, false));
     pubs.push_back(std::make_unique<TypedPublisher<msg::Heartbeat>>(p, topics::heartbeat(), msg::DEVICE_LEFT, false));
     std::this_thread::sleep_for(std::chrono::seconds(3));  // discovery
 
@@ -199,21 +201,23 @@ int main(int argc, char** argv) {
     std::printf("  published            %llu samples per topic, %llu in all (%.0f samples/s)\n",
                 static_cast<unsigned long long>(n), static_cast<unsigned long long>(n) * pubs.size(),
                 n * pubs.size() / elapsed);
-    std::printf("  publisher            %.1f Hz per topic; woke late for %llu of %llu wake-ups (those cycles "
-                "published late, none skipped)\n",
-                n / elapsed, static_cast<unsigned long long>(loop.stats().overruns),
-                static_cast<unsigned long long>(loop.stats().cycles));
+    std::printf(
+        "  publisher            %.1f Hz per topic; woke late for %llu of %llu wake-ups (those cycles "
+        "published late, none skipped)\n",
+        n / elapsed, static_cast<unsigned long long>(loop.stats().overruns),
+        static_cast<unsigned long long>(loop.stats().cycles));
     for (const auto& t : topics::all({msg::DEVICE_LEFT, msg::DEVICE_RIGHT})) {
       std::printf("  %-28s received %9s  dropped %6s  (rtps gaps %s)\n", t.name.c_str(),
-                  end[t.name + ".received"].c_str(), end[t.name + ".dropped"].c_str(), end[t.name + ".rtps_gaps"].c_str());
+                  end[t.name + ".received"].c_str(), end[t.name + ".dropped"].c_str(),
+                  end[t.name + ".rtps_gaps"].c_str());
     }
     std::printf("  dropped in all       %s\n", end["samples_dropped"].c_str());
     std::printf("  recorder RSS         %.1f MiB after 10 s, %.1f MiB max, %.1f MiB at the end\n", rss_at_10s / 1024.0,
                 max_rss / 1024.0, before_stop.rss_kib / 1024.0);
     std::printf("  recorder CPU         %.1f s (%.1f %% of one core)\n", before_stop.cpu_s,
                 100.0 * before_stop.cpu_s / elapsed);
-    std::printf("  file                 %.1f MiB, %.2f MiB/s; chunks %zu, uncompressed %.1f MiB, ratio %.2f\n", file_mib,
-                file_mib / elapsed, r.chunk_indexes().size(), uncompressed / 1048576.0,
+    std::printf("  file                 %.1f MiB, %.2f MiB/s; chunks %zu, uncompressed %.1f MiB, ratio %.2f\n",
+                file_mib, file_mib / elapsed, r.chunk_indexes().size(), uncompressed / 1048576.0,
                 compressed ? static_cast<double>(uncompressed) / compressed : 0.0);
     std::printf("  writer queue         max %s bytes pending, %s back-pressure waits\n",
                 end["writer_max_pending_bytes"].c_str(), end["writer_backpressure_waits"].c_str());

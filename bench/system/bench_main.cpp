@@ -140,14 +140,15 @@ class Bench {
   json run() {
     json out;
     out["host"] = host();
-    out["settings"] = {{"seconds", o_.seconds},
-                       {"variant_seconds", o_.variant_seconds},
-                       {"warmup_s", o_.warmup_s},
-                       {"quick", o_.quick},
-                       {"rate_hz", 1000},
-                       {"transports", "config/fastdds_profiles.xml: SHM + UDPv4, data-sharing AUTOMATIC on sensor/command"},
-                       {"wait", "WaitSet on the reader (bus::ReaderBase::wait), as bridge and controller"},
-                       {"domain_id", domain_}};
+    out["settings"] = {
+        {"seconds", o_.seconds},
+        {"variant_seconds", o_.variant_seconds},
+        {"warmup_s", o_.warmup_s},
+        {"quick", o_.quick},
+        {"rate_hz", 1000},
+        {"transports", "config/fastdds_profiles.xml: SHM + UDPv4, data-sharing AUTOMATIC on sensor/command"},
+        {"wait", "WaitSet on the reader (bus::ReaderBase::wait), as bridge and controller"},
+        {"domain_id", domain_}};
     auto has = [&](const char* s) { return std::find(o_.sections.begin(), o_.sections.end(), s) != o_.sections.end(); };
     if (has("laws")) out["laws"] = laws();
     if (has("floor")) out["floor"] = floor(o_.seconds, Variant{"floor"});
@@ -159,20 +160,26 @@ class Bench {
     }
     if (out.contains("floor") && out.contains("closed_loop")) {
       const json &c = out["closed_loop"], &f = out["floor"];
-      auto ratio = [&](const char* k) { return f[k].get<double>() > 0 ? c[k].get<double>() / f[k].get<double>() : 0.0; };
-      out["ratio_to_floor"] = {{"p50", ratio("p50_us")}, {"p90", ratio("p90_us")}, {"p99", ratio("p99_us")},
-                               {"p999", ratio("p999_us")}, {"max", ratio("max_us")}};
+      auto ratio = [&](const char* k) {
+        return f[k].get<double>() > 0 ? c[k].get<double>() / f[k].get<double>() : 0.0;
+      };
+      out["ratio_to_floor"] = {{"p50", ratio("p50_us")},
+                               {"p90", ratio("p90_us")},
+                               {"p99", ratio("p99_us")},
+                               {"p999", ratio("p999_us")},
+                               {"max", ratio("max_us")}};
     }
     if (has("variants")) {
       const int cores = static_cast<int>(std::thread::hardware_concurrency());
       const int last_cpu = std::max(0, cores - 1);
       json vs = json::array();
-      std::vector<Variant> variants = {Variant{"SCHED_OTHER", false, -1, true, 0},
-                               Variant{"SCHED_FIFO 80", true, -1, true, 0},
-                               Variant{"SCHED_FIFO 80, pinned to CPU " + std::to_string(last_cpu), true, last_cpu, true, 0},
-                               Variant{"SCHED_OTHER, no recorder", false, -1, false, 0},
-                               Variant{"SCHED_OTHER, " + std::to_string(cores) + " CPU hogs", false, -1, true, cores},
-                               Variant{"SCHED_FIFO 80, " + std::to_string(cores) + " CPU hogs", true, -1, true, cores}};
+      std::vector<Variant> variants = {
+          Variant{"SCHED_OTHER", false, -1, true, 0},
+          Variant{"SCHED_FIFO 80", true, -1, true, 0},
+          Variant{"SCHED_FIFO 80, pinned to CPU " + std::to_string(last_cpu), true, last_cpu, true, 0},
+          Variant{"SCHED_OTHER, no recorder", false, -1, false, 0},
+          Variant{"SCHED_OTHER, " + std::to_string(cores) + " CPU hogs", false, -1, true, cores},
+          Variant{"SCHED_FIFO 80, " + std::to_string(cores) + " CPU hogs", true, -1, true, cores}};
       if (o_.quick) variants = {variants[1], variants[5]};  // each kind of setting once, briefly
       for (const Variant& v : variants) {
         json r = closed_loop(v, o_.variant_seconds, false);
@@ -278,8 +285,8 @@ class Bench {
     const fs::path cfg = make_config("floor", v);
     const fs::path stats = work_ / "floor" / "ping.json";
     ChildProcess pong({bin("talus-bench-pingpong"), "pong"}, env(cfg), (work_ / "floor" / "pong.log").string());
-    std::vector<std::string> ping{bin("talus-bench-pingpong"), "ping", "--seconds", std::to_string(seconds),
-                                  "--stats-json", stats.string()};
+    std::vector<std::string> ping{bin("talus-bench-pingpong"), "ping",         "--seconds",
+                                  std::to_string(seconds),     "--stats-json", stats.string()};
     if (v.sched_fifo) ping.push_back("--sched-fifo");
     ChildProcess p(ping, env(cfg), (work_ / "floor" / "ping.log").string());
     if (p.wait(std::chrono::milliseconds(static_cast<int64_t>(seconds * 1000) + 60000)) != 0) {
@@ -303,8 +310,8 @@ class Bench {
     const fs::path trials = work_ / tag / "trials";
     std::unique_ptr<CpuHog> hog;
     if (v.hogs) hog = std::make_unique<CpuHog>(v.hogs);
-    ChildProcess launch({bin("talus-launch"), (cfg / "launch" / "bench.yaml").string(), "--duration", std::to_string(seconds + o_.warmup_s), "--trials-dir",
-                         trials.string()},
+    ChildProcess launch({bin("talus-launch"), (cfg / "launch" / "bench.yaml").string(), "--duration",
+                         std::to_string(seconds + o_.warmup_s), "--trials-dir", trials.string()},
                         env(cfg), (work_ / tag / "launch.log").string());
     // Per-process CPU and RSS over the measured window, from /proc.
     std::map<std::string, pid_t> pids;
@@ -331,7 +338,9 @@ class Bench {
     hog.reset();
     const int rc = launch.exit_code();
     const fs::path stats = find_file(trials, "bridge-stats.json");
-    if (stats.empty()) throw std::runtime_error("closed loop: no bridge-stats.json (talus-launch exit " + std::to_string(rc) + ")\n" + launch.output());
+    if (stats.empty())
+      throw std::runtime_error("closed loop: no bridge-stats.json (talus-launch exit " + std::to_string(rc) + ")\n" +
+                               launch.output());
     const json s = json::parse(read_text(stats));
     json r = s.at("closed_loop");
     r["ticks_per_s"] = s.at("ticks_per_s");
@@ -339,8 +348,13 @@ class Bench {
     r["skipped_periods"] = s.at("skipped_periods");
     r["answers_late"] = s.at("answers_late");
     r["tick_jitter"] = s.at("tick_jitter");
-    r["settings"] = {{"name", v.name}, {"sched_fifo", v.sched_fifo}, {"cpu", v.cpu}, {"recorder", v.recorder},
-                     {"cpu_hogs", v.hogs}, {"seconds", seconds}, {"realtime_applied", s.at("realtime").at("applied")}};
+    r["settings"] = {{"name", v.name},
+                     {"sched_fifo", v.sched_fifo},
+                     {"cpu", v.cpu},
+                     {"recorder", v.recorder},
+                     {"cpu_hogs", v.hogs},
+                     {"seconds", seconds},
+                     {"realtime_applied", s.at("realtime").at("applied")}};
     r["launch_exit"] = rc;
     if (per_process) {
       const double ticks_per_s = s.at("ticks_per_s").get<double>();
@@ -367,7 +381,9 @@ class Bench {
   json soak(double seconds) {
     say("soak: " + std::to_string(static_cast<int>(seconds)) + " s armed, RSS per process");
     json r = closed_loop(Variant{"soak"}, seconds, true);
-    return {{"seconds", seconds}, {"processes", r["processes"]}, {"ticks_per_s", r["ticks_per_s"]},
+    return {{"seconds", seconds},
+            {"processes", r["processes"]},
+            {"ticks_per_s", r["ticks_per_s"]},
             {"deadline_misses", r["deadline_misses"]}};
   }
 
@@ -418,26 +434,31 @@ void print_table(const json& r) {
     o << b;
   };
   if (r.contains("floor") || r.contains("closed_loop")) {
-    o << "\n  sample -> answer [us]                   p50      p90      p99     p99.9       max   ticks/s  missed    late\n";
+    o << "\n  sample -> answer [us]                   p50      p90      p99     p99.9       max   ticks/s  missed    "
+         "late\n";
     if (r.contains("floor")) lat("floor (raw Fast DDS ping-pong)", r["floor"]);
     if (r.contains("closed_loop")) lat("closed loop (bridge->controller)", r["closed_loop"]);
     if (r.contains("ratio_to_floor")) {
       char b[160];
-      std::snprintf(b, sizeof b, "  closed loop / floor:               p50 x%.2f, p90 x%.2f, p99 x%.2f (targets: p50 <= 1.3, p99 <= 2)\n",
-                    r["ratio_to_floor"]["p50"].get<double>(), r["ratio_to_floor"]["p90"].get<double>(),
-                    r["ratio_to_floor"]["p99"].get<double>());
+      std::snprintf(
+          b, sizeof b,
+          "  closed loop / floor:               p50 x%.2f, p90 x%.2f, p99 x%.2f (targets: p50 <= 1.3, p99 <= 2)\n",
+          r["ratio_to_floor"]["p50"].get<double>(), r["ratio_to_floor"]["p90"].get<double>(),
+          r["ratio_to_floor"]["p99"].get<double>());
       o << b;
     }
   }
   if (r.contains("variants")) {
-    o << "\n  bridge tick [us]                      jitter p50   p99      max   ticks/s  missed  closed-loop p50   p99\n";
+    o << "\n  bridge tick [us]                      jitter p50   p99      max   ticks/s  missed  closed-loop p50   "
+         "p99\n";
     for (const auto& v : r["variants"]) {
       char b[256];
       std::snprintf(b, sizeof b, "  %-36s %8.1f %8.1f %8.1f %9.1f %7llu %12.1f %8.1f%s\n",
                     v["settings"]["name"].get<std::string>().c_str(), v["tick_jitter"]["p50_us"].get<double>(),
                     v["tick_jitter"]["p99_us"].get<double>(), v["tick_jitter"]["max_us"].get<double>(),
-                    v["ticks_per_s"].get<double>(), static_cast<unsigned long long>(v["deadline_misses"].get<uint64_t>()),
-                    v["p50_us"].get<double>(), v["p99_us"].get<double>(),
+                    v["ticks_per_s"].get<double>(),
+                    static_cast<unsigned long long>(v["deadline_misses"].get<uint64_t>()), v["p50_us"].get<double>(),
+                    v["p99_us"].get<double>(),
                     v["settings"]["realtime_applied"].get<bool>() ? "" : "  (realtime not permitted)");
       o << b;
     }
@@ -447,8 +468,8 @@ void print_table(const json& r) {
     for (const auto& p : r["processes"]) {
       char b[200];
       std::snprintf(b, sizeof b, "  %-22s %6.1f %12.1f %9.1f %11ld %8d\n", p["name"].get<std::string>().c_str(),
-                    p["cpu_percent"].get<double>(), p["cpu_us_per_tick"].get<double>(), p["rss_kib"].get<long>() / 1024.0,
-                    p["rss_growth_kib"].get<long>(), p["threads"].get<int>());
+                    p["cpu_percent"].get<double>(), p["cpu_us_per_tick"].get<double>(),
+                    p["rss_kib"].get<long>() / 1024.0, p["rss_growth_kib"].get<long>(), p["threads"].get<int>());
       o << b;
     }
   }
@@ -473,14 +494,16 @@ void print_table(const json& r) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"talus-bench: closed-loop latency against the transport floor, tick jitter, law step times, CPU and RSS"};
+  CLI::App app{
+      "talus-bench: closed-loop latency against the transport floor, tick jitter, law step times, CPU and RSS"};
   Options o;
   unsetenv("TALUS_REALTIME");  // each variant sets the scheduling of every process in its own config
   std::string sections;
   app.add_flag("--quick", o.quick, "every section, briefly (CI: under a minute)");
   app.add_flag("--json", o.as_json, "one JSON object on stdout instead of the table");
   app.add_option("--seconds", o.seconds, "closed loop and floor, each (default 60; --quick 5)");
-  app.add_option("--variant-seconds", o.variant_seconds, "each scheduling variant (default 15; --quick 2, two variants)");
+  app.add_option("--variant-seconds", o.variant_seconds,
+                 "each scheduling variant (default 15; --quick 2, two variants)");
   app.add_option("--soak-s", o.soak_s, "also an armed soak this long for RSS growth (e.g. 600)");
   app.add_option("--sections", sections, "comma list of laws,floor,closed_loop,variants (default: all)");
   try {

@@ -13,9 +13,12 @@ namespace talus::controller {
 
 const char* to_string(ReferenceSource s) {
   switch (s) {
-    case ReferenceSource::Fsr: return "fsr";
-    case ReferenceSource::SimTruth: return "sim-truth";
-    case ReferenceSource::Step: return "step";
+    case ReferenceSource::Fsr:
+      return "fsr";
+    case ReferenceSource::SimTruth:
+      return "sim-truth";
+    case ReferenceSource::Step:
+      return "step";
   }
   return "?";
 }
@@ -51,9 +54,9 @@ struct Prefixed {
 // `model:` (thesis eq. 4.1-4.2; units in the keys).
 template <class V>
 void for_each_field(LawModel& m, V&& v) {
-  v("m1_kg", m.plant.m1_kg, 1e-3, 1e4);                  // transmission mass: nut + coupling, has weight
-  v("m2_kg", m.plant.m2_kg, 1e-3, 1e3);                  // heel mass
-  v("k_npm", m.plant.k_npm, 1.0, 1e8);                   // series spring
+  v("m1_kg", m.plant.m1_kg, 1e-3, 1e4);  // transmission mass: nut + coupling, has weight
+  v("m2_kg", m.plant.m2_kg, 1e-3, 1e3);  // heel mass
+  v("k_npm", m.plant.k_npm, 1.0, 1e8);   // series spring
   v("g_mps2", m.plant.g_mps2, 0.0, 100.0);
   v("reflected_mass_kg", m.reflected_mass_kg, 0.0, 1e4);  // added to m1 in the laws, weightless
 }
@@ -61,20 +64,20 @@ void for_each_field(LawModel& m, V&& v) {
 // `reference:`: the source and, per source, its parameters.
 template <class V>
 void for_each_field(ReferenceConfig& r, V&& v) {
-  v("source", r.source);                                        // fsr | sim-truth | step
+  v("source", r.source);  // fsr | sim-truth | step
   v("arch_fsr_full_load_n", r.arch_fsr_full_load_n, 0.5, 500.0);
   v("printed_derivatives", r.printed_derivatives);
   laws::for_each_field(r.gait, v);
   laws::for_each_field(r.step, Prefixed<V>{"step.", v});
   Prefixed<V> sh{"shaping.", v};
   sh("enabled", r.shaping.enabled);
-  sh("motor_file", r.shaping_motor_file);          // the drive's bus voltage, the motor's resistance
+  sh("motor_file", r.shaping_motor_file);  // the drive's bus voltage, the motor's resistance
   sh("motor_preset", r.shaping_motor_preset);
-  sh("speed_margin", r.shaping.speed_margin, 0.05, 1.0);    // of the back-EMF speed limit
-  sh("force_margin", r.shaping.force_margin, 0.05, 1.0);    // of the force limit, for accelerating the nut
+  sh("speed_margin", r.shaping.speed_margin, 0.05, 1.0);  // of the back-EMF speed limit
+  sh("force_margin", r.shaping.force_margin, 0.05, 1.0);  // of the force limit, for accelerating the nut
   sh("bandwidth_radps", r.shaping.bandwidth_radps, 1.0, 2000.0);
   sh("smoothing_radps", r.shaping.smoothing_radps, 1.0, 2000.0);
-  sh("preview_s", r.shaping.preview_s, -1.0, 0.5);          // < 0: 2 / smoothing_radps
+  sh("preview_s", r.shaping.preview_s, -1.0, 0.5);  // < 0: 2 / smoothing_radps
 }
 
 // reference.shaping.motor_file: the motor and drive numbers of the envelope, from the plant file
@@ -82,12 +85,14 @@ void for_each_field(ReferenceConfig& r, V&& v) {
 void read_shaping_motor(const ConfigNode& ref, ReferenceConfig& r) {
   namespace fs = std::filesystem;
   const ConfigNode sh = ref.child("shaping");
-  if (r.shaping_motor_file.empty()) sh.fail("motor_file", "needed when shaping is enabled (the plant file with the drive's bus voltage)");
+  if (r.shaping_motor_file.empty())
+    sh.fail("motor_file", "needed when shaping is enabled (the plant file with the drive's bus voltage)");
   fs::path p(r.shaping_motor_file);
   if (p.is_relative()) p = fs::path(ref.file()).parent_path() / p;
   if (!fs::exists(p)) sh.fail("motor_file", "file '" + p.string() + "' does not exist");
   const ConfigNode plant = ConfigNode::load_file(p.string());
-  if (!plant.has(r.shaping_motor_preset)) sh.fail("motor_preset", "no preset '" + r.shaping_motor_preset + "' in " + p.string());
+  if (!plant.has(r.shaping_motor_preset))
+    sh.fail("motor_preset", "no preset '" + r.shaping_motor_preset + "' in " + p.string());
   const ConfigNode pl = plant.child(r.shaping_motor_preset).child("plant");
   r.shaping.actuator.bus_voltage_v = pl.child("drive").required<double>("bus_voltage_v", Range<double>{1.0, 1000.0});
   r.shaping.actuator.terminal_resistance_ohm =
@@ -97,7 +102,7 @@ void read_shaping_motor(const ConfigNode& ref, ReferenceConfig& r) {
 // `output:`: the current command after the law (device_controller.hpp).
 template <class V>
 void for_each_field(OutputLimits& o, V&& v) {
-  v("slew_a_per_s", o.slew_a_per_s, 1.0, 1e7);   // |dI/dt| at most [A/s]
+  v("slew_a_per_s", o.slew_a_per_s, 1.0, 1e7);     // |dI/dt| at most [A/s]
   v("arming_ramp_s", o.arming_ramp_s, 0.0, 10.0);  // after arming |I| <= limit * t / ramp [s]
 }
 
@@ -145,10 +150,14 @@ msg::ControlLaw parse_law(const std::string& name) {
 
 const char* law_name(msg::ControlLaw law) {
   switch (law) {
-    case msg::LAW_ADAPTIVE_BACKSTEPPING: return "adaptive";
-    case msg::LAW_PID: return "pid";
-    case msg::LAW_SWITCHED_CABLE: return "switched-cable";
-    default: return "none";
+    case msg::LAW_ADAPTIVE_BACKSTEPPING:
+      return "adaptive";
+    case msg::LAW_PID:
+      return "pid";
+    case msg::LAW_SWITCHED_CABLE:
+      return "switched-cable";
+    default:
+      return "none";
   }
 }
 
@@ -179,8 +188,8 @@ void read_law_sections(const ConfigNode& root, ControllerConfig& c) {
   }
 }
 
-ControllerConfig load_controller_config(const std::string& file, const SystemConfig& sys, const std::string& device_override,
-                                        const std::string& law_override) {
+ControllerConfig load_controller_config(const std::string& file, const SystemConfig& sys,
+                                        const std::string& device_override, const std::string& law_override) {
   const ConfigNode root = ConfigNode::load_file(file);
   ControllerConfig c;
   c.file = file;
@@ -200,7 +209,8 @@ ControllerConfig load_controller_config(const std::string& file, const SystemCon
   // `output:` (DeviceController: slew and arming ramp of every law's current) is the process's,
   // not a law section: talus-sim's single runs drive the law's current as it is.
   if (auto o = root.optional_child("output")) {
-    config::load_fields(*o, c.output, [](auto& p, auto&& v) { for_each_field(p, v); }, /*require_all=*/true);
+    config::load_fields(
+        *o, c.output, [](auto& p, auto&& v) { for_each_field(p, v); }, /*require_all=*/true);
   }
   if (auto sc = root.optional_child("switched_cable")) {
     namespace fs = std::filesystem;

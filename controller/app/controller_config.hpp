@@ -30,16 +30,16 @@ bool parse(const char* s, ReferenceSource& out);
 
 struct ReferenceConfig {
   ReferenceSource source = ReferenceSource::Fsr;
-  laws::GaitReferenceParams gait{};     // fsr
-  double arch_fsr_full_load_n = 40.0;   // fsr: FSR force counted as full arch load
-  bool printed_derivatives = false;     // sim-truth: Appendix C's derivative formulas (docs/controllers.md)
-  laws::StepReferenceParams step{};     // step
+  laws::GaitReferenceParams gait{};    // fsr
+  double arch_fsr_full_load_n = 40.0;  // fsr: FSR force counted as full arch load
+  bool printed_derivatives = false;    // sim-truth: Appendix C's derivative formulas (docs/controllers.md)
+  laws::StepReferenceParams step{};    // step
   // `reference.shaping`: the reference reshaped to what the actuator can follow, for either law
   // (reference_shaper.hpp). Its actuator envelope: bus voltage and terminal resistance from
   // `shaping.motor_file` (the plant file, preset `shaping.motor_preset`); torque constant, lead,
   // efficiency, current limit and moving mass from actuator: / model: (SeaDeviceLaw).
   laws::ReferenceShaperParams shaping{};
-  std::string shaping_motor_file;       // relative to the file that names it
+  std::string shaping_motor_file;  // relative to the file that names it
   std::string shaping_motor_preset = "realistic";
 };
 
@@ -65,14 +65,14 @@ struct ControllerConfig {
   std::string file;
   DeviceConfig device;
   msg::ControlLaw law = msg::LAW_ADAPTIVE_BACKSTEPPING;
-  bool follow_supervisor = true;     // false: TEST ONLY, run without an ARMED status
+  bool follow_supervisor = true;  // false: TEST ONLY, run without an ARMED status
   double control_period_s = 1e-3;
   ReferenceConfig reference{};
   LawModel model{};
   laws::ForceToCurrentParams actuator{};
   OutputLimits output{};
   adaptive::AdaptiveLawParams adaptive{};  // plant and dt_s: from model and control_period_s (adaptive_params())
-  laws::TwoLoopPidParams pid{};             // model: from model (pid_params())
+  laws::TwoLoopPidParams pid{};            // model: from model (pid_params())
   cable_law::SwitchedCableParams switched_cable{};
   RealtimeSettings realtime{};  // the answer thread: between the bridge (80) and the supervisor (70)
 };
@@ -90,8 +90,8 @@ laws::ReferenceShaperParams shaping_params(const ControllerConfig& c);
 // caller's finish(). Shared by config/controller.yaml and talus-sim (run files, --controller-config).
 void read_law_sections(const config::ConfigNode& root, ControllerConfig& c);
 
-ControllerConfig load_controller_config(const std::string& file, const SystemConfig& sys, const std::string& device_override,
-                                        const std::string& law_override);
+ControllerConfig load_controller_config(const std::string& file, const SystemConfig& sys,
+                                        const std::string& device_override, const std::string& law_override);
 
 msg::ControlLaw parse_law(const std::string& name);  // LAW_NONE if unknown
 const char* law_name(msg::ControlLaw law);           // "adaptive", "pid", "switched-cable", "none"

@@ -19,7 +19,8 @@ CurrentWindow DeviceController::window() const {
   const double dt = cfg_.control_period_s;
   const double ramp = cfg_.output.arming_ramp_s;
   // The step about to be answered is number enabled_steps_ + 1 since enabling.
-  const double envelope = ramp > 0.0 ? std::min(limit, limit * static_cast<double>(enabled_steps_ + 1) * dt / ramp) : limit;
+  const double envelope =
+      ramp > 0.0 ? std::min(limit, limit * static_cast<double>(enabled_steps_ + 1) * dt / ramp) : limit;
   const double step = cfg_.output.slew_a_per_s * dt;
   CurrentWindow w;
   w.lo_a = std::max(-envelope, last_current_a_ - step);

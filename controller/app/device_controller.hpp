@@ -36,7 +36,7 @@ class DeviceController {
   std::unique_ptr<DeviceLaw> law_;
   bool enabled_ = false, faulted_ = false;
   std::string fault_reason_;
-  uint64_t enabled_steps_ = 0;  // samples answered since enabling
+  uint64_t enabled_steps_ = 0;   // samples answered since enabling
   double last_current_a_ = 0.0;  // the previous answer's current (0 while disabled)
 };
 

@@ -19,11 +19,13 @@ namespace {
 class SeaDeviceLaw : public DeviceLaw {
  public:
   SeaDeviceLaw(const ControllerConfig& c, msg::ControlLaw law)
-      : cfg_(c), runner_(law == msg::LAW_PID ? make_pid_runner(pid_params(c)) : make_adaptive_runner(adaptive_params(c))) {
+      : cfg_(c),
+        runner_(law == msg::LAW_PID ? make_pid_runner(pid_params(c)) : make_adaptive_runner(adaptive_params(c))) {
     laws::gait_reference_reset(cfg_.reference.gait, gait_);
     shaping_ = shaping_params(cfg_);
     if (shaping_.enabled && !shaping_.actuator.complete()) {
-      throw std::invalid_argument(cfg_.file + ": reference.shaping.enabled needs reference.shaping.motor_file "
+      throw std::invalid_argument(cfg_.file +
+                                  ": reference.shaping.enabled needs reference.shaping.motor_file "
                                   "(bus voltage, terminal resistance) and a complete actuator: section");
     }
   }
@@ -40,8 +42,9 @@ class SeaDeviceLaw : public DeviceLaw {
     const laws::HeelReference target = reference(s, phase, period);
     // The reference the law tracks: the target reshaped to what the actuator can follow.
     const laws::HeelReference ref =
-        shaping_.enabled ? laws::reference_shaper_step(shaping_, shaper_, reference_at(s, shaping_.preview()), cfg_.control_period_s)
-                         : target;
+        shaping_.enabled
+            ? laws::reference_shaper_step(shaping_, shaper_, reference_at(s, shaping_.preview()), cfg_.control_period_s)
+            : target;
     const laws::SeaMeasurement m{s.transmission_position_m(), s.transmission_velocity_mps(), s.heel_position_m(),
                                  s.heel_velocity_mps()};
     LawOutput out;
@@ -81,7 +84,8 @@ class SeaDeviceLaw : public DeviceLaw {
     st.cable_slack(false);
     st.disturbance_estimate(step.disturbance_estimate_n);
     st.adaptive_estimates().clear();
-    for (int i = 0; i < step.n_estimates; ++i) st.adaptive_estimates().push_back(step.estimates[static_cast<std::size_t>(i)]);
+    for (int i = 0; i < step.n_estimates; ++i)
+      st.adaptive_estimates().push_back(step.estimates[static_cast<std::size_t>(i)]);
     st.force_command_n(force_cmd_n);
     st.reference_blending(step.blending);
     return out;
@@ -133,7 +137,8 @@ class SeaDeviceLaw : public DeviceLaw {
 
 class CableDeviceLaw : public DeviceLaw {
  public:
-  explicit CableDeviceLaw(const ControllerConfig& c) : law_(c.switched_cable), limit_a_(c.switched_cable.actuator.current_limit_a) {}
+  explicit CableDeviceLaw(const ControllerConfig& c)
+      : law_(c.switched_cable), limit_a_(c.switched_cable.actuator.current_limit_a) {}
   msg::ControlLaw id() const override { return msg::LAW_SWITCHED_CABLE; }
   void reset() override { law_.restart(); }
   double current_limit_a() const override { return limit_a_; }
@@ -161,7 +166,8 @@ class CableDeviceLaw : public DeviceLaw {
       out.torque_nm = o.motor_current_a != 0.0 ? o.motor_torque_nm * out.current_a / o.motor_current_a : 0.0;
       out.saturated = o.saturated || out.current_a != o.motor_current_a;
     }
-    st.tracked(ls.tracked == cable_law::Tracked::AnkleAngle ? msg::TRACKED_ANKLE_ANGLE_RAD : msg::TRACKED_CABLE_TENSION_N);
+    st.tracked(ls.tracked == cable_law::Tracked::AnkleAngle ? msg::TRACKED_ANKLE_ANGLE_RAD
+                                                            : msg::TRACKED_CABLE_TENSION_N);
     st.reference(ls.reference);
     st.measured(ls.measured);
     st.error(ls.error);
@@ -169,10 +175,17 @@ class CableDeviceLaw : public DeviceLaw {
     st.stride_period_s(ls.phase.period_in_use_s);
     st.stride_count(ls.phase.stride_count);
     switch (o.sublaw) {
-      case cable_law::SubLaw::Perturbation: st.active_sublaw(msg::SUBLAW_PERTURBATION); break;
-      case cable_law::SubLaw::Tensioning: st.active_sublaw(msg::SUBLAW_TENSIONING); break;
-      case cable_law::SubLaw::Swing: st.active_sublaw(msg::SUBLAW_SWING); break;
-      default: st.active_sublaw(msg::SUBLAW_NONE);
+      case cable_law::SubLaw::Perturbation:
+        st.active_sublaw(msg::SUBLAW_PERTURBATION);
+        break;
+      case cable_law::SubLaw::Tensioning:
+        st.active_sublaw(msg::SUBLAW_TENSIONING);
+        break;
+      case cable_law::SubLaw::Swing:
+        st.active_sublaw(msg::SUBLAW_SWING);
+        break;
+      default:
+        st.active_sublaw(msg::SUBLAW_NONE);
     }
     st.healthy_reference(ls.healthy_angle_rad);
     st.perturbation_prescribed(o.sublaw == cable_law::SubLaw::Perturbation ? ls.perturbation.prescribed_rad : 0.0);

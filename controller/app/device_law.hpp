@@ -12,9 +12,9 @@
 namespace talus::controller {
 
 struct LawOutput {
-  double current_a = 0.0;   // after saturation
-  double force_n = 0.0;     // series-elastic: actuator force the current stands for
-  double torque_nm = 0.0;   // cable: motor torque the current stands for
+  double current_a = 0.0;  // after saturation
+  double force_n = 0.0;    // series-elastic: actuator force the current stands for
+  double torque_nm = 0.0;  // cable: motor torque the current stands for
   bool saturated = false;
   bool fault = false;
   std::string fault_reason;
@@ -47,9 +47,9 @@ std::unique_ptr<DeviceLaw> make_device_law(const ControllerConfig& cfg, msg::Con
 
 // The answer to one sample (DeviceController), shared by talus-controller and talus-sim --rig.
 struct Answer {
-  LawOutput out;                                  // zero unless enabled and not faulted
+  LawOutput out;  // zero unless enabled and not faulted
   msg::ControlMode mode = msg::MODE_ZERO_OUTPUT;
-  bool newly_faulted = false;                     // the law faulted on this sample
+  bool newly_faulted = false;  // the law faulted on this sample
 };
 
 // The ActuatorCommand (number `seq`) and the rest of the ControllerState answering `s`.

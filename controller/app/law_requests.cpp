@@ -29,8 +29,8 @@ void LawRequests::expire(int64_t now_ns) {
   }
 }
 
-std::optional<msg::ControlLaw> LawRequests::on_request(uint64_t request_id, std::string_view origin, msg::ControlLaw law,
-                                                       int64_t now_ns) {
+std::optional<msg::ControlLaw> LawRequests::on_request(uint64_t request_id, std::string_view origin,
+                                                       msg::ControlLaw law, int64_t now_ns) {
   expire(now_ns);
   if (origin.size() > kOriginChars) return std::nullopt;  // not a request the contract can carry
   for (auto& a : answers_) {
@@ -70,11 +70,13 @@ std::optional<msg::ControlLaw> LawRequests::on_response(uint64_t request_id, std
 }
 
 std::size_t LawRequests::held_requests() const {
-  return static_cast<std::size_t>(std::count_if(requests_.begin(), requests_.end(), [](const Held& h) { return h.used; }));
+  return static_cast<std::size_t>(
+      std::count_if(requests_.begin(), requests_.end(), [](const Held& h) { return h.used; }));
 }
 
 std::size_t LawRequests::held_answers() const {
-  return static_cast<std::size_t>(std::count_if(answers_.begin(), answers_.end(), [](const Held& h) { return h.used; }));
+  return static_cast<std::size_t>(
+      std::count_if(answers_.begin(), answers_.end(), [](const Held& h) { return h.used; }));
 }
 
 }  // namespace talus::controller

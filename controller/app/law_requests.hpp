@@ -15,7 +15,7 @@ namespace talus::controller {
 
 class LawRequests {
  public:
-  static constexpr std::size_t kCapacity = 8;       // held requests and held answers, each
+  static constexpr std::size_t kCapacity = 8;        // held requests and held answers, each
   static constexpr int64_t kHoldNs = 5'000'000'000;  // beyond the supervisor's answer time, even loaded
   static constexpr std::size_t kOriginChars = 64;    // OperatorRequest.origin is string<64>
 
@@ -41,7 +41,7 @@ class LawRequests {
     Key key;
     int64_t at_ns = 0;
     msg::ControlLaw law = msg::LAW_ADAPTIVE_BACKSTEPPING;  // requests only
-    bool accepted = false;                                  // answers only
+    bool accepted = false;                                 // answers only
   };
   void expire(int64_t now_ns);
   static Held& slot(std::array<Held, kCapacity>& a);  // a free one, else the oldest

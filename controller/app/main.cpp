@@ -13,8 +13,8 @@
 #include "talus/bus.hpp"
 #include "talus/clock.hpp"
 #include "talus/heartbeat.hpp"
-#include "talus/limits.hpp"
 #include "talus/histogram.hpp"
+#include "talus/limits.hpp"
 #include "talus/process.hpp"
 
 using namespace talus;
@@ -35,7 +35,8 @@ class Controller {
         commands_(participant_.writer(topics::actuator_command(cfg.device.id))),
         states_(participant_.writer(topics::controller_state(cfg.device.id))),
         heartbeat_(participant_, msg::ROLE_CONTROLLER, cfg.device.name) {
-    if (!cfg.follow_supervisor) spdlog::warn("follow_supervisor is OFF: the law runs without an ARMED status. TEST ONLY.");
+    if (!cfg.follow_supervisor)
+      spdlog::warn("follow_supervisor is OFF: the law runs without an ARMED status. TEST ONLY.");
   }
 
   void run(double duration_s) {
@@ -70,7 +71,9 @@ class Controller {
     msg::OperatorRequest& r = request_msg_;
     while (requests_->take(r)) {
       if (r.command() != msg::OPERATOR_SELECT_LAW || r.device_id() != cfg_.device.id) continue;
-      if (const auto law = law_requests_.on_request(r.request_id(), {r.origin().c_str(), r.origin().size()}, r.law(), now)) select_law(*law);
+      if (const auto law =
+              law_requests_.on_request(r.request_id(), {r.origin().c_str(), r.origin().size()}, r.law(), now))
+        select_law(*law);
     }
     const MatchedWriters answerers = responses_->matched_writers();
     msg::OperatorResponse& a = response_msg_;
@@ -80,7 +83,9 @@ class Controller {
         spdlog::warn("a SELECT_LAW answer from a second OperatorResponse writer is ignored: no law change");
         continue;
       }
-      if (const auto law = law_requests_.on_response(a.request_id(), {a.origin().c_str(), a.origin().size()}, a.accepted(), now)) select_law(*law);
+      if (const auto law =
+              law_requests_.on_response(a.request_id(), {a.origin().c_str(), a.origin().size()}, a.accepted(), now))
+        select_law(*law);
     }
   }
 
@@ -91,7 +96,8 @@ class Controller {
       return;
     }
     const bool cable = cfg_.device.kind == msg::DEVICE_KIND_CABLE;
-    const bool fits = cable ? law == msg::LAW_SWITCHED_CABLE : (law == msg::LAW_ADAPTIVE_BACKSTEPPING || law == msg::LAW_PID);
+    const bool fits =
+        cable ? law == msg::LAW_SWITCHED_CABLE : (law == msg::LAW_ADAPTIVE_BACKSTEPPING || law == msg::LAW_PID);
     if (!fits) {
       spdlog::warn("law {} does not fit device {}", law_name(law), cfg_.device.name);
       return;
@@ -128,7 +134,8 @@ class Controller {
 
     msg::ControllerState& st = state_msg_;
     const Answer a = law_.answer(sample_, enabled, st);
-    if (a.newly_faulted) spdlog::error("law fault: {}; output forced to zero until the next arming", law_.fault_reason());
+    if (a.newly_faulted)
+      spdlog::error("law fault: {}; output forced to zero until the next arming", law_.fault_reason());
     const int64_t compute = monotonic_ns() - t0;
 
     msg::ActuatorCommand& c = command_msg_;
@@ -144,7 +151,7 @@ class Controller {
     if (!heartbeat_.due()) return;  // the status text is built only when one is sent
     const std::string text = law_.faulted() ? "law fault: " + law_.fault_reason()
                                             : std::string("law ") + law_name(law_.law()) + ", compute p99 " +
-                                          std::to_string(compute_.percentile(99) / 1000) + " us";
+                                                  std::to_string(compute_.percentile(99) / 1000) + " us";
     heartbeat_.tick(!law_.faulted(), text, commands_sent_, nullptr, &latency_);
   }
 
@@ -187,13 +194,15 @@ int main(int argc, char** argv) {
   app.add_option("--duration", duration_s, "stop after this many seconds");
   return run_cli("talus-controller", app, argc, argv, [&]() -> int {
     const SystemConfig sys = load_system(common, "talus-controller");
-    const ControllerConfig cfg = load_controller_config(config_path(common, config_file, "controller.yaml"), sys, device, law);
+    const ControllerConfig cfg =
+        load_controller_config(config_path(common, config_file, "controller.yaml"), sys, device, law);
     // The law's saturation against the supervisor's, the bridge's and the drive's (issue 13.5).
-    limits::enforce_current_limits({config_path(common, "", "bridge.yaml"), cfg.file, config_path(common, "", "safety.yaml")},
-                                   sys, {cfg.device.kind});
+    limits::enforce_current_limits(
+        {config_path(common, "", "bridge.yaml"), cfg.file, config_path(common, "", "safety.yaml")}, sys,
+        {cfg.device.kind});
     prepare_middleware_threads(cfg.realtime);  // before the participant: its threads inherit this
     Controller controller(cfg, sys);
-    apply_loop_realtime(cfg.realtime);         // the thread that answers every sample
+    apply_loop_realtime(cfg.realtime);  // the thread that answers every sample
     spdlog::info("device {} law {}", cfg.device.name, law_name(cfg.law));
     controller.run(duration_s);
     return 0;

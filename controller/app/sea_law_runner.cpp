@@ -67,6 +67,8 @@ class PidRunner : public SeaLawRunner {
 std::unique_ptr<SeaLawRunner> make_adaptive_runner(const adaptive::AdaptiveLawParams& p) {
   return std::make_unique<AdaptiveRunner>(p);
 }
-std::unique_ptr<SeaLawRunner> make_pid_runner(const laws::TwoLoopPidParams& p) { return std::make_unique<PidRunner>(p); }
+std::unique_ptr<SeaLawRunner> make_pid_runner(const laws::TwoLoopPidParams& p) {
+  return std::make_unique<PidRunner>(p);
+}
 
 }  // namespace talus::controller

@@ -7,8 +7,8 @@
 #include <string>
 
 #include "talus/adaptive/backstepping_law.hpp"
-#include "talus/laws/two_loop_pid.hpp"
 #include "talus/contracts.hpp"
+#include "talus/laws/two_loop_pid.hpp"
 
 namespace talus::controller {
 

@@ -20,6 +20,7 @@
 #include <mutex>
 #include <thread>
 
+#include <spdlog/spdlog.h>
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/post.hpp>
 #include <boost/asio/steady_timer.hpp>
@@ -30,7 +31,6 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <nlohmann/json.hpp>
-#include <spdlog/spdlog.h>
 
 #include "server.hpp"
 #include "talus/bus.hpp"
@@ -107,12 +107,13 @@ class DdsSide {
                         ti.qos == QosClass::Event;
       const std::string profile = std::string(qos_class_name(ti.qos)) + (deep ? ".record" : ".reader");
       t->reader = participant_.subscriber()->create_datareader_with_profile(t->topic, profile, nullptr,
-                                                                             fdds::StatusMask::none());
+                                                                            fdds::StatusMask::none());
       if (!t->reader) throw bus::DdsError("cannot create a reader for " + ti.name + " with profile '" + profile + "'");
       if (ti.name == topics::operator_request().name) {
-        request_writer_ = participant_.publisher()->create_datawriter_with_profile(t->topic, "operator.writer",
-                                                                                   &request_matches_);
-        if (!request_writer_) throw bus::DdsError("cannot create the operator request writer (profile operator.writer)");
+        request_writer_ =
+            participant_.publisher()->create_datawriter_with_profile(t->topic, "operator.writer", &request_matches_);
+        if (!request_writer_)
+          throw bus::DdsError("cannot create the operator request writer (profile operator.writer)");
       }
       if (ti.name == topics::heartbeat().name) {
         heartbeat_writer_ = participant_.publisher()->create_datawriter_with_profile(t->topic, "heartbeat.writer");
@@ -129,7 +130,9 @@ class DdsSide {
     if (heartbeat_writer_) participant_.publisher()->delete_datawriter(heartbeat_writer_);
   }
 
-  void start() { thread_ = std::thread([this] { run(); }); }
+  void start() {
+    thread_ = std::thread([this] { run(); });
+  }
   void stop() {
     stop_ = true;
     if (thread_.joinable()) thread_.join();
@@ -316,8 +319,8 @@ class Worker {
 
 class Dashboard : public Handler {
  public:
-  Dashboard(boost::asio::io_context& io, const DashboardConfig& cfg, std::string users_file, DdsSide& dds, LiveModel& model,
-            std::mutex& model_mutex)
+  Dashboard(boost::asio::io_context& io, const DashboardConfig& cfg, std::string users_file, DdsSide& dds,
+            LiveModel& model, std::mutex& model_mutex)
       : io_(io),
         cfg_(cfg),
         users_file_(std::move(users_file)),
@@ -405,36 +408,37 @@ class Dashboard : public Handler {
       auto self_reply = [this, reply](const HttpResponse& r) { boost::asio::post(io_, [reply, r] { reply(r); }); };
       std::shared_ptr<Trial> cached;
       if (trial_ && trial_path_ == full) cached = trial_;
-      const bool queued = worker_.post([this, full, rel, what, t0, t1, columns, max_samples, max_rows, cached, self_reply] {
-        HttpResponse r;
-        try {
-          std::shared_ptr<Trial> tr = cached;
-          if (!tr) {
-            const int64_t start = monotonic_ns();
-            tr = std::shared_ptr<Trial>(Trial::load(full, rel, static_cast<std::size_t>(max_samples)));
-            spdlog::info("review: loaded {} in {:.0f} ms", full, (monotonic_ns() - start) * 1e-6);
-            boost::asio::post(io_, [this, tr, full] {
-              trial_ = tr;
-              trial_path_ = full;
-            });
-          }
-          const auto to_ns = [](double s) { return static_cast<int64_t>(std::clamp(s, -9e9, 9e9) * 1e9); };
-          if (what == "open") {
-            r.body = tr->info_json();
-          } else if (what == "view") {
-            r.body = tr->view_json(to_ns(t0), to_ns(t1), columns);
-          } else {
-            r.content_type = "text/csv; charset=utf-8";
-            std::string stem = fs::path(rel).stem().string();
-            r.disposition = "attachment; filename=\"" + stem + ".csv\"";
-            r.body = tr->csv(to_ns(t0), to_ns(t1), static_cast<std::size_t>(max_rows));
-          }
-        } catch (const std::exception& e) {
-          r.status = 422;
-          r.body = dump(json{{"error", e.what()}});
-        }
-        self_reply(r);
-      });
+      const bool queued =
+          worker_.post([this, full, rel, what, t0, t1, columns, max_samples, max_rows, cached, self_reply] {
+            HttpResponse r;
+            try {
+              std::shared_ptr<Trial> tr = cached;
+              if (!tr) {
+                const int64_t start = monotonic_ns();
+                tr = std::shared_ptr<Trial>(Trial::load(full, rel, static_cast<std::size_t>(max_samples)));
+                spdlog::info("review: loaded {} in {:.0f} ms", full, (monotonic_ns() - start) * 1e-6);
+                boost::asio::post(io_, [this, tr, full] {
+                  trial_ = tr;
+                  trial_path_ = full;
+                });
+              }
+              const auto to_ns = [](double s) { return static_cast<int64_t>(std::clamp(s, -9e9, 9e9) * 1e9); };
+              if (what == "open") {
+                r.body = tr->info_json();
+              } else if (what == "view") {
+                r.body = tr->view_json(to_ns(t0), to_ns(t1), columns);
+              } else {
+                r.content_type = "text/csv; charset=utf-8";
+                std::string stem = fs::path(rel).stem().string();
+                r.disposition = "attachment; filename=\"" + stem + ".csv\"";
+                r.body = tr->csv(to_ns(t0), to_ns(t1), static_cast<std::size_t>(max_rows));
+              }
+            } catch (const std::exception& e) {
+              r.status = 422;
+              r.body = dump(json{{"error", e.what()}});
+            }
+            self_reply(r);
+          });
       if (!queued) return err(503, "busy: try again");
       return;
     }
@@ -446,12 +450,13 @@ class Dashboard : public Handler {
     clients_[c->id()] = c;
     spdlog::info("client {} connected from {}{}", c->id(), c->remote(), c->foxglove() ? " (Foxglove)" : "");
     if (c->foxglove()) {
-      c->send({FrameKind::Control, "", shared(dump(json{{"op", "serverInfo"},
-                                                        {"name", "talus-dashboard"},
-                                                        {"capabilities", json::array()},
-                                                        {"supportedEncodings", json::array()},
-                                                        {"metadata", {{"host", hostname()}}},
-                                                        {"sessionId", std::to_string(realtime_ns())}}))});
+      c->send({FrameKind::Control, "",
+               shared(dump(json{{"op", "serverInfo"},
+                                {"name", "talus-dashboard"},
+                                {"capabilities", json::array()},
+                                {"supportedEncodings", json::array()},
+                                {"metadata", {{"host", hostname()}}},
+                                {"sessionId", std::to_string(realtime_ns())}}))});
       json channels = json::array();
       for (std::size_t i = 0; i < dds_.topics().size(); ++i) {
         const auto& ti = dds_.topics()[i]->info;
@@ -482,12 +487,13 @@ class Dashboard : public Handler {
       std::lock_guard<std::mutex> lk(model_mutex_);
       status = model_.status_frame();
     }
-    c->send({FrameKind::Control, "", shared(dump(json{{"t", "hello"},
-                                                      {"origin", origin_},
-                                                      {"host", hostname()},
-                                                      {"client", c->id()},
-                                                      {"window_s", cfg_.plot_window_s},
-                                                      {"stale_ms", cfg_.health_stale_ms}}))});
+    c->send({FrameKind::Control, "",
+             shared(dump(json{{"t", "hello"},
+                              {"origin", origin_},
+                              {"host", hostname()},
+                              {"client", c->id()},
+                              {"window_s", cfg_.plot_window_s},
+                              {"stale_ms", cfg_.health_stale_ms}}))});
     c->send({FrameKind::Control, "", snapshot_});
     if (!status.empty()) c->send({FrameKind::Keyed, "status", shared(status)});
   }
@@ -507,14 +513,18 @@ class Dashboard : public Handler {
     }
     const ClientRequest& r = *p.request;
     switch (r.op) {
-      case Op::Ping: return answer(c, r.id, true, "pong");
-      case Op::Estop: return estop(c, r);
-      case Op::Login: return login(c, r);
+      case Op::Ping:
+        return answer(c, r.id, true, "pong");
+      case Op::Estop:
+        return estop(c, r);
+      case Op::Login:
+        return login(c, r);
       case Op::Logout: {
         sessions_.remove(r.token);
         return answer(c, r.id, true, "logged out");
       }
-      default: return operator_command(c, r);
+      default:
+        return operator_command(c, r);
     }
   }
 
@@ -535,7 +545,8 @@ class Dashboard : public Handler {
   }
 
   void send_request(const ClientPtr& c, uint64_t page_id, msg::OperatorCommand cmd, const std::string& operator_id,
-                    const std::string& reason, msg::ControlLaw law = msg::LAW_NONE, msg::DeviceId dev = msg::DEVICE_LEFT) {
+                    const std::string& reason, msg::ControlLaw law = msg::LAW_NONE,
+                    msg::DeviceId dev = msg::DEVICE_LEFT) {
     Pending p;
     p.client = c;
     p.page_id = page_id;
@@ -555,8 +566,8 @@ class Dashboard : public Handler {
     if (!written) spdlog::warn("DDS write of the {} request failed (resending)", safety::command_name(cmd));
     while (pending_.size() >= 64) pending_.pop_front();
     pending_.push_back(p);
-    answer(c, page_id, true, "sent", json{{"stage", "sent"}, {"request_id", p.req.request_id()},
-                                           {"supervisors", dds_.supervisors_matched()}});
+    answer(c, page_id, true, "sent",
+           json{{"stage", "sent"}, {"request_id", p.req.request_id()}, {"supervisors", dds_.supervisors_matched()}});
   }
 
   void estop(const ClientPtr& c, const ClientRequest& r) {
@@ -582,9 +593,15 @@ class Dashboard : public Handler {
     msg::ControlLaw law = msg::LAW_NONE;
     msg::DeviceId dev = msg::DEVICE_LEFT;
     switch (r.op) {
-      case Op::Arm: cmd = msg::OPERATOR_ARM; break;
-      case Op::Disarm: cmd = msg::OPERATOR_DISARM; break;
-      case Op::Reset: cmd = msg::OPERATOR_RESET; break;
+      case Op::Arm:
+        cmd = msg::OPERATOR_ARM;
+        break;
+      case Op::Disarm:
+        cmd = msg::OPERATOR_DISARM;
+        break;
+      case Op::Reset:
+        cmd = msg::OPERATOR_RESET;
+        break;
       case Op::SelectLaw:
         cmd = msg::OPERATOR_SELECT_LAW;
         law = r.law == "adaptive_backstepping" ? msg::LAW_ADAPTIVE_BACKSTEPPING
@@ -593,7 +610,8 @@ class Dashboard : public Handler {
                                                : msg::LAW_NONE;
         dev = r.device == "right" ? msg::DEVICE_RIGHT : msg::DEVICE_LEFT;
         break;
-      default: return answer(c, r.id, false, "not an operator command");
+      default:
+        return answer(c, r.id, false, "not an operator command");
     }
     send_request(c, r.id, cmd, *user, r.reason.empty() ? std::string("from the dashboard") : r.reason, law, dev);
   }
@@ -604,7 +622,8 @@ class Dashboard : public Handler {
     const int64_t wait = std::max(limiter_.wait_ns("user:" + r.user, now), limiter_.wait_ns("addr:" + addr, now));
     if (wait > 0) {
       spdlog::warn("login as '{}' from {} refused: rate limited ({:.1f} s to wait)", r.user, c->remote(), wait * 1e-9);
-      return answer(c, r.id, false, "too many failed logins: wait " + std::to_string((wait + 999'999'999) / 1'000'000'000) + " s",
+      return answer(c, r.id, false,
+                    "too many failed logins: wait " + std::to_string((wait + 999'999'999) / 1'000'000'000) + " s",
                     json{{"retry_s", wait * 1e-9}});
     }
     std::weak_ptr<Client> weak = c;
@@ -648,7 +667,8 @@ class Dashboard : public Handler {
     };
     if (binary) return status(2, "this server is read-only: client publishing is not supported");
     const json j = json::parse(data, nullptr, false);
-    if (!j.is_object() || !j.contains("op") || !j["op"].is_string()) return status(2, "expected a JSON object with 'op'");
+    if (!j.is_object() || !j.contains("op") || !j["op"].is_string())
+      return status(2, "expected a JSON object with 'op'");
     const std::string op = j["op"].get<std::string>();
     if (op == "subscribe" && j.contains("subscriptions") && j["subscriptions"].is_array()) {
       for (const auto& s : j["subscriptions"]) {
@@ -758,8 +778,9 @@ class Dashboard : public Handler {
       if (now - it->first_ns > static_cast<int64_t>(cfg_.request_timeout_ms * 1e6)) {
         if (auto c = it->client.lock()) {
           answer(c, it->page_id, false,
-                 std::string("no answer from the supervisor within ") + std::to_string(static_cast<int>(cfg_.request_timeout_ms)) +
-                     " ms" + (dds_.supervisors_matched() ? "" : " (no supervisor on the DDS domain)"),
+                 std::string("no answer from the supervisor within ") +
+                     std::to_string(static_cast<int>(cfg_.request_timeout_ms)) + " ms" +
+                     (dds_.supervisors_matched() ? "" : " (no supervisor on the DDS domain)"),
                  json{{"stage", "timeout"}, {"command", safety::command_name(it->req.command())}});
         }
         spdlog::error("{} request {} got no answer from the supervisor", safety::command_name(it->req.command()),
@@ -852,16 +873,19 @@ std::string resolve_in(const std::string& dir, const std::string& p) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"talus-dashboard: the operator's live web page (safety state, plots, health, e-stop) and a read-only "
-               "Foxglove WebSocket server"};
+  CLI::App app{
+      "talus-dashboard: the operator's live web page (safety state, plots, health, e-stop) and a read-only "
+      "Foxglove WebSocket server"};
   CommonOptions common;
   add_common_options(app, common);
   std::string config_file, address, url_file, trials_dir, web_root;
   int port = -1;
   app.add_option("--config", config_file, "dashboard configuration (default: <config-dir>/dashboard.yaml)");
   app.add_option("--address", address, "listen address (overrides dashboard.listen.address)");
-  app.add_option("--port", port, "listen port, 0 = any free one (overrides dashboard.listen.port)")->check(CLI::Range(0, 65535));
-  app.add_option("--trials-dir", trials_dir, "folder of recorded trials for review mode (overrides dashboard.trials_dir)");
+  app.add_option("--port", port, "listen port, 0 = any free one (overrides dashboard.listen.port)")
+      ->check(CLI::Range(0, 65535));
+  app.add_option("--trials-dir", trials_dir,
+                 "folder of recorded trials for review mode (overrides dashboard.trials_dir)");
   app.add_option("--web-root", web_root, "folder of the built page (overrides dashboard.web_root)");
   app.add_option("--url-file", url_file, "write the page's URL to this file once listening");
   return run_cli("talus-dashboard", app, argc, argv, [&]() -> int {
@@ -877,8 +901,9 @@ int main(int argc, char** argv) {
     {
       const auto store = auth::UserStore::load(users_file);  // errors now, with file:line:key
       if (store.users().empty()) {
-        spdlog::warn("no operators in {}: ARM/DISARM/RESET need a login (./talus dashboard-user add NAME); E-STOP works without",
-                     users_file);
+        spdlog::warn(
+            "no operators in {}: ARM/DISARM/RESET need a login (./talus dashboard-user add NAME); E-STOP works without",
+            users_file);
       }
     }
 

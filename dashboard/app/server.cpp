@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 
+#include <spdlog/spdlog.h>
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/asio/ssl.hpp>
 #include <boost/asio/strand.hpp>
@@ -16,7 +17,6 @@
 #include <boost/beast/ssl.hpp>
 #include <boost/beast/websocket.hpp>
 #include <boost/beast/websocket/ssl.hpp>
-#include <spdlog/spdlog.h>
 
 namespace talus::dashboard {
 
@@ -107,13 +107,15 @@ struct Server::Impl : std::enable_shared_from_this<Server::Impl> {
   // Per-client stall check hooks (the session registers a probe).
   std::map<uint64_t, std::function<bool(std::chrono::steady_clock::time_point)>> stall_probes;
 
-  Impl(net::io_context& context, ServerOptions o, Handler& h) : io(context), opts(std::move(o)), handler(h), acceptor(context) {}
+  Impl(net::io_context& context, ServerOptions o, Handler& h)
+      : io(context), opts(std::move(o)), handler(h), acceptor(context) {}
 
   void load_files() {
     if (opts.web_root.empty()) return;
     std::error_code ec;
     if (!fs::is_directory(opts.web_root, ec)) {
-      throw std::runtime_error("web root " + opts.web_root + " is not a folder (was the page built? cmake --build: talus_dashboard_web)");
+      throw std::runtime_error("web root " + opts.web_root +
+                               " is not a folder (was the page built? cmake --build: talus_dashboard_web)");
     }
     for (auto it = fs::recursive_directory_iterator(opts.web_root, ec); !ec && it != fs::recursive_directory_iterator();
          it.increment(ec)) {
@@ -147,17 +149,19 @@ struct Server::Impl : std::enable_shared_from_this<Server::Impl> {
     if (!ec) acceptor.bind(ep, ec);
     if (!ec) acceptor.listen(net::socket_base::max_listen_connections, ec);
     if (ec) {
-      throw std::runtime_error("cannot listen on " + opts.address + ":" + std::to_string(opts.port) + ": " + ec.message());
+      throw std::runtime_error("cannot listen on " + opts.address + ":" + std::to_string(opts.port) + ": " +
+                               ec.message());
     }
     do_accept();
   }
 
   void do_accept() {
-    acceptor.async_accept(net::make_strand(io), [self = shared_from_this()](boost::system::error_code ec, tcp::socket s) {
-      if (self->stopped) return;
-      if (!ec) self->on_socket(std::move(s));
-      self->do_accept();
-    });
+    acceptor.async_accept(net::make_strand(io),
+                          [self = shared_from_this()](boost::system::error_code ec, tcp::socket s) {
+                            if (self->stopped) return;
+                            if (!ec) self->on_socket(std::move(s));
+                            self->do_accept();
+                          });
   }
 
   void on_socket(tcp::socket s);
@@ -171,7 +175,8 @@ struct Server::Impl : std::enable_shared_from_this<Server::Impl> {
     res.set("X-Frame-Options", "DENY");
     res.set("Referrer-Policy", "no-referrer");
     res.set("Content-Security-Policy",
-            "default-src 'self'; connect-src 'self' ws: wss:; img-src 'self' data: blob:; style-src 'self' 'unsafe-inline'; "
+            "default-src 'self'; connect-src 'self' ws: wss:; img-src 'self' data: blob:; style-src 'self' "
+            "'unsafe-inline'; "
             "frame-ancestors 'none'");
     if (!r.disposition.empty()) res.set(http::field::content_disposition, r.disposition);
     res.keep_alive(req.keep_alive());
@@ -251,7 +256,8 @@ class WsSession : public Client, public std::enable_shared_from_this<WsSession<S
   }
 
   void do_read() {
-    ws_.async_read(buffer_, [self = this->shared_from_this()](beast::error_code ec, std::size_t) { self->on_read(ec); });
+    ws_.async_read(buffer_,
+                   [self = this->shared_from_this()](beast::error_code ec, std::size_t) { self->on_read(ec); });
   }
 
   void on_read(beast::error_code ec) {
@@ -377,7 +383,9 @@ class HttpSession : public std::enable_shared_from_this<HttpSession<Stream>> {
       spdlog::warn("WebSocket from {} refused: {}", remote_, why);
       write(std::move(res));
     };
-    if (!fox && path != "/ws") return refuse(http::status::not_found, "WebSocket endpoints: /ws (the page), any path with subprotocol foxglove.websocket.v1");
+    if (!fox && path != "/ws")
+      return refuse(http::status::not_found,
+                    "WebSocket endpoints: /ws (the page), any path with subprotocol foxglove.websocket.v1");
     if (!fox) {
       // The page's socket can e-stop: only the page this server served may open it (a foreign
       // web page in the operator's browser may not).
@@ -388,7 +396,8 @@ class HttpSession : public std::enable_shared_from_this<HttpSession<Stream>> {
       }
     }
     if (srv_->clients.size() >= srv_->opts.max_clients) {
-      return refuse(http::status::service_unavailable, "too many clients (" + std::to_string(srv_->opts.max_clients) + ")");
+      return refuse(http::status::service_unavailable,
+                    "too many clients (" + std::to_string(srv_->opts.max_clients) + ")");
     }
     const uint64_t id = srv_->next_id++;
     auto ws = std::make_shared<WsSession<Stream>>(srv_, std::move(stream_), id, remote_, fox);
@@ -435,7 +444,8 @@ void Server::Impl::on_socket(tcp::socket s) {
   }
   s.set_option(tcp::no_delay(true), ec);
   if (!tls) {
-    std::make_shared<HttpSession<beast::tcp_stream>>(shared_from_this(), beast::tcp_stream(std::move(s)), remote)->run();
+    std::make_shared<HttpSession<beast::tcp_stream>>(shared_from_this(), beast::tcp_stream(std::move(s)), remote)
+        ->run();
     return;
   }
   auto stream = std::make_shared<beast::ssl_stream<beast::tcp_stream>>(beast::tcp_stream(std::move(s)), *tls);

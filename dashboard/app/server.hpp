@@ -19,16 +19,16 @@
 namespace talus::dashboard {
 
 struct HttpRequest {
-  std::string method, path;               // path without the query
+  std::string method, path;  // path without the query
   std::map<std::string, std::string> query;
-  std::string remote;                     // client address
+  std::string remote;  // client address
 };
 
 struct HttpResponse {
   int status = 200;
   std::string content_type = "application/json";
   std::string body;
-  std::string disposition;                // Content-Disposition (downloads)
+  std::string disposition;  // Content-Disposition (downloads)
   std::string cache = "no-store";
 };
 
@@ -78,7 +78,7 @@ struct ServerOptions {
   std::size_t queue_frames = 64, queue_bytes = 4 << 20;
   std::size_t max_message_bytes = 4096;
   int64_t write_stall_ms = 5000;
-  std::string web_root;                   // files served at /
+  std::string web_root;  // files served at /
 };
 
 class Server {
@@ -86,7 +86,7 @@ class Server {
   Server(boost::asio::io_context& io, ServerOptions opts, Handler& handler);
   ~Server();
   uint16_t port() const;
-  std::string url() const;                // http(s)://address:port/
+  std::string url() const;  // http(s)://address:port/
   // Closes clients whose write has been stuck longer than write_stall_ms. Call periodically.
   void check_stalls();
   std::size_t clients() const;

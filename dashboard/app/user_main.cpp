@@ -49,7 +49,8 @@ int main(int argc, char** argv) {
   app.add_option("--users-file", users_file, "users file (default: dashboard.users_file of the configuration)");
   auto* add = app.add_subcommand("add", "add an operator or set a new password");
   add->add_option("name", name, "operator name (1-32 of A-Z a-z 0-9 . _ -)")->required();
-  add->add_flag("--password-stdin", password_stdin, "read the password as one line from standard input (scripts, tests)");
+  add->add_flag("--password-stdin", password_stdin,
+                "read the password as one line from standard input (scripts, tests)");
   auto* remove = app.add_subcommand("remove", "remove an operator");
   remove->add_option("name", name, "operator name")->required();
   app.add_subcommand("list", "list the operators");
@@ -58,8 +59,9 @@ int main(int argc, char** argv) {
     if (users_file.empty()) {
       const std::string cfg_path = config_path(common, config_file, "dashboard.yaml");
       const DashboardConfig cfg = load_dashboard_config(cfg_path);
-      users_file = fs::path(cfg.users_file).is_absolute() ? cfg.users_file
-                                                          : (fs::path(cfg_path).parent_path() / cfg.users_file).string();
+      users_file = fs::path(cfg.users_file).is_absolute()
+                       ? cfg.users_file
+                       : (fs::path(cfg_path).parent_path() / cfg.users_file).string();
     }
     auto store = auth::UserStore::load(users_file);
     if (app.got_subcommand("list")) {

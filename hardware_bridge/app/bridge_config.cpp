@@ -76,8 +76,8 @@ void read_sim_sea(const ConfigNode& n, SimSeaOptions& o) {
     file.finish();
   }
   if (auto layers = n.optional_child("layers")) read_layers(*layers, o.world.sim);
-  o.world.sim.plant.internal_rate_hz = n.optional<double>("internal_rate_hz", o.world.sim.plant.internal_rate_hz,
-                                                          Range<double>{10e3, 10e6});
+  o.world.sim.plant.internal_rate_hz =
+      n.optional<double>("internal_rate_hz", o.world.sim.plant.internal_rate_hz, Range<double>{10e3, 10e6});
   o.world.sim.sensors.seed = n.optional<unsigned long>("seed", 1);
   o.world.disturbance.weight_kg = n.required<double>("subject_weight_kg", Range<double>{20.0, 200.0});
   o.world.disturbance_on = n.optional<bool>("disturbance", true);
@@ -196,8 +196,8 @@ BridgeConfig load_bridge_config(const std::string& file, const SystemConfig& sys
   c.lockstep_wait_supervisor = mode.optional<bool>("lockstep_wait_supervisor", true);
   c.lockstep_resend_ns = ms_to_ns(mode.optional<double>("lockstep_resend_ms", 20.0, Range<double>{1.0, 60000.0}));
   c.command_wait_ns = ms_to_ns(mode.optional<double>("command_wait_ms", 0.5, Range<double>{0.0, 1000.0 / rate}));
-  c.max_catch_up_ticks = static_cast<int64_t>(
-      std::llround(mode.optional<double>("catch_up_ms", 50.0, Range<double>{0.0, 1000.0}) * 1e6 / static_cast<double>(c.period_ns)));
+  c.max_catch_up_ticks = static_cast<int64_t>(std::llround(
+      mode.optional<double>("catch_up_ms", 50.0, Range<double>{0.0, 1000.0}) * 1e6 / static_cast<double>(c.period_ns)));
   c.realtime = read_realtime(root.optional_child("realtime"), 80);
   {
     const ConfigNode safety = root.child("safety");
@@ -227,8 +227,8 @@ std::unique_ptr<Backend> make_backend(const BridgeConfig& cfg) {
   if ((cfg.backend == "sim-sea" && cable_device) || (cfg.backend == "sim-cable" && !cable_device)) {
     throw config::ConfigError(cfg.file + ": backend '" + cfg.backend + "' simulates a " +
                               (cable_device ? "series-elastic" : "cable") + " orthosis, but device '" +
-                              cfg.device.name + "' is configured as a " +
-                              (cable_device ? "cable" : "series_elastic") + " device in talus.yaml");
+                              cfg.device.name + "' is configured as a " + (cable_device ? "cable" : "series_elastic") +
+                              " device in talus.yaml");
   }
   if (cfg.backend == "sim-sea") return std::make_unique<SimSeaBackend>(cfg.sim_sea);
   if (cfg.backend == "sim-cable") return std::make_unique<SimCableBackend>(cfg.sim_cable);

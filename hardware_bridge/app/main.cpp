@@ -8,11 +8,11 @@
 
 #include "bridge_config.hpp"
 #include "bridge_tick.hpp"
+#include "talus/bus.hpp"
 #include "talus/clock.hpp"
 #include "talus/heartbeat.hpp"
 #include "talus/limits.hpp"
 #include "talus/log_throttle.hpp"
-#include "talus/bus.hpp"
 #include "talus/process.hpp"
 #include "talus/run_stats.hpp"
 
@@ -23,16 +23,26 @@ namespace {
 
 const char* gate_name(msg::OutputGate g) {
   switch (g) {
-    case msg::GATE_OPEN: return "open";
-    case msg::GATE_NO_COMMAND: return "no command";
-    case msg::GATE_COMMAND_STALE: return "command stale";
-    case msg::GATE_NOT_ARMED: return "not armed";
-    case msg::GATE_SUPERVISOR_STALE: return "supervisor stale";
-    case msg::GATE_HARDWARE_ESTOP: return "hardware e-stop";
-    case msg::GATE_COMMAND_REJECTED: return "command rejected";
-    case msg::GATE_CONTROLLER_ZERO: return "controller zero";
-    case msg::GATE_SUPERVISOR_CONFLICT: return "two SafetyStatus writers (a second supervisor, or a forged one)";
-    case msg::GATE_COMMAND_CONFLICT: return "two command writers (a second controller, or a forged one)";
+    case msg::GATE_OPEN:
+      return "open";
+    case msg::GATE_NO_COMMAND:
+      return "no command";
+    case msg::GATE_COMMAND_STALE:
+      return "command stale";
+    case msg::GATE_NOT_ARMED:
+      return "not armed";
+    case msg::GATE_SUPERVISOR_STALE:
+      return "supervisor stale";
+    case msg::GATE_HARDWARE_ESTOP:
+      return "hardware e-stop";
+    case msg::GATE_COMMAND_REJECTED:
+      return "command rejected";
+    case msg::GATE_CONTROLLER_ZERO:
+      return "controller zero";
+    case msg::GATE_SUPERVISOR_CONFLICT:
+      return "two SafetyStatus writers (a second supervisor, or a forged one)";
+    case msg::GATE_COMMAND_CONFLICT:
+      return "two command writers (a second controller, or a forged one)";
   }
   return "?";
 }
@@ -48,9 +58,10 @@ bool refuse_if_device_taken(bus::Participant& p, const BridgeConfig& cfg) {
   while (monotonic_ns() < end && !shutdown_requested()) {
     while (heartbeats->take(hb)) {
       if (hb.role() == msg::ROLE_BRIDGE && cfg.device.name == hb.instance().c_str()) {
-        throw std::runtime_error("device " + cfg.device.name + " already has a bridge: on host " + hb.host().c_str() +
-                                 " (pid " + std::to_string(hb.pid()) + ", " + hb.status_text().c_str() +
-                                 "); not starting a second one. Stop that one first, or give this bridge another device");
+        throw std::runtime_error(
+            "device " + cfg.device.name + " already has a bridge: on host " + hb.host().c_str() + " (pid " +
+            std::to_string(hb.pid()) + ", " + hb.status_text().c_str() +
+            "); not starting a second one. Stop that one first, or give this bridge another device");
       }
     }
     heartbeats->wait(std::chrono::milliseconds(50));
@@ -109,8 +120,8 @@ class Bridge {
         resend_at = now + cfg_.lockstep_resend_ns;
       }
       // Block on whichever answer is still missing: the verdict can lag the command.
-      auto& reader = answered ? static_cast<bus::ReaderBase&>(*status_reader_)
-                              : static_cast<bus::ReaderBase&>(*command_reader_);
+      auto& reader =
+          answered ? static_cast<bus::ReaderBase&>(*status_reader_) : static_cast<bus::ReaderBase&>(*command_reader_);
       const int64_t slice = cfg_.lockstep ? std::max<int64_t>(0, resend_at - now) : left;
       reader.wait(std::chrono::nanoseconds(std::min<int64_t>({left, slice, 50'000'000})));
       answered = drain() || answered;
@@ -122,7 +133,8 @@ class Bridge {
     backend_->write(ActuatorFrame{d.current_a, d.gate == msg::GATE_OPEN});
     if (d.gate != last_.gate && gate_log_.allow(monotonic_ns())) {
       if (const uint64_t more = gate_log_.take_suppressed()) {
-        spdlog::info("output gate: {} -> {} ({} more changes not logged)", gate_name(last_.gate), gate_name(d.gate), more);
+        spdlog::info("output gate: {} -> {} ({} more changes not logged)", gate_name(last_.gate), gate_name(d.gate),
+                     more);
       } else {
         spdlog::info("output gate: {} -> {}", gate_name(last_.gate), gate_name(d.gate));
       }
@@ -181,9 +193,10 @@ class Bridge {
     spdlog::info("stopped after {} samples; applied {}, rejected {}, clamped {}, watchdog-zeroed ticks {}", seq_,
                  c.commands_applied(), c.commands_rejected(), c.commands_clamped(), c.watchdog_zeroed_ticks());
     if (c.status_foreign() || c.commands_foreign() || c.conflict_zeroed_ticks()) {
-      spdlog::warn("ignored {} SafetyStatus and {} commands from writers other than the sole matched supervisor and "
-                   "controller; {} ticks zeroed while a second writer was matched",
-                   c.status_foreign(), c.commands_foreign(), c.conflict_zeroed_ticks());
+      spdlog::warn(
+          "ignored {} SafetyStatus and {} commands from writers other than the sole matched supervisor and "
+          "controller; {} ticks zeroed while a second writer was matched",
+          c.status_foreign(), c.commands_foreign(), c.conflict_zeroed_ticks());
     }
   }
 
@@ -211,12 +224,13 @@ class Bridge {
             {"backend", backend_->name()},
             {"period_ns", cfg_.period_ns},
             {"lockstep", cfg_.lockstep},
-            {"realtime", {{"sched_fifo", cfg_.realtime.enabled()},
-                          {"priority", cfg_.realtime.priority},
-                          {"middleware_priority", cfg_.realtime.middleware_priority},
-                          {"cpu", cfg_.realtime.cpu},
-                          {"lock_memory", cfg_.realtime.lock_memory},
-                          {"applied", realtime_applied}}},
+            {"realtime",
+             {{"sched_fifo", cfg_.realtime.enabled()},
+              {"priority", cfg_.realtime.priority},
+              {"middleware_priority", cfg_.realtime.middleware_priority},
+              {"cpu", cfg_.realtime.cpu},
+              {"lock_memory", cfg_.realtime.lock_memory},
+              {"applied", realtime_applied}}},
             {"elapsed_s", elapsed_s},
             {"ticks", ticks},
             {"ticks_per_s", elapsed_s > 0 ? static_cast<double>(ticks) / elapsed_s : 0.0},
@@ -338,8 +352,9 @@ int main(int argc, char** argv) {
     const SystemConfig sys = load_system(common, "talus-bridge");
     BridgeConfig cfg = load_bridge_config(config_path(common, config_file, "bridge.yaml"), sys, device, backend);
     // The hardware clamp against the controller's, the supervisor's and the drive's (issue 13.5).
-    limits::enforce_current_limits({cfg.file, config_path(common, "", "controller.yaml"), config_path(common, "", "safety.yaml")},
-                                   sys, {cfg.device.kind});
+    limits::enforce_current_limits(
+        {cfg.file, config_path(common, "", "controller.yaml"), config_path(common, "", "safety.yaml")}, sys,
+        {cfg.device.kind});
     if (lockstep) cfg.lockstep = true;
     prepare_middleware_threads(cfg.realtime);  // before the participant: its threads inherit this
     Bridge bridge(cfg, sys);
@@ -348,7 +363,9 @@ int main(int argc, char** argv) {
     bridge.set_limits(duration_s, ticks);
     bridge.set_stats_after(stats_after_s);
     spdlog::info("device {} backend {} at {:.0f} Hz, {} mode", cfg.device.name, cfg.backend, 1e9 / cfg.period_ns,
-                 cfg.lockstep ? "lockstep" : bridge.device_paced() ? "device-paced" : "realtime");
+                 cfg.lockstep            ? "lockstep"
+                 : bridge.device_paced() ? "device-paced"
+                                         : "realtime");
     if (cfg.lockstep) bridge.run_lockstep();
     else if (bridge.device_paced()) bridge.run_device_paced();
     else bridge.run_realtime();

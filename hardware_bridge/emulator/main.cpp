@@ -22,7 +22,8 @@ int main(int argc, char** argv) {
   std::string log_level = "info", preset = "realistic";
   double rate_hz = 1000.0, watchdog_ms = 10.0, weight_kg = 80.0, stride_period_s = 1.0, duration_s = 0.0;
   uint64_t ticks = 0, seed = 1;
-  app.add_option("--bind-address", o.bind_address, "IPv4 address the device receives commands on")->capture_default_str();
+  app.add_option("--bind-address", o.bind_address, "IPv4 address the device receives commands on")
+      ->capture_default_str();
   app.add_option("--port", o.port, "command port (bridge.yaml udp.device_port)")->capture_default_str();
   app.add_option("--bridge-address", o.bridge_address, "bridge IPv4 address (commands from elsewhere are refused)")
       ->capture_default_str();
@@ -36,11 +37,15 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--ticks", ticks, "stop after this many ticks (0: until SIGINT/SIGTERM)");
   app.add_option("--duration", duration_s, "stop after this many seconds");
-  app.add_option("--preset", preset, "plant preset")->check(CLI::IsMember({"thesis", "realistic"}))->capture_default_str();
+  app.add_option("--preset", preset, "plant preset")
+      ->check(CLI::IsMember({"thesis", "realistic"}))
+      ->capture_default_str();
   app.add_option("--subject-weight-kg", weight_kg, "subject weight (ground reaction)")
       ->check(CLI::Range(20.0, 200.0))
       ->capture_default_str();
-  app.add_option("--stride-period-s", stride_period_s, "stride period")->check(CLI::Range(0.5, 2.0))->capture_default_str();
+  app.add_option("--stride-period-s", stride_period_s, "stride period")
+      ->check(CLI::Range(0.5, 2.0))
+      ->capture_default_str();
   app.add_option("--seed", seed, "sensor noise seed")->capture_default_str();
   app.add_option("--estop-file", sim.estop_file, "hardware e-stop input: active while this file exists");
   auto& f = o.faults;
@@ -76,8 +81,8 @@ int main(int argc, char** argv) {
         [] { return !shutdown_requested(); });
     device.finish(monotonic_ns());
     const auto& s = loop.stats();
-    spdlog::info("stopped after {} ticks; loop overruns {}, jitter p99 {:.1f} us", device.counters().ticks,
-                 s.overruns, s.jitter.percentile(99) / 1e3);
+    spdlog::info("stopped after {} ticks; loop overruns {}, jitter p99 {:.1f} us", device.counters().ticks, s.overruns,
+                 s.jitter.percentile(99) / 1e3);
     std::cout << "talus-udp-emulator counters: " << device.summary() << std::endl;
     return 0;
   });

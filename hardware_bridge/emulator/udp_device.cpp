@@ -67,8 +67,8 @@ void UdpDevice::receive_commands(int64_t now_ns) {
   for (;;) {
     sockaddr_in peer{};
     socklen_t len = sizeof(peer);
-    const ssize_t n = ::recvfrom(fd_, rx_.data(), rx_.size(), MSG_DONTWAIT | MSG_TRUNC,
-                                 reinterpret_cast<sockaddr*>(&peer), &len);
+    const ssize_t n =
+        ::recvfrom(fd_, rx_.data(), rx_.size(), MSG_DONTWAIT | MSG_TRUNC, reinterpret_cast<sockaddr*>(&peer), &len);
     if (n < 0) {
       if (errno == EINTR) continue;
       break;
@@ -83,7 +83,8 @@ void UdpDevice::receive_commands(int64_t now_ns) {
     const auto e = udp::decode(rx_.data(), static_cast<std::size_t>(n), cmd);
     if (e != udp::DecodeError::None) {
       ++c_.commands_invalid;
-      if (logged_++ < kLogLines) spdlog::warn("refused command from {}: {} ({} bytes)", addr(peer), udp::to_string(e), n);
+      if (logged_++ < kLogLines)
+        spdlog::warn("refused command from {}: {} ({} bytes)", addr(peer), udp::to_string(e), n);
       continue;
     }
     const auto v = command_sequence_.on_frame(cmd.sequence);
@@ -151,7 +152,8 @@ void UdpDevice::finish(int64_t now_ns) {
 }
 
 void UdpDevice::send_bytes(const uint8_t* data, std::size_t n, bool valid, uint32_t sequence) {
-  const ssize_t sent = ::sendto(fd_, data, n, MSG_DONTWAIT, reinterpret_cast<const sockaddr*>(&bridge_), sizeof(bridge_));
+  const ssize_t sent =
+      ::sendto(fd_, data, n, MSG_DONTWAIT, reinterpret_cast<const sockaddr*>(&bridge_), sizeof(bridge_));
   if (sent != static_cast<ssize_t>(n)) {
     ++c_.send_errors;
     if (logged_++ < kLogLines) spdlog::warn("sending frame {} failed: {}", sequence, std::strerror(errno));
@@ -164,9 +166,15 @@ void UdpDevice::send_bytes(const uint8_t* data, std::size_t n, bool valid, uint3
   }
   uint32_t missing = 0;
   switch (shadow_.on_frame(sequence, missing)) {
-    case udp::Arrival::Late: ++c_.expect_late; break;
-    case udp::Arrival::Duplicate: ++c_.expect_duplicate; break;
-    default: c_.expect_missing += missing; break;
+    case udp::Arrival::Late:
+      ++c_.expect_late;
+      break;
+    case udp::Arrival::Duplicate:
+      ++c_.expect_duplicate;
+      break;
+    default:
+      c_.expect_missing += missing;
+      break;
   }
 }
 
@@ -221,11 +229,11 @@ std::string UdpDevice::summary() const {
     << " commands_received=" << c_.commands_received << " commands_invalid=" << c_.commands_invalid
     << " commands_foreign=" << c_.commands_foreign << " commands_duplicate=" << c_.commands_duplicate
     << " commands_late=" << c_.commands_late << " commands_stale=" << c_.commands_stale
-    << " commands_superseded=" << c_.commands_superseded << " command_resyncs=" << c_.command_resyncs << " commands_applied=" << c_.commands_applied
-    << " commands_enabled=" << c_.commands_enabled << " ticks_driven=" << c_.ticks_driven
-    << " watchdog_trips=" << c_.watchdog_trips << " watchdog_ticks=" << c_.watchdog_ticks
-    << " send_errors=" << c_.send_errors << " last_current_a=" << c_.last_current_a
-    << " max_current_a=" << c_.max_current_a
+    << " commands_superseded=" << c_.commands_superseded << " command_resyncs=" << c_.command_resyncs
+    << " commands_applied=" << c_.commands_applied << " commands_enabled=" << c_.commands_enabled
+    << " ticks_driven=" << c_.ticks_driven << " watchdog_trips=" << c_.watchdog_trips
+    << " watchdog_ticks=" << c_.watchdog_ticks << " send_errors=" << c_.send_errors
+    << " last_current_a=" << c_.last_current_a << " max_current_a=" << c_.max_current_a
     << " last_hw_time_ns=" << c_.last_hw_time_ns << " last_sequence=" << c_.last_sequence;
   return o.str();
 }

@@ -119,8 +119,8 @@ ExportReport export_trial(const ExportOptions& o) {
     try {
       return cdr::decode(*c.root, m.data, m.size, dopt);
     } catch (const cdr::DecodeError& e) {
-      throw std::runtime_error(o.input + ": " + c.topic + " message with log time " + std::to_string(m.header.log_time) +
-                               ": " + e.what());
+      throw std::runtime_error(o.input + ": " + c.topic + " message with log time " +
+                               std::to_string(m.header.log_time) + ": " + e.what());
     }
   };
   // Unbounded sequences need their longest length before the columns are fixed.
@@ -131,7 +131,8 @@ ExportReport export_trial(const ExportOptions& o) {
     mcap::MessageView m;
     while (cur.next(m)) {
       auto it = channels.find(m.channel->id);
-      if (it != channels.end() && it->second.layout->needs_observation()) it->second.layout->observe(decode(it->second, m));
+      if (it != channels.end() && it->second.layout->needs_observation())
+        it->second.layout->observe(decode(it->second, m));
     }
   }
   std::ofstream cols((fs::path(o.out_dir) / "columns.csv").string());
@@ -146,7 +147,8 @@ ExportReport export_trial(const ExportOptions& o) {
          << c.file << ",mcap.sequence,,uint32\n";
     for (const auto& col : c.layout->columns()) {
       c.out << ',' << mcap::csv_escape(col.name);
-      cols << c.file << ',' << mcap::csv_escape(col.name) << ',' << mcap::csv_escape(col.unit) << ',' << col.type << '\n';
+      cols << c.file << ',' << mcap::csv_escape(col.name) << ',' << mcap::csv_escape(col.unit) << ',' << col.type
+           << '\n';
     }
     c.out << '\n';
   }

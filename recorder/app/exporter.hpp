@@ -10,7 +10,7 @@ namespace talus::exporter {
 struct ExportOptions {
   std::string input;
   std::string out_dir;
-  std::set<std::string> topics;   // empty: all
+  std::set<std::string> topics;  // empty: all
   bool enums_as_numbers = false;
   bool allow_truncated = false;
 };

@@ -25,7 +25,8 @@ int info(const std::string& path, bool allow_truncated) {
   std::cout << "file:      " << path << " (" << r.file_size() << " bytes)\n";
   std::cout << "profile:   '" << r.header().profile << "'\nlibrary:   " << r.header().library << "\n";
   if (r.truncated()) std::cout << "INCOMPLETE: " << r.truncation() << "\n";
-  std::cout << "summary:   " << (r.has_summary() ? "yes" : "no") << ", " << r.chunk_indexes().size() << " chunk indexes\n";
+  std::cout << "summary:   " << (r.has_summary() ? "yes" : "no") << ", " << r.chunk_indexes().size()
+            << " chunk indexes\n";
   if (const auto& s = r.statistics()) {
     std::cout << "messages:  " << s->message_count << " in " << s->chunk_count << " chunks, "
               << (s->message_end_time - s->message_start_time) * 1e-9 << " s\n";
@@ -37,7 +38,8 @@ int info(const std::string& path, bool allow_truncated) {
     const auto& sc = r.schemas();
     const auto it = sc.find(c.schema_id);
     uint64_t n = 0;
-    if (r.statistics() && r.statistics()->channel_message_counts.count(id)) n = r.statistics()->channel_message_counts.at(id);
+    if (r.statistics() && r.statistics()->channel_message_counts.count(id))
+      n = r.statistics()->channel_message_counts.at(id);
     std::cout << "channel " << id << ": " << c.topic << "  [" << c.message_encoding << ", "
               << (it == sc.end() ? "no schema" : it->second.name + " (" + it->second.encoding + ")") << "]  " << n
               << " messages\n";

@@ -39,7 +39,8 @@ int main(int argc, char** argv) {
   app.add_option("--notes", notes, "free text for the trial metadata");
   app.add_option("--compression", compression, "none | lz4 | zstd (default: record.yaml's)")
       ->check(CLI::IsMember({"none", "lz4", "zstd"}));
-  app.add_flag("--black-box", black_box, "keep the last seconds in memory; write them and what follows on a trip/e-stop");
+  app.add_flag("--black-box", black_box,
+               "keep the last seconds in memory; write them and what follows on a trip/e-stop");
   app.add_flag("--overwrite", overwrite, "replace an existing file (never the default: recordings are research data)");
   app.add_option("--duration", duration, "stop after this many seconds (default: until SIGINT/SIGTERM)");
   return run_cli("talus-record", app, argc, argv, [&]() -> int {
@@ -65,7 +66,8 @@ int main(int argc, char** argv) {
     }
     if (!compression.empty()) o.config.mcap.compression = mcap::parse_compression(compression);
     if (black_box) o.config.black_box = true;
-    if (t.name.find('/') != std::string::npos) throw config::ConfigError("--trial '" + t.name + "': a name, not a path");
+    if (t.name.find('/') != std::string::npos)
+      throw config::ConfigError("--trial '" + t.name + "': a name, not a path");
     if (output.empty()) {
       const std::string dir = output_dir.empty() ? o.config.output_dir : output_dir;
       output = (std::filesystem::path(dir) / (record::default_trial_name(t, realtime_ns()) + ".mcap")).string();

@@ -11,9 +11,9 @@
 #include <map>
 #include <thread>
 
+#include <spdlog/spdlog.h>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
-#include <spdlog/spdlog.h>
 
 #include "talus/bus.hpp"
 #include "talus/clock.hpp"
@@ -65,7 +65,8 @@ int main(int argc, char** argv) {
   app.add_option("--exclude", exclude, "do not replay these topics");
   app.add_option("--wait-subscribers", wait_s, "wait up to this long for subscribers before starting [s]");
   app.add_flag("--loop", loop, "start again at the end");
-  app.add_flag("--now-timestamps", now_stamps, "stamp samples with the current time instead of the recorded publish time");
+  app.add_flag("--now-timestamps", now_stamps,
+               "stamp samples with the current time instead of the recorded publish time");
   return run_cli("talus-replay", app, argc, argv, [&]() -> int {
     const SystemConfig sys = load_system(common, "talus-replay");
     mcap::McapReader reader(file);  // before any DDS activity: a bad file stops here
@@ -120,7 +121,8 @@ int main(int argc, char** argv) {
       if (all) break;
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
-    spdlog::info("replaying {} topics of {} at {}", outs.size(), file, speed > 0 ? std::to_string(speed) + "x" : "full speed");
+    spdlog::info("replaying {} topics of {} at {}", outs.size(), file,
+                 speed > 0 ? std::to_string(speed) + "x" : "full speed");
     uint64_t total = 0;
     do {
       auto cursor = reader.messages(topics);

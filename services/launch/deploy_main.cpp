@@ -30,7 +30,8 @@ int main(int argc, char** argv) {
     if (!fs::is_regular_file(file)) throw config::ConfigError(manifest + ": no such manifest (nor " + file + ")");
     const deploy::DeployManifest m = deploy::load_deploy_manifest(file, config_dir);
     deploy::SystemdOptions o;
-    o.bin_dir = bin_dir.empty() ? fs::canonical("/proc/self/exe").parent_path().string() : fs::absolute(bin_dir).string();
+    o.bin_dir =
+        bin_dir.empty() ? fs::canonical("/proc/self/exe").parent_path().string() : fs::absolute(bin_dir).string();
     o.config_dir = config_dir;
     o.trials_dir = trials_dir;
     o.user = user;

@@ -16,9 +16,12 @@ using config::Range;
 
 const char* restart_name(Restart r) {
   switch (r) {
-    case Restart::Never: return "never";
-    case Restart::OnFailure: return "on-failure";
-    case Restart::Always: return "always";
+    case Restart::Never:
+      return "never";
+    case Restart::OnFailure:
+      return "on-failure";
+    case Restart::Always:
+      return "always";
   }
   return "?";
 }
@@ -123,7 +126,8 @@ DeployManifest load_deploy_manifest(const std::string& file, const std::string& 
     if (m.host(host.name)) h.fail("name", "host '" + host.name + "' is listed twice");
     host.address = h.required<std::string>("address");
     in_addr a{};
-    if (inet_pton(AF_INET, host.address.c_str(), &a) != 1) h.fail("address", "'" + host.address + "' is not an IPv4 address");
+    if (inet_pton(AF_INET, host.address.c_str(), &a) != 1)
+      h.fail("address", "'" + host.address + "' is not an IPv4 address");
     if (!addresses.insert(host.address).second) h.fail("address", host.address + " is given to two hosts");
     host.interface = h.optional<std::string>("interface", "");
     for (const auto& p : h.child_list("processes")) {
@@ -148,7 +152,8 @@ DeployManifest load_deploy_manifest(const std::string& file, const std::string& 
         p.fail("device", "only talus-bridge and talus-controller serve one device");
       }
       if (s.program == "talus-supervisor") {
-        if (!supervisor_at.empty()) p.fail("program", "a rig has one supervisor; there is one already (" + supervisor_at + ")");
+        if (!supervisor_at.empty())
+          p.fail("program", "a rig has one supervisor; there is one already (" + supervisor_at + ")");
         supervisor_at = "host " + host.name + ", " + s.where;
       }
       if (p.has("config")) {

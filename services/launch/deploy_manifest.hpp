@@ -17,21 +17,21 @@ enum class Restart { Never, OnFailure, Always };
 const char* restart_name(Restart r);
 
 struct DeployProcess {
-  std::string name;                 // unique in the manifest
-  std::string program;              // talus-<tool>
-  std::string device;               // bridge / controller: the device it serves (--device)
-  std::string config;               // absolute path of its configuration (--config), or empty
-  std::vector<std::string> args;    // further arguments, ${TRIAL_DIR} expanded by the launcher
+  std::string name;               // unique in the manifest
+  std::string program;            // talus-<tool>
+  std::string device;             // bridge / controller: the device it serves (--device)
+  std::string config;             // absolute path of its configuration (--config), or empty
+  std::vector<std::string> args;  // further arguments, ${TRIAL_DIR} expanded by the launcher
   Restart restart = Restart::OnFailure;
   double restart_delay_s = 1.0;
-  int max_restarts = 5;             // after this many restarts the launcher gives up on it
-  bool optional = false;            // skipped with a note when not built
-  bool record = false;              // dropped by --no-record
+  int max_restarts = 5;   // after this many restarts the launcher gives up on it
+  bool optional = false;  // skipped with a note when not built
+  bool record = false;    // dropped by --no-record
   // systemd (talus-deploy): realtime limits and CPUs.
-  bool realtime = false;            // LimitRTPRIO / LimitMEMLOCK for SCHED_FIFO + mlockall
-  std::vector<int> cpus;            // CPUAffinity; empty: any
-  int cpu_quota_percent = 0;        // CPUQuota; 0: none
-  std::string where;                // "file:line:col: hosts[0].processes[1]", for messages
+  bool realtime = false;      // LimitRTPRIO / LimitMEMLOCK for SCHED_FIFO + mlockall
+  std::vector<int> cpus;      // CPUAffinity; empty: any
+  int cpu_quota_percent = 0;  // CPUQuota; 0: none
+  std::string where;          // "file:line:col: hosts[0].processes[1]", for messages
   // The heartbeat it sends: role and instance ("left" for a bridge of the left side).
   msg::ProcessRole role() const;
   std::string instance() const;
@@ -39,15 +39,15 @@ struct DeployProcess {
 
 struct DeployHost {
   std::string name;
-  std::string address;              // IPv4 the other hosts reach it on
-  std::string interface;            // the NIC facing the rig's network (documentation, systemd checks)
+  std::string address;    // IPv4 the other hosts reach it on
+  std::string interface;  // the NIC facing the rig's network (documentation, systemd checks)
   std::vector<DeployProcess> processes;
 };
 
 struct DiscoveryServer {
-  std::string host;                 // a host of the manifest; listens on its address
+  std::string host;  // a host of the manifest; listens on its address
   int port = 11811;
-  int id = 0;                       // its index (Fast DDS server id; 0 = primary)
+  int id = 0;  // its index (Fast DDS server id; 0 = primary)
 };
 
 struct Discovery {
@@ -59,10 +59,10 @@ struct DeployManifest {
   std::string file;
   std::string name;
   int domain_id = 0;
-  std::string system_file;          // absolute path of the talus.yaml every process loads
-  std::vector<std::string> devices; // the rig's devices (== the system file's)
+  std::string system_file;           // absolute path of the talus.yaml every process loads
+  std::vector<std::string> devices;  // the rig's devices (== the system file's)
   Discovery discovery;
-  double max_clock_offset_ms = 5.0; // clocks further apart than this are reported
+  double max_clock_offset_ms = 5.0;  // clocks further apart than this are reported
   std::vector<std::string> require_heartbeats;
   std::vector<DeployHost> hosts;
 

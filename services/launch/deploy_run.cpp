@@ -69,7 +69,8 @@ class RigView {
   const std::map<std::string, Seen>& seen() const { return seen_; }
 
   // Live heartbeats of this role (and instance, if not empty) within `max_age_ns`.
-  std::vector<const Seen*> live(msg::ProcessRole role, const std::string& instance, int64_t max_age_ns = 1'000'000'000) const {
+  std::vector<const Seen*> live(msg::ProcessRole role, const std::string& instance,
+                                int64_t max_age_ns = 1'000'000'000) const {
     std::vector<const Seen*> out;
     for (const auto& [k, s] : seen_) {
       if (s.last.role() != role) continue;
@@ -142,11 +143,13 @@ int run_host(const CommonOptions& common, const DeployManifest& m, const HostRun
   if (!host) {
     std::string names;
     for (const auto& h : m.hosts) names += " " + h.name;
-    throw config::ConfigError(m.file + ": --host " + opt.host + " is not a host of this manifest (hosts:" + names + ")");
+    throw config::ConfigError(m.file + ": --host " + opt.host + " is not a host of this manifest (hosts:" + names +
+                              ")");
   }
   const SystemConfig sys = deploy_system(common, m);
   const fs::path bin_dir = fs::canonical("/proc/self/exe").parent_path();
-  const fs::path trial = fs::absolute(fs::path(opt.trials_dir) / (launch::trial_timestamp() + "-" + m.name + "-" + host->name));
+  const fs::path trial =
+      fs::absolute(fs::path(opt.trials_dir) / (launch::trial_timestamp() + "-" + m.name + "-" + host->name));
 
   // Everything is checked before anything starts.
   std::vector<Managed> procs;
@@ -158,7 +161,13 @@ int run_host(const CommonOptions& common, const DeployManifest& m, const HostRun
     s.spec.name = "discovery-server-" + std::to_string(d.id);
     s.spec.program = "fastdds";
     s.spec.restart = Restart::Always;
-    s.argv = {"/usr/bin/fast-discovery-server", "-i", std::to_string(d.id), "-l", host->address, "-p", std::to_string(d.port)};
+    s.argv = {"/usr/bin/fast-discovery-server",
+              "-i",
+              std::to_string(d.id),
+              "-l",
+              host->address,
+              "-p",
+              std::to_string(d.port)};
     if (!fs::exists(s.argv[0])) {
       throw std::runtime_error(m.file + ": host " + host->name + " runs discovery server " + std::to_string(d.id) +
                                ", which needs " + s.argv[0] + " (Debian package fastdds-tools)");
@@ -189,7 +198,8 @@ int run_host(const CommonOptions& common, const DeployManifest& m, const HostRun
   fs::create_directories(trial / "logs");
   std::cerr << "talus-launch: " << m.name << " host " << host->name << " (" << host->address << "), domain "
             << sys.domain_id << ", discovery "
-            << (m.discovery.mode == Discovery::Mode::Server ? "server " + m.discovery_server_list() : std::string("multicast"))
+            << (m.discovery.mode == Discovery::Mode::Server ? "server " + m.discovery_server_list()
+                                                            : std::string("multicast"))
             << "\ntalus-launch: trial folder " << trial.string() << "\n";
   for (const auto& p : skipped) std::cerr << "talus-launch: not there yet, skipped: " << p << "\n";
 
@@ -201,7 +211,8 @@ int run_host(const CommonOptions& common, const DeployManifest& m, const HostRun
   if (!common.config_dir.empty()) env["TALUS_CONFIG_DIR"] = fs::absolute(common.config_dir).string();
 
   auto start = [&](Managed& p) {
-    const std::string log = (trial / "logs" / (p.spec.name + (p.restarts ? "." + std::to_string(p.restarts) : "") + ".log")).string();
+    const std::string log =
+        (trial / "logs" / (p.spec.name + (p.restarts ? "." + std::to_string(p.restarts) : "") + ".log")).string();
     p.child = std::make_unique<ChildProcess>(p.argv, env, log);
     p.restart_at_ns = 0;
     std::cerr << "talus-launch: started " << p.spec.name << " (pid " << p.child->pid() << ")"
@@ -236,8 +247,10 @@ int run_host(const CommonOptions& common, const DeployManifest& m, const HostRun
         std::cerr << "\ntalus-launch: " << p.spec.name << " exited with code " << rc << " (log: " << p.child->log_path()
                   << ")\n";
         // Exit code 2 is a bad configuration (process.hpp): it fails again, so it is not retried.
-        const bool wants = rc != 2 && (p.spec.restart == Restart::Always || (p.spec.restart == Restart::OnFailure && failed));
-        if (rc == 2) std::cerr << "talus-launch: " << p.spec.name << ": bad configuration, not restarted (see its log)\n";
+        const bool wants =
+            rc != 2 && (p.spec.restart == Restart::Always || (p.spec.restart == Restart::OnFailure && failed));
+        if (rc == 2)
+          std::cerr << "talus-launch: " << p.spec.name << ": bad configuration, not restarted (see its log)\n";
         if (!wants || p.restarts >= p.spec.max_restarts) {
           if (wants) std::cerr << "talus-launch: " << p.spec.name << ": gave up after " << p.restarts << " restarts\n";
           p.given_up = true;
@@ -300,8 +313,9 @@ int show_status(const CommonOptions& common, const DeployManifest& m, double lis
   const double bound_ms = m.max_clock_offset_ms;
   int problems = 0;
   std::cout << "== " << m.name << ": domain " << sys.domain_id << ", " << listen_s << " s of heartbeats\n";
-  std::cout << "rig: " << (view.have_status() ? short_name(view.state()) + std::string(" (") + view.reason() + ")"
-                                              : std::string("NO SUPERVISOR STATUS"))
+  std::cout << "rig: "
+            << (view.have_status() ? short_name(view.state()) + std::string(" (") + view.reason() + ")"
+                                   : std::string("NO SUPERVISOR STATUS"))
             << "\n";
   for (const auto& h : m.hosts) {
     std::cout << "host " << h.name << " (" << h.address << ")\n";
@@ -317,8 +331,10 @@ int show_status(const CommonOptions& common, const DeployManifest& m, double lis
           const double age_ms = (monotonic_ns() - s->rx_mono_ns) * 1e-6;
           const double offset_ms = s->min_offset_ns * 1e-6;
           line += std::string("up on ") + s->last.host().c_str() + " pid " + std::to_string(s->last.pid()) +
-                  (s->last.healthy() ? ", healthy" : ", UNHEALTHY") + launch::format_number(", last %.0f ms ago", age_ms) +
-                  launch::format_number(", clock %+.2f ms", offset_ms) + (std::abs(offset_ms) > bound_ms ? launch::format_number(" OFF BY MORE THAN %.2f ms", bound_ms) : "") +
+                  (s->last.healthy() ? ", healthy" : ", UNHEALTHY") +
+                  launch::format_number(", last %.0f ms ago", age_ms) +
+                  launch::format_number(", clock %+.2f ms", offset_ms) +
+                  (std::abs(offset_ms) > bound_ms ? launch::format_number(" OFF BY MORE THAN %.2f ms", bound_ms) : "") +
                   ", " + s->last.status_text().c_str();
           // The bridge times sample -> command on its own monotonic clock: a round trip across
           // hosts that no clock offset skews (the controller's latency subtracts two hosts' stamps).

@@ -12,7 +12,7 @@ namespace talus::deploy {
 struct HostRunOptions {
   std::string host;
   std::string trials_dir = "trials";
-  double duration_s = 0;          // 0: until SIGINT/SIGTERM
+  double duration_s = 0;  // 0: until SIGINT/SIGTERM
   bool no_record = false;
 };
 

@@ -21,9 +21,12 @@ std::string quote(const std::string& a) {
 
 std::string restart_value(Restart r) {
   switch (r) {
-    case Restart::Never: return "no";
-    case Restart::OnFailure: return "on-failure";
-    case Restart::Always: return "always";
+    case Restart::Never:
+      return "no";
+    case Restart::OnFailure:
+      return "on-failure";
+    case Restart::Always:
+      return "always";
   }
   return "no";
 }
@@ -35,7 +38,8 @@ std::map<std::string, std::vector<Unit>> systemd_units(const DeployManifest& m, 
   const std::string servers = m.discovery_server_list();
   const std::string trial_dir = o.trials_dir + "/" + m.name;
   std::vector<std::string> all_servers;
-  for (const auto& d : m.discovery.servers) all_servers.push_back("talus-discovery-" + std::to_string(d.id) + ".service");
+  for (const auto& d : m.discovery.servers)
+    all_servers.push_back("talus-discovery-" + std::to_string(d.id) + ".service");
   for (const auto& h : m.hosts) {
     auto& units = out[h.name];
     std::vector<std::string> wanted;
@@ -88,7 +92,8 @@ std::map<std::string, std::vector<Unit>> systemd_units(const DeployManifest& m, 
         u << " " << quote(a);
       }
       u << "\nRestart=" << (p.max_restarts == 0 ? "no" : restart_value(p.restart)) << "\n"
-        << "RestartSec=" << std::lround(p.restart_delay_s * 1000) << "ms\n"
+        << "RestartSec=" << std::lround(p.restart_delay_s * 1000)
+        << "ms\n"
         // SIGTERM: the bridge zeroes its output and stops cleanly; SIGKILL only after 5 s.
         << "KillSignal=SIGTERM\nTimeoutStopSec=5\n";
       if (p.realtime) u << "LimitRTPRIO=99\nLimitMEMLOCK=infinity\n";

@@ -14,15 +14,15 @@
 namespace talus::deploy {
 
 struct SystemdOptions {
-  std::string bin_dir;      // where talus-* are installed (absolute)
-  std::string config_dir;   // TALUS_CONFIG_DIR of every process (absolute)
-  std::string trials_dir;   // ${TRIAL_DIR} becomes <trials_dir>/<manifest name>
+  std::string bin_dir;     // where talus-* are installed (absolute)
+  std::string config_dir;  // TALUS_CONFIG_DIR of every process (absolute)
+  std::string trials_dir;  // ${TRIAL_DIR} becomes <trials_dir>/<manifest name>
   std::string discovery_server = "/usr/bin/fast-discovery-server";
-  std::string user;         // User= (empty: none, i.e. root)
+  std::string user;  // User= (empty: none, i.e. root)
 };
 
 struct Unit {
-  std::string file;         // e.g. "talus-bridge-left.service"
+  std::string file;  // e.g. "talus-bridge-left.service"
   std::string text;
 };
 

@@ -24,8 +24,8 @@
 #include "talus/child_process.hpp"
 #include "talus/clock.hpp"
 #include "talus/enum_names.hpp"
-#include "trial_text.hpp"
 #include "talus/process.hpp"
+#include "trial_text.hpp"
 
 using namespace talus;
 using namespace talus::launch;
@@ -172,7 +172,8 @@ std::string count_text(const char* what, uint64_t n, const LoopCounts& l) {
 const char* kHowToGoOn = "fix the cause, then ./talus reset and ./talus arm";
 
 std::string interruption_text(const Interruption& i) {
-  std::string s = launch::format_number("t=%.1f s ", i.at_s) + short_name(i.state) + ": " + short_name(i.reason) + ": " + i.detail;
+  std::string s =
+      launch::format_number("t=%.1f s ", i.at_s) + short_name(i.state) + ": " + short_name(i.reason) + ": " + i.detail;
   if (i.from_earlier_run) s += " (latched from an earlier run)";
   if (i.reset_at_s >= 0) s += launch::format_number("; reset at t=%.1f s", i.reset_at_s);
   if (i.rearmed_at_s >= 0) s += launch::format_number(", re-armed at t=%.1f s", i.rearmed_at_s);
@@ -198,7 +199,8 @@ int main(int argc, char** argv) {
   double status_s = 3.0;
   app.add_option("--host", host, "deployment manifest (config/deploy/): start and supervise this host's processes");
   app.add_flag("--status", status, "deployment manifest: every host's processes, from their DDS heartbeats");
-  app.add_option("--status-seconds", status_s, "--status: how long to listen (default 3)")->check(CLI::Range(0.5, 60.0));
+  app.add_option("--status-seconds", status_s, "--status: how long to listen (default 3)")
+      ->check(CLI::Range(0.5, 60.0));
   app.footer(
       "On a terminal, keys act on the running system: a arm, d disarm, r reset, e or space e-stop, q quit.\n"
       "Trips and e-stops keep every process running with zero output: reset, then arm, and the trial goes on\n"
@@ -284,8 +286,8 @@ int main(int argc, char** argv) {
     auto check_children = [&] {
       for (std::size_t i = 0; i < children.size(); ++i) {
         if (!children[i]->running()) {
-          problem(to_start[i].name + " exited with code " + std::to_string(children[i]->exit_code()) + " (log: " +
-                  children[i]->log_path() + ")");
+          problem(to_start[i].name + " exited with code " + std::to_string(children[i]->exit_code()) +
+                  " (log: " + children[i]->log_path() + ")");
           return false;
         }
       }
@@ -356,13 +358,24 @@ int main(int argc, char** argv) {
                   << (keys.active() ? " (or keys r, a)" : "") << "\n";
       }
       switch (keys.poll()) {
-        case 'a': ask(msg::OPERATOR_ARM, "talus-launch operator key"); break;
-        case 'd': ask(msg::OPERATOR_DISARM, "talus-launch operator key"); break;
-        case 'r': ask(msg::OPERATOR_RESET, "talus-launch operator key"); break;
+        case 'a':
+          ask(msg::OPERATOR_ARM, "talus-launch operator key");
+          break;
+        case 'd':
+          ask(msg::OPERATOR_DISARM, "talus-launch operator key");
+          break;
+        case 'r':
+          ask(msg::OPERATOR_RESET, "talus-launch operator key");
+          break;
         case 'e':
-        case ' ': ask(msg::OPERATOR_ESTOP, "talus-launch operator key"); break;
-        case 'q': stop = true; break;
-        default: break;
+        case ' ':
+          ask(msg::OPERATOR_ESTOP, "talus-launch operator key");
+          break;
+        case 'q':
+          stop = true;
+          break;
+        default:
+          break;
       }
       const int64_t now = monotonic_ns();
       if (now - last_line > (tty ? 250'000'000 : 2'000'000'000)) {
@@ -377,7 +390,8 @@ int main(int argc, char** argv) {
                     count_text("missed", d->loop.missed_deadlines(), d->loop) + ", " +
                     count_text("missing", d->loop.missing(), d->loop) + ", " +
                     count_text("late", d->loop.answers_late(), d->loop) +
-                    launch::format_number(", lat p50/p99 %.2f", d->latency_p50_ns * 1e-6) + launch::format_number("/%.2f ms", d->latency_p99_ns * 1e-6) +
+                    launch::format_number(", lat p50/p99 %.2f", d->latency_p50_ns * 1e-6) +
+                    launch::format_number("/%.2f ms", d->latency_p99_ns * 1e-6) +
                     launch::format_number(", %5.2f A", d->applied_a);
           }
         }
@@ -418,23 +432,25 @@ int main(int argc, char** argv) {
       const LoopCounts& l = d->loop;
       std::cout << "  " << lower_name(d->id) << " loop         " << l.ticks() << " ticks, "
                 << launch::format_number("%.1f ticks/s", l.ticks_per_s())
-                << (in.configured_rate_hz > 0 ? launch::format_number(" (configured %.0f)", in.configured_rate_hz) : std::string(" (lockstep)"))
+                << (in.configured_rate_hz > 0 ? launch::format_number(" (configured %.0f)", in.configured_rate_hz)
+                                              : std::string(" (lockstep)"))
                 << ", " << count_text("missed deadlines", l.missed_deadlines(), l) << ", "
                 << count_text("missing by sequence", l.missing(), l) << ", "
                 << count_text("answers late", l.answers_late(), l) << "\n";
       for (const auto& q : d->tracking.quantities()) {
         if (!q.n) continue;
-        std::cout << "  " << lower_name(d->id) << " tracking     " << q.name << launch::format_number(" rms %.3g ", q.rms()) << q.unit
-                  << launch::format_number(", max %.3g ", q.max_abs * q.scale) << q.unit << " over " << q.n << " armed samples, "
-                  << d->tracking.strides() << " strides\n";
+        std::cout << "  " << lower_name(d->id) << " tracking     " << q.name
+                  << launch::format_number(" rms %.3g ", q.rms()) << q.unit
+                  << launch::format_number(", max %.3g ", q.max_abs * q.scale) << q.unit << " over " << q.n
+                  << " armed samples, " << d->tracking.strides() << " strides\n";
       }
       const std::string sub = d->tracking.sublaw_text(in.configured_rate_hz > 0 ? 1.0 / in.configured_rate_hz : 0.0);
       if (!sub.empty()) std::cout << "  " << lower_name(d->id) << " sub-laws     " << sub << "\n";
       const std::string strides = d->tracking.stride_text();
       if (!strides.empty()) std::cout << "  " << lower_name(d->id) << " per stride   " << strides << "\n";
       std::cout << "  " << lower_name(d->id) << " latency      sample->command p50 "
-                << launch::format_number("%.3f ms", d->latency_p50_ns * 1e-6) << ", p99 " << launch::format_number("%.3f ms", d->latency_p99_ns * 1e-6)
-                << "\n";
+                << launch::format_number("%.3f ms", d->latency_p50_ns * 1e-6) << ", p99 "
+                << launch::format_number("%.3f ms", d->latency_p99_ns * 1e-6) << "\n";
     }
     std::cout << "  interruptions     " << session.interruptions().size() << "\n";
     int k = 0;

@@ -8,10 +8,10 @@ namespace talus::launch {
 
 struct ProcessSpec {
   std::string name;
-  std::string program;            // talus-<tool>, found next to talus-launch
+  std::string program;  // talus-<tool>, found next to talus-launch
   std::vector<std::string> args;
-  bool optional = false;          // skipped with a note when not built
-  bool record = false;            // a recorder: dropped by --no-record
+  bool optional = false;  // skipped with a note when not built
+  bool record = false;    // a recorder: dropped by --no-record
 };
 
 struct Manifest {
@@ -20,7 +20,7 @@ struct Manifest {
   std::vector<ProcessSpec> processes;
   std::vector<std::string> require_heartbeats;  // bridge | controller | supervisor | recorder
   bool arm = false;
-  std::optional<bool> security;   // DDS Security for this run; unset: security.enabled of talus.yaml
+  std::optional<bool> security;  // DDS Security for this run; unset: security.enabled of talus.yaml
 };
 
 Manifest load_manifest(const std::string& file);

@@ -111,7 +111,8 @@ std::string TrackingStats::stride_text() const {
   }
   out = buf;
   if (peaks_.windows) {
-    std::snprintf(buf, sizeof buf, "; perturbation peak %.0f %% of the prescribed at least (mean %.0f %%) over %u strides",
+    std::snprintf(buf, sizeof buf,
+                  "; perturbation peak %.0f %% of the prescribed at least (mean %.0f %%) over %u strides",
                   100.0 * peaks_.min_ratio, 100.0 * peaks_.mean_ratio, peaks_.windows);
   } else {
     std::snprintf(buf, sizeof buf, "; perturbation: no complete bump yet");
@@ -256,8 +257,8 @@ Verdict judge(const HealthInputs& in) {
   if (in.session) {
     for (const auto& i : in.session->interruptions()) {
       if (!i.is_failure()) continue;
-      std::snprintf(buf, sizeof buf, "safety: %s at t=%.1f s: %s: %s", short_name(i.state), i.at_s, short_name(i.reason),
-                    i.detail.c_str());
+      std::snprintf(buf, sizeof buf, "safety: %s at t=%.1f s: %s: %s", short_name(i.state), i.at_s,
+                    short_name(i.reason), i.detail.c_str());
       problem(buf);
     }
   }

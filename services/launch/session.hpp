@@ -34,14 +34,14 @@ class TrackingStats {
   void set_period_s(double period_s);
   void on_state(const msg::ControllerState& s, bool armed);
   struct Quantity {
-    const char* name = "";   // "heel error", "ankle error (perturbation)", "tension error (tensioning)"
-    const char* unit = "";   // "mm", "deg", "N"
-    double scale = 1.0;      // SI value x scale = display value
+    const char* name = "";  // "heel error", "ankle error (perturbation)", "tension error (tensioning)"
+    const char* unit = "";  // "mm", "deg", "N"
+    double scale = 1.0;     // SI value x scale = display value
     uint64_t n = 0;
     double sum_sq = 0.0, max_abs = 0.0;
     double window_sum_sq = 0.0;
     uint64_t window_n = 0;
-    double rms() const;      // display units, NaN when n == 0
+    double rms() const;  // display units, NaN when n == 0
   };
   const std::array<Quantity, 3>& quantities() const { return q_; }  // by msg::TrackedVariable
   uint64_t tracking_samples() const;
@@ -112,13 +112,13 @@ class TrackingStats {
 
 // One stop of the trial: the system left ARMED (or started latched) and why.
 struct Interruption {
-  double at_s = 0.0;                 // seconds since the session began
+  double at_s = 0.0;  // seconds since the session began
   msg::SafetyState state = msg::SAFETY_STATE_TRIPPED;
   msg::TripReason reason = msg::TRIP_NONE;
   std::string detail;
-  bool from_earlier_run = false;     // latched when the session began
-  double reset_at_s = -1.0;          // the operator's reset (DISARMED again), -1 while latched
-  double rearmed_at_s = -1.0;        // ARMED again after it
+  bool from_earlier_run = false;  // latched when the session began
+  double reset_at_s = -1.0;       // the operator's reset (DISARMED again), -1 while latched
+  double rearmed_at_s = -1.0;     // ARMED again after it
   // An operator e-stop is the operator's decision, and a trip latched before this session
   // began is not this trial's: neither is a failure of the trial (both are listed).
   bool is_failure() const { return reason != msg::TRIP_OPERATOR_ESTOP && !from_earlier_run; }
@@ -148,7 +148,7 @@ class TrialSession {
 // What decides `result healthy`.
 struct HealthInputs {
   const TrialSession* session = nullptr;
-  std::vector<const LoopCounts*> loops;       // one per device
+  std::vector<const LoopCounts*> loops;        // one per device
   std::vector<const TrackingStats*> tracking;  // one per device
   double configured_rate_hz = 0.0;             // 0: not periodic (lockstep), no rate check
   bool expect_tracking = false;                // the manifest arms

@@ -45,31 +45,38 @@ std::string read_text(const fs::path& p) {
 }
 
 void make_key(const fs::path& key) {
-  openssl_or_throw("key " + key.string(), {"genpkey", "-algorithm", "EC", "-pkeyopt", "ec_paramgen_curve:P-256", "-out", key.string()});
+  openssl_or_throw("key " + key.string(),
+                   {"genpkey", "-algorithm", "EC", "-pkeyopt", "ec_paramgen_curve:P-256", "-out", key.string()});
   fs::permissions(key, fs::perms::owner_read | fs::perms::owner_write);
 }
 
 void make_ca(const fs::path& key, const fs::path& cert, const std::string& cn, double days) {
   if (!fs::exists(key)) make_key(key);
-  openssl_or_throw("CA " + cert.string(), {"req", "-x509", "-new", "-sha256", "-key", key.string(), "-subj", "/O=Talus Lab/CN=" + cn,
-                                            "-days", std::to_string(static_cast<int>(days)), "-out", cert.string()});
+  openssl_or_throw("CA " + cert.string(),
+                   {"req", "-x509", "-new", "-sha256", "-key", key.string(), "-subj", "/O=Talus Lab/CN=" + cn, "-days",
+                    std::to_string(static_cast<int>(days)), "-out", cert.string()});
 }
 
-bool verifies(const fs::path& ca, const fs::path& cert) { return openssl({"verify", "-CAfile", ca.string(), cert.string()}).rc == 0; }
+bool verifies(const fs::path& ca, const fs::path& cert) {
+  return openssl({"verify", "-CAfile", ca.string(), cert.string()}).rc == 0;
+}
 
 void sign(const fs::path& xml, const fs::path& p7s, const fs::path& ca, const fs::path& ca_key) {
-  openssl_or_throw("signing " + xml.string(), {"smime", "-sign", "-text", "-in", xml.string(), "-out", p7s.string(), "-signer",
-                                               ca.string(), "-inkey", ca_key.string()});
+  openssl_or_throw("signing " + xml.string(), {"smime", "-sign", "-text", "-in", xml.string(), "-out", p7s.string(),
+                                               "-signer", ca.string(), "-inkey", ca_key.string()});
 }
 
 std::vector<Grant> with_extras(std::vector<Grant> gs, const std::vector<std::string>& extra) {
   for (const auto& e : extra) {
     const auto eq = e.find('=');
     const std::string name = e.substr(0, eq), role = eq == std::string::npos ? "" : e.substr(eq + 1);
-    if (!std::regex_match(name, std::regex("[a-z0-9][a-z0-9-]*"))) throw config::ConfigError("--add " + e + ": NAME must be [a-z0-9-]+");
+    if (!std::regex_match(name, std::regex("[a-z0-9][a-z0-9-]*")))
+      throw config::ConfigError("--add " + e + ": NAME must be [a-z0-9-]+");
     const Grant* base = nullptr;
     for (const auto& g : gs) base = g.identity == role ? &g : base;
-    if (!base) throw config::ConfigError("--add " + e + ": ROLE must be an identity of this rig (e.g. operator, dashboard, recorder)");
+    if (!base)
+      throw config::ConfigError("--add " + e +
+                                ": ROLE must be an identity of this rig (e.g. operator, dashboard, recorder)");
     Grant g = *base;
     g.identity = name;
     gs.push_back(g);
@@ -85,13 +92,16 @@ int init(const SystemConfig& sys, const InitOptions& o) {
     for (const auto& e : fs::directory_iterator(dir)) fs::remove_all(e.path());
   }
   fs::create_directories(ca);
-  fs::permissions(dir, fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec | fs::perms::others_read | fs::perms::others_exec);
+  fs::permissions(dir, fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec | fs::perms::others_read |
+                           fs::perms::others_exec);
   const Files common = files_of(dir.string(), "_");
   const fs::path id_ca_key = ca / "identity_ca_key.pem", perm_ca_key = ca / "permissions_ca_key.pem";
   if (!fs::exists(common.identity_ca)) make_ca(id_ca_key, common.identity_ca, "Talus Identity CA", o.ca_days);
-  if (!fs::exists(common.permissions_ca)) make_ca(perm_ca_key, common.permissions_ca, "Talus Permissions CA", o.ca_days);
+  if (!fs::exists(common.permissions_ca))
+    make_ca(perm_ca_key, common.permissions_ca, "Talus Permissions CA", o.ca_days);
   if (!fs::exists(id_ca_key) || !fs::exists(perm_ca_key)) {
-    throw std::runtime_error(ca.string() + " lacks the CA keys (this is a rig machine's copy?): run init where the lab's CA lives");
+    throw std::runtime_error(ca.string() +
+                             " lacks the CA keys (this is a rig machine's copy?): run init where the lab's CA lives");
   }
   std::vector<topics::TopicInfo> topics;
   {
@@ -108,18 +118,19 @@ int init(const SystemConfig& sys, const InitOptions& o) {
     if (!fs::exists(f.private_key)) make_key(f.private_key);
     if (!fs::exists(f.certificate) || !verifies(common.identity_ca, f.certificate)) {
       const fs::path csr = fs::path(f.certificate).parent_path() / "cert.csr";
-      openssl_or_throw("request " + g.identity, {"req", "-new", "-sha256", "-key", f.private_key, "-subj", subj_arg_of(g.identity), "-out", csr.string()});
+      openssl_or_throw("request " + g.identity, {"req", "-new", "-sha256", "-key", f.private_key, "-subj",
+                                                 subj_arg_of(g.identity), "-out", csr.string()});
       openssl_or_throw("certificate " + g.identity,
-                       {"x509", "-req", "-sha256", "-in", csr.string(), "-CA", common.identity_ca, "-CAkey", id_ca_key.string(),
-                        "-CAserial", (ca / "identity_ca.srl").string(), "-CAcreateserial", "-days",
+                       {"x509", "-req", "-sha256", "-in", csr.string(), "-CA", common.identity_ca, "-CAkey",
+                        id_ca_key.string(), "-CAserial", (ca / "identity_ca.srl").string(), "-CAcreateserial", "-days",
                         std::to_string(static_cast<int>(o.days)), "-out", f.certificate});
       fs::remove(csr);
     }
     const fs::path xml = fs::path(f.permissions).replace_extension(".xml");
     write_file(xml, permissions_xml(g, not_before, not_after));
     sign(xml, f.permissions, common.permissions_ca, perm_ca_key);
-    std::cout << "identity " << g.identity << ": publishes " << g.publish.size() << ", subscribes " << g.subscribe.size()
-              << " topics; " << fs::path(f.certificate).parent_path().string() << "/\n";
+    std::cout << "identity " << g.identity << ": publishes " << g.publish.size() << ", subscribes "
+              << g.subscribe.size() << " topics; " << fs::path(f.certificate).parent_path().string() << "/\n";
   }
   // Public parts readable (a service user may run the processes); keys stay 0600.
   for (const auto& e : fs::recursive_directory_iterator(dir)) {
@@ -131,8 +142,10 @@ int init(const SystemConfig& sys, const InitOptions& o) {
     }
   }
   std::cout << "DDS security files in " << dir.string() << " (permissions valid until " << not_after << " UTC)\n"
-            << "The CA keys are in " << ca.string() << "/: keep them on this machine; copy the rest to each rig machine.\n"
-            << "Switch it on: security.enabled: true in talus.yaml (dir: " << dir.string() << ") or security: true in a launch manifest.\n";
+            << "The CA keys are in " << ca.string()
+            << "/: keep them on this machine; copy the rest to each rig machine.\n"
+            << "Switch it on: security.enabled: true in talus.yaml (dir: " << dir.string()
+            << ") or security: true in a launch manifest.\n";
   return 0;
 }
 
@@ -156,8 +169,10 @@ void check_cert(Report& r, const std::string& what, const std::string& file, dou
   const auto end = openssl({"x509", "-in", file, "-noout", "-enddate"});
   if (end.rc != 0) return r.bad("BAD", what + " " + file + ": not a certificate");
   const std::string until = trim(end.output.substr(end.output.find('=') + 1));
-  if (openssl({"x509", "-in", file, "-noout", "-checkend", "0"}).rc != 0) return r.bad("EXPIRED", what + " " + file + " (" + until + ")");
-  if (openssl({"x509", "-in", file, "-noout", "-checkend", std::to_string(static_cast<long>(warn_days * 86400))}).rc != 0) {
+  if (openssl({"x509", "-in", file, "-noout", "-checkend", "0"}).rc != 0)
+    return r.bad("EXPIRED", what + " " + file + " (" + until + ")");
+  if (openssl({"x509", "-in", file, "-noout", "-checkend", std::to_string(static_cast<long>(warn_days * 86400))}).rc !=
+      0) {
     return r.bad("EXPIRING", what + " " + file + " on " + until);
   }
   r.ok(what + " valid until " + until);
@@ -192,20 +207,23 @@ int check(const SystemConfig& sys, const std::string& dir_arg, double warn_days)
     const std::string who = g.identity + ": ";
     if (exists_or_report(r, who + "certificate", f.certificate)) {
       check_cert(r, who + "certificate", f.certificate, warn_days);
-      if (id_ca && !verifies(c.identity_ca, f.certificate)) r.bad("BAD", who + "certificate not signed by " + c.identity_ca);
+      if (id_ca && !verifies(c.identity_ca, f.certificate))
+        r.bad("BAD", who + "certificate not signed by " + c.identity_ca);
     }
     if (exists_or_report(r, who + "private key", f.private_key)) {
       struct stat st {};
       ::stat(f.private_key.c_str(), &st);
-      if ((st.st_mode & 077) != 0) r.bad("MODE", who + "private key " + f.private_key + " is readable by group or others (chmod 600)");
+      if ((st.st_mode & 077) != 0)
+        r.bad("MODE", who + "private key " + f.private_key + " is readable by group or others (chmod 600)");
       // Compared by public key only: the key itself is never printed.
-      if (fs::exists(f.certificate) &&
-          openssl({"pkey", "-in", f.private_key, "-pubout"}).output != openssl({"x509", "-in", f.certificate, "-noout", "-pubkey"}).output) {
+      if (fs::exists(f.certificate) && openssl({"pkey", "-in", f.private_key, "-pubout"}).output !=
+                                           openssl({"x509", "-in", f.certificate, "-noout", "-pubkey"}).output) {
         r.bad("BAD", who + "private key does not belong to its certificate");
       }
     }
     if (exists_or_report(r, who + "permissions", f.permissions) && perm_ca) {
-      if (openssl({"smime", "-verify", "-in", f.permissions, "-CAfile", c.permissions_ca, "-out", "/dev/null"}).rc != 0) {
+      if (openssl({"smime", "-verify", "-in", f.permissions, "-CAfile", c.permissions_ca, "-out", "/dev/null"}).rc !=
+          0) {
         r.bad("BAD", who + "permissions " + f.permissions + ": signature does not verify");
       } else {
         std::smatch m;
@@ -222,7 +240,8 @@ int check(const SystemConfig& sys, const std::string& dir_arg, double warn_days)
       }
     }
   }
-  if (fs::exists(fs::path(dir) / "ca")) std::cout << "note     " << dir << "/ca/ holds the CA keys: a rig machine's copy must not\n";
+  if (fs::exists(fs::path(dir) / "ca"))
+    std::cout << "note     " << dir << "/ca/ holds the CA keys: a rig machine's copy must not\n";
   std::cout << (r.problems ? std::to_string(r.problems) + " problem(s)" : std::string("all good")) << "\n";
   return r.problems ? 1 : 0;
 }
@@ -235,12 +254,17 @@ int main(int argc, char** argv) {
   add_common_options(app, common);
   app.require_subcommand(1);
   InitOptions io;
-  auto* init_cmd = app.add_subcommand("init", "create the CAs, per-process identities, governance and permissions in DIR");
+  auto* init_cmd =
+      app.add_subcommand("init", "create the CAs, per-process identities, governance and permissions in DIR");
   init_cmd->add_option("DIR", io.dir, "folder to write (created)")->required();
-  init_cmd->add_option("--days", io.days, "validity of certificates and permissions (default 365)")->check(CLI::Range(1.0, 3650.0));
-  init_cmd->add_option("--ca-days", io.ca_days, "validity of the two CAs (default 3650)")->check(CLI::Range(1.0, 36500.0));
-  init_cmd->add_flag("--new-ca", io.new_ca, "remove everything in DIR first and start new CAs (revokes every old identity)");
-  init_cmd->add_option("--add", io.extra, "an extra identity NAME=ROLE with ROLE's permissions (e.g. operator-lab2=operator)");
+  init_cmd->add_option("--days", io.days, "validity of certificates and permissions (default 365)")
+      ->check(CLI::Range(1.0, 3650.0));
+  init_cmd->add_option("--ca-days", io.ca_days, "validity of the two CAs (default 3650)")
+      ->check(CLI::Range(1.0, 36500.0));
+  init_cmd->add_flag("--new-ca", io.new_ca,
+                     "remove everything in DIR first and start new CAs (revokes every old identity)");
+  init_cmd->add_option("--add", io.extra,
+                       "an extra identity NAME=ROLE with ROLE's permissions (e.g. operator-lab2=operator)");
   std::string check_dir;
   double warn_days = 30;
   auto* check_cmd = app.add_subcommand("check", "say what is missing, expiring, not verifying or too readable");

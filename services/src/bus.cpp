@@ -12,10 +12,10 @@
 #include <cstring>
 #include <fstream>
 
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/rtps/transport/UDPTransportDescriptor.h>
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <spdlog/spdlog.h>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
 #include "talus/clock.hpp"
 #include "talus/dds_security.hpp"
@@ -96,8 +96,8 @@ std::string udp_receive_buffer_shortfall(const std::string& profiles, uint64_t r
   if (requested == 0 || rmem_max == 0 || rmem_max >= requested) return {};
   return profiles + " asks for a " + std::to_string(requested) + " B UDP receive buffer but net.core.rmem_max is " +
          std::to_string(rmem_max) + " B, so the kernel grants less: best-effort samples arriving while this process " +
-         "is descheduled are dropped sooner. Raise it with: sudo sysctl -w net.core.rmem_max=" + std::to_string(requested) +
-         " (persist it in /etc/sysctl.d/, docs/recording.md)";
+         "is descheduled are dropped sooner. Raise it with: sudo sysctl -w net.core.rmem_max=" +
+         std::to_string(requested) + " (persist it in /etc/sysctl.d/, docs/recording.md)";
 }
 
 // ---------------------------------------------------------------- Participant
@@ -115,8 +115,9 @@ Participant::Participant(const SystemConfig& sys, const std::string& name) : dom
   const std::string identity = security::resolve_identity(sys.security, name);
   if (sys.security.enabled) {
     security::apply(qos, sys.security, identity);
-    spdlog::info("DDS security on: participant '{}' runs as identity '{}' ({}): authenticated, access-controlled, encrypted",
-                 name, identity, sys.security.dir);
+    spdlog::info(
+        "DDS security on: participant '{}' runs as identity '{}' ({}): authenticated, access-controlled, encrypted",
+        name, identity, sys.security.dir);
   } else {
     spdlog::info("DDS security off: participant '{}' is unauthenticated and unencrypted (security.enabled in {})", name,
                  sys.file);
@@ -128,7 +129,10 @@ Participant::Participant(const SystemConfig& sys, const std::string& name) : dom
   participant_ = factory->create_participant(sys.domain_id, qos, &peers_, fdds::StatusMask::none());
   if (!participant_) {
     throw DdsError("cannot create a DDS participant on domain " + std::to_string(sys.domain_id) +
-                   (sys.security.enabled ? " with DDS security as '" + identity + "' (see the Fast DDS SECURITY error above; ./talus security check " + sys.security.dir + ")" : ""));
+                   (sys.security.enabled ? " with DDS security as '" + identity +
+                                               "' (see the Fast DDS SECURITY error above; ./talus security check " +
+                                               sys.security.dir + ")"
+                                         : ""));
   }
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
@@ -168,8 +172,8 @@ void Participant::PeerListener::on_participant_discovery(fdds::DomainParticipant
 
 // Under DDS Security: a participant that failed authentication or whose permissions did not
 // verify. Logged once per participant (Fast DDS retries the handshake).
-void Participant::PeerListener::onParticipantAuthentication(fdds::DomainParticipant*,
-                                                             eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) {
+void Participant::PeerListener::onParticipantAuthentication(
+    fdds::DomainParticipant*, eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) {
   using Info = eprosima::fastrtps::rtps::ParticipantAuthenticationInfo;
   std::array<uint8_t, 12> key{};
   std::memcpy(key.data(), info.guid.guidPrefix.value, 12);
@@ -181,8 +185,9 @@ void Participant::PeerListener::onParticipantAuthentication(fdds::DomainParticip
   if (!refused_.insert(key).second) return;
   std::string guid;
   for (const uint8_t b : key) guid += fmt::format("{:02x}", b);
-  spdlog::warn("DDS security: refused participant {} (authentication or permissions failed; it can neither read nor write here)",
-               guid);
+  spdlog::warn(
+      "DDS security: refused participant {} (authentication or permissions failed; it can neither read nor write here)",
+      guid);
 }
 
 bool Participant::PeerListener::find(const WriterId& w, PeerInfo& out) const {
@@ -238,8 +243,7 @@ fdds::Topic* Participant::topic(const std::string& name, const std::string& type
 WriterBase::WriterBase(Participant& p, const std::string& topic, const std::string& type, QosClass qos)
     : participant_(p), topic_name_(topic) {
   const std::string profile = std::string(qos_class_name(qos)) + ".writer";
-  writer_ = p.publisher()->create_datawriter_with_profile(p.topic(topic, type), profile, this,
-                                                           fdds::StatusMask::all());
+  writer_ = p.publisher()->create_datawriter_with_profile(p.topic(topic, type), profile, this, fdds::StatusMask::all());
   if (!writer_) throw DdsError("cannot create a writer for " + topic + " with profile '" + profile + "'");
 }
 
@@ -250,7 +254,8 @@ WriterBase::~WriterBase() {
 bool WriterBase::write_raw(void* data) {
   if (writer_->write(data)) return true;
   // Rate-limited: a failing 1 kHz writer must not flood the log.
-  if ((write_failures_++ % 1000) == 0) spdlog::warn("write on {} failed ({} so far)", topic_name_, write_failures_.load());
+  if ((write_failures_++ % 1000) == 0)
+    spdlog::warn("write on {} failed ({} so far)", topic_name_, write_failures_.load());
   return false;
 }
 
@@ -269,8 +274,7 @@ void WriterBase::on_offered_incompatible_qos(fdds::DataWriter*, const fdds::Offe
 
 // ---------------------------------------------------------------- Reader
 
-ReaderBase::ReaderBase(Participant& p, const std::string& topic, const std::string& type, QosClass qos,
-                       ReaderRole role)
+ReaderBase::ReaderBase(Participant& p, const std::string& topic, const std::string& type, QosClass qos, ReaderRole role)
     : participant_(p), topic_name_(topic) {
   const std::string profile = std::string(qos_class_name(qos)) + (role == ReaderRole::Record ? ".record" : ".reader");
   // Data availability goes through the WaitSet, everything else through the listener.

@@ -176,7 +176,8 @@ T parse_scalar(const ConfigNode& parent, const std::string& key, const YAML::Nod
       parent.fail(key, std::string("expected ") + type_name<T>() + ", got '" + value.Scalar() + "'");
     }
     if (v < static_cast<long long>(std::numeric_limits<T>::min()) ||
-        (v > 0 && static_cast<unsigned long long>(v) > static_cast<unsigned long long>(std::numeric_limits<T>::max()))) {
+        (v > 0 &&
+         static_cast<unsigned long long>(v) > static_cast<unsigned long long>(std::numeric_limits<T>::max()))) {
       parent.fail(key, std::string("expected ") + type_name<T>() + ", got '" + value.Scalar() + "'");
     }
     return static_cast<T>(v);
@@ -237,7 +238,9 @@ std::vector<double> ConfigNode::required_list(const std::string& key, std::size_
   const YAML::Node v = value_node(key);
   if (!v.IsSequence()) fail(key, "expected a list of numbers, got " + scalar_text(v));
   if (v.size() < min_len || v.size() > max_len) {
-    fail(key, "expected " + (min_len == max_len ? std::to_string(min_len) : std::to_string(min_len) + " to " + std::to_string(max_len)) +
+    fail(key, "expected " +
+                  (min_len == max_len ? std::to_string(min_len)
+                                      : std::to_string(min_len) + " to " + std::to_string(max_len)) +
                   " numbers, got " + std::to_string(v.size()));
   }
   std::vector<double> out;
@@ -263,12 +266,14 @@ std::vector<double> ConfigNode::required_list(const std::string& key, std::size_
 }
 
 std::vector<std::string> ConfigNode::required_string_list(const std::string& key, std::size_t min_len,
-                                                         std::size_t max_len,
-                                                         const std::function<void(const std::string&)>& check) const {
+                                                          std::size_t max_len,
+                                                          const std::function<void(const std::string&)>& check) const {
   const YAML::Node v = value_node(key);
   if (!v.IsSequence()) fail(key, "expected a list of strings, got " + scalar_text(v));
   if (v.size() < min_len || v.size() > max_len) {
-    fail(key, "expected " + (min_len == max_len ? std::to_string(min_len) : std::to_string(min_len) + " to " + std::to_string(max_len)) +
+    fail(key, "expected " +
+                  (min_len == max_len ? std::to_string(min_len)
+                                      : std::to_string(min_len) + " to " + std::to_string(max_len)) +
                   " entries, got " + std::to_string(v.size()));
   }
   std::vector<std::string> out;
@@ -343,9 +348,9 @@ void ConfigNode::finish() const {
   for (const auto& c : tracker_->children) c.finish();
 }
 
-#define TALUS_CONFIG_INSTANTIATE(T)                                                              \
-  template T ConfigNode::required<T>(const std::string&, Range<T>) const;                        \
-  template T ConfigNode::optional<T>(const std::string&, T, Range<T>) const;                     \
+#define TALUS_CONFIG_INSTANTIATE(T)                                          \
+  template T ConfigNode::required<T>(const std::string&, Range<T>) const;    \
+  template T ConfigNode::optional<T>(const std::string&, T, Range<T>) const; \
   template T parse_scalar<T>(const ConfigNode&, const std::string&, const YAML::Node&);
 
 TALUS_CONFIG_INSTANTIATE(bool)

@@ -13,7 +13,8 @@ using config::ConfigError;
 
 void require_readable(const std::string& file, const std::string& what) {
   if (::access(file.c_str(), R_OK) != 0) {
-    throw ConfigError("DDS security: " + what + " " + file + " is missing or unreadable (create it with ./talus security init DIR, " +
+    throw ConfigError("DDS security: " + what + " " + file +
+                      " is missing or unreadable (create it with ./talus security init DIR, " +
                       "check with ./talus security check DIR)");
   }
 }
@@ -24,8 +25,9 @@ std::string resolve_identity(const SecurityConfig& sec, const std::string& parti
   if (!sec.identity.empty()) return sec.identity;
   std::string id = identity_for_participant(participant_name);
   if (id.empty() && sec.enabled) {
-    throw ConfigError("DDS security is on but '" + participant_name +
-                      "' has no identity of its own; run it with TALUS_SECURITY_IDENTITY=<identity> (docs/security.md)");
+    throw ConfigError(
+        "DDS security is on but '" + participant_name +
+        "' has no identity of its own; run it with TALUS_SECURITY_IDENTITY=<identity> (docs/security.md)");
   }
   return id;
 }

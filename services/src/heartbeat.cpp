@@ -16,8 +16,7 @@ HeartbeatBuilder::HeartbeatBuilder(msg::ProcessRole role, const std::string& ins
 }
 
 msg::Heartbeat& HeartbeatBuilder::next(bool healthy, const std::string& status_text, uint64_t cycles,
-                                       const LoopStats* loop, const LatencyHistogram* latency,
-                                       int64_t loop_period_ns) {
+                                       const LoopStats* loop, const LatencyHistogram* latency, int64_t loop_period_ns) {
   hb_.counter(++counter_);
   hb_.publish_time_ns(realtime_ns());
   hb_.healthy(healthy);
@@ -39,7 +38,8 @@ msg::Heartbeat& HeartbeatBuilder::next(bool healthy, const std::string& status_t
   return hb_;
 }
 
-HeartbeatPublisher::HeartbeatPublisher(bus::Participant& p, msg::ProcessRole role, const std::string& instance, int64_t period_ns)
+HeartbeatPublisher::HeartbeatPublisher(bus::Participant& p, msg::ProcessRole role, const std::string& instance,
+                                       int64_t period_ns)
     : writer_(p.writer(topics::heartbeat())), builder_(role, instance), period_ns_(period_ns) {}
 
 bool HeartbeatPublisher::due() const { return monotonic_ns() - last_ns_ >= period_ns_; }

@@ -36,7 +36,8 @@ void LatencyHistogram::reset() { *this = LatencyHistogram{}; }
 int64_t LatencyHistogram::percentile(double p) const {
   if (count_ == 0) return 0;
   const double clamped = std::min(100.0, std::max(0.0, p));
-  const uint64_t rank = std::max<uint64_t>(1, static_cast<uint64_t>(std::ceil(clamped / 100.0 * static_cast<double>(count_))));
+  const uint64_t rank =
+      std::max<uint64_t>(1, static_cast<uint64_t>(std::ceil(clamped / 100.0 * static_cast<double>(count_))));
   uint64_t seen = 0;
   for (int b = 0; b < kBuckets; ++b) {
     seen += counts_[static_cast<std::size_t>(b)];

@@ -117,7 +117,8 @@ CurrentLimits read_current_limits(const LimitFiles& files, msg::DeviceKind kind)
   return l;
 }
 
-void enforce_current_limits(const LimitFiles& files, const SystemConfig& sys, const std::vector<msg::DeviceKind>& also) {
+void enforce_current_limits(const LimitFiles& files, const SystemConfig& sys,
+                            const std::vector<msg::DeviceKind>& also) {
   std::vector<msg::DeviceKind> kinds = also;
   for (const auto& d : sys.devices) kinds.push_back(d.kind);
   std::string message;

@@ -1,12 +1,12 @@
 #include "talus/process.hpp"
 
+#include <unistd.h>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <iostream>
 #include <thread>
-#include <unistd.h>
 
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
@@ -23,12 +23,15 @@ void on_signal(int) {
 }  // namespace
 
 void add_common_options(CLI::App& app, CommonOptions& opts) {
-  app.add_option("--config-dir", opts.config_dir, "folder with talus.yaml and the process configs (default: TALUS_CONFIG_DIR or the source tree's config/)");
+  app.add_option(
+      "--config-dir", opts.config_dir,
+      "folder with talus.yaml and the process configs (default: TALUS_CONFIG_DIR or the source tree's config/)");
   app.add_option("--system", opts.system_file, "system configuration (default: <config-dir>/talus.yaml)");
   app.add_option("--log-level", opts.log_level, "trace|debug|info|warn|error|critical|off (default: from talus.yaml)");
   app.add_option("--domain", opts.domain_id, "DDS domain id 0..232 (default: TALUS_DOMAIN_ID or talus.yaml)")
       ->check(CLI::Range(0, 232));
-  app.add_option("--rig", opts.rig, "rig profile: config/rigs/<name>.yaml replaces talus.yaml's devices (default: TALUS_RIG, else none)");
+  app.add_option("--rig", opts.rig,
+                 "rig profile: config/rigs/<name>.yaml replaces talus.yaml's devices (default: TALUS_RIG, else none)");
 }
 
 std::string config_path(const CommonOptions& opts, const std::string& explicit_path, const std::string& default_name) {

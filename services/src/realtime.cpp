@@ -39,8 +39,9 @@ RealtimeOutcome set_policy(const RealtimeSettings& s, int priority, const char* 
   if (told) return out;
   told = true;
   if (s.sched_fifo == RealtimeSettings::Fifo::Auto && rc == EPERM) {
-    spdlog::info("realtime: SCHED_FIFO not permitted for this user (needs root, CAP_SYS_NICE or RLIMIT_RTPRIO; "
-                 "docs/performance.md), normal scheduling");
+    spdlog::info(
+        "realtime: SCHED_FIFO not permitted for this user (needs root, CAP_SYS_NICE or RLIMIT_RTPRIO; "
+        "docs/performance.md), normal scheduling");
   } else {
     spdlog::warn("realtime: SCHED_FIFO priority {} for the {} not applied ({}); normal scheduling", priority, which,
                  std::strerror(rc));

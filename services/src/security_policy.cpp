@@ -61,8 +61,8 @@ std::string identity_for_participant(const std::string& name) {
 
 Files files_of(const std::string& dir, const std::string& identity) {
   const std::string id = dir + "/" + identity + "/";
-  return {dir + "/identity_ca.pem", dir + "/permissions_ca.pem", dir + "/governance.p7s",
-          id + "cert.pem",          id + "key.pem",                id + "permissions.p7s"};
+  return {dir + "/identity_ca.pem", dir + "/permissions_ca.pem", dir + "/governance.p7s", id + "cert.pem",
+          id + "key.pem",           id + "permissions.p7s"};
 }
 
 std::string subject_of(const std::string& identity) { return "CN=" + identity + ",O=Talus Lab"; }

@@ -30,7 +30,8 @@ std::string default_config_dir() {
 namespace {
 std::vector<DeviceConfig> read_devices(const config::ConfigNode& root) {
   const auto devices = root.child_list("devices");
-  if (devices.empty() || devices.size() > 2) root.fail("devices", "a rig has 1 or 2 devices, got " + std::to_string(devices.size()));
+  if (devices.empty() || devices.size() > 2)
+    root.fail("devices", "a rig has 1 or 2 devices, got " + std::to_string(devices.size()));
   std::vector<DeviceConfig> out;
   std::set<std::string> seen;
   for (const auto& d : devices) {
@@ -62,7 +63,8 @@ SystemConfig load_system_config(const std::string& file, int domain_override, co
   if (!fs::exists(p)) root.fail("dds_profiles", "file '" + p.string() + "' does not exist");
   s.dds_profiles = p.string();
   s.participant_profile = root.required<std::string>("participant_profile");
-  s.log_level = root.optional_choice("log_level", "info", {"trace", "debug", "info", "warn", "error", "critical", "off"});
+  s.log_level =
+      root.optional_choice("log_level", "info", {"trace", "debug", "info", "warn", "error", "critical", "off"});
   s.devices = read_devices(root);
   s.security.dir = (fs::path(s.config_dir) / "security").string();
   if (root.has("security")) {
@@ -86,7 +88,8 @@ SystemConfig load_system_config(const std::string& file, int domain_override, co
       for (const auto& e : fs::directory_iterator(fs::path(s.config_dir) / "rigs", ec)) {
         if (e.path().extension() == ".yaml") known += (known.empty() ? "" : ", ") + e.path().stem().string();
       }
-      throw ConfigError("rig '" + s.rig + "': no file " + rp.string() + (known.empty() ? "" : " (rigs: " + known + ")"));
+      throw ConfigError("rig '" + s.rig + "': no file " + rp.string() +
+                        (known.empty() ? "" : " (rigs: " + known + ")"));
     }
     s.rig_file = fs::absolute(rp).lexically_normal().string();
     const ConfigNode rig = ConfigNode::load_file(s.rig_file);
@@ -100,7 +103,8 @@ SystemConfig load_system_config(const std::string& file, int domain_override, co
     if (v != "on" && v != "off") throw ConfigError("environment TALUS_SECURITY: '" + v + "' is not on or off");
     s.security.enabled = v == "on";
   }
-  if (const char* env = std::getenv("TALUS_SECURITY_DIR"); env && *env) s.security.dir = fs::absolute(env).lexically_normal().string();
+  if (const char* env = std::getenv("TALUS_SECURITY_DIR"); env && *env)
+    s.security.dir = fs::absolute(env).lexically_normal().string();
   if (const char* env = std::getenv("TALUS_SECURITY_IDENTITY"); env && *env) s.security.identity = env;
 
   if (const char* env = std::getenv("TALUS_DOMAIN_ID"); env && *env) {

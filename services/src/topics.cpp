@@ -4,13 +4,20 @@ namespace talus {
 
 const char* qos_class_name(QosClass c) {
   switch (c) {
-    case QosClass::Sensor: return "sensor";
-    case QosClass::Command: return "command";
-    case QosClass::State: return "state";
-    case QosClass::Safety: return "safety";
-    case QosClass::Event: return "event";
-    case QosClass::Operator: return "operator";
-    case QosClass::Heartbeat: return "heartbeat";
+    case QosClass::Sensor:
+      return "sensor";
+    case QosClass::Command:
+      return "command";
+    case QosClass::State:
+      return "state";
+    case QosClass::Safety:
+      return "safety";
+    case QosClass::Event:
+      return "event";
+    case QosClass::Operator:
+      return "operator";
+    case QosClass::Heartbeat:
+      return "heartbeat";
   }
   return "?";
 }
@@ -19,7 +26,9 @@ const char* device_name(msg::DeviceId id) { return id == msg::DEVICE_RIGHT ? "ri
 
 namespace topics {
 namespace {
-std::string device_topic(msg::DeviceId d, const char* leaf) { return std::string("talus/") + device_name(d) + "/" + leaf; }
+std::string device_topic(msg::DeviceId d, const char* leaf) {
+  return std::string("talus/") + device_name(d) + "/" + leaf;
+}
 }  // namespace
 
 Topic<msg::SensorSample> sensor_sample(msg::DeviceId d) { return {device_topic(d, "sensor_sample"), QosClass::Sensor}; }

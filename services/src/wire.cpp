@@ -25,7 +25,8 @@ std::unique_ptr<eprosima::fastdds::dds::TopicDataType> type_support(const std::s
 }  // namespace
 
 void deserialize_raw(void* out, const std::string& type_name, const uint8_t* data, std::size_t size) {
-  if (size < 4) throw DecodeError(type_name + ": payload of " + std::to_string(size) + " bytes has no encapsulation header");
+  if (size < 4)
+    throw DecodeError(type_name + ": payload of " + std::to_string(size) + " bytes has no encapsulation header");
   if (data[0] != 0 || data[1] > 1) {
     throw DecodeError(type_name + ": encapsulation " + std::to_string(data[0] << 8 | data[1]) +
                       " is not XCDR1 plain CDR (CDR_BE/CDR_LE), the only one Fast DDS 2.9 writes");

@@ -24,7 +24,9 @@ EventLog::EventLog(const std::string& path) : path_(path) {
   const fs::path p(path);
   std::error_code ec;
   if (p.has_parent_path()) fs::create_directories(p.parent_path(), ec);
-  if (ec) throw config::ConfigError("event log " + path + ": cannot create folder " + p.parent_path().string() + ": " + ec.message());
+  if (ec)
+    throw config::ConfigError("event log " + path + ": cannot create folder " + p.parent_path().string() + ": " +
+                              ec.message());
   fd_ = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0644);
   if (fd_ < 0) throw config::ConfigError("event log " + path + ": cannot open for appending: " + std::strerror(errno));
 }
@@ -107,8 +109,8 @@ RestoreResult restore_from_log(const std::string& path, int64_t real_ns, const s
     r.unclean_end = true;
     r.restored.state = msg::SAFETY_STATE_ESTOPPED;
     r.restored.latched.clear();
-    r.restored.latched.add(safety::make_trip(msg::TRIP_SUPERVISOR_LOST, msg::DEVICE_LEFT, 0.0, 0.0, real_ns, 0,
-                                             "%.90s", why.c_str()));
+    r.restored.latched.add(
+        safety::make_trip(msg::TRIP_SUPERVISOR_LOST, msg::DEVICE_LEFT, 0.0, 0.0, real_ns, 0, "%.90s", why.c_str()));
     r.note = why;
   };
   std::size_t skipped = 0;
@@ -127,10 +129,14 @@ RestoreResult restore_from_log(const std::string& path, int64_t real_ns, const s
       if (*state == msg::SAFETY_STATE_TRIPPED || *state == msg::SAFETY_STATE_ESTOPPED) {
         r.restored.state = *state;
         r.restored.latched = latched;
-        if (latched.empty()) lost("previous run ended " + std::string(safety::state_name(*state)) + " without a recorded cause");
-        else r.note = "previous run ended " + std::string(safety::state_name(*state)) + " (" + kind + " record at " + when + ")";
+        if (latched.empty())
+          lost("previous run ended " + std::string(safety::state_name(*state)) + " without a recorded cause");
+        else
+          r.note = "previous run ended " + std::string(safety::state_name(*state)) + " (" + kind + " record at " +
+                   when + ")";
       } else if (*state == msg::SAFETY_STATE_ARMED && kind != "stop") {
-        lost("supervisor lost while ARMED: previous run's last record (" + kind + " at " + when + ") has no stop after it");
+        lost("supervisor lost while ARMED: previous run's last record (" + kind + " at " + when +
+             ") has no stop after it");
       } else {
         r.note = "previous run ended " + std::string(safety::state_name(*state)) + " (" + kind + " record)";
       }

@@ -28,8 +28,8 @@ int main(int argc, char** argv) {
     const SystemConfig sys = load_system(common, "talus-supervisor");
     SafetyConfig cfg = load_safety_config(config_path(common, config_file, "safety.yaml"), sys);
     // Its current limits against the controller's, the bridge's and the drive's (issue 13.5).
-    limits::enforce_current_limits({config_path(common, "", "bridge.yaml"), config_path(common, "", "controller.yaml"), cfg.file},
-                                   sys);
+    limits::enforce_current_limits(
+        {config_path(common, "", "bridge.yaml"), config_path(common, "", "controller.yaml"), cfg.file}, sys);
     if (!event_log.empty()) cfg.event_log = event_log;
     cfg.params.own_pid = static_cast<uint32_t>(getpid());
     cfg.params.own_host = hostname().substr(0, 64);

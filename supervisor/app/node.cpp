@@ -67,7 +67,11 @@ struct SupervisorNode::Impl {
   uint32_t pid = static_cast<uint32_t>(getpid());
 
   Impl(const SystemConfig& s, const SafetyConfig& c, EventLog& l)
-      : sys(s), cfg(c), log(l), sup(c.params), participant(s, "talus-supervisor"),
+      : sys(s),
+        cfg(c),
+        log(l),
+        sup(c.params),
+        participant(s, "talus-supervisor"),
         heartbeat(participant, msg::ROLE_SUPERVISOR, "main"),
         period_ns(static_cast<int64_t>(1e9 / c.tick_hz)) {
     for (const auto& d : sys.devices) {
@@ -92,8 +96,10 @@ struct SupervisorNode::Impl {
   }
 
   ~Impl() {
-    for (auto& r : samples) if (r) waitset.detach_condition(r->native()->get_statuscondition());
-    for (auto& r : commands) if (r) waitset.detach_condition(r->native()->get_statuscondition());
+    for (auto& r : samples)
+      if (r) waitset.detach_condition(r->native()->get_statuscondition());
+    for (auto& r : commands)
+      if (r) waitset.detach_condition(r->native()->get_statuscondition());
     waitset.detach_condition(heartbeats->native()->get_statuscondition());
     waitset.detach_condition(requests->native()->get_statuscondition());
   }
@@ -166,21 +172,15 @@ struct SupervisorNode::Impl {
   }
 
   static json transition_json(const Transition& t) {
-    return json{{"from", safety::state_name(t.from)},
-                {"to", safety::state_name(t.to)},
-                {"cause", trip_to_json(t.cause)},
-                {"operator", t.operator_id.data()},
-                {"reason", t.reason.data()},
-                {"latched_only", t.latched_only}};
+    return json{{"from", safety::state_name(t.from)}, {"to", safety::state_name(t.to)},
+                {"cause", trip_to_json(t.cause)},     {"operator", t.operator_id.data()},
+                {"reason", t.reason.data()},          {"latched_only", t.latched_only}};
   }
 
   static json request_json(const safety::OperatorInput& r) {
-    return json{{"request_id", r.request_id},
-                {"origin", r.origin},
-                {"operator", r.operator_id},
-                {"command", safety::command_name(r.command)},
-                {"reason", r.reason},
-                {"publish_time_ns", r.publish_time_ns}};
+    return json{{"request_id", r.request_id}, {"origin", r.origin},
+                {"operator", r.operator_id},  {"command", safety::command_name(r.command)},
+                {"reason", r.reason},         {"publish_time_ns", r.publish_time_ns}};
   }
 
   // Appends; a failure becomes the RECORDER_FAULT condition (evaluated by the caller).
@@ -410,9 +410,8 @@ struct SupervisorNode::Impl {
     RequestLog sink(*this);
     RequestHost around(*this);
     const std::string why = origin_refusal(r, writer);
-    const safety::RequestResult res =
-        why.empty() ? safety::handle_request(sup, in, sink, around)
-                    : safety::refuse_request(sup, in, why.c_str(), sink, around);
+    const safety::RequestResult res = why.empty() ? safety::handle_request(sup, in, sink, around)
+                                                  : safety::refuse_request(sup, in, why.c_str(), sink, around);
     respond(r, res.accepted, res.resulting, res.reason.data());
   }
 

@@ -67,7 +67,8 @@ void read_processes(const ConfigNode& n, const SystemConfig& sys, safety::Superv
   // device: one safety.yaml for every rig, one device or two.
   if (n.has("required_per_device")) {
     for (const auto& role : n.required_string_list("required_per_device", 0, 2, [](const std::string& r) {
-           if (r != "bridge" && r != "controller") throw std::invalid_argument("'" + r + "' is not one of: bridge, controller");
+           if (r != "bridge" && r != "controller")
+             throw std::invalid_argument("'" + r + "' is not one of: bridge, controller");
          })) {
       for (const auto& d : sys.devices) p.required.push_back({*safety::parse_role(role), d.name});
     }
@@ -77,12 +78,14 @@ void read_processes(const ConfigNode& n, const SystemConfig& sys, safety::Superv
     const std::string role = r.required_choice("role", {"bridge", "controller", "recorder", "dashboard"});
     rp.role = *safety::parse_role(role);
     rp.instance = r.required<std::string>("instance");
-    if (rp.instance.empty() || rp.instance.size() > 32) r.fail("instance", "must be 1 to 32 characters (Heartbeat.instance)");
+    if (rp.instance.empty() || rp.instance.size() > 32)
+      r.fail("instance", "must be 1 to 32 characters (Heartbeat.instance)");
     if (rp.role == msg::ROLE_BRIDGE && !sys.device(rp.instance)) {
       r.fail("instance", "'" + rp.instance + "' is not a device of this rig (" + sys.file + ")");
     }
     for (const auto& other : p.required) {
-      if (other.role == rp.role && other.instance == rp.instance) r.fail("instance", role + " " + rp.instance + " is listed twice");
+      if (other.role == rp.role && other.instance == rp.instance)
+        r.fail("instance", role + " " + rp.instance + " is listed twice");
     }
     p.required.push_back(rp);
   }
@@ -121,8 +124,8 @@ SafetyConfig read(const ConfigNode& root, const std::string& file, const SystemC
   p.series_elastic = read_series_elastic(root.child("series_elastic"));
   p.cable = read_cable(root.child("cable"));
   const auto req = root.child("operator_requests");
-  c.operator_origins = parse_origin_policy(req.required_string_list(
-      "allowed_origins", 1, 64, [](const std::string& r) { parse_origin_policy({r}); }));
+  c.operator_origins = parse_origin_policy(
+      req.required_string_list("allowed_origins", 1, 64, [](const std::string& r) { parse_origin_policy({r}); }));
   root.finish();
   try {
     safety::validate(p);

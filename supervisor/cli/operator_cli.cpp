@@ -44,9 +44,14 @@ struct CommandInfo {
 
 constexpr CommandInfo info() {
   constexpr std::string_view c = TALUS_STR(TALUS_OPERATOR_COMMAND);
-  if (c == "ARM") return {msg::OPERATOR_ARM, "talus-arm", "ask the supervisor to arm (motion permitted once every pre-arm check passes)"};
-  if (c == "DISARM") return {msg::OPERATOR_DISARM, "talus-disarm", "ask the supervisor to disarm (motor output to zero)"};
-  if (c == "RESET") return {msg::OPERATOR_RESET, "talus-reset", "clear a latched TRIPPED/ESTOPPED state once its cause has cleared (back to DISARMED)"};
+  if (c == "ARM")
+    return {msg::OPERATOR_ARM, "talus-arm",
+            "ask the supervisor to arm (motion permitted once every pre-arm check passes)"};
+  if (c == "DISARM")
+    return {msg::OPERATOR_DISARM, "talus-disarm", "ask the supervisor to disarm (motor output to zero)"};
+  if (c == "RESET")
+    return {msg::OPERATOR_RESET, "talus-reset",
+            "clear a latched TRIPPED/ESTOPPED state once its cause has cleared (back to DISARMED)"};
   return {msg::OPERATOR_ESTOP, "talus-estop", "e-stop: latched ESTOPPED, motor output to zero (never refused)"};
 }
 
@@ -62,7 +67,8 @@ int main(int argc, char** argv) {
   double timeout_s = 5.0;
   app.add_option("--operator", operator_id, "operator identity recorded with the request (default: $USER)");
   app.add_option("--reason", reason, "why, recorded in the event log (up to 128 characters)");
-  app.add_option("--timeout", timeout_s, "seconds to wait for the supervisor's answer (default 5)")->check(CLI::Range(0.1, 600.0));
+  app.add_option("--timeout", timeout_s, "seconds to wait for the supervisor's answer (default 5)")
+      ->check(CLI::Range(0.1, 600.0));
   app.footer(
       "Exit codes: 0 accepted, 3 refused (the supervisor's reason on stderr), 4 no supervisor answered "
       "within --timeout, 2 bad command line or configuration, 1 other error.");
@@ -108,8 +114,8 @@ int main(int argc, char** argv) {
         if (resp.request_id() != req.request_id() || resp.origin() != req.origin()) continue;  // someone else's
         const char* state = safety::state_name(resp.resulting_state());
         if (resp.accepted()) {
-          std::cout << "accepted: " << state << (resp.reason().size() ? " (" + std::string(resp.reason().c_str()) + ")" : "")
-                    << "\n";
+          std::cout << "accepted: " << state
+                    << (resp.reason().size() ? " (" + std::string(resp.reason().c_str()) + ")" : "") << "\n";
           return kAccepted;
         }
         std::cerr << ci.tool << ": refused (" << state << "): " << resp.reason().c_str() << "\n";

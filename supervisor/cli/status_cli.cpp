@@ -28,15 +28,19 @@ void print_trip(const char* label, const msg::Trip& t) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"talus-status: print the supervisor's state (first line: BOOT|DISARMED|ARMED|TRIPPED|ESTOPPED) and its latched trips"};
+  CLI::App app{
+      "talus-status: print the supervisor's state (first line: BOOT|DISARMED|ARMED|TRIPPED|ESTOPPED) and its latched "
+      "trips"};
   CommonOptions common;
   add_common_options(app, common);
   double timeout_s = 3.0;
   bool verbose = false;
-  app.add_option("--timeout", timeout_s, "seconds to wait for a SafetyStatus (default 3)")->check(CLI::Range(0.1, 600.0));
+  app.add_option("--timeout", timeout_s, "seconds to wait for a SafetyStatus (default 3)")
+      ->check(CLI::Range(0.1, 600.0));
   app.add_flag("-v,--verbose", verbose, "also print the active (currently violated) conditions");
-  app.footer("Exit codes: 0 a supervisor answered (whatever its state), 4 no fresh SafetyStatus within --timeout, "
-             "2 bad command line or configuration, 1 other error.");
+  app.footer(
+      "Exit codes: 0 a supervisor answered (whatever its state), 4 no fresh SafetyStatus within --timeout, "
+      "2 bad command line or configuration, 1 other error.");
   return run_cli("talus-status", app, argc, argv, [&]() -> int {
     if (common.log_level.empty()) common.log_level = "warn";
     const SystemConfig sys = load_system(common, "talus-status");

@@ -88,8 +88,10 @@ int main(int argc, char** argv) {
   if (mode == "extra") {
     for (double gam : {1e-12, 1e-11, 1e-10, 1e-9})
       for (int q : {1, 3}) {
-        row("hi_q" + std::to_string(q) + "_g" + std::to_string(std::log10(gam)).substr(0, 3), modal(q, -850.7, 1800, 3800, gam), sc, csv_dir);
-        row("mid_q" + std::to_string(q) + "_g" + std::to_string(std::log10(gam)).substr(0, 3), modal(q, -400, 850, 1800, gam), sc, csv_dir);
+        row("hi_q" + std::to_string(q) + "_g" + std::to_string(std::log10(gam)).substr(0, 3),
+            modal(q, -850.7, 1800, 3800, gam), sc, csv_dir);
+        row("mid_q" + std::to_string(q) + "_g" + std::to_string(std::log10(gam)).substr(0, 3),
+            modal(q, -400, 850, 1800, gam), sc, csv_dir);
       }
     for (double dt : {2e-5, 5e-5, 1e-4, 2e-4}) {
       AdaptiveLawParams p = modal(1, -400, 850, 1800, 1e-12);
@@ -126,8 +128,8 @@ int main(int argc, char** argv) {
     row("thesis_q1_thesis_start", p, sc, csv_dir);
   }
   // 2) Modal pair, gain sets x adaptation.
-  const GainSet sets[] = {{"hi", -850.7, 1800, 3800}, {"mid", -400, 850, 1800}, {"lo", -200, 420, 900},
-                          {"vlo", -100, 210, 450}};
+  const GainSet sets[] = {
+      {"hi", -850.7, 1800, 3800}, {"mid", -400, 850, 1800}, {"lo", -200, 420, 900}, {"vlo", -100, 210, 450}};
   for (const GainSet& gs : sets) {
     for (int q : {1, 3}) {
       AdaptiveLawParams p;

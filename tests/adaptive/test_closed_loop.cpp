@@ -12,10 +12,10 @@ TEST(ClosedLoop, RecommendedGainsTrackWithBoundedForceForQ123) {
     AdaptiveBacksteppingLaw law(recommended_params(q));
     const Metrics m = run_closed_loop(law, Scenario{});
     ASSERT_FALSE(m.faulted) << "q=" << q << " " << to_string(m.reason);
-    EXPECT_LT(m.e_inf_run_m, 1.0e-3) << "q=" << q;   // published (Table 7.1 case 1): 7 mm
+    EXPECT_LT(m.e_inf_run_m, 1.0e-3) << "q=" << q;  // published (Table 7.1 case 1): 7 mm
     EXPECT_LT(m.e_rms_last_m, 0.2e-3) << "q=" << q;
-    EXPECT_LT(m.f_max_n, 1.5e3) << "q=" << q;         // peak of the disturbance itself is ~1 kN
-    EXPECT_LT(m.f_rms_last_n, 420.0) << "q=" << q;    // ~ RMS of d (380 N)
+    EXPECT_LT(m.f_max_n, 1.5e3) << "q=" << q;                    // peak of the disturbance itself is ~1 kN
+    EXPECT_LT(m.f_rms_last_n, 420.0) << "q=" << q;               // ~ RMS of d (380 N)
     EXPECT_LT(m.dhat_err_rms_n, 0.02 * m.d_rms_n) << "q=" << q;  // estimate tracks d(t)
   }
 }
@@ -26,7 +26,7 @@ TEST(ClosedLoop, NoStartupSpikeWithBlendButThesisStartHasOne) {
     AdaptiveBacksteppingLaw law(p);
     const Metrics m = run_closed_loop(law, Scenario{});
     ASSERT_FALSE(m.faulted);
-    EXPECT_LT(m.f_max_start_n, 400.0);              // first 50 ms
+    EXPECT_LT(m.f_max_start_n, 400.0);  // first 50 ms
     EXPECT_LT(m.f_max_start_n, 0.5 * m.f_max_last_n);
   }
   {
@@ -78,11 +78,11 @@ TEST(ClosedLoop, AdaptationOnBeatsOffAndPublished) {
   const Metrics m_off = run_closed_loop(law_off, Scenario{});
   ASSERT_FALSE(m_on.faulted);
   ASSERT_FALSE(m_off.faulted);
-  EXPECT_EQ(m_off.dhat_rms_n, 0.0);                       // off: no estimate at all
-  EXPECT_LT(m_on.dhat_err_rms_n, 0.02 * m_on.d_rms_n);    // on: the estimate follows d(t)
+  EXPECT_EQ(m_off.dhat_rms_n, 0.0);                     // off: no estimate at all
+  EXPECT_LT(m_on.dhat_err_rms_n, 0.02 * m_on.d_rms_n);  // on: the estimate follows d(t)
   EXPECT_LT(m_on.e_rms_last_m, 0.05 * m_off.e_rms_last_m);
-  EXPECT_LT(m_on.e_inf_last_m, 7e-3 / 5);                 // published 7 mm
-  EXPECT_LT(m_on.f_max_n, 1.1 * m_off.f_max_n);           // at no extra peak force
+  EXPECT_LT(m_on.e_inf_last_m, 7e-3 / 5);        // published 7 mm
+  EXPECT_LT(m_on.f_max_n, 1.1 * m_off.f_max_n);  // at no extra peak force
 }
 
 TEST(ClosedLoop, ThesisTableCasesStayBounded) {

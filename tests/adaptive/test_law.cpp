@@ -38,7 +38,8 @@ TEST(Gains, LyapunovSolutionIsPositiveDefiniteWithSmallResidual) {
   for (const AdaptiveLawParams& p : {thesis_params(1), recommended_params(2)}) {
     AdaptiveBacksteppingLaw law(p);
     const Eigen::Matrix2d& P = law.P();
-    const Eigen::Matrix2d res = law.Ac().transpose() * P + P * law.Ac() + p.gains.lyapunov_q * Eigen::Matrix2d::Identity();
+    const Eigen::Matrix2d res =
+        law.Ac().transpose() * P + P * law.Ac() + p.gains.lyapunov_q * Eigen::Matrix2d::Identity();
     EXPECT_LT(res.norm(), 1e-9 * (1.0 + (law.Ac().transpose() * P).norm()));
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(P);
     EXPECT_GT(es.eigenvalues()(0), 0.0);
@@ -166,8 +167,8 @@ TEST(Blend, BlendedReferenceStartsAtMeasuredStateAndEndsOnTarget) {
   // a consistent polynomial target r(t) = 0.03 + 0.1 t - 0.5 t^2 + 5/6 t^3 + 50/24 t^4
   auto target = [](double t) {
     return HeelReference{0.03 + 0.1 * t - 0.5 * t * t + 5.0 / 6 * t * t * t + 50.0 / 24 * t * t * t * t,
-                         0.1 - t + 2.5 * t * t + 50.0 / 6 * t * t * t, -1.0 + 5.0 * t + 25.0 * t * t,
-                         5.0 + 50.0 * t, 50.0};
+                         0.1 - t + 2.5 * t * t + 50.0 / 6 * t * t * t, -1.0 + 5.0 * t + 25.0 * t * t, 5.0 + 50.0 * t,
+                         50.0};
   };
   const HeelReference r0 = b.apply(target(0.0), 0.0);
   EXPECT_NEAR(r0.z_m, s0.z_m, 1e-15);

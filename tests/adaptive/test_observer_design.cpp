@@ -50,7 +50,7 @@ TEST(ObserverDesign, AppendixCPairMatchesSection61PrintedQ1) {
   ObserverDesignParams p;
   p.q = 1;
   p.form = ObserverForm::Companion;
-  const ObserverPair ours = design_observer(p);      // place(G, l, [-220.2 -190.4 -190.7])
+  const ObserverPair ours = design_observer(p);  // place(G, l, [-220.2 -190.4 -190.7])
   const ObserverPair printed = thesis_printed_pair(1);
   for (int j = 0; j < 3; ++j)
     EXPECT_NEAR(ours.G(2, j), printed.G(2, j), 0.005 * std::abs(printed.G(2, j))) << j;  // printed to 3 digits
@@ -80,7 +80,8 @@ TEST(ObserverDesign, SylvesterResidualAndThetaInterpolation) {
       const Eigen::MatrixXd M = solve_sylvester(ex.S, G, rhs);
       const double res = (M * ex.S - G * M - rhs).norm() / std::max(1.0, rhs.norm() + (G * M).norm());
       EXPECT_LT(res, 1e-10) << "q=" << q;
-      if (form == ObserverForm::Modal || q == 1) {  // invertible (eq. 4.5 claim); companion q = 2 is too badly scaled to tell
+      if (form == ObserverForm::Modal ||
+          q == 1) {  // invertible (eq. 4.5 claim); companion q = 2 is too badly scaled to tell
         Eigen::JacobiSVD<Eigen::MatrixXd> svd(M);
         EXPECT_GT(svd.singularValues()(pr.n - 1), 1e-12 * svd.singularValues()(0)) << "q=" << q;
       }

@@ -89,7 +89,9 @@ TEST(Projection, LyapunovFunctionStillDecreasesWithTheBoxActive) {
     Verr_end = Verr;
   }
   std::printf("worst rise of V %g at tick %ld (error energy at start %g)\n", worst_rise, worst_at, Verr0);
-  std::printf("projection active on %llu of 40000 ticks; moved %g, box %g .. %g, theta %g\n", static_cast<unsigned long long>(law.adaptation_projected_ticks()), (law.theta_hat() - theta).cwiseAbs().maxCoeff(), law.theta_lower()(0), law.theta_upper()(0), theta(0));
+  std::printf("projection active on %llu of 40000 ticks; moved %g, box %g .. %g, theta %g\n",
+              static_cast<unsigned long long>(law.adaptation_projected_ticks()),
+              (law.theta_hat() - theta).cwiseAbs().maxCoeff(), law.theta_lower()(0), law.theta_upper()(0), theta(0));
   EXPECT_GT(law.adaptation_projected_ticks(), 0u);
   EXPECT_LT(worst_rise, 1e-3 * Verr0);
   EXPECT_GT(V0 - Vprev, 0.5 * Verr0);

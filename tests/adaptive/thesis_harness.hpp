@@ -43,8 +43,7 @@ inline HeelReference thesis_reference(double t, double stride_s) {
   const double f = th[0] * k, f1 = th[1] * k, f2 = th[2] * k, f3 = th[3] * k, f4 = th[4] * k;
   const double s = std::sin(f), c = std::cos(f);
   // d^k/dt^k sin(f(t)) (Faa di Bruno)
-  const double y0 = s, y1 = c * f1, y2 = -s * f1 * f1 + c * f2,
-               y3 = -c * f1 * f1 * f1 - 3 * s * f1 * f2 + c * f3,
+  const double y0 = s, y1 = c * f1, y2 = -s * f1 * f1 + c * f2, y3 = -c * f1 * f1 * f1 - 3 * s * f1 * f2 + c * f3,
                y4 = s * f1 * f1 * f1 * f1 - 6 * c * f1 * f1 * f2 - 3 * s * f2 * f2 - 4 * s * f1 * f3 + c * f4;
   return HeelReference{-kHeelArm_m * y0, -kHeelArm_m * y1, -kHeelArm_m * y2, -kHeelArm_m * y3, -kHeelArm_m * y4};
 }
@@ -76,20 +75,19 @@ inline PlantState rk4_step(const PlantModel& m, const PlantState& s, double F, d
   };
   const PlantState k1 = f(s, t), k2 = f(add(s, k1, dt / 2), t + dt / 2), k3 = f(add(s, k2, dt / 2), t + dt / 2),
                    k4 = f(add(s, k3, dt), t + dt);
-  return PlantState{s.z1 + dt / 6 * (k1.z1 + 2 * k2.z1 + 2 * k3.z1 + k4.z1),
-                    s.v1 + dt / 6 * (k1.v1 + 2 * k2.v1 + 2 * k3.v1 + k4.v1),
-                    s.z2 + dt / 6 * (k1.z2 + 2 * k2.z2 + 2 * k3.z2 + k4.z2),
-                    s.v2 + dt / 6 * (k1.v2 + 2 * k2.v2 + 2 * k3.v2 + k4.v2)};
+  return PlantState{
+      s.z1 + dt / 6 * (k1.z1 + 2 * k2.z1 + 2 * k3.z1 + k4.z1), s.v1 + dt / 6 * (k1.v1 + 2 * k2.v1 + 2 * k3.v1 + k4.v1),
+      s.z2 + dt / 6 * (k1.z2 + 2 * k2.z2 + 2 * k3.z2 + k4.z2), s.v2 + dt / 6 * (k1.v2 + 2 * k2.v2 + 2 * k3.v2 + k4.v2)};
 }
 
 struct Scenario {
   double stride_s = 1.0;
   double weight_kg = 80.0;
-  int cycles = 3;               // Table 6.1: three gait cycles
-  PlantState x0{};              // Appendix C: all zero
-  double force_limit_n = 0.0;   // actuator saturation in the plant (0 = none)
+  int cycles = 3;                             // Table 6.1: three gait cycles
+  PlantState x0{};                            // Appendix C: all zero
+  double force_limit_n = 0.0;                 // actuator saturation in the plant (0 = none)
   std::function<double(double)> disturbance;  // empty -> thesis GRF
-  std::string csv_path;         // empty -> no trace
+  std::string csv_path;                       // empty -> no trace
   int csv_every = 10;
 };
 
@@ -104,20 +102,19 @@ struct Metrics {
   double f_max_n = 0;        // max |F|
   double f_max_start_n = 0;  // max |F| in the first 0.05 s
   double f_rms_last_n = 0;
-  double f_max_last_n = 0;   // max |F| over the last cycle
-  double d_rms_n = 0;        // RMS of the true d over the last cycle
-  double dhat_err_rms_n = 0; // RMS of d_hat - d over the last cycle
+  double f_max_last_n = 0;    // max |F| over the last cycle
+  double d_rms_n = 0;         // RMS of the true d over the last cycle
+  double dhat_err_rms_n = 0;  // RMS of d_hat - d over the last cycle
   double dhat_rms_n = 0;
-  double theta_drift = 0;    // |theta_hat(end) - theta_hat(0)|_inf
+  double theta_drift = 0;  // |theta_hat(end) - theta_hat(0)|_inf
 };
 
 inline Metrics run_closed_loop(AdaptiveBacksteppingLaw& law, const Scenario& sc) {
   const PlantModel& pm = law.params().plant;
   const double dt = law.params().dt_s;
-  auto dist = sc.disturbance ? sc.disturbance
-                             : std::function<double(double)>([&](double t) {
-                                 return thesis_disturbance_n(t, sc.stride_s, sc.weight_kg);
-                               });
+  auto dist = sc.disturbance ? sc.disturbance : std::function<double(double)>([&](double t) {
+    return thesis_disturbance_n(t, sc.stride_s, sc.weight_kg);
+  });
   const VecN th_start = law.theta_hat();
   const long n = static_cast<long>(std::llround(sc.cycles * sc.stride_s / dt));
   const long n_last = static_cast<long>(std::llround(sc.stride_s / dt));
@@ -176,7 +173,7 @@ inline Metrics run_closed_loop(AdaptiveBacksteppingLaw& law, const Scenario& sc)
 // (see make_exosystem), so the law's estimate is exact from t = 0. Sets p.zeta0.
 struct InClassDisturbance {
   double c = -300.0, g1 = 250.0, phi = 0.7;  // [N], [N], [rad]
-  std::vector<double> w;                      // [rad/s]
+  std::vector<double> w;                     // [rad/s]
   double operator()(double t) const { return c + g1 * std::sin(w[0] * t + phi); }
 };
 inline InClassDisturbance start_observer_on_disturbance(AdaptiveLawParams& p, const ObserverPair& pr,

@@ -20,10 +20,10 @@ namespace {
 
 struct Setup {
   const char* name;
-  const char* law;       // controller.yaml law override
-  bool cable;            // sim-cable backend, cable device
-  bool disturbance;      // sim-sea ground reaction on
-  int arms;              // random arming moments
+  const char* law;   // controller.yaml law override
+  bool cable;        // sim-cable backend, cable device
+  bool disturbance;  // sim-sea ground reaction on
+  int arms;          // random arming moments
 };
 
 struct Stats {
@@ -76,12 +76,12 @@ class Rig {
   const msg::ControllerState& state() const { return st_; }
   const controller::ControllerConfig& cc() const { return cc_; }
   double period_s() const { return static_cast<double>(bc_.period_ns) * 1e-9; }
-  double limit_a() const { return cc_.device.kind == msg::DEVICE_KIND_CABLE ? cc_.switched_cable.actuator.current_limit_a
-                                                                          : cc_.actuator.current_limit_a; }
-  const std::string& fault() const { return fault_; }
-  double stride_s() const {
-    return s_.truth().stride_period_s() > 0 ? s_.truth().stride_period_s() : 1.1;
+  double limit_a() const {
+    return cc_.device.kind == msg::DEVICE_KIND_CABLE ? cc_.switched_cable.actuator.current_limit_a
+                                                     : cc_.actuator.current_limit_a;
   }
+  const std::string& fault() const { return fault_; }
+  double stride_s() const { return s_.truth().stride_period_s() > 0 ? s_.truth().stride_period_s() : 1.1; }
 
  private:
   bridge::BridgeConfig bc_;
@@ -132,10 +132,12 @@ void arm_at_random_moments(const Setup& s) {
     for (uint64_t k = 1; k <= after; ++k) {
       const double i = rig.tick(true);
       const double t = static_cast<double>(k) * dt;
-      ASSERT_EQ(rig.fault(), "") << s.name << " arm " << arm << " at phase " << phase << ": fault " << k << " ticks after arming";
+      ASSERT_EQ(rig.fault(), "") << s.name << " arm " << arm << " at phase " << phase << ": fault " << k
+                                 << " ticks after arming";
       ASSERT_LE(std::fabs(i - prev), step_max + 1e-9) << s.name << " arm " << arm << ": current step at +" << k;
       if (t <= ramp) {
-        ASSERT_LE(std::fabs(i), rig.limit_a() * t / ramp + 1e-9) << s.name << " arm " << arm << ": outside the ramp at +" << k;
+        ASSERT_LE(std::fabs(i), rig.limit_a() * t / ramp + 1e-9)
+            << s.name << " arm " << arm << ": outside the ramp at +" << k;
       }
       ASSERT_LE(std::fabs(i), rig.limit_a() + 1e-9);
       max_step = std::max(max_step, std::fabs(i - prev));
@@ -158,16 +160,25 @@ void arm_at_random_moments(const Setup& s) {
       }
     }
   }
-  std::printf("%-28s %3d arms: no fault, max |dI| %.3f A per tick (limit %.3f), max |I| %.2f A, "
-              "max |F| asked %.0f N, max cable tension %.0f N, second stride / steady RMS <= %.2f\n",
-              s.name, s.arms, max_step, step_max, max_abs, max_force, max_tension, worst_ratio);
+  std::printf(
+      "%-28s %3d arms: no fault, max |dI| %.3f A per tick (limit %.3f), max |I| %.2f A, "
+      "max |F| asked %.0f N, max cable tension %.0f N, second stride / steady RMS <= %.2f\n",
+      s.name, s.arms, max_step, step_max, max_abs, max_force, max_tension, worst_ratio);
   EXPECT_EQ(worse, 0);
 }
 
 }  // namespace
 
-TEST(ArmingAtAnyMoment, AdaptiveWithTheGroundReaction) { arm_at_random_moments({"adaptive, disturbance", "adaptive", false, true, 60}); }
-TEST(ArmingAtAnyMoment, AdaptiveWithoutIt) { arm_at_random_moments({"adaptive, no disturbance", "adaptive", false, false, 30}); }
-TEST(ArmingAtAnyMoment, PidWithTheGroundReaction) { arm_at_random_moments({"pid, disturbance", "pid", false, true, 40}); }
+TEST(ArmingAtAnyMoment, AdaptiveWithTheGroundReaction) {
+  arm_at_random_moments({"adaptive, disturbance", "adaptive", false, true, 60});
+}
+TEST(ArmingAtAnyMoment, AdaptiveWithoutIt) {
+  arm_at_random_moments({"adaptive, no disturbance", "adaptive", false, false, 30});
+}
+TEST(ArmingAtAnyMoment, PidWithTheGroundReaction) {
+  arm_at_random_moments({"pid, disturbance", "pid", false, true, 40});
+}
 TEST(ArmingAtAnyMoment, PidWithoutIt) { arm_at_random_moments({"pid, no disturbance", "pid", false, false, 20}); }
-TEST(ArmingAtAnyMoment, SwitchedCableLaw) { arm_at_random_moments({"switched-cable, sim-cable", "switched-cable", true, true, 50}); }
+TEST(ArmingAtAnyMoment, SwitchedCableLaw) {
+  arm_at_random_moments({"switched-cable, sim-cable", "switched-cable", true, true, 50});
+}

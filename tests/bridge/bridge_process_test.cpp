@@ -11,8 +11,8 @@
 #include <thread>
 
 #include "child_process.hpp"
-#include "talus/clock.hpp"
 #include "talus/bus.hpp"
+#include "talus/clock.hpp"
 
 using namespace talus;
 using namespace talus::testing;
@@ -29,7 +29,8 @@ class BridgeProcess : public ::testing::Test {
     // A private copy of config/ (plant files resolve relative to the bridge config).
     cfg_dir_ = "/tmp/talus-bridge-test-" + std::to_string(getpid());
     std::filesystem::remove_all(cfg_dir_);
-    std::filesystem::copy(std::string(TALUS_SOURCE_DIR) + "/config", cfg_dir_, std::filesystem::copy_options::recursive);
+    std::filesystem::copy(std::string(TALUS_SOURCE_DIR) + "/config", cfg_dir_,
+                          std::filesystem::copy_options::recursive);
     cfg_file_ = cfg_dir_ + "/bridge.yaml";
     std::ifstream in(std::string(TALUS_SOURCE_DIR) + "/config/bridge.yaml");
     std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -125,8 +126,9 @@ TEST_F(BridgeProcess, PublishesContinuouslyAndStaysZeroWithoutSupervisor) {
 
 auto gate_is = [](msg::OutputGate g, uint32_t min_count = 0) {
   return [g, min_count](const msg::SensorSample& s) {
-    return s.output_gate() == g && s.counters().commands_applied() + s.counters().commands_rejected() +
-                                           s.counters().watchdog_zeroed_ticks() >= min_count;
+    return s.output_gate() == g &&
+           s.counters().commands_applied() + s.counters().commands_rejected() + s.counters().watchdog_zeroed_ticks() >=
+               min_count;
   };
 };
 

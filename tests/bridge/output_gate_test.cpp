@@ -58,8 +58,8 @@ TEST(OutputGate, AppliesFreshCommandWhenArmed) {
 }
 
 TEST(OutputGate, EveryNonArmedStateIsZero) {
-  for (auto st : {msg::SAFETY_STATE_BOOT, msg::SAFETY_STATE_DISARMED, msg::SAFETY_STATE_TRIPPED,
-                  msg::SAFETY_STATE_ESTOPPED}) {
+  for (auto st :
+       {msg::SAFETY_STATE_BOOT, msg::SAFETY_STATE_DISARMED, msg::SAFETY_STATE_TRIPPED, msg::SAFETY_STATE_ESTOPPED}) {
     OutputGate g(msg::DEVICE_LEFT, params());
     g.on_status({true, st, 100 * kMs});
     g.on_command(cmd(1.0, 10, 100 * kMs));
@@ -95,7 +95,7 @@ TEST(OutputGate, CommandAnsweringOldSampleIsStale) {
   OutputGate g(msg::DEVICE_LEFT, params());
   g.on_status(armed(100 * kMs));
   g.on_command(cmd(2.0, 10, 100 * kMs));
-  EXPECT_EQ(g.decide(100 * kMs, 12, false).gate, msg::GATE_OPEN);          // 2 samples old
+  EXPECT_EQ(g.decide(100 * kMs, 12, false).gate, msg::GATE_OPEN);           // 2 samples old
   EXPECT_EQ(g.decide(100 * kMs, 13, false).gate, msg::GATE_COMMAND_STALE);  // 3 samples old
   EXPECT_EQ(g.decide(100 * kMs, 9, false).gate, msg::GATE_COMMAND_STALE);   // from the future
 }
@@ -161,8 +161,8 @@ TEST(OutputGate, TestSwitchStandsInForSupervisorOnly) {
   OutputGate g(msg::DEVICE_LEFT, p);
   g.on_command(cmd(1.0, 10, 100 * kMs));
   EXPECT_EQ(g.decide(100 * kMs, 10, false).gate, msg::GATE_OPEN);
-  EXPECT_EQ(g.decide(100 * kMs, 10, true).gate, msg::GATE_HARDWARE_ESTOP);     // e-stop still wins
-  EXPECT_EQ(g.decide(200 * kMs, 10, false).gate, msg::GATE_COMMAND_STALE);     // watchdog still works
+  EXPECT_EQ(g.decide(100 * kMs, 10, true).gate, msg::GATE_HARDWARE_ESTOP);  // e-stop still wins
+  EXPECT_EQ(g.decide(200 * kMs, 10, false).gate, msg::GATE_COMMAND_STALE);  // watchdog still works
 }
 
 TEST(OutputGate, DefaultParamsNeverAssumeArmed) { EXPECT_FALSE(GateParams{}.assume_armed_for_tests); }

@@ -88,7 +88,8 @@ TEST_F(ReplayTest, ColumnsAreExactlyTheIdlMemberPaths) {
   }
   ASSERT_TRUE(structs.count("SensorSample"));
   std::vector<std::string> paths;
-  std::function<void(const std::string&, const std::string&)> walk = [&](const std::string& type, const std::string& prefix) {
+  std::function<void(const std::string&, const std::string&)> walk = [&](const std::string& type,
+                                                                         const std::string& prefix) {
     for (const auto& [t, m] : structs[type]) {
       if (structs.count(t)) walk(t, prefix + m + ".");
       else paths.push_back(prefix + m);
@@ -132,7 +133,8 @@ TEST_F(ReplayTest, LoopingKeepsHardwareTimeIncreasing) {
     ASSERT_TRUE(b.read(s)) << b.error();
     const std::size_t pass = k / trial.size();
     ASSERT_TRUE(same_recorded_fields(trial[k % trial.size()], s, static_cast<int64_t>(pass) * pass_ns)) << k;
-    ASSERT_EQ(s.hw_time_ns() - prev, prev < 0 ? s.hw_time_ns() + 1 : 1'000'000) << "one period per tick, also at the seam";
+    ASSERT_EQ(s.hw_time_ns() - prev, prev < 0 ? s.hw_time_ns() + 1 : 1'000'000)
+        << "one period per tick, also at the seam";
     prev = s.hw_time_ns();
   }
   EXPECT_EQ(b.passes(), 3u);
@@ -164,16 +166,19 @@ TEST_F(ReplayTest, ReadsTheTalusExportLayout) {
 
 TEST_F(ReplayTest, ProblemsInARecordingNameFileAndLine) {
   const std::string head = "hw_time_ns,device_kind,heel_position_m,raw.motor_current_adc\n";
-  EXPECT_NE(load_error("hw_time_ns,heel_pos_m\n0,1\n").find("bad.csv:1: column 2 'heel_pos_m' is not a SensorSample field"),
+  EXPECT_NE(
+      load_error("hw_time_ns,heel_pos_m\n0,1\n").find("bad.csv:1: column 2 'heel_pos_m' is not a SensorSample field"),
+      std::string::npos);
+  EXPECT_NE(load_error("hw_time_ns,hw_time_ns\n").find("bad.csv:1: column 'hw_time_ns' appears twice"),
             std::string::npos);
-  EXPECT_NE(load_error("hw_time_ns,hw_time_ns\n").find("bad.csv:1: column 'hw_time_ns' appears twice"), std::string::npos);
   EXPECT_NE(load_error("heel_position_m\n0.1\n").find("bad.csv:1: header has no hw_time_ns column"), std::string::npos);
   EXPECT_NE(load_error("# only a comment\n\n").find("no header row"), std::string::npos);
   EXPECT_NE(load_error(head).find("holds no samples"), std::string::npos);
   EXPECT_NE(load_error(head + "0,0,0.1,5\n1000000,0,0.1\n").find("bad.csv:3: 3 values, but the header has 4 columns"),
             std::string::npos);
-  EXPECT_NE(load_error(head + "# comment\n0,0,abc,5\n").find("bad.csv:3: column 3 (heel_position_m): 'abc' is not a number"),
-            std::string::npos);
+  EXPECT_NE(
+      load_error(head + "# comment\n0,0,abc,5\n").find("bad.csv:3: column 3 (heel_position_m): 'abc' is not a number"),
+      std::string::npos);
   EXPECT_NE(load_error(head + "0,0,0.1,40000\n").find("bad.csv:2: column 4 (raw.motor_current_adc): '40000' is not a"),
             std::string::npos)
       << "int16 overflow";

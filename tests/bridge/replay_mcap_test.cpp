@@ -10,10 +10,10 @@
 #include "replay_support.hpp"
 #include "talus/config.hpp"
 #include "talus/mcap/contracts.hpp"
-#include "talus/wire.hpp"
 #include "talus/mcap/sink.hpp"
 #include "talus/mcap/writer.hpp"
 #include "talus/topics.hpp"
+#include "talus/wire.hpp"
 
 using namespace talus;
 using namespace talus::bridge;

@@ -11,9 +11,9 @@
 
 #include "child_process.hpp"
 #include "replay_support.hpp"
+#include "talus/bridge/replay_backend.hpp"
 #include "talus/bus.hpp"
 #include "talus/clock.hpp"
-#include "talus/bridge/replay_backend.hpp"
 
 using namespace talus;
 using namespace talus::testing;

@@ -71,7 +71,8 @@ TEST_F(UdpConfig, BadValuesAreNamedWithFileAndLine) {
   for (const auto& c : cases) {
     const auto [code, out] = run_with(c.from, c.to);
     EXPECT_EQ(code, 2) << c.to << "\n" << out;
-    EXPECT_NE(out.find("bridge.yaml:" + std::to_string(line_of(c.from)) + ":"), std::string::npos) << c.to << "\n" << out;
+    EXPECT_NE(out.find("bridge.yaml:" + std::to_string(line_of(c.from)) + ":"), std::string::npos) << c.to << "\n"
+                                                                                                   << out;
     EXPECT_NE(out.find(c.expect), std::string::npos) << c.to << "\n" << out;
   }
 }

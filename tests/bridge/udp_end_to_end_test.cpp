@@ -8,8 +8,8 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
-#include <csignal>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -70,7 +70,7 @@ struct Seen {
   uint64_t hw_time_not_increasing = 0;  // a sample older than or equal to its predecessor
   uint64_t hw_time_off_grid = 0;        // not a whole tick: a garbled frame became a sample
   uint64_t nonfinite = 0;
-  uint64_t output_nonzero = 0;          // samples whose interval had current applied
+  uint64_t output_nonzero = 0;  // samples whose interval had current applied
   double max_abs_applied_a = 0.0;
   double rate_hz() const { return samples > 1 ? (samples - 1) * 1e9 / double(last_rx_ns - first_rx_ns) : 0.0; }
 };
@@ -127,8 +127,13 @@ class UdpEndToEnd : public ::testing::Test {
   }
 
   void start_emulator(std::vector<std::string> extra) {
-    std::vector<std::string> argv{bin("talus-udp-emulator"), "--port", std::to_string(device_port_), "--bridge-port",
-                                  std::to_string(bridge_port_), "--preset", "thesis"};
+    std::vector<std::string> argv{bin("talus-udp-emulator"),
+                                  "--port",
+                                  std::to_string(device_port_),
+                                  "--bridge-port",
+                                  std::to_string(bridge_port_),
+                                  "--preset",
+                                  "thesis"};
     argv.insert(argv.end(), extra.begin(), extra.end());
     emulator_ = std::make_unique<ChildProcess>(argv, env_);
   }
@@ -185,9 +190,8 @@ class UdpEndToEnd : public ::testing::Test {
     EXPECT_FALSE(emu.empty()) << emulator_->output();
     const auto last_hw = static_cast<int64_t>(emu["last_hw_time_ns"]);
     const bool have_last = seen.samples && seen.last.hw_time_ns() == last_hw;
-    const Seen tail = control(amps, [&](const Seen& t) {
-      return have_last || (t.samples && t.last.hw_time_ns() == last_hw);
-    });
+    const Seen tail =
+        control(amps, [&](const Seen& t) { return have_last || (t.samples && t.last.hw_time_ns() == last_hw); });
     if (tail.samples) {
       seen.samples += tail.samples;
       seen.last = tail.last;
@@ -230,10 +234,11 @@ TEST_F(UdpEndToEnd, CleanStreamBecomesSamplesAndCommandsDriveTheDevice) {
   auto emu = control_until_emulator_done(1.0, seen);
   const auto& c = seen.last.counters();
   const auto udp = stop_bridge_and_summary();
-  std::printf("[ bench    ] clean link: %.0f samples/s seen on DDS (%llu samples), bridge accepted %.0f of %.0f "
-              "frames (superseded %.0f), device drove %.0f of %.0f ticks\n",
-              seen.rate_hz(), static_cast<unsigned long long>(seen.samples), udp.at("accepted"), emu["frames"],
-              udp.at("superseded"), emu["ticks_driven"], emu["ticks"]);
+  std::printf(
+      "[ bench    ] clean link: %.0f samples/s seen on DDS (%llu samples), bridge accepted %.0f of %.0f "
+      "frames (superseded %.0f), device drove %.0f of %.0f ticks\n",
+      seen.rate_hz(), static_cast<unsigned long long>(seen.samples), udp.at("accepted"), emu["frames"],
+      udp.at("superseded"), emu["ticks_driven"], emu["ticks"]);
 
   EXPECT_EQ(emu["datagrams_sent"], emu["frames"]);
   EXPECT_EQ(udp.at("datagrams"), emu["datagrams_sent"]) << "every datagram reached the bridge";
@@ -260,12 +265,13 @@ TEST_F(UdpEndToEnd, InjectedFaultsAreCountedExactlyAndNeverBecomeSamples) {
   auto emu = control_until_emulator_done(1.0, seen);
   const auto c = seen.last.counters();
   const auto udp = stop_bridge_and_summary();
-  std::printf("[ bench    ] faulty link: %.0f samples/s seen; injected corrupt %.0f, bad version %.0f, truncated %.0f, "
-              "dropped %.0f, reordered %.0f, duplicated %.0f; bridge counters corrupt %u late %u duplicate %u "
-              "missing %u (superseded %.0f)\n",
-              seen.rate_hz(), emu["corrupted"], emu["bad_version"], emu["truncated"], emu["dropped"], emu["reordered"],
-              emu["duplicated"], c.frames_corrupt(), c.frames_late(), c.frames_duplicate(), c.frames_missing(),
-              udp.at("superseded"));
+  std::printf(
+      "[ bench    ] faulty link: %.0f samples/s seen; injected corrupt %.0f, bad version %.0f, truncated %.0f, "
+      "dropped %.0f, reordered %.0f, duplicated %.0f; bridge counters corrupt %u late %u duplicate %u "
+      "missing %u (superseded %.0f)\n",
+      seen.rate_hz(), emu["corrupted"], emu["bad_version"], emu["truncated"], emu["dropped"], emu["reordered"],
+      emu["duplicated"], c.frames_corrupt(), c.frames_late(), c.frames_duplicate(), c.frames_missing(),
+      udp.at("superseded"));
 
   for (const char* k : {"corrupted", "bad_version", "truncated", "dropped", "reordered", "duplicated"}) {
     EXPECT_GT(emu[k], 10) << k;
@@ -286,9 +292,9 @@ TEST_F(UdpEndToEnd, InjectedFaultsAreCountedExactlyAndNeverBecomeSamples) {
   EXPECT_EQ(seen.hw_time_off_grid, 0u);
   EXPECT_EQ(seen.nonfinite, 0u);
   // Every valid datagram was used, superseded, late or a duplicate: none went unaccounted.
-  EXPECT_EQ(udp.at("accepted") + udp.at("superseded") + udp.at("backlog_at_start") + udp.at("late") +
-                udp.at("duplicate"),
-            udp.at("datagrams") - udp.at("corrupt"));
+  EXPECT_EQ(
+      udp.at("accepted") + udp.at("superseded") + udp.at("backlog_at_start") + udp.at("late") + udp.at("duplicate"),
+      udp.at("datagrams") - udp.at("corrupt"));
   EXPECT_EQ(udp.at("backlog_at_start"), 0) << "the device started after the bridge ticked";
   EXPECT_GT(seen.output_nonzero, 0u) << "faults on the link must not stop a healthy loop";
   EXPECT_EQ(emu["max_current_a"], 1.0);
@@ -330,7 +336,8 @@ TEST_F(UdpEndToEnd, HardwareEstopInTheFrameForcesZero) {
 TEST_F(UdpEndToEnd, DeviceWatchdogZeroesWhenTheBridgeDies) {
   start_bridge(/*assume_armed=*/true);
   start_emulator({});
-  const Seen seen = control(1.0, [](const Seen& s) { return s.last.output_gate() == msg::GATE_OPEN && s.samples > 200; });
+  const Seen seen =
+      control(1.0, [](const Seen& s) { return s.last.output_gate() == msg::GATE_OPEN && s.samples > 200; });
   ASSERT_EQ(seen.last.applied_current_a(), 1.0) << bridge_->output();
   bridge_->signal(SIGKILL);  // no safe_stop: only the device's own watchdog can zero the current
   bridge_->wait(5000ms);

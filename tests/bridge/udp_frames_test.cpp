@@ -203,7 +203,8 @@ TEST(UdpFrames, EverySingleByteFlipIsDetected) {
 }
 
 TEST(UdpFrames, NonFiniteValuesAreRefusedEvenWithAValidCrc) {
-  const double bad[] = {std::nan(""), std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
+  const double bad[] = {std::nan(""), std::numeric_limits<double>::infinity(),
+                        -std::numeric_limits<double>::infinity()};
   for (std::size_t slot = 0; slot < 15; ++slot) {
     for (double v : bad) {
       auto f = sample_frame();
@@ -276,9 +277,9 @@ TEST(UdpFrames, SampleConversionRoundTrips) {
   for (int bit = 0; bit < 9; ++bit) {
     msg::SensorSample v;
     v.device_kind(msg::DEVICE_KIND_CABLE);
-    bool* flags[] = {&v.valid().transmission(), &v.valid().spring(),     &v.valid().motor_current(),
-                     &v.valid().arch_fsr(),     &v.valid().ankle(),      &v.valid().motor_angle(),
-                     &v.valid().cable_tension(), &v.valid().heel_fsr(),  &v.valid().toe_fsr()};
+    bool* flags[] = {&v.valid().transmission(),  &v.valid().spring(),   &v.valid().motor_current(),
+                     &v.valid().arch_fsr(),      &v.valid().ankle(),    &v.valid().motor_angle(),
+                     &v.valid().cable_tension(), &v.valid().heel_fsr(), &v.valid().toe_fsr()};
     *flags[bit] = true;
     const auto g = from_sample(v, 1);
     EXPECT_EQ(g.valid_mask, 1u << bit);

@@ -26,7 +26,7 @@ struct Metrics {
   long tens_samples = 0;        // after the transient
   double tens_rel_err_max = 0;  // max |T - T_d| / T_d
   double tens_rel_err_rms = 0;
-  long tens_slack_ticks = 0;    // while sigma_m is active (whole window)
+  long tens_slack_ticks = 0;  // while sigma_m is active (whole window)
   long tens_ticks = 0;
   // sigma_p (mid-late stance)
   long pert_ticks = 0;
@@ -39,8 +39,8 @@ struct Metrics {
   // whole run
   long slack_ticks = 0, sat_ticks = 0, ticks = 0;
   double current_max = 0, tension_max = 0;
-  double nd_max = 0;            // max |N_d| (eq. 11) along the perturbation windows
-  double chi_ratio_max = 0;     // max |chi_m| / (rho1 + rho2 |psi_m|) (eq. 22) along sigma_m
+  double nd_max = 0;         // max |N_d| (eq. 11) along the perturbation windows
+  double chi_ratio_max = 0;  // max |chi_m| / (rho1 + rho2 |psi_m|) (eq. 22) along sigma_m
   bool fault = false, finite = true;
 };
 
@@ -58,9 +58,9 @@ Metrics run(const cable_plant::CablePlantParams& pp, const cable_law::SwitchedCa
   const double jm = pp.motor.rotor_inertia_kgm2 + pp.motor.gear_inertia_kgm2;
   for (int k = 0; k < n; ++k) {
     const auto& meas = rig.plant().measurement();
-    const cable_law::CableLawInput in{meas.hw_time_ns * 1e-9, meas.ankle_angle_rad, meas.ankle_velocity_radps,
-                                      meas.motor_angle_rad,   meas.motor_velocity_radps, meas.cable_tension_n,
-                                      meas.heel_fsr_v,        meas.toe_fsr_v};
+    const cable_law::CableLawInput in{
+        meas.hw_time_ns * 1e-9,    meas.ankle_angle_rad, meas.ankle_velocity_radps, meas.motor_angle_rad,
+        meas.motor_velocity_radps, meas.cable_tension_n, meas.heel_fsr_v,           meas.toe_fsr_v};
     const auto out = law.step(in);
     const auto& s = law.state();
     rig.step({out.motor_current_a});
@@ -99,7 +99,8 @@ Metrics run(const cable_plant::CablePlantParams& pp, const cable_law::SwitchedCa
         const double chi = jm * (ts.admittance.accel_radps2 + am * ts.terms.nu_radps - am * am * ts.terms.eta_rad) +
                            pp.motor.torque_constant_nm_per_a * tr.motor_current_a - jm * tr.motor_accel_radps2 +
                            ts.terms.eta_rad;
-        m.chi_ratio_max = std::max(m.chi_ratio_max, std::abs(chi) / (cp.tensioning.rho1 + cp.tensioning.rho2 * ts.terms.psi_norm));
+        m.chi_ratio_max =
+            std::max(m.chi_ratio_max, std::abs(chi) / (cp.tensioning.rho1 + cp.tensioning.rho2 * ts.terms.psi_norm));
         break;
       }
       case SubLaw::Perturbation: {
@@ -117,7 +118,8 @@ Metrics run(const cable_plant::CablePlantParams& pp, const cable_law::SwitchedCa
         // Eq. 11 with d = d_ext - tau_human (the human is the paper's unmodelled musculoskeletal term).
         const auto& a = pp.ankle;
         const double nd = -tr.human_torque_nm + tr.disturbance_nm + a.inertia_kgm2 * d.qdd_radps2 +
-                          cable_plant::passive_moment_nm(a, d.q_rad, d.qd_radps) + cable_plant::gravity_moment_nm(a, d.q_rad);
+                          cable_plant::passive_moment_nm(a, d.q_rad, d.qd_radps) +
+                          cable_plant::gravity_moment_nm(a, d.q_rad);
         m.nd_max = std::max(m.nd_max, std::abs(nd));
         break;
       }
@@ -228,9 +230,9 @@ TEST(CableClosedLoop, LoopDoesNotAllocate) {
   talus::test::alloc_count_begin();
   for (int k = 0; k < 3000; ++k) {
     const auto& meas = rig.plant().measurement();
-    const auto out = law.step({meas.hw_time_ns * 1e-9, meas.ankle_angle_rad, meas.ankle_velocity_radps,
-                               meas.motor_angle_rad, meas.motor_velocity_radps, meas.cable_tension_n, meas.heel_fsr_v,
-                               meas.toe_fsr_v});
+    const auto out =
+        law.step({meas.hw_time_ns * 1e-9, meas.ankle_angle_rad, meas.ankle_velocity_radps, meas.motor_angle_rad,
+                  meas.motor_velocity_radps, meas.cable_tension_n, meas.heel_fsr_v, meas.toe_fsr_v});
     rig.step({out.motor_current_a});
   }
   EXPECT_EQ(talus::test::alloc_count_end(), 0u);

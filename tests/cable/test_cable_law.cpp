@@ -23,13 +23,13 @@ TEST(Switching, HeelThresholdHasHysteresis) {
   s = update_switching(p, s, 0.9, 0.0);
   EXPECT_FALSE(s.heel_contact);  // between the thresholds from below: still off
   s = update_switching(p, s, 1.0, 0.0);
-  EXPECT_TRUE(s.heel_contact);   // x1 >= x_lower
+  EXPECT_TRUE(s.heel_contact);  // x1 >= x_lower
   EXPECT_TRUE(s.heel_strike);
   s = update_switching(p, s, 0.8, 0.0);
-  EXPECT_TRUE(s.heel_contact);   // between the thresholds from above: still on
+  EXPECT_TRUE(s.heel_contact);  // between the thresholds from above: still on
   EXPECT_FALSE(s.heel_strike);
   s = update_switching(p, s, 0.7, 0.0);
-  EXPECT_TRUE(s.heel_contact);   // off only strictly below heel_off_v
+  EXPECT_TRUE(s.heel_contact);  // off only strictly below heel_off_v
   s = update_switching(p, s, 0.69, 0.0);
   EXPECT_FALSE(s.heel_contact);
 }
@@ -118,7 +118,8 @@ TEST(GainConditions, Theorem2RejectsSmallK5AndK6) {
   p.tensioning.k6_a_per_rad = 0.001;
   const GainCheck g = check_gain_conditions(p);
   EXPECT_FALSE(g.ok);
-  EXPECT_TRUE(contains(g.message, "Theorem 2 (eq. 34): k5 >= rho1 / c_e violated: k5 = 0.5 A < 0.14 / 0.036 = 3.88889 A"))
+  EXPECT_TRUE(
+      contains(g.message, "Theorem 2 (eq. 34): k5 >= rho1 / c_e violated: k5 = 0.5 A < 0.14 / 0.036 = 3.88889 A"))
       << g.message;
   EXPECT_TRUE(contains(g.message, "Theorem 2 (eq. 34): k6 >= rho2 / c_e violated: k6 = 0.001 <")) << g.message;
 }

@@ -129,8 +129,10 @@ TEST(CablePlant, PassiveModelMatchesPaperFormInPlantarflexionCoordinates) {
   // Potentials are consistent with the moments (central differences).
   for (double q : {-0.3, 0.0, 0.25}) {
     const double h = 1e-6;
-    EXPECT_NEAR((passive_potential_j(a, q + h) - passive_potential_j(a, q - h)) / (2 * h), passive_elastic_nm(a, q), 1e-6);
-    EXPECT_NEAR((gravity_potential_j(a, q + h) - gravity_potential_j(a, q - h)) / (2 * h), gravity_moment_nm(a, q), 1e-6);
+    EXPECT_NEAR((passive_potential_j(a, q + h) - passive_potential_j(a, q - h)) / (2 * h), passive_elastic_nm(a, q),
+                1e-6);
+    EXPECT_NEAR((gravity_potential_j(a, q + h) - gravity_potential_j(a, q - h)) / (2 * h), gravity_moment_nm(a, q),
+                1e-6);
   }
 }
 
@@ -175,7 +177,8 @@ TEST(CablePlant, EnergyBookkeepingBalancesWithAllLosses) {
   const double rhs = t.work_in_j - t.dissipated_j;
   EXPECT_GT(t.dissipated_j, 0.5);
   EXPECT_NEAR(lhs, rhs, 1e-6 * (std::abs(t.work_in_j) + t.dissipated_j));
-  std::printf("[ measured ] bookkeeping: dE = %.6f J, W_in - W_diss = %.6f J (W_diss = %.3f J)\n", lhs, rhs, t.dissipated_j);
+  std::printf("[ measured ] bookkeeping: dE = %.6f J, W_in - W_diss = %.6f J (W_diss = %.3f J)\n", lhs, rhs,
+              t.dissipated_j);
 }
 
 TEST(CablePlant, VirtualHumanFollowsHealthyGaitUnlessPushed) {
@@ -234,7 +237,8 @@ TEST(CablePlant, SensorsQuantiseAndTrackTheTruth) {
   }
   // FSR channel voltage rises with load.
   const talus::sim::Fsr402 fsr(p.sensors.fsr);
-  EXPECT_LT(fsr.divider_voltage(0.1 * p.sensors.heel_full_load_force_n), fsr.divider_voltage(0.5 * p.sensors.heel_full_load_force_n));
+  EXPECT_LT(fsr.divider_voltage(0.1 * p.sensors.heel_full_load_force_n),
+            fsr.divider_voltage(0.5 * p.sensors.heel_full_load_force_n));
 }
 
 TEST(CablePlant, DeterministicPerSeed) {

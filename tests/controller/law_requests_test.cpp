@@ -55,7 +55,8 @@ TEST(LawRequests, HeldItemsExpireAndCapacityKeepsTheNewest) {
   LawRequests l;
   l.on_request(1, "cli@a", msg::LAW_PID, 0);
   EXPECT_FALSE(l.on_response(1, "cli@a", true, LawRequests::kHoldNs + 1)) << "too late: no longer held";
-  for (uint64_t i = 0; i < LawRequests::kCapacity + 3; ++i) l.on_request(100 + i, "cli@a", msg::LAW_PID, 10 * kS + static_cast<int64_t>(i));
+  for (uint64_t i = 0; i < LawRequests::kCapacity + 3; ++i)
+    l.on_request(100 + i, "cli@a", msg::LAW_PID, 10 * kS + static_cast<int64_t>(i));
   EXPECT_EQ(l.held_requests(), LawRequests::kCapacity);
   EXPECT_FALSE(l.on_response(100, "cli@a", true, 10 * kS + 20)) << "the oldest was dropped";
   EXPECT_TRUE(l.on_response(100 + LawRequests::kCapacity + 2, "cli@a", true, 10 * kS + 21)) << "the newest is held";

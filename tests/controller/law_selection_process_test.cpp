@@ -83,7 +83,8 @@ TEST(LawSelection, TheControllerChangesItsLawOnlyWhenTheSupervisorAccepts) {
   // 2. The supervisor (DISARMED: it has no objection) accepts a new request: now it changes.
   ChildProcess supervisor({bin("talus-supervisor"), "--config-dir", cfg, "--event-log", event_log}, env);
   const auto sup_deadline = std::chrono::steady_clock::now() + 30s;
-  while (responses->status().matched == 0 && std::chrono::steady_clock::now() < sup_deadline) std::this_thread::sleep_for(10ms);
+  while (responses->status().matched == 0 && std::chrono::steady_clock::now() < sup_deadline)
+    std::this_thread::sleep_for(10ms);
   ASSERT_GT(responses->status().matched, 0) << supervisor.output();
   std::this_thread::sleep_for(500ms);  // the supervisor's side of the match with this test's writer
   bool accepted = false;

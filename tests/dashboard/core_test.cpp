@@ -179,7 +179,8 @@ TEST(Auth, UsersFileRoundTripsAndErrorsNameFileLineKey) {
     EXPECT_NE(std::string(e.what()).find("hash"), std::string::npos) << e.what();
   }
   EXPECT_THROW(auth::UserStore::parse("users: []\npasswords: 1\n", "u.yaml"), talus::config::ConfigError);
-  EXPECT_THROW(auth::UserStore::parse("users:\n  - name: \"bad name\"\n    hash: x\n", "u.yaml"), talus::config::ConfigError);
+  EXPECT_THROW(auth::UserStore::parse("users:\n  - name: \"bad name\"\n    hash: x\n", "u.yaml"),
+               talus::config::ConfigError);
   const auto dir = fs::temp_directory_path() / ("talus-users-" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const auto file = (dir / "users.yaml").string();
@@ -235,7 +236,7 @@ TEST(SessionTable, TokensExpireWhenIdleOrOldAndCapacityIsFixed) {
   s.create("t1", "alice", 0);
   EXPECT_EQ(s.user_of("t1", 50).value_or(""), "alice");
   EXPECT_EQ(s.user_of("t1", 140).value_or(""), "alice");  // used at 50: idle 90
-  EXPECT_FALSE(s.user_of("t1", 300).has_value());          // idle 160
+  EXPECT_FALSE(s.user_of("t1", 300).has_value());         // idle 160
   EXPECT_FALSE(s.user_of("", 0).has_value());
   s.create("a", "alice", 1000);
   for (int i = 1; i <= 9; ++i) EXPECT_TRUE(s.user_of("a", 1000 + i * 99).has_value());

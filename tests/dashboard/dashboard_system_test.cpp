@@ -20,10 +20,10 @@
 #include <thread>
 
 #include "child_process.hpp"
-#include "test_config.hpp"
 #include "talus/bus.hpp"
 #include "talus/clock.hpp"
 #include "talus/safety/names.hpp"
+#include "test_config.hpp"
 
 using namespace talus;
 using namespace talus::testing;
@@ -31,8 +31,6 @@ using namespace std::chrono_literals;
 namespace fs = std::filesystem;
 
 namespace {
-
-
 
 struct SampleRec {
   int64_t rx_ns;  // CLOCK_REALTIME at reception here
@@ -68,7 +66,8 @@ class DashboardSystem : public ::testing::Test {
     env_["TALUS_CONFIG_DIR"] = cfg_dir_;
     for (const auto& [k, v] : env_) setenv(k.c_str(), v.c_str(), 1);
 
-    artifacts_ = std::string(TALUS_DASHBOARD_ARTIFACTS) + "/" + ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    artifacts_ =
+        std::string(TALUS_DASHBOARD_ARTIFACTS) + "/" + ::testing::UnitTest::GetInstance()->current_test_info()->name();
     fs::remove_all(artifacts_);
     fs::create_directories(artifacts_);
     trials_ = cfg_dir_ + "/trials";
@@ -76,8 +75,8 @@ class DashboardSystem : public ::testing::Test {
 
     // The operator, as a lab would add one.
     ChildProcess user({"/bin/bash", "-c",
-                       "printf '%s\\n' '" + std::string(kPassword) + "' | " + bin("talus-dashboard-user") +
-                           " add " + kUser + " --password-stdin"},
+                       "printf '%s\\n' '" + std::string(kPassword) + "' | " + bin("talus-dashboard-user") + " add " +
+                           kUser + " --password-stdin"},
                       env_);
     ASSERT_EQ(user.wait(60s), 0) << user.output();
 
@@ -113,7 +112,8 @@ class DashboardSystem : public ::testing::Test {
         if (samples_log_.size() > 400000) samples_log_.pop_front();
       }
       while (status_->take(st)) {
-        if (status_log_.empty() || status_log_.back().state != st.state()) status_log_.push_back({realtime_ns(), st.state()});
+        if (status_log_.empty() || status_log_.back().state != st.state())
+          status_log_.push_back({realtime_ns(), st.state()});
         last_state_ = st.state();
         prearm_ok_ = st.prearm_ok();
       }
@@ -152,7 +152,8 @@ class DashboardSystem : public ::testing::Test {
     url_ = read_text(url_file);
     url_.erase(url_.find_last_not_of("\n ") + 1);
     std::cerr << "dashboard at " << url_ << " (DDS domain " << domain_ << ")\n";
-    ASSERT_TRUE(wait_until([&] { return last_state_ == msg::SAFETY_STATE_DISARMED && (!controller || prearm_ok_); }, 60s))
+    ASSERT_TRUE(
+        wait_until([&] { return last_state_ == msg::SAFETY_STATE_DISARMED && (!controller || prearm_ok_); }, 60s))
         << "the system did not become ready to arm";
   }
 
@@ -166,7 +167,8 @@ class DashboardSystem : public ::testing::Test {
     env["DASH_PASSWORD"] = kPassword;
     env["DASH_PID"] = std::to_string(dashboard_->pid());
     for (auto& [k, v] : extra) env[k] = v;
-    ChildProcess p({"/usr/bin/env", "node", std::string(TALUS_DASHBOARD_JS) + "/" + script}, env, artifacts_ + "/" + script + ".log");
+    ChildProcess p({"/usr/bin/env", "node", std::string(TALUS_DASHBOARD_JS) + "/" + script}, env,
+                   artifacts_ + "/" + script + ".log");
     const int rc = p.wait(std::chrono::duration_cast<std::chrono::milliseconds>(timeout));
     if (rc < 0) p.stop();
     out = p.output();
@@ -207,7 +209,8 @@ class DashboardSystem : public ::testing::Test {
 // refused without login, login/reset/re-arm, a killed controller, review and PNG export.
 TEST_F(DashboardSystem, BrowserOperatorSession) {
   // A recorded trial for review mode: the rig offline (talus-sim --rig), 4 s at 1 kHz.
-  ChildProcess sim({bin("talus-sim"), "--rig", "--ticks", "4000", "--mcap", trials_ + "/sim-rig/rig.mcap", "--quiet"}, env_);
+  ChildProcess sim({bin("talus-sim"), "--rig", "--ticks", "4000", "--mcap", trials_ + "/sim-rig/rig.mcap", "--quiet"},
+                   env_);
   ASSERT_EQ(sim.wait(120s), 0) << sim.output();
   ASSERT_NO_FATAL_FAILURE(start_system());
   std::string out;
@@ -223,12 +226,14 @@ TEST_F(DashboardSystem, BrowserOperatorSession) {
   for (const auto& s : status_log_) {
     if (s.rx_ns <= click_ns) at_click = s.state;
   }
-  EXPECT_EQ(at_click, msg::SAFETY_STATE_ARMED) << "the supervisor was " << safety::state_name(at_click) << " at the click";
+  EXPECT_EQ(at_click, msg::SAFETY_STATE_ARMED)
+      << "the supervisor was " << safety::state_name(at_click) << " at the click";
   // Before the click the bridge was driving the motor (armed from the page), after it zero.
   bool open_before = false;
   const SampleRec* zero = nullptr;
   for (const auto& s : samples_log_) {
-    if (s.rx_ns < click_ns && s.rx_ns > click_ns - 2'000'000'000 && s.gate == msg::GATE_OPEN && s.applied_a != 0) open_before = true;
+    if (s.rx_ns < click_ns && s.rx_ns > click_ns - 2'000'000'000 && s.gate == msg::GATE_OPEN && s.applied_a != 0)
+      open_before = true;
     if (s.rx_ns >= click_ns && s.applied_a == 0.0 && s.gate != msg::GATE_OPEN) {
       zero = &s;
       break;
@@ -246,7 +251,8 @@ TEST_F(DashboardSystem, BrowserOperatorSession) {
   ASSERT_NE(estopped, nullptr) << "the supervisor never reported ESTOPPED after the click";
   std::printf("MEASURED e-stop click -> supervisor ESTOPPED seen here: %.1f ms\n", (estopped->rx_ns - click_ns) * 1e-6);
   std::printf("MEASURED e-stop click -> bridge applied_current_a == 0 (gate %d, sample %llu): %.1f ms\n",
-              static_cast<int>(zero->gate), static_cast<unsigned long long>(zero->seq), (zero->rx_ns - click_ns) * 1e-6);
+              static_cast<int>(zero->gate), static_cast<unsigned long long>(zero->seq),
+              (zero->rx_ns - click_ns) * 1e-6);
   // Nothing ever applied current again until the page's reset and re-arm.
   EXPECT_TRUE(r.count("rearmed")) << out;
 }
@@ -280,9 +286,10 @@ TEST_F(DashboardSystem, BadInputAndLoadNeverArmAndStayResponsive) {
 // config folder), a self-signed pair made here with openssl.
 TEST_F(DashboardSystem, TlsFromConfigServesThePageAndTheEstop) {
   fs::create_directories(cfg_dir_ + "/tls");
-  ChildProcess gen({"/usr/bin/openssl", "req", "-x509", "-newkey", "rsa:2048", "-nodes", "-keyout", cfg_dir_ + "/tls/key.pem",
-                    "-out", cfg_dir_ + "/tls/cert.pem", "-days", "2", "-subj", "/CN=127.0.0.1"},
-                   {}, cfg_dir_ + "/openssl.log");
+  ChildProcess gen(
+      {"/usr/bin/openssl", "req", "-x509", "-newkey", "rsa:2048", "-nodes", "-keyout", cfg_dir_ + "/tls/key.pem",
+       "-out", cfg_dir_ + "/tls/cert.pem", "-days", "2", "-subj", "/CN=127.0.0.1"},
+      {}, cfg_dir_ + "/openssl.log");
   ASSERT_EQ(gen.wait(60s), 0) << gen.output();
   std::string dash = read_text(cfg_dir_ + "/dashboard.yaml");
   replace_in(dash, "    enabled: false", "    enabled: true");

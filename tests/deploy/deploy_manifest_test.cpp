@@ -20,7 +20,9 @@ namespace {
 
 const std::string kConfig = std::string(TALUS_SOURCE_DIR) + "/config";
 
-DeployManifest shipped(const std::string& name) { return load_deploy_manifest(kConfig + "/deploy/" + name + ".yaml", kConfig); }
+DeployManifest shipped(const std::string& name) {
+  return load_deploy_manifest(kConfig + "/deploy/" + name + ".yaml", kConfig);
+}
 
 // A valid three-host manifest with one line replaced, to check one error at a time.
 const char* kBase = R"(name: t
@@ -143,8 +145,10 @@ TEST(DeployManifest, ASecondBridgeForADeviceNamesTheFirst) {
 }
 
 TEST(DeployManifest, MistakesNameFileLineAndKey) {
-  EXPECT_THAT(error_of(with("10.0.0.2", "10.0.0.300")), HasSubstr(":18:14: hosts[1].address: '10.0.0.300' is not an IPv4 address"));
-  EXPECT_THAT(error_of(with("10.0.0.2", "10.0.0.1")), HasSubstr(":18:14: hosts[1].address: 10.0.0.1 is given to two hosts"));
+  EXPECT_THAT(error_of(with("10.0.0.2", "10.0.0.300")),
+              HasSubstr(":18:14: hosts[1].address: '10.0.0.300' is not an IPv4 address"));
+  EXPECT_THAT(error_of(with("10.0.0.2", "10.0.0.1")),
+              HasSubstr(":18:14: hosts[1].address: 10.0.0.1 is given to two hosts"));
   EXPECT_THAT(error_of(with("    - host: ctl", "    - host: nowhere")),
               HasSubstr(":9:13: discovery.servers[1].host: 'nowhere' is not a host of this manifest"));
   EXPECT_THAT(error_of(with("mode: server", "mode: broadcast")), HasSubstr(":5:9: discovery.mode:"));
@@ -163,11 +167,12 @@ TEST(DeployManifest, MistakesNameFileLineAndKey) {
   EXPECT_THAT(error_of(with("        program: talus-supervisor\n",
                             "        program: talus-supervisor\n        device: left\n")),
               HasSubstr("hosts[2].processes[0].device: only talus-bridge and talus-controller"));
-  EXPECT_THAT(error_of(with("        program: talus-supervisor\n",
-                            "        program: talus-supervisor\n        cpus: [1.5]\n")),
-              HasSubstr("hosts[2].processes[0].cpus: CPU numbers are whole numbers"));
+  EXPECT_THAT(
+      error_of(with("        program: talus-supervisor\n", "        program: talus-supervisor\n        cpus: [1.5]\n")),
+      HasSubstr("hosts[2].processes[0].cpus: CPU numbers are whole numbers"));
   EXPECT_THAT(error_of(with("domain_id: 7", "domain_id: 300")), HasSubstr(":2:12: domain_id:"));
-  EXPECT_THAT(error_of(with("devices: [left]", "devices: [left, right]")), HasSubstr(":3:17: devices[1]: 'right' is not a device of "));
+  EXPECT_THAT(error_of(with("devices: [left]", "devices: [left, right]")),
+              HasSubstr(":3:17: devices[1]: 'right' is not a device of "));
   EXPECT_THAT(error_of(with("    address: 10.0.0.3\n", "    address: 10.0.0.3\n    adress: 1.2.3.4\n")),
               HasSubstr("hosts[2].adress"));
 }
@@ -186,7 +191,8 @@ TEST(DeployManifest, BilateralRigUsesTheShippedSafetyLimits) {
     for (const auto& p : h.processes) {
       if (p.program != "talus-supervisor") continue;
       ++supervisors;
-      EXPECT_TRUE(p.config.empty() || fs::weakly_canonical(p.config) == fs::weakly_canonical(kConfig + "/safety.yaml")) << p.config;
+      EXPECT_TRUE(p.config.empty() || fs::weakly_canonical(p.config) == fs::weakly_canonical(kConfig + "/safety.yaml"))
+          << p.config;
     }
   }
   EXPECT_EQ(supervisors, 1);

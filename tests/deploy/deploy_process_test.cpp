@@ -206,7 +206,8 @@ TEST_F(HostLaunch, BilateralTripOnOneSideStopsBoth) {
   // The shipped bilateral system file, beside talus.yaml (one profiles path per process).
   const std::string bilateral = dir_ + "/config/talus-bilateral.yaml";
   fs::copy_file(dir_ + "/config/deploy/bilateral-talus.yaml", bilateral);
-  ASSERT_NO_FATAL_FAILURE(replace_in_file(bilateral, "dds_profiles: ../fastdds_profiles.xml", "dds_profiles: fastdds_profiles.xml"));
+  ASSERT_NO_FATAL_FAILURE(
+      replace_in_file(bilateral, "dds_profiles: ../fastdds_profiles.xml", "dds_profiles: fastdds_profiles.xml"));
   ASSERT_NO_FATAL_FAILURE(replace_in_file(bilateral, "  dir: ../security", "  dir: security"));
   const std::string m = manifest({"left", "right"}, "talus-bilateral.yaml");
   start_launch(m, 120);

@@ -44,16 +44,26 @@ int sh(const std::string& cmd, bool quiet = false) {
 
 const char* gate_text(msg::OutputGate g) {
   switch (g) {
-    case msg::GATE_OPEN: return "open";
-    case msg::GATE_NO_COMMAND: return "no command";
-    case msg::GATE_COMMAND_STALE: return "command stale (watchdog)";
-    case msg::GATE_NOT_ARMED: return "not armed";
-    case msg::GATE_SUPERVISOR_STALE: return "supervisor stale (dead-man)";
-    case msg::GATE_HARDWARE_ESTOP: return "hardware e-stop";
-    case msg::GATE_COMMAND_REJECTED: return "command rejected";
-    case msg::GATE_CONTROLLER_ZERO: return "controller sent zero";
-    case msg::GATE_SUPERVISOR_CONFLICT: return "supervisor conflict";
-    case msg::GATE_COMMAND_CONFLICT: return "command conflict";
+    case msg::GATE_OPEN:
+      return "open";
+    case msg::GATE_NO_COMMAND:
+      return "no command";
+    case msg::GATE_COMMAND_STALE:
+      return "command stale (watchdog)";
+    case msg::GATE_NOT_ARMED:
+      return "not armed";
+    case msg::GATE_SUPERVISOR_STALE:
+      return "supervisor stale (dead-man)";
+    case msg::GATE_HARDWARE_ESTOP:
+      return "hardware e-stop";
+    case msg::GATE_COMMAND_REJECTED:
+      return "command rejected";
+    case msg::GATE_CONTROLLER_ZERO:
+      return "controller sent zero";
+    case msg::GATE_SUPERVISOR_CONFLICT:
+      return "supervisor conflict";
+    case msg::GATE_COMMAND_CONFLICT:
+      return "command conflict";
   }
   return "?";
 }
@@ -159,7 +169,8 @@ class Watch {
       samples_->wait(std::chrono::milliseconds(20));
       std::lock_guard<std::mutex> l(m_);
       while (commands_->take(c)) {
-        if (last_cmd_seq_ && c.sequence_number() > last_cmd_seq_ + 1) counts_.command_gaps += c.sequence_number() - last_cmd_seq_ - 1;
+        if (last_cmd_seq_ && c.sequence_number() > last_cmd_seq_ + 1)
+          counts_.command_gaps += c.sequence_number() - last_cmd_seq_ - 1;
         last_cmd_seq_ = c.sequence_number();
         answers_[c.sequence_number() % kRing] = {c.sequence_number(), c.sample_sequence_number()};
         ++counts_.commands;
@@ -234,10 +245,10 @@ class Netns : public ::testing::Test {
       ASSERT_EQ(sh("ip netns add " + h.ns), 0);
       namespaces_.push_back(h.ns);
       const std::string in = "ip netns exec " + h.ns + " ";
-      ASSERT_EQ(sh("ip link add " + h.veth + " type veth peer name " + h.veth + "p && ip link set " + h.veth +
-                   "p netns " + h.ns + " && ip link set " + h.veth + " master " + br_ + " && ip link set " + h.veth +
-                   " up"),
-                0);
+      ASSERT_EQ(
+          sh("ip link add " + h.veth + " type veth peer name " + h.veth + "p && ip link set " + h.veth + "p netns " +
+             h.ns + " && ip link set " + h.veth + " master " + br_ + " && ip link set " + h.veth + " up"),
+          0);
       ASSERT_EQ(sh(in + "ip link set lo up && " + in + "ip addr add " + h.addr + "/24 dev " + h.veth + "p && " + in +
                    "ip link set " + h.veth + "p up && " + in + "ip route add 224.0.0.0/4 dev " + h.veth + "p"),
                 0);
@@ -248,9 +259,11 @@ class Netns : public ::testing::Test {
     // Three hosts share nothing but the network: no shared memory, no data sharing (on one
     // machine Fast DDS would otherwise carry samples past a cut link).
     const std::string xml = dir_ + "/config/fastdds_profiles.xml";
-    ASSERT_NO_FATAL_FAILURE(replace_in_file(xml, "        <userTransports>\n          <transport_id>talus_shm</transport_id>\n",
-                                            "        <userTransports>\n"));
-    replace_all_in_file(xml, "<data_sharing><kind>AUTOMATIC</kind></data_sharing>", "<data_sharing><kind>OFF</kind></data_sharing>");
+    ASSERT_NO_FATAL_FAILURE(
+        replace_in_file(xml, "        <userTransports>\n          <transport_id>talus_shm</transport_id>\n",
+                        "        <userTransports>\n"));
+    replace_all_in_file(xml, "<data_sharing><kind>AUTOMATIC</kind></data_sharing>",
+                        "<data_sharing><kind>OFF</kind></data_sharing>");
     // ARM and RESET come from the operator's host (op), which the supervisor sees as itself.
     env_ = test_env(unique_domain_id());
     env_["TALUS_CONFIG_DIR"] = dir_ + "/config";
@@ -260,7 +273,8 @@ class Netns : public ::testing::Test {
 
   void TearDown() override {
     if (HasFailure()) {
-      for (auto& [name, l] : launchers_) std::cerr << "---- talus-launch --host " << name << "\n" << tail_of(l->output(), 4000) << "\n";
+      for (auto& [name, l] : launchers_)
+        std::cerr << "---- talus-launch --host " << name << "\n" << tail_of(l->output(), 4000) << "\n";
     }
     launchers_.clear();  // SIGKILL: each child gets SIGTERM from the kernel (PR_SET_PDEATHSIG)
     watch_.reset();
@@ -288,11 +302,17 @@ class Netns : public ::testing::Test {
       m += "  mode: multicast\n";
     }
     m += "hosts:\n"
-         "  - name: rig\n    address: " + host("rig").addr + "\n    interface: " + host("rig").veth + "p\n    processes:\n"
+         "  - name: rig\n    address: " +
+         host("rig").addr + "\n    interface: " + host("rig").veth +
+         "p\n    processes:\n"
          "      - name: bridge-left\n        program: talus-bridge\n        device: left\n        config: bridge.yaml\n"
-         "  - name: ctl\n    address: " + host("ctl").addr + "\n    interface: " + host("ctl").veth + "p\n    processes:\n"
+         "  - name: ctl\n    address: " +
+         host("ctl").addr + "\n    interface: " + host("ctl").veth +
+         "p\n    processes:\n"
          "      - name: controller-left\n        program: talus-controller\n        device: left\n"
-         "  - name: op\n    address: " + host("op").addr + "\n    interface: " + host("op").veth + "p\n    processes:\n"
+         "  - name: op\n    address: " +
+         host("op").addr + "\n    interface: " + host("op").veth +
+         "p\n    processes:\n"
          "      - name: supervisor\n        program: talus-supervisor\n"
          "      - name: recorder\n        program: talus-record\n        record: true\n"
          "        args: [\"--output-dir\", \"${TRIAL_DIR}\", \"--trial\", \"netns\", \"--operator\", \"test\"]\n";
@@ -311,14 +331,15 @@ class Netns : public ::testing::Test {
       setenv("ROS_DISCOVERY_SERVER", list.c_str(), 1);
     }
     for (const std::string name : {"op", "ctl", "rig"}) {
-      launchers_.emplace_back(name, std::make_unique<ChildProcess>(
-                                        std::vector<std::string>{"/usr/sbin/ip", "netns", "exec", host(name).ns,
-                                                                 bin("talus-launch"), m, "--host", name, "--duration", "300",
-                                                                 "--trials-dir", dir_ + "/trials"},
-                                        env_));
+      launchers_.emplace_back(
+          name, std::make_unique<ChildProcess>(
+                    std::vector<std::string>{"/usr/sbin/ip", "netns", "exec", host(name).ns, bin("talus-launch"), m,
+                                             "--host", name, "--duration", "300", "--trials-dir", dir_ + "/trials"},
+                    env_));
     }
     watch_ = std::make_unique<Watch>(load_system_config(dir_ + "/config/talus.yaml"));
-    ASSERT_TRUE(wait_until([&] { return watch_->state_is(msg::SAFETY_STATE_DISARMED) && watch_->last().sequence_number() > 0; }, 60s))
+    ASSERT_TRUE(wait_until(
+        [&] { return watch_->state_is(msg::SAFETY_STATE_DISARMED) && watch_->last().sequence_number() > 0; }, 60s))
         << "no supervisor status or no samples in the root namespace";
     ASSERT_TRUE(wait_until([&] { return operator_cli("arm") == 0; }, 60s)) << "never armed";
     ASSERT_TRUE(wait_until([&] { return watch_->driving(); }, 20s)) << "armed but not driving";
@@ -349,11 +370,12 @@ class Netns : public ::testing::Test {
   }
 
   void report(const std::string& what) {
-    std::printf("[ netns ] %s: zero output %.1f ms after `ip link set down` returned (the command took %.1f ms; "
-                "%.1f ms from its start; %llu samples with current after its start; gate of the first zero sample "
-                "for good: %s)\n",
-                what.c_str(), watch_->done_to_zero_ms(), watch_->fault_command_ms(), watch_->fault_to_zero_ms(),
-                (unsigned long long)watch_->nonzero_after_fault(), gate_text(watch_->zero_gate()));
+    std::printf(
+        "[ netns ] %s: zero output %.1f ms after `ip link set down` returned (the command took %.1f ms; "
+        "%.1f ms from its start; %llu samples with current after its start; gate of the first zero sample "
+        "for good: %s)\n",
+        what.c_str(), watch_->done_to_zero_ms(), watch_->fault_command_ms(), watch_->fault_to_zero_ms(),
+        (unsigned long long)watch_->nonzero_after_fault(), gate_text(watch_->zero_gate()));
     std::fflush(stdout);
   }
 
@@ -423,12 +445,13 @@ TEST_F(Netns, RandomLossOnTheControllersLinkIsCountedAndNoStaleCommandIsApplied)
   const msg::BridgeCounters after = watch_->last().counters();
   const uint64_t late = after.answers_late() - before.answers_late();
   const uint64_t stale = after.commands_late() - before.commands_late();
-  std::printf("[ netns ] 5 %% loss on the controller's link, 5 s: %llu samples, %llu answers late at the bridge, "
-              "%llu ticks zeroed for a too old command, %llu commands missing in sequence, %llu applied with current "
-              "(%llu of them matched to their command), oldest answered sample applied: %llu ticks, rig %s\n",
-              (unsigned long long)c.samples, (unsigned long long)late, (unsigned long long)stale,
-              (unsigned long long)c.command_gaps, (unsigned long long)c.applied, (unsigned long long)c.applied_known,
-              (unsigned long long)c.max_age, watch_->state_is(msg::SAFETY_STATE_ARMED) ? "ARMED" : "not armed");
+  std::printf(
+      "[ netns ] 5 %% loss on the controller's link, 5 s: %llu samples, %llu answers late at the bridge, "
+      "%llu ticks zeroed for a too old command, %llu commands missing in sequence, %llu applied with current "
+      "(%llu of them matched to their command), oldest answered sample applied: %llu ticks, rig %s\n",
+      (unsigned long long)c.samples, (unsigned long long)late, (unsigned long long)stale,
+      (unsigned long long)c.command_gaps, (unsigned long long)c.applied, (unsigned long long)c.applied_known,
+      (unsigned long long)c.max_age, watch_->state_is(msg::SAFETY_STATE_ARMED) ? "ARMED" : "not armed");
   std::fflush(stdout);
   EXPECT_GT(late, 0u) << "lost samples or commands show as late answers";
   EXPECT_GT(c.command_gaps, 0u) << "samples the controller never answered (lost on the way)";

@@ -21,16 +21,17 @@ TEST(SystemdUnits, ThreeHostsEachGetTheirServicesInOrderWithTheirLimits) {
                     dir, "--user", "talus"},
                    test_env(0));
   ASSERT_EQ(gen.wait(30s), 0) << gen.output();
-  for (const std::string f : {"rig/talus-rig.target", "rig/talus-bridge-left.service", "control/talus-controller-left.service",
-                              "control/talus-discovery-1.service", "operator/talus-discovery-0.service",
-                              "operator/talus-supervisor.service", "operator/talus-recorder.service",
-                              "operator/talus-dashboard.service", "operator/talus-operator.target"}) {
+  for (const std::string f :
+       {"rig/talus-rig.target", "rig/talus-bridge-left.service", "control/talus-controller-left.service",
+        "control/talus-discovery-1.service", "operator/talus-discovery-0.service", "operator/talus-supervisor.service",
+        "operator/talus-recorder.service", "operator/talus-dashboard.service", "operator/talus-operator.target"}) {
     EXPECT_TRUE(fs::is_regular_file(dir + "/" + f)) << f;
   }
   EXPECT_FALSE(fs::exists(dir + "/rig/talus-supervisor.service"));
   const std::string bridge = read_text(dir + "/rig/talus-bridge-left.service");
   EXPECT_THAT(bridge, HasSubstr("ExecStart=" + std::string(TALUS_BIN_DIR) + "/talus-bridge --system \""));
-  EXPECT_THAT(bridge, HasSubstr(" --device left --config \"" + std::string(TALUS_SOURCE_DIR) + "/config/bridge.yaml\""));
+  EXPECT_THAT(bridge,
+              HasSubstr(" --device left --config \"" + std::string(TALUS_SOURCE_DIR) + "/config/bridge.yaml\""));
   EXPECT_THAT(bridge, HasSubstr("Restart=on-failure\nRestartSec=2000ms\n"));
   EXPECT_THAT(bridge, HasSubstr("Environment=\"ROS_DISCOVERY_SERVER=10.10.0.13:11811;10.10.0.12:11811\""));
   EXPECT_THAT(bridge, HasSubstr("LimitRTPRIO=99\nLimitMEMLOCK=infinity\nCPUAffinity=3\n"));

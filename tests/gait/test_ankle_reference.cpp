@@ -73,8 +73,7 @@ TEST_P(HeelDerivatives, MatchFiniteDifferences) {
     const auto a = ankle_reference(p, period), au = ankle_reference(p + h / period, period),
                ad = ankle_reference(p - h / period, period);
     EXPECT_NEAR(a.theta_rad[1], (au.theta_rad[0] - ad.theta_rad[0]) / (2 * h), 1e-6 * 10 / period);
-    EXPECT_NEAR(a.theta_rad[4], (au.theta_rad[3] - ad.theta_rad[3]) / (2 * h),
-                1e-6 * 1e5 / std::pow(period, 4));
+    EXPECT_NEAR(a.theta_rad[4], (au.theta_rad[3] - ad.theta_rad[3]) / (2 * h), 1e-6 * 1e5 / std::pow(period, 4));
   }
 }
 INSTANTIATE_TEST_SUITE_P(Periods, HeelDerivatives, ::testing::Values(1.0, 0.7, 1.0 / 0.6));

@@ -8,10 +8,9 @@ using namespace talus::gait;
 
 // Appendix C lines 46-50 and 107-114 transcribed literally (with a correct cycle count).
 static double matlab_d(double t, double stride, double weight, int cycle) {
-  const double cog[12] = {0.466224305239823, 5.23598775598299, -0.041046266444951,
-                          0.204665281262301, 20.943951023932,  -2.72704287741529,
-                          0.0801005769710066, 31.4159265358979, -2.02039314975654,
-                          0.562893746515834, 10.471975511966,  2.89384616946423};
+  const double cog[12] = {0.466224305239823, 5.23598775598299,  -0.041046266444951, 0.204665281262301,
+                          20.943951023932,   -2.72704287741529, 0.0801005769710066, 31.4159265358979,
+                          -2.02039314975654, 0.562893746515834, 10.471975511966,    2.89384616946423};
   const double grfconst = 1;
   const double x = (t - stride * cycle) / stride;
   if ((t - cycle * stride) <= 0.6 * stride) {
@@ -43,7 +42,10 @@ TEST(GroundDisturbance, ShapeOfFigure42) {
   double min_d = 1e9, min_phase = 0, max_stance = -1e9;
   for (double x = 0; x <= 0.6; x += 1e-4) {
     const double d = ground_disturbance_n(x, p);
-    if (d < min_d) { min_d = d; min_phase = x; }
+    if (d < min_d) {
+      min_d = d;
+      min_phase = x;
+    }
     max_stance = std::max(max_stance, d);
   }
   EXPECT_NEAR(min_d, -80 * 1.0767 / 0.086, 2.0);  // ~ -1002 N at 49 %

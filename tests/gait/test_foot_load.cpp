@@ -18,7 +18,7 @@ TEST(FootLoad, ConsistentWithPhase) {
   EXPECT_GT(foot_loads(0.01).heel, 0.3);  // heel first after initial contact
   EXPECT_EQ(foot_loads(0.01).toe, 0.0);
   EXPECT_DOUBLE_EQ(foot_loads(0.2).arch, 1.0);  // foot flat
-  EXPECT_EQ(foot_loads(0.45).heel, 0.0);         // heel off before toe off
+  EXPECT_EQ(foot_loads(0.45).heel, 0.0);        // heel off before toe off
   EXPECT_GT(foot_loads(0.55).toe, 0.1);
 }
 

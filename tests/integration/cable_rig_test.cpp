@@ -50,12 +50,13 @@ TEST(CableRig, TheShippedCableRigRunsOverDdsInTheDevicesTerms) {
 
   auto env = test_env(unique_domain_id());
   env["TALUS_CONFIG_DIR"] = dir + "/config";
-  ChildProcess launch({bin("talus-launch"), "demo", "--rig", "cable", "--duration", "36", "--trials-dir", dir + "/trials"},
-                      env);
+  ChildProcess launch(
+      {bin("talus-launch"), "demo", "--rig", "cable", "--duration", "36", "--trials-dir", dir + "/trials"}, env);
   const int rc = launch.wait(180s);
   const std::string out = launch.output();
   ASSERT_NE(rc, -1) << "talus-launch did not end\n" << out;
-  std::cerr << out.substr(out.find("== talus-launch summary") == std::string::npos ? 0 : out.find("== talus-launch summary"))
+  std::cerr << out.substr(
+                   out.find("== talus-launch summary") == std::string::npos ? 0 : out.find("== talus-launch summary"))
             << "\n";
   EXPECT_NE(out.find("talus-launch: armed"), std::string::npos) << out;
   EXPECT_NE(out.find("  interruptions     0\n"), std::string::npos) << "no trip, no fault\n" << out;
@@ -142,7 +143,8 @@ TEST(CableRig, ThirtyStridesOfflineOnTheShippedRig) {
   EXPECT_GT(j.at("perturbation_peak").at("min_ratio").get<double>(), 0.60);
   // Current within the device's limits: the law's 10 A saturation, the bridge's 10 A clamp.
   EXPECT_LE(j.at("max_applied_current_a").get<double>(), 10.0 + 1e-9);
-  for (const char* sub : {"perturbation", "tensioning", "swing"}) EXPECT_GT(j.at("sublaw_s").at(sub).get<double>(), 1.0) << sub;
+  for (const char* sub : {"perturbation", "tensioning", "swing"})
+    EXPECT_GT(j.at("sublaw_s").at(sub).get<double>(), 1.0) << sub;
 }
 
 // Issue 19 item 3 over real DDS, deterministically: talus-bridge (sim-cable, the virtual human)
@@ -170,7 +172,8 @@ TEST(CableRig, ThirtyStridesOverDdsInLockstepMeetTheBounds) {
 
   ChildProcess bridge({bin("talus-bridge"), "--config-dir", dir, "--ticks", std::to_string(kTicks)}, env);
   const auto match_deadline = std::chrono::steady_clock::now() + 30s;
-  while (samples->status().matched == 0 && std::chrono::steady_clock::now() < match_deadline) std::this_thread::sleep_for(10ms);
+  while (samples->status().matched == 0 && std::chrono::steady_clock::now() < match_deadline)
+    std::this_thread::sleep_for(10ms);
   ASSERT_GT(samples->status().matched, 0) << bridge.output();
   ChildProcess controller({bin("talus-controller"), "--config-dir", dir}, env);
 
@@ -216,13 +219,14 @@ TEST(CableRig, ThirtyStridesOverDdsInLockstepMeetTheBounds) {
   const auto& ankle = tracking.quantities()[msg::TRACKED_ANKLE_ANGLE_RAD];
   const auto& band = tracking.tension_band();
   const auto& peaks = tracking.perturbation_peaks();
-  std::printf("[ measured ] over DDS in lockstep: %llu states, %llu samples, %u strides; ankle (perturbation) rms %.3f deg, "
-              "max %.2f deg; %s; slack %llu samples while tensioning; max current %.2f A, tension %.1f N; swing "
-              "tension %.1f N, current %.2f A; |ankle| %.1f deg\n",
-              static_cast<unsigned long long>(n_states), static_cast<unsigned long long>(n_samples), tracking.strides(),
-              ankle.rms(), ankle.max_abs * ankle.scale, tracking.stride_text().c_str(),
-              static_cast<unsigned long long>(tracking.slack_samples_tensioning()), max_current_a, max_tension_n,
-              swing_max_tension_n, swing_max_current_a, max_abs_ankle_rad * 57.29577951308232);
+  std::printf(
+      "[ measured ] over DDS in lockstep: %llu states, %llu samples, %u strides; ankle (perturbation) rms %.3f deg, "
+      "max %.2f deg; %s; slack %llu samples while tensioning; max current %.2f A, tension %.1f N; swing "
+      "tension %.1f N, current %.2f A; |ankle| %.1f deg\n",
+      static_cast<unsigned long long>(n_states), static_cast<unsigned long long>(n_samples), tracking.strides(),
+      ankle.rms(), ankle.max_abs * ankle.scale, tracking.stride_text().c_str(),
+      static_cast<unsigned long long>(tracking.slack_samples_tensioning()), max_current_a, max_tension_n,
+      swing_max_tension_n, swing_max_current_a, max_abs_ankle_rad * 57.29577951308232);
   // Every answer of the lockstep reached this reader (reliable, deep history).
   EXPECT_GE(n_states, kTicks - 10);
   EXPECT_FALSE(fault) << fault_reason;

@@ -19,10 +19,12 @@ TEST(ContractExchange, EveryContractArrivesIntactBetweenProcesses) {
 TEST(ContractExchange, BadConfigExitsWithPreciseErrorBeforeDds) {
   auto env = test_env(unique_domain_id());
   const std::string dir = "/tmp/talus-badcfg-" + std::to_string(getpid());
-  std::system(("mkdir -p " + dir + " && cp " + std::string(TALUS_SOURCE_DIR) + "/config/fastdds_profiles.xml " + dir +
-               " && printf 'domain_id: 5\\ndds_profiles: fastdds_profiles.xml\\nparticipant_profile: talus_participant\\n"
-               "devices:\\n  - name: left\\n    kind: sea\\n' > " + dir + "/talus.yaml")
-                  .c_str());
+  std::system(
+      ("mkdir -p " + dir + " && cp " + std::string(TALUS_SOURCE_DIR) + "/config/fastdds_profiles.xml " + dir +
+       " && printf 'domain_id: 5\\ndds_profiles: fastdds_profiles.xml\\nparticipant_profile: talus_participant\\n"
+       "devices:\\n  - name: left\\n    kind: sea\\n' > " +
+       dir + "/talus.yaml")
+          .c_str());
   env["TALUS_CONFIG_DIR"] = dir;
   ChildProcess p({bin("talus-contract-probe"), "publish", "--seconds", "5"}, env);
   EXPECT_EQ(p.wait(20s), 2);

@@ -11,8 +11,8 @@
 #include <spdlog/spdlog.h>
 
 #include "contract_samples.hpp"
-#include "talus/clock.hpp"
 #include "talus/bus.hpp"
+#include "talus/clock.hpp"
 #include "talus/process.hpp"
 
 using namespace talus;

@@ -64,7 +64,8 @@ TEST_F(LateJoiner, ConsumerNeverSeesSafetyHistoryRecorderGetsAllOfIt) {
       ++expect;
     }
   }
-  EXPECT_EQ(expect, uint64_t{kHistory + 1}) << "recorder got " << expect - 1 << " of " << kHistory << " historic samples";
+  EXPECT_EQ(expect, uint64_t{kHistory + 1})
+      << "recorder got " << expect - 1 << " of " << kHistory << " historic samples";
 
   // The consumer gets nothing of it (give a replay ample time to arrive) ...
   EXPECT_FALSE(consumer->wait(300ms));

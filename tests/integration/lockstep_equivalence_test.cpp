@@ -16,11 +16,11 @@
 #include <thread>
 
 #include "child_process.hpp"
-#include "test_config.hpp"
 #include "talus/bus.hpp"
 #include "talus/mcap/contracts.hpp"
-#include "talus/wire.hpp"
 #include "talus/mcap/reader.hpp"
+#include "talus/wire.hpp"
+#include "test_config.hpp"
 
 using namespace std::chrono_literals;
 using namespace talus;
@@ -110,7 +110,8 @@ TEST_P(LockstepEquivalence, DistributedRunMatchesTalusSimToOneNanometre) {
   // this test's reader is matched too, the controller starts the run.
   ChildProcess bridge({bin("talus-bridge"), "--config-dir", dir_.string(), "--ticks", std::to_string(kTicks)}, env_);
   const auto match_deadline = std::chrono::steady_clock::now() + 30s;
-  while (samples->status().matched == 0 && std::chrono::steady_clock::now() < match_deadline) std::this_thread::sleep_for(10ms);
+  while (samples->status().matched == 0 && std::chrono::steady_clock::now() < match_deadline)
+    std::this_thread::sleep_for(10ms);
   ASSERT_GT(samples->status().matched, 0) << bridge.output();
   std::this_thread::sleep_for(100ms);  // the bridge's side of the match
   ChildProcess controller({bin("talus-controller"), "--config-dir", dir_.string(), "--law", GetParam().law}, env_);
@@ -128,8 +129,8 @@ TEST_P(LockstepEquivalence, DistributedRunMatchesTalusSimToOneNanometre) {
   ASSERT_EQ(bridge.wait(10'000ms), 0) << bridge.output();
   EXPECT_EQ(controller.stop(), 0) << controller.output();
   const std::string bridge_log = bridge.output();
-  EXPECT_EQ(bridge_log.find("ticks advanced after the"), std::string::npos)
-      << "a tick went ahead without its answer:\n" << bridge_log;
+  EXPECT_EQ(bridge_log.find("ticks advanced after the"), std::string::npos) << "a tick went ahead without its answer:\n"
+                                                                            << bridge_log;
 
   // Every sample this test saw (best-effort to the test; the lockstep itself loses nothing).
   ASSERT_GE(got.size(), kTicks * 9 / 10) << "too few samples observed to compare";
@@ -154,10 +155,11 @@ TEST_P(LockstepEquivalence, DistributedRunMatchesTalusSimToOneNanometre) {
   }
   EXPECT_GT(open, compared * 9 / 10) << "the law was not driving the plant";
   EXPECT_GT(motion, 1e-3) << "the plant did not move: the comparison would prove nothing";
-  std::printf("[ measured ] %s: %llu of %llu samples compared, max |difference| heel %.3g m, ankle %.3g rad, "
-              "tension %.3g N; gate open in %llu\n",
-              GetParam().name.c_str(), static_cast<unsigned long long>(compared), static_cast<unsigned long long>(kTicks),
-              max_heel, max_ankle, max_tension, static_cast<unsigned long long>(open));
+  std::printf(
+      "[ measured ] %s: %llu of %llu samples compared, max |difference| heel %.3g m, ankle %.3g rad, "
+      "tension %.3g N; gate open in %llu\n",
+      GetParam().name.c_str(), static_cast<unsigned long long>(compared), static_cast<unsigned long long>(kTicks),
+      max_heel, max_ankle, max_tension, static_cast<unsigned long long>(open));
 }
 
 // The controller's half of the lockstep resend: a sample published again is answered with the
@@ -174,7 +176,8 @@ TEST(LockstepRepeat, RepeatedSampleGetsTheSameAnswerAndZeroOnceDisarmed) {
   auto status = participant.writer(topics::safety_status());
   auto commands = participant.reader(topics::actuator_command(msg::DEVICE_LEFT), bus::ReaderRole::Record);
   auto states = participant.reader(topics::controller_state(msg::DEVICE_LEFT), bus::ReaderRole::Record);
-  ChildProcess controller({bin("talus-controller"), "--config-dir", cfg}, env);  // shipped config: follows the supervisor
+  ChildProcess controller({bin("talus-controller"), "--config-dir", cfg},
+                          env);  // shipped config: follows the supervisor
 
   const auto deadline = std::chrono::steady_clock::now() + 30s;
   while ((samples->status().matched == 0 || commands->status().matched == 0 || status->status().matched == 0) &&
@@ -213,7 +216,8 @@ TEST(LockstepRepeat, RepeatedSampleGetsTheSameAnswerAndZeroOnceDisarmed) {
     EXPECT_EQ(c.motor_current_a(), got.front().motor_current_a());
     EXPECT_EQ(c.mode(), msg::MODE_TRACKING);
   }
-  ASSERT_NE(got.front().motor_current_a(), 0.0) << "the armed answer must drive, or the zero check below proves nothing";
+  ASSERT_NE(got.front().motor_current_a(), 0.0)
+      << "the armed answer must drive, or the zero check below proves nothing";
 
   st.state(msg::SAFETY_STATE_DISARMED);
   status->write(st);

@@ -18,8 +18,8 @@
 #include "talus/clock.hpp"
 #include "talus/mcap/contracts.hpp"
 #include "talus/mcap/reader.hpp"
-#include "test_config.hpp"
 #include "talus/topics.hpp"
+#include "test_config.hpp"
 
 using namespace talus;
 using namespace talus::testing;
@@ -53,10 +53,10 @@ class OperatorSession : public ::testing::Test {
   }
 
   void start_launch(double seconds) {
-    launch_ = std::make_unique<ChildProcess>(std::vector<std::string>{bin("talus-launch"), "demo", "--duration",
-                                                                       std::to_string(seconds), "--trials-dir",
-                                                                       dir_ + "/trials"},
-                                             env_);
+    launch_ = std::make_unique<ChildProcess>(
+        std::vector<std::string>{bin("talus-launch"), "demo", "--duration", std::to_string(seconds), "--trials-dir",
+                                 dir_ + "/trials"},
+        env_);
   }
 
   int cli(const std::string& tool, const std::string& reason = "session test") {
@@ -98,7 +98,10 @@ class OperatorSession : public ::testing::Test {
     return false;
   }
   bool state_is(msg::SafetyState s) { return have_status_ && st_.state() == s; }
-  bool driving() { return state_is(msg::SAFETY_STATE_ARMED) && sample_.output_gate() == msg::GATE_OPEN && sample_.applied_current_a() != 0.0; }
+  bool driving() {
+    return state_is(msg::SAFETY_STATE_ARMED) && sample_.output_gate() == msg::GATE_OPEN &&
+           sample_.applied_current_a() != 0.0;
+  }
 
   std::string dir_;
   std::map<std::string, std::string> env_;
@@ -127,11 +130,13 @@ TEST_F(OperatorSession, ThreeEstopsResetAndRearmInOneLaunchAndOneRecording) {
   for (int round = 1; round <= 3; ++round) {
     SCOPED_TRACE("round " + std::to_string(round));
     ASSERT_EQ(cli("estop", "round " + std::to_string(round)), 0);
-    ASSERT_TRUE(wait_for([&] { return state_is(msg::SAFETY_STATE_ESTOPPED) && sample_.applied_current_a() == 0.0; }, 10s))
+    ASSERT_TRUE(
+        wait_for([&] { return state_is(msg::SAFETY_STATE_ESTOPPED) && sample_.applied_current_a() == 0.0; }, 10s))
         << "e-stop did not zero the output";
     std::this_thread::sleep_for(500ms);
     ASSERT_TRUE(launch_->running()) << "the launcher ended the session on an e-stop";
-    ASSERT_TRUE(wait_for([&] { return state_is(msg::SAFETY_STATE_ESTOPPED) && sample_.applied_current_a() == 0.0; }, 2s))
+    ASSERT_TRUE(
+        wait_for([&] { return state_is(msg::SAFETY_STATE_ESTOPPED) && sample_.applied_current_a() == 0.0; }, 2s))
         << "output must stay zero while e-stopped";
     ASSERT_EQ(reset(), 0);
     ASSERT_TRUE(wait_for([&] { return state_is(msg::SAFETY_STATE_DISARMED); }, 10s));
@@ -227,14 +232,14 @@ TEST_F(OperatorSession, AKilledLauncherLeavesNoProcessBehind) {
   ASSERT_EQ(launch_->wait(10s), 128 + SIGKILL);
   auto alive = [&] {
     int n = 0;
-    for (pid_t p : children) n += ::kill(p, 0) == 0 && fs::exists("/proc/" + std::to_string(p)) &&
-                                   [&] {
-                                     std::ifstream st("/proc/" + std::to_string(p) + "/stat");
-                                     std::string s;
-                                     std::getline(st, s);
-                                     const auto r = s.rfind(')');
-                                     return r != std::string::npos && s.size() > r + 2 && s[r + 2] != 'Z';
-                                   }();
+    for (pid_t p : children)
+      n += ::kill(p, 0) == 0 && fs::exists("/proc/" + std::to_string(p)) && [&] {
+        std::ifstream st("/proc/" + std::to_string(p) + "/stat");
+        std::string s;
+        std::getline(st, s);
+        const auto r = s.rfind(')');
+        return r != std::string::npos && s.size() > r + 2 && s[r + 2] != 'Z';
+      }();
     return n;
   };
   const auto end = std::chrono::steady_clock::now() + 20s;

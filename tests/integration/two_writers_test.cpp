@@ -18,8 +18,8 @@ using namespace talus;
 using namespace std::chrono_literals;
 
 TEST(TwoWriters, KeepLastReaderSurvivesOutOfOrderSourceTimestamps) {
-  const auto sys = load_system_config(std::string(TALUS_SOURCE_DIR) + "/config/talus.yaml",
-                                      talus::testing::unique_domain_id());
+  const auto sys =
+      load_system_config(std::string(TALUS_SOURCE_DIR) + "/config/talus.yaml", talus::testing::unique_domain_id());
   bus::Participant writers(sys, "two-writers-writers");
   bus::Participant consumer(sys, "two-writers-consumer");
   const auto topic = topics::actuator_command(msg::DEVICE_LEFT);
@@ -40,8 +40,7 @@ TEST(TwoWriters, KeepLastReaderSurvivesOutOfOrderSourceTimestamps) {
     const eprosima::fastrtps::Time_t stamp(static_cast<int32_t>(t / 1'000'000'000),
                                            static_cast<uint32_t>(t % 1'000'000'000));
     auto& w = (i % 2 == 0) ? *b : *a;
-    ASSERT_EQ(w.native()->write_w_timestamp(&c, eprosima::fastdds::dds::HANDLE_NIL, stamp),
-              ReturnCode_t::RETCODE_OK);
+    ASSERT_EQ(w.native()->write_w_timestamp(&c, eprosima::fastdds::dds::HANDLE_NIL, stamp), ReturnCode_t::RETCODE_OK);
     if (i % 4 == 0) {
       reader->wait(1ms);
       while (reader->take(c)) ++taken;

@@ -6,8 +6,8 @@
 // layout differs between the two code generators.
 #include <gtest/gtest.h>
 
-#include <fstream>
 #include <unistd.h>
+#include <fstream>
 
 #include <signal.h>
 
@@ -159,9 +159,11 @@ TEST(Interop, CycloneDiscoversEveryEndpointOfARunningDemo) {
   }
   ASSERT_GE(stable, 20) << "the demo's endpoints never settled\n" << demo.output();
   for (const char* who : processes) {
-    EXPECT_TRUE(std::any_of(expected.begin(), expected.end(),
-                            [&](const std::string& l) { return l.find(std::string(" ") + who + " ") != std::string::npos; }))
-        << who << " not discovered by Fast DDS: is it running?\n" << demo.output();
+    EXPECT_TRUE(
+        std::any_of(expected.begin(), expected.end(),
+                    [&](const std::string& l) { return l.find(std::string(" ") + who + " ") != std::string::npos; }))
+        << who << " not discovered by Fast DDS: is it running?\n"
+        << demo.output();
   }
 
   auto probe_env = env;
@@ -177,7 +179,8 @@ TEST(Interop, CycloneDiscoversEveryEndpointOfARunningDemo) {
   std::string m;
   for (const auto& l : missing) m += "  " + l + "\n";
   EXPECT_TRUE(missing.empty()) << missing.size() << " of " << expected.size()
-                               << " Talus endpoints that Fast DDS discovers are missing at Cyclone DDS:\n" << m;
+                               << " Talus endpoints that Fast DDS discovers are missing at Cyclone DDS:\n"
+                               << m;
   std::cout << "Cyclone DDS discovered " << cyclone.size() << " Talus endpoints, Fast DDS " << expected.size() << "\n";
   demo.signal(SIGINT);
   demo.wait(30s);

@@ -129,8 +129,8 @@ TEST(BlendReferences, LeibnizDerivativesAreTimeDerivatives) {
   // Blend two different periodic references; the blended derivatives must differentiate the blend.
   const double t0 = 0.2, T = 0.05, h = 1e-6;
   auto f = [&](double t) {
-    return blend_references(tg::heel_reference(std::fmod(t, 1.0), 1.0), tg::heel_reference(std::fmod(t / 0.8, 1.0), 0.8),
-                            t, t0, T);
+    return blend_references(tg::heel_reference(std::fmod(t, 1.0), 1.0),
+                            tg::heel_reference(std::fmod(t / 0.8, 1.0), 0.8), t, t0, T);
   };
   for (double t = t0 + 0.003; t < t0 + T; t += 0.0041) {
     const auto c = f(t), u = f(t + h), d = f(t - h);

@@ -69,7 +69,7 @@ TEST(ReferenceShaper, FeasibleReferencePassesWithThePreviewCancellingTheDelay) {
       worst_no_preview = std::max(worst_no_preview, std::abs(o0.z_m - r(t).z_m));
     }
   }
-  EXPECT_LT(worst, 0.01 * A);             // within 1 % of the amplitude
+  EXPECT_LT(worst, 0.01 * A);              // within 1 % of the amplitude
   EXPECT_GT(worst_no_preview, 5 * worst);  // the low-pass delay (25 ms = 0.16 rad) without it
 }
 
@@ -112,7 +112,8 @@ TEST(ReferenceShaper, DerivativesAreThoseOfTheOutput) {
     const auto o = reference_shaper_step(p, s, g, dt);
     if (i > 1000) {
       worst_rel = std::max(worst_rel, std::abs((o.z_m - prev.z_m) / dt - 0.5 * (o.dz_mps + prev.dz_mps)));
-      worst_rel = std::max(worst_rel, std::abs((o.dz_mps - prev.dz_mps) / dt - 0.5 * (o.d2z_mps2 + prev.d2z_mps2)) / 10);
+      worst_rel =
+          std::max(worst_rel, std::abs((o.dz_mps - prev.dz_mps) / dt - 0.5 * (o.d2z_mps2 + prev.d2z_mps2)) / 10);
     }
     prev = o;
   }

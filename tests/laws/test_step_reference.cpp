@@ -18,8 +18,8 @@ TEST(StepReference, StepAndMetricsOfSecondOrderResponse) {
     const double t = i * 1e-5;
     const double tau = t - p.step_time_s;
     y = tau < 0 ? 0.0
-                : p.amplitude_m * (1 - std::exp(-zeta * wn * tau) *
-                                           (std::cos(wd * tau) + zeta * wn / wd * std::sin(wd * tau)));
+                : p.amplitude_m *
+                      (1 - std::exp(-zeta * wn * tau) * (std::cos(wd * tau) + zeta * wn / wd * std::sin(wd * tau)));
     step_metrics_update(p, s, t, y);
   }
   const auto m = step_metrics_result(p, s, y);

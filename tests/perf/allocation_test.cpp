@@ -1,8 +1,8 @@
 // The 1 kHz paths allocate nothing: every operator new in this binary is counted
 // (tests/support/alloc_counter.hpp), and the offline composition of one device's software
 // (tests/arming's: the bridge backend's read and stamp, DeviceController::answer, fill_answer,
-// the OutputGate, the backend's write) runs armed for thousands of ticks after a warm-up with the count unchanged. For each shipped law and
-// both simulated plants, and through a disarm/arm cycle and a law fault (restart paths).
+// the OutputGate, the backend's write) runs armed for thousands of ticks after a warm-up with the count unchanged. For
+// each shipped law and both simulated plants, and through a disarm/arm cycle and a law fault (restart paths).
 #include <gtest/gtest.h>
 
 #include <string>
@@ -61,9 +61,9 @@ void expect_no_allocation(const std::string& law, bool cable) {
   Device d(law, cable);
   for (int k = 0; k < 2000; ++k) d.tick(k > 500);  // warm-up: buffers reach their size once
   talus::test::CountingAllocations c;
-  for (int k = 0; k < 3000; ++k) d.tick(true);      // armed tracking
-  for (int k = 0; k < 700; ++k) d.tick(false);      // disarmed: the law observes
-  for (int k = 0; k < 3000; ++k) d.tick(true);      // armed again: restart from the measured state
+  for (int k = 0; k < 3000; ++k) d.tick(true);  // armed tracking
+  for (int k = 0; k < 700; ++k) d.tick(false);  // disarmed: the law observes
+  for (int k = 0; k < 3000; ++k) d.tick(true);  // armed again: restart from the measured state
   const uint64_t n = c.news();
   EXPECT_FALSE(d.faulted()) << law;
   EXPECT_EQ(n, 0u) << law << (cable ? " on sim-cable" : " on sim-sea") << ": heap allocations in 6700 ticks";

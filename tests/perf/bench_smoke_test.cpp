@@ -38,7 +38,8 @@ TEST(Bench, QuickJsonHasEverySection) {
   const auto start = out.find("\n{");
   ASSERT_NE(start, std::string::npos) << out;
   const json r = json::parse(out.substr(start + 1));
-  for (const char* k : {"host", "settings", "laws", "floor", "closed_loop", "ratio_to_floor", "variants", "processes"}) {
+  for (const char* k :
+       {"host", "settings", "laws", "floor", "closed_loop", "ratio_to_floor", "variants", "processes"}) {
     ASSERT_TRUE(r.contains(k)) << k << "\n" << out;
   }
   EXPECT_GE(r["host"]["cores"].get<int>(), 1);

@@ -83,7 +83,9 @@ void expect_equal(const SeaSimParams& a, const SeaSimParams& b, const char* pres
   });
 }
 
-YAML::Node load_shipped_sea_yaml() { return YAML::LoadFile(std::string(TALUS_SOURCE_DIR) + "/config/plant/sim-sea.yaml"); }
+YAML::Node load_shipped_sea_yaml() {
+  return YAML::LoadFile(std::string(TALUS_SOURCE_DIR) + "/config/plant/sim-sea.yaml");
+}
 
 }  // namespace
 

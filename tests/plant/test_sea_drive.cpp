@@ -39,8 +39,9 @@ TEST(SeaDrive, Eq31ThesisSizingNumber) {
   const MotorParams m;
   // Datasheet self-consistency: stall torque 2.28 Nm, mechanical time constant 4.67 ms.
   EXPECT_NEAR(m.torque_constant_nm_per_a * 24.0 / m.terminal_resistance_ohm, 2.28, 0.02);
-  EXPECT_NEAR(m.terminal_resistance_ohm * m.rotor_inertia_kgm2 /
-                  (m.torque_constant_nm_per_a * m.torque_constant_nm_per_a), 4.67e-3, 0.02e-3);
+  EXPECT_NEAR(
+      m.terminal_resistance_ohm * m.rotor_inertia_kgm2 / (m.torque_constant_nm_per_a * m.torque_constant_nm_per_a),
+      4.67e-3, 0.02e-3);
 }
 
 TEST(SeaDrive, CurrentLoopIsFirstOrderAtItsBandwidth) {
@@ -120,8 +121,7 @@ TEST(SeaDrive, BallScrewForceFromCurrentMatchesEq31) {
   {
     SeaPlant down(p, moving_at(-0.1));  // back-driven: F = 2*pi*T/(p*eta')
     down.step({0.0, i, 0.0}, 1e-4);
-    EXPECT_NEAR(down.truth().actuator_force_n,
-                2.0 * kPi * t / (lead * p.screw.backdrive_efficiency), 0.05);
+    EXPECT_NEAR(down.truth().actuator_force_n, 2.0 * kPi * t / (lead * p.screw.backdrive_efficiency), 0.05);
   }
   {
     auto q = speed_clamped(true, true);  // through the real motor + current loop
@@ -176,8 +176,8 @@ TEST(SeaDrive, ZeroCurrentHoldCreepsNoFasterThanSmoothingPredicts) {
   SeaPlant plant(p, SeaPlant(p).hanging_rest_state(0.0));
   for (int k = 0; k < 3000; ++k) plant.step({}, 1e-3);
   const double n = 2.0 * kPi / p.screw.lead_m;
-  const double fc = p.friction.motor_coulomb_nm * n / p.screw.backdrive_efficiency +
-                    p.friction.transmission_coulomb_n + p.friction.heel_coulomb_n;
+  const double fc = p.friction.motor_coulomb_nm * n / p.screw.backdrive_efficiency + p.friction.transmission_coulomb_n +
+                    p.friction.heel_coulomb_n;
   const double v_pred = -p.friction.coulomb_smoothing_mps * std::atanh(9.81 / fc);
   EXPECT_NEAR(plant.truth().v1_mps, v_pred, 0.15 * std::abs(v_pred));
   EXPECT_LT(std::abs(plant.truth().v1_mps), 2e-4);

@@ -17,9 +17,7 @@ constexpr double kPi = 3.14159265358979323846;
 
 SeaPlantParams thesis() { return sea_thesis_preset().plant; }
 
-double weight_n(const SeaPlantParams& p) {
-  return (p.transmission_mass_kg + p.heel_mass_kg) * p.gravity_mps2;
-}
+double weight_n(const SeaPlantParams& p) { return (p.transmission_mass_kg + p.heel_mass_kg) * p.gravity_mps2; }
 }  // namespace
 
 TEST(SeaPlant, ThesisPresetValues) {
@@ -124,7 +122,7 @@ TEST(SeaPlant, EnergyConservedWithoutFrictionRk4DriftBounded) {
   ASSERT_GT(t0.spring_energy_j, 0.1);
   double max_drift = 0.0;
   const SeaInput hold{weight_n(p), 0.0, 0.0};  // CoM at rest on average: bounded motion
-  for (int k = 0; k < 10000; ++k) {  // 10 s at a 1 kHz tick = 1e6 RK4 steps
+  for (int k = 0; k < 10000; ++k) {            // 10 s at a 1 kHz tick = 1e6 RK4 steps
     plant.step(hold, 1e-3);
     const auto& t = plant.truth();
     const double e = t.kinetic_energy_j + t.spring_energy_j + t.gravity_energy_j - t.work_input_j;

@@ -42,9 +42,9 @@ TEST(Adc, TwelveBitLsbQuantisationAndRails) {
   EXPECT_NEAR(adc.lsb_v(), 5.0 / 4096.0, 1e-15);
   EXPECT_EQ(adc.max_code(), 4095u);
   EXPECT_EQ(adc.sample(0.0), 0u);
-  EXPECT_EQ(adc.sample(-1.0), 0u);      // below rail
-  EXPECT_EQ(adc.sample(5.0), 4095u);    // at rail
-  EXPECT_EQ(adc.sample(12.0), 4095u);   // above rail
+  EXPECT_EQ(adc.sample(-1.0), 0u);     // below rail
+  EXPECT_EQ(adc.sample(5.0), 4095u);   // at rail
+  EXPECT_EQ(adc.sample(12.0), 4095u);  // above rail
   EXPECT_EQ(adc.sample(2.5), 2048u);
   EXPECT_EQ(adc.sample(adc.lsb_v() * 0.49), 0u);
   EXPECT_EQ(adc.sample(adc.lsb_v() * 0.51), 1u);
@@ -136,7 +136,7 @@ TEST(VelocityEstimator, RampGivesSlopeForBothOrders) {
     vd = d.update(slope * k * dt, dt);
     vm = m.update(slope * k * dt, dt);
     EXPECT_NEAR(vd, slope, 1e-9) << k;  // difference of a ramp is exact from sample 2
-    if (k >= 10) {  // once the window is full
+    if (k >= 10) {                      // once the window is full
       EXPECT_NEAR(vm, slope, 1e-9) << k;
     }
   }

@@ -98,10 +98,13 @@ TEST(TableReader, NamesTheColumnOfEveryProblem) {
   EXPECT_NE(error({"limits.nope"}, {}).find("column 1 'limits.nope' is not a SafetyStatus field"), std::string::npos);
   EXPECT_NE(error({"active_trips[16].value"}, {}).find("is not a SafetyStatus field"), std::string::npos)
       << "past the sequence's bound";
-  EXPECT_EQ(error({"mcap.log_time_ns", "state"}, {"x", "SAFETY_STATE_NOPE"}),
-            "column 2 (state): 'SAFETY_STATE_NOPE' is neither an enumerator name (SAFETY_STATE_BOOT, ...) nor its number");
-  EXPECT_EQ(error({"active_trips.length"}, {"17"}), "column 1 (active_trips.length): '17' is not a sequence length (0..16)");
-  EXPECT_EQ(error({"sequence_number"}, {"-1"}), "column 1 (sequence_number): '-1' is not a uint64 (0..18446744073709551615)");
+  EXPECT_EQ(
+      error({"mcap.log_time_ns", "state"}, {"x", "SAFETY_STATE_NOPE"}),
+      "column 2 (state): 'SAFETY_STATE_NOPE' is neither an enumerator name (SAFETY_STATE_BOOT, ...) nor its number");
+  EXPECT_EQ(error({"active_trips.length"}, {"17"}),
+            "column 1 (active_trips.length): '17' is not a sequence length (0..16)");
+  EXPECT_EQ(error({"sequence_number"}, {"-1"}),
+            "column 1 (sequence_number): '-1' is not a uint64 (0..18446744073709551615)");
   const auto m = mcap::TableReader(type, {"active_trips.length", "active_trips[1].value", "armed_by"})
                      .row({"2", "nan", "op, with a comma"});
   ASSERT_EQ(m["active_trips"].size(), 2u);

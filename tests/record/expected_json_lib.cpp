@@ -11,12 +11,18 @@ namespace {
 std::string s64(int64_t v) { return std::to_string(v); }
 std::string u64(uint64_t v) { return std::to_string(v); }
 template <typename E>
-int e(E v) { return static_cast<int>(v); }
+int e(E v) {
+  return static_cast<int>(v);
+}
 
 json trip(const msg::Trip& t) {
-  return {{"reason", e(t.reason())},       {"device_id", e(t.device_id())}, {"value", t.value()},
-          {"limit", t.limit()},            {"time_ns", s64(t.time_ns())},
-          {"sample_sequence_number", u64(t.sample_sequence_number())}, {"detail", t.detail().to_string()}};
+  return {{"reason", e(t.reason())},
+          {"device_id", e(t.device_id())},
+          {"value", t.value()},
+          {"limit", t.limit()},
+          {"time_ns", s64(t.time_ns())},
+          {"sample_sequence_number", u64(t.sample_sequence_number())},
+          {"detail", t.detail().to_string()}};
 }
 
 }  // namespace
@@ -176,23 +182,29 @@ json to_json(const msg::SafetyStatus& m) {
 }
 
 json to_json(const msg::SafetyEvent& m) {
-  return {{"sequence_number", u64(m.sequence_number())}, {"time_ns", s64(m.time_ns())},
-          {"from_state", e(m.from_state())},             {"to_state", e(m.to_state())},
-          {"cause", trip(m.cause())},                     {"operator_id", m.operator_id().to_string()},
+  return {{"sequence_number", u64(m.sequence_number())},
+          {"time_ns", s64(m.time_ns())},
+          {"from_state", e(m.from_state())},
+          {"to_state", e(m.to_state())},
+          {"cause", trip(m.cause())},
+          {"operator_id", m.operator_id().to_string()},
           {"reason", m.reason().to_string()}};
 }
 
 json to_json(const msg::OperatorRequest& m) {
-  return {{"request_id", u64(m.request_id())},    {"publish_time_ns", s64(m.publish_time_ns())},
-          {"command", e(m.command())},            {"law", e(m.law())},
-          {"device_id", e(m.device_id())},        {"operator_id", m.operator_id().to_string()},
-          {"origin", m.origin().to_string()},     {"reason", m.reason().to_string()}};
+  return {{"request_id", u64(m.request_id())}, {"publish_time_ns", s64(m.publish_time_ns())},
+          {"command", e(m.command())},         {"law", e(m.law())},
+          {"device_id", e(m.device_id())},     {"operator_id", m.operator_id().to_string()},
+          {"origin", m.origin().to_string()},  {"reason", m.reason().to_string()}};
 }
 
 json to_json(const msg::OperatorResponse& m) {
-  return {{"request_id", u64(m.request_id())},      {"origin", m.origin().to_string()},
-          {"publish_time_ns", s64(m.publish_time_ns())}, {"command", e(m.command())},
-          {"accepted", m.accepted()},               {"resulting_state", e(m.resulting_state())},
+  return {{"request_id", u64(m.request_id())},
+          {"origin", m.origin().to_string()},
+          {"publish_time_ns", s64(m.publish_time_ns())},
+          {"command", e(m.command())},
+          {"accepted", m.accepted()},
+          {"resulting_state", e(m.resulting_state())},
           {"reason", m.reason().to_string()}};
 }
 
@@ -218,7 +230,6 @@ json to_json(const msg::Heartbeat& m) {
             {"latency_max_ns", s64(l.latency_max_ns())}}}};
 }
 
-
 json expected_json(const std::string& type_name, uint64_t n) {
   auto one = [n](auto m) {
     fill(m, n);
@@ -236,10 +247,10 @@ json expected_json(const std::string& type_name, uint64_t n) {
 }
 
 const std::vector<std::string>& contract_type_names() {
-  static const std::vector<std::string> names = {
-      "talus::msg::SensorSample",    "talus::msg::ActuatorCommand", "talus::msg::ControllerState",
-      "talus::msg::SafetyStatus",    "talus::msg::SafetyEvent",     "talus::msg::OperatorRequest",
-      "talus::msg::OperatorResponse", "talus::msg::Heartbeat"};
+  static const std::vector<std::string> names = {"talus::msg::SensorSample",     "talus::msg::ActuatorCommand",
+                                                 "talus::msg::ControllerState",  "talus::msg::SafetyStatus",
+                                                 "talus::msg::SafetyEvent",      "talus::msg::OperatorRequest",
+                                                 "talus::msg::OperatorResponse", "talus::msg::Heartbeat"};
   return names;
 }
 

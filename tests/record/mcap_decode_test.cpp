@@ -7,9 +7,9 @@
 #include "expected_json.hpp"
 #include "talus/mcap/cdr.hpp"
 #include "talus/mcap/contracts.hpp"
-#include "talus/wire.hpp"
 #include "talus/mcap/idl.hpp"
 #include "talus/mcap/table.hpp"
+#include "talus/wire.hpp"
 
 using namespace talus;
 using namespace talus::mcap;
@@ -20,7 +20,8 @@ namespace {
 // Expected JSON writes 64-bit integers as strings.
 std::string mismatch(const json& got, const json& want, const std::string& path) {
   if (want.is_string() && got.is_number_integer()) {
-    const std::string g = got.is_number_unsigned() ? std::to_string(got.get<uint64_t>()) : std::to_string(got.get<int64_t>());
+    const std::string g =
+        got.is_number_unsigned() ? std::to_string(got.get<uint64_t>()) : std::to_string(got.get<int64_t>());
     return g == want.get<std::string>() ? "" : path + ": " + g + " vs " + want.dump();
   }
   if (want.is_object()) {
@@ -98,8 +99,9 @@ TEST(CdrDecoder, BigEndianAndXcdr2PlainAreDecodedToo) {
   const std::string text = "module m { struct S { uint8 a; double d; uint16 b; string s; sequence<int32> q; }; };";
   const auto schema = idl::Schema::parse(text, "t");
   // XCDR1 big endian: double aligned to 8 after the header.
-  const std::vector<uint8_t> be = {0x00, 0x00, 0, 0, 7, 0, 0, 0, 0, 0, 0, 0, 0x3f, 0xf0, 0, 0, 0, 0, 0, 0,
-                                   0x00, 0x05, 0, 0, 0, 0, 0, 3, 'h', 'i', 0, 0, 0, 0, 0, 1, 0xff, 0xff, 0xff, 0xfe};
+  const std::vector<uint8_t> be = {0x00, 0x00, 0, 0, 7, 0, 0,    0,    0,    0,    0,    0,   0x3f, 0xf0,
+                                   0,    0,    0, 0, 0, 0, 0x00, 0x05, 0,    0,    0,    0,   0,    3,
+                                   'h',  'i',  0, 0, 0, 0, 0,    1,    0xff, 0xff, 0xff, 0xfe};
   const json j = cdr::decode(schema.root("m::S"), be.data(), be.size());
   EXPECT_EQ(j["a"], 7);
   EXPECT_EQ(j["d"], 1.0);
@@ -107,8 +109,8 @@ TEST(CdrDecoder, BigEndianAndXcdr2PlainAreDecodedToo) {
   EXPECT_EQ(j["s"], "hi");
   EXPECT_EQ(j["q"], json::array({-2}));
   // XCDR2 (CDR2_LE): 8-byte values align to 4 only.
-  const std::vector<uint8_t> x2 = {0x00, 0x07, 0, 0, 7, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0xf0, 0x3f,
-                                   5, 0, 0, 0, 3, 0, 0, 0, 'h', 'i', 0, 0, 0, 0, 0, 0};
+  const std::vector<uint8_t> x2 = {0x00, 0x07, 0, 0, 7, 0, 0, 0, 0,   0,   0, 0, 0, 0, 0xf0, 0x3f,
+                                   5,    0,    0, 0, 3, 0, 0, 0, 'h', 'i', 0, 0, 0, 0, 0,    0};
   const json k = cdr::decode(schema.root("m::S"), x2.data(), x2.size());
   EXPECT_EQ(k["d"], 1.0);
   EXPECT_EQ(k["s"], "hi");
@@ -127,8 +129,9 @@ TEST(CdrDecoder, BadPayloadsNameTheFieldAndOffset) {
             std::string::npos);
   auto bad_enum = b;
   bad_enum[4 + 16] = 99;  // state, after sequence_number and publish_time_ns
-  EXPECT_NE(error_of([&] { cdr::decode(root, bad_enum.data(), bad_enum.size()); })
-                .find("talus::msg::SafetyStatus.state (byte 24): value 99 is not an enumerator"),
+  EXPECT_NE(error_of([&] {
+              cdr::decode(root, bad_enum.data(), bad_enum.size());
+            }).find("talus::msg::SafetyStatus.state (byte 24): value 99 is not an enumerator"),
             std::string::npos)
       << error_of([&] { cdr::decode(root, bad_enum.data(), bad_enum.size()); });
   auto pl = b;
@@ -141,15 +144,18 @@ TEST(CdrDecoder, BadPayloadsNameTheFieldAndOffset) {
 }
 
 TEST(IdlParser, WrongSchemasGiveLineAndColumn) {
-  EXPECT_NE(error_of([] { idl::Schema::parse("#include \"Common.idl\"\nstruct A { uint8 x; };", "s.idl"); })
-                .find("s.idl:1:1: preprocessor directive"),
+  EXPECT_NE(error_of([] {
+              idl::Schema::parse("#include \"Common.idl\"\nstruct A { uint8 x; };", "s.idl");
+            }).find("s.idl:1:1: preprocessor directive"),
             std::string::npos);
-  EXPECT_NE(error_of([] { idl::Schema::parse("module m {\n struct A { Foo x; };\n};", "s.idl"); })
-                .find("s.idl:2:17: unknown type 'Foo'"),
+  EXPECT_NE(error_of([] {
+              idl::Schema::parse("module m {\n struct A { Foo x; };\n};", "s.idl");
+            }).find("s.idl:2:17: unknown type 'Foo'"),
             std::string::npos)
       << error_of([] { idl::Schema::parse("module m {\n struct A { Foo x; };\n};", "s.idl"); });
-  EXPECT_NE(error_of([] { idl::Schema::parse("union U switch (long) { case 1: long a; };", "u"); }).find("not supported"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of([] { idl::Schema::parse("union U switch (long) { case 1: long a; };", "u"); }).find("not supported"),
+      std::string::npos);
   const auto s = idl::Schema::parse("module m { struct A { uint8 x; }; };", "s");
   EXPECT_NE(error_of([&] { s.root("m::B"); }).find("does not define 'm::B'"), std::string::npos);
   EXPECT_NE(error_of([] { idl::Schema::parse("struct A { uint8 x; uint8 x; };", "d"); }).find("appears twice"),

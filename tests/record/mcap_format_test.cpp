@@ -9,10 +9,10 @@
 #include "contract_samples.hpp"
 #include "mcap_test_files.hpp"
 #include "talus/mcap/contracts.hpp"
-#include "talus/wire.hpp"
 #include "talus/mcap/crc32.hpp"
 #include "talus/mcap/reader.hpp"
 #include "talus/topics.hpp"
+#include "talus/wire.hpp"
 
 using namespace talus;
 using namespace talus::mcap;
@@ -25,7 +25,8 @@ std::string temp_path(const std::string& name) {
 }
 
 void write_file(const std::string& path, const std::vector<uint8_t>& b) {
-  std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size()));
+  std::ofstream(path, std::ios::binary)
+      .write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size()));
 }
 
 uint64_t count_messages(McapReader& r) {
@@ -136,7 +137,9 @@ TEST(McapReader, WrongMagicIsAClearError) {
   f.bytes[1] = 'X';
   const std::string e = error_of([&] { McapReader r(f.bytes, "x.mcap"); });
   EXPECT_NE(e.find("x.mcap: not an MCAP file: wrong magic at file offset 0"), std::string::npos) << e;
-  EXPECT_NE(error_of([] { McapReader r(std::vector<uint8_t>{1, 2, 3}, "tiny"); }).find("not an MCAP file"),
+  EXPECT_NE(error_of([] {
+              McapReader r(std::vector<uint8_t>{1, 2, 3}, "tiny");
+            }).find("not an MCAP file"),
             std::string::npos);
   EXPECT_NE(error_of([] { McapReader r("/nonexistent/a.mcap"); }).find("cannot open /nonexistent/a.mcap"),
             std::string::npos);
@@ -263,9 +266,7 @@ TEST(McapWriter, NeverOverwritesAndNamesTheFailure) {
   const std::string e = error_of([&] { FileSink s(p); });
   EXPECT_NE(e.find("the file exists"), std::string::npos) << e;
   unlink(p.c_str());
-  const std::string full = error_of([] {
-    McapWriter w(std::make_unique<FileSink>("/dev/full"), WriterOptions{});
-  });
+  const std::string full = error_of([] { McapWriter w(std::make_unique<FileSink>("/dev/full"), WriterOptions{}); });
   EXPECT_NE(full.find("cannot write /dev/full: No space left on device (ENOSPC)"), std::string::npos) << full;
 }
 

@@ -2,8 +2,8 @@
 
 #include "contract_samples.hpp"
 #include "talus/mcap/contracts.hpp"
-#include "talus/wire.hpp"
 #include "talus/topics.hpp"
+#include "talus/wire.hpp"
 
 namespace talus::testing {
 

@@ -17,11 +17,11 @@
 #include "talus/bus.hpp"
 #include "talus/clock.hpp"
 #include "talus/mcap/contracts.hpp"
-#include "talus/wire.hpp"
 #include "talus/mcap/reader.hpp"
 #include "talus/mcap/writer.hpp"
 #include "talus/system_config.hpp"
 #include "talus/topics.hpp"
+#include "talus/wire.hpp"
 
 using namespace talus;
 using namespace talus::testing;
@@ -32,8 +32,7 @@ namespace {
 
 class TempDir {
  public:
-  explicit TempDir(const std::string& name)
-      : path_("/tmp/talus-record-test-" + std::to_string(getpid()) + "-" + name) {
+  explicit TempDir(const std::string& name) : path_("/tmp/talus-record-test-" + std::to_string(getpid()) + "-" + name) {
     fs::remove_all(path_);
     fs::create_directories(path_);
   }
@@ -191,7 +190,8 @@ TEST(Record, LiveTrialIsRecordedFieldByFieldAndExports) {
   }
   // The recorder's count is exact: what is missing between the first and last sequence number.
   for (const auto& t : topics::all({msg::DEVICE_LEFT, msg::DEVICE_RIGHT})) {
-    if (t.qos == QosClass::Operator || t.qos == QosClass::Heartbeat || t.name == topics::operator_response().name) continue;
+    if (t.qos == QosClass::Operator || t.qos == QosClass::Heartbeat || t.name == topics::operator_response().name)
+      continue;
     const auto [lo, hi] = g_index_span.at(t.name);
     EXPECT_EQ(std::to_string(hi - lo + 1 - per_topic.at(t.name)), end->metadata.at(t.name + ".dropped")) << t.name;
   }
@@ -301,7 +301,8 @@ TEST(Record, ALateRecorderWritesTheHistoryInSequenceOrder) {
     if (m.channel->topic != topics::controller_state(msg::DEVICE_LEFT).name) continue;
     msg::ControllerState got;
     talus::wire::decode(m, got);
-    if (!seen.empty() && (got.sequence_number() <= seen.back() || m.header.sequence <= last_mcap_sequence)) ++regressions;
+    if (!seen.empty() && (got.sequence_number() <= seen.back() || m.header.sequence <= last_mcap_sequence))
+      ++regressions;
     seen.push_back(got.sequence_number());
     last_mcap_sequence = m.header.sequence;
   }
@@ -421,7 +422,8 @@ TEST(Record, BlackBoxWritesTheSecondsAroundATrip) {
   const auto md = r.metadata();
   const auto* ev = find_metadata(md, "black_box_event");
   ASSERT_NE(ev, nullptr);
-  EXPECT_NE(ev->metadata.at("reason").find("ARMED -> TRIPPED: test trip"), std::string::npos) << ev->metadata.at("reason");
+  EXPECT_NE(ev->metadata.at("reason").find("ARMED -> TRIPPED: test trip"), std::string::npos)
+      << ev->metadata.at("reason");
   auto cur = r.messages({topics::sensor_sample(msg::DEVICE_LEFT).name});
   mcap::MessageView m;
   uint64_t n = 0, first = 0, last = 0, prev = 0, gaps = 0;
@@ -498,7 +500,8 @@ TEST(Replay, RepublishesTheRecordedBytesExactly) {
   for (const auto& [topic, msgs] : pa) {
     ASSERT_TRUE(pb.count(topic)) << topic;
     const auto& got = pb.at(topic);
-    const bool best_effort = topic.find("sensor_sample") != std::string::npos || topic.find("actuator_command") != std::string::npos;
+    const bool best_effort =
+        topic.find("sensor_sample") != std::string::npos || topic.find("actuator_command") != std::string::npos;
     if (!best_effort) {
       // Reliable topics (the replayer keeps every sample until acknowledged): all of them, exactly.
       EXPECT_EQ(got.size(), msgs.size()) << topic;
@@ -535,7 +538,8 @@ TEST(Tools, BadFilesGiveClearErrorsNeverACrash) {
     const uint8_t payload[] = {0, 1, 0, 0, 7};
     w.write(c, 1, 10, 10, payload, sizeof payload);
     w.close();
-    std::ofstream(dir / "schema.mcap", std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+    std::ofstream(dir / "schema.mcap", std::ios::binary)
+        .write(reinterpret_cast<const char*>(bytes.data()), bytes.size());
     ChildProcess p({bin("talus-export"), dir / "schema.mcap", "--out", dir / "o"}, env);
     EXPECT_EQ(p.wait(30s), 1);
     EXPECT_NE(p.output().find("wrong schema for channel talus/left/sensor_sample"), std::string::npos) << p.output();
@@ -564,9 +568,11 @@ TEST(Tools, BadFilesGiveClearErrorsNeverACrash) {
       const auto& ci = ok.chunk_indexes().at(1);
       flipped[ci.chunk_start_offset + ci.chunk_length - 10] ^= 0x10;
     }
-    std::ofstream(dir / "crc.mcap", std::ios::binary).write(reinterpret_cast<const char*>(flipped.data()), flipped.size());
-    for (std::vector<std::string> cmd : {std::vector<std::string>{bin("talus-mcap"), "check", dir / "crc.mcap"},
-                                         std::vector<std::string>{bin("talus-export"), dir / "crc.mcap", "--out", dir / "c0"}}) {
+    std::ofstream(dir / "crc.mcap", std::ios::binary)
+        .write(reinterpret_cast<const char*>(flipped.data()), flipped.size());
+    for (std::vector<std::string> cmd :
+         {std::vector<std::string>{bin("talus-mcap"), "check", dir / "crc.mcap"},
+          std::vector<std::string>{bin("talus-export"), dir / "crc.mcap", "--out", dir / "c0"}}) {
       ChildProcess p(cmd, env);
       EXPECT_EQ(p.wait(30s), 1) << p.output();
       EXPECT_NE(p.output().find("Chunk at file offset"), std::string::npos) << p.output();  // CRC or zstd check
@@ -578,8 +584,9 @@ TEST(Tools, BadFilesGiveClearErrorsNeverACrash) {
     EXPECT_NE(p.output().find("incomplete MCAP file"), std::string::npos) << p.output();
     ChildProcess q({bin("talus-export"), dir / "cut.mcap", "--out", dir / "c2", "--allow-truncated"}, env);
     EXPECT_EQ(q.wait(30s), 0) << q.output();
-    EXPECT_GT(std::count(std::istreambuf_iterator<char>(std::ifstream(dir / "c2/talus__left__actuator_command.csv").rdbuf()),
-                         std::istreambuf_iterator<char>(), '\n'),
-              30);
+    EXPECT_GT(
+        std::count(std::istreambuf_iterator<char>(std::ifstream(dir / "c2/talus__left__actuator_command.csv").rdbuf()),
+                   std::istreambuf_iterator<char>(), '\n'),
+        30);
   }
 }

@@ -125,7 +125,8 @@ TEST(Config, SyntaxErrorHasLine) {
 }
 
 TEST(Config, TopLevelMustBeMapping) {
-  EXPECT_EQ(error_of("- 1\n- 2\n", read_bridge), "bridge.yaml:1:1: expected a YAML mapping at the top level, got a list");
+  EXPECT_EQ(error_of("- 1\n- 2\n", read_bridge),
+            "bridge.yaml:1:1: expected a YAML mapping at the top level, got a list");
   EXPECT_EQ(error_of("", read_bridge), "bridge.yaml: the file is empty; expected a YAML mapping");
 }
 
@@ -149,7 +150,8 @@ TEST(Config, UnknownKeyInsideListItem) {
   auto read = [](const ConfigNode& r) {
     for (const auto& d : r.child_list("devices")) d.required<std::string>("name");
   };
-  EXPECT_EQ(error_of("devices:\n  - name: left\n    knd: cable\n", read), "bridge.yaml:3:5: devices[0].knd: unknown key");
+  EXPECT_EQ(error_of("devices:\n  - name: left\n    knd: cable\n", read),
+            "bridge.yaml:3:5: devices[0].knd: unknown key");
 }
 
 // The shipped system configuration must load as is.

@@ -69,14 +69,17 @@ class LimitRefusal : public ::testing::Test {
 TEST_F(LimitRefusal, ControllerSaturationAboveTheSupervisorsLimitStopsEveryProcess) {
   const int line = edit("controller.yaml", "  current_limit_a: 5.0 ", "  current_limit_a: 6.0 ");
   const int sup = line_of("safety.yaml", "  commanded_current_max_a: 5.0");
-  const std::string a = dir_ + "/config/controller.yaml:" + std::to_string(line) + ":20: actuator.current_limit_a = 6 A exceeds ";
-  const std::string b = dir_ + "/config/safety.yaml:" + std::to_string(sup) + ":28: series_elastic.commanded_current_max_a = 5 A";
+  const std::string a =
+      dir_ + "/config/controller.yaml:" + std::to_string(line) + ":20: actuator.current_limit_a = 6 A exceeds ";
+  const std::string b =
+      dir_ + "/config/safety.yaml:" + std::to_string(sup) + ":28: series_elastic.commanded_current_max_a = 5 A";
   for (const char* program : {"talus-bridge", "talus-controller", "talus-supervisor"}) {
     const auto [code, out] = run(program);
     EXPECT_EQ(code, 2) << program << "\n" << out;
     EXPECT_NE(out.find("configuration error: current limits contradict each other across files (1 conflict)"),
               std::string::npos)
-        << program << "\n" << out;
+        << program << "\n"
+        << out;
     EXPECT_NE(out.find(a + b), std::string::npos) << program << ": expected\n" << a + b << "\nin\n" << out;
   }
 }
@@ -84,10 +87,11 @@ TEST_F(LimitRefusal, ControllerSaturationAboveTheSupervisorsLimitStopsEveryProce
 TEST_F(LimitRefusal, DriveRatingBelowTheBridgeClampIsRefused) {
   const int line = edit("plant/sim-cable.yaml", "  peak_current_a: 15.0", "  peak_current_a: 8.0");
   const int clamp = line_of("bridge.yaml", "    hardware_current_limit_a: 10.0");
-  const std::string expected = dir_ + "/config/bridge.yaml:" + std::to_string(clamp) +
-                               ":31: safety.cable.hardware_current_limit_a = 10 A exceeds " + dir_ +
-                               "/config/plant/sim-cable.yaml:" + std::to_string(line) +
-                               ":19: drive.peak_current_a = 8 A: the bridge's hardware clamp is above what the drive can deliver";
+  const std::string expected =
+      dir_ + "/config/bridge.yaml:" + std::to_string(clamp) +
+      ":31: safety.cable.hardware_current_limit_a = 10 A exceeds " + dir_ +
+      "/config/plant/sim-cable.yaml:" + std::to_string(line) +
+      ":19: drive.peak_current_a = 8 A: the bridge's hardware clamp is above what the drive can deliver";
   // The shipped rig is series-elastic: the cable device's limits are checked once a cable device
   // is there, here the bridge told to simulate one.
   auto env = test_env(unique_domain_id());

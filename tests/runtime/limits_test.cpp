@@ -58,7 +58,8 @@ TEST(CurrentLimits, EachBrokenLinkNamesBothPlaces) {
   l.drive.value_a = 8;
   m = check_current_limits(l);
   ASSERT_EQ(m.size(), 1u);
-  EXPECT_THAT(m[0], HasSubstr("safety.cable.hardware_current_limit_a = 10 A exceeds p.yaml:60:3: drive.peak_current_a = 8 A"));
+  EXPECT_THAT(
+      m[0], HasSubstr("safety.cable.hardware_current_limit_a = 10 A exceeds p.yaml:60:3: drive.peak_current_a = 8 A"));
 
   l = consistent();
   l.supervisor_peak.value_a = 9;
@@ -91,9 +92,12 @@ TEST(CurrentLimits, ShippedFilesAreReadWithTheirPlaces) {
   EXPECT_DOUBLE_EQ(sea.bridge.value_a, 5.0);
   EXPECT_DOUBLE_EQ(sea.drive.value_a, 5.0);
   EXPECT_THAT(sea.controller.where, MatchesRegex(".*/config/controller.yaml:[0-9]+:[0-9]+: actuator.current_limit_a"));
-  EXPECT_THAT(sea.supervisor.where, MatchesRegex(".*/config/safety.yaml:[0-9]+:[0-9]+: series_elastic.commanded_current_max_a"));
-  EXPECT_THAT(sea.bridge.where, MatchesRegex(".*/config/bridge.yaml:[0-9]+:[0-9]+: safety.series_elastic.hardware_current_limit_a"));
-  EXPECT_THAT(sea.drive.where, MatchesRegex(".*/config/plant/sim-sea.yaml:[0-9]+:[0-9]+: realistic.plant.drive.current_limit_a"));
+  EXPECT_THAT(sea.supervisor.where,
+              MatchesRegex(".*/config/safety.yaml:[0-9]+:[0-9]+: series_elastic.commanded_current_max_a"));
+  EXPECT_THAT(sea.bridge.where,
+              MatchesRegex(".*/config/bridge.yaml:[0-9]+:[0-9]+: safety.series_elastic.hardware_current_limit_a"));
+  EXPECT_THAT(sea.drive.where,
+              MatchesRegex(".*/config/plant/sim-sea.yaml:[0-9]+:[0-9]+: realistic.plant.drive.current_limit_a"));
   EXPECT_TRUE(check_current_limits(sea).empty());
 
   const CurrentLimits cable = read_current_limits(f, msg::DEVICE_KIND_CABLE);
@@ -102,7 +106,8 @@ TEST(CurrentLimits, ShippedFilesAreReadWithTheirPlaces) {
   EXPECT_DOUBLE_EQ(cable.supervisor_peak.value_a, 11.0);
   EXPECT_DOUBLE_EQ(cable.bridge.value_a, 10.0);
   EXPECT_DOUBLE_EQ(cable.drive.value_a, 15.0);
-  EXPECT_THAT(cable.controller.where, MatchesRegex(".*/config/controller/switched-cable.yaml:[0-9]+:[0-9]+: actuator.current_limit_a"));
+  EXPECT_THAT(cable.controller.where,
+              MatchesRegex(".*/config/controller/switched-cable.yaml:[0-9]+:[0-9]+: actuator.current_limit_a"));
   EXPECT_THAT(cable.drive.where, MatchesRegex(".*/config/plant/sim-cable.yaml:[0-9]+:[0-9]+: drive.peak_current_a"));
   EXPECT_TRUE(check_current_limits(cable).empty());
 }

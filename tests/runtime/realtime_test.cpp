@@ -29,7 +29,8 @@ class Realtime : public ::testing::Test {
 };
 
 TEST_F(Realtime, ParsesEveryKeyAndDefaultsBelowThePriority) {
-  const auto rt = parse("realtime:\n  sched_fifo: auto\n  priority: 75\n  middleware_priority: 65\n  cpu: 1\n  lock_memory: true\n");
+  const auto rt = parse(
+      "realtime:\n  sched_fifo: auto\n  priority: 75\n  middleware_priority: 65\n  cpu: 1\n  lock_memory: true\n");
   EXPECT_EQ(rt.sched_fifo, RealtimeSettings::Fifo::Auto);
   EXPECT_EQ(rt.priority, 75);
   EXPECT_EQ(rt.middleware_priority, 65);

@@ -14,6 +14,6 @@ TEST(ReceiveBufferShortfall, NamesTheSysctlWhenTheKernelCapsTheProfilesBuffer) {
 TEST(ReceiveBufferShortfall, SilentWhenGrantedOrUnknown) {
   EXPECT_EQ(udp_receive_buffer_shortfall("p.xml", 4194304, 4194304), "");
   EXPECT_EQ(udp_receive_buffer_shortfall("p.xml", 4194304, 8388608), "");
-  EXPECT_EQ(udp_receive_buffer_shortfall("p.xml", 0, 212992), "");       // the profile asks for nothing
-  EXPECT_EQ(udp_receive_buffer_shortfall("p.xml", 4194304, 0), "");      // /proc unreadable
+  EXPECT_EQ(udp_receive_buffer_shortfall("p.xml", 0, 212992), "");   // the profile asks for nothing
+  EXPECT_EQ(udp_receive_buffer_shortfall("p.xml", 4194304, 0), "");  // /proc unreadable
 }

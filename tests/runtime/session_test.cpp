@@ -40,8 +40,8 @@ TEST(LoopCounts, RateMissingAndLateFromTheBridgesOwnNumbers) {
   // 1001 samples over exactly 1 s of the bridge's stamps, 5 never seen, counters moving.
   for (uint64_t s = 100; s <= 1100; ++s) {
     if (s >= 500 && s < 505) continue;
-    l.on_sample(s, static_cast<int64_t>(s - 100) * ms, counters(static_cast<uint32_t>(2 + (s - 100) / 100),
-                                                          static_cast<uint32_t>((s - 100) / 50)));
+    l.on_sample(s, static_cast<int64_t>(s - 100) * ms,
+                counters(static_cast<uint32_t>(2 + (s - 100) / 100), static_cast<uint32_t>((s - 100) / 50)));
   }
   EXPECT_EQ(l.ticks(), 1001u);
   EXPECT_EQ(l.missing(), 5u);
@@ -56,7 +56,8 @@ TEST(LoopCounts, ARestartedBridgeContinuesTheTotals) {
   const int64_t ms = 1'000'000;
   for (uint64_t s = 1; s <= 501; ++s) l.on_sample(s, static_cast<int64_t>(s) * ms, counters(3, 0));
   // Restart: sequence starts over, counters too; 2 s later.
-  for (uint64_t s = 1; s <= 501; ++s) l.on_sample(s, 2'000 * ms + static_cast<int64_t>(s) * ms, counters(static_cast<uint32_t>(s / 100), 0));
+  for (uint64_t s = 1; s <= 501; ++s)
+    l.on_sample(s, 2'000 * ms + static_cast<int64_t>(s) * ms, counters(static_cast<uint32_t>(s / 100), 0));
   EXPECT_EQ(l.ticks(), 1002u);
   EXPECT_EQ(l.missing(), 0u);
   EXPECT_NEAR(l.ticks_per_s(), 1000.0, 1e-9) << "the restart gap is not a slow loop";
@@ -191,7 +192,8 @@ TEST(TrackingStats, TheCableDeviceInItsOwnTerms) {
   TrackingStats idle;
   cs.mode(msg::MODE_ZERO_OUTPUT);
   idle.on_state(cs, false);  // a cable law, disarmed
-  EXPECT_NE(idle.window_text().find("ankle error (perturbation) rms     - deg"), std::string::npos) << idle.window_text();
+  EXPECT_NE(idle.window_text().find("ankle error (perturbation) rms     - deg"), std::string::npos)
+      << idle.window_text();
 }
 
 // Issue 19's per-stride measures from the contracts alone: the tension band once T_d has been
@@ -215,7 +217,7 @@ TEST(TrackingStats, PerStrideTensionBandAndPerturbationPeak) {
   for (int k = 0; k < 30; ++k) tension(40.0, 0.0);
   EXPECT_EQ(t.tension_band().samples, 0u) << "still the transient";
   for (int k = 0; k < 90; ++k) tension(40.0, 36.0);  // 10 % low
-  tension(40.0, 50.0);                                 // 25 % high: outside the band
+  tension(40.0, 50.0);                               // 25 % high: outside the band
   EXPECT_EQ(t.tension_band().samples, 91u);
   EXPECT_EQ(t.tension_band().within_20_percent, 90u);
   EXPECT_NEAR(t.tension_band().max_relative_error, 0.25, 1e-12);

@@ -27,10 +27,10 @@
 
 #include "child_process.hpp"
 #include "documents.hpp"
-#include "test_config.hpp"
 #include "talus/bus.hpp"
 #include "talus/clock.hpp"
 #include "talus/security_policy.hpp"
+#include "test_config.hpp"
 
 using namespace talus;
 using namespace talus::testing;
@@ -41,8 +41,6 @@ namespace {
 
 namespace fs = std::filesystem;
 constexpr double kAmps = 1.2345;
-
-
 
 // The rogues' own Fast DDS logs every refused writer and permissions file as an error, hundreds
 // of lines that would bury a failure's message; this test counts them instead.
@@ -160,16 +158,19 @@ class SecuredSystem : public ::testing::Test {
   // A folder with the lab's identity CA and the real `identity`'s certificate and key, but
   // the rogue CA as permissions CA, signing governance and a grant of everything.
   static void forge(const std::string& dir, const std::string& identity) {
-    const auto lab = security::files_of(root_ + "/lab", identity), own = security::files_of(root_ + "/rogue-ca", identity),
-               out = security::files_of(dir, identity);
+    const auto lab = security::files_of(root_ + "/lab", identity),
+               own = security::files_of(root_ + "/rogue-ca", identity), out = security::files_of(dir, identity);
     fs::create_directories(fs::path(out.certificate).parent_path());
-    for (auto [from, to] : std::vector<std::pair<std::string, std::string>>{
-             {lab.identity_ca, out.identity_ca}, {own.permissions_ca, out.permissions_ca}, {own.governance, out.governance},
-             {lab.certificate, out.certificate}, {lab.private_key, out.private_key}}) {
+    for (auto [from, to] : std::vector<std::pair<std::string, std::string>>{{lab.identity_ca, out.identity_ca},
+                                                                            {own.permissions_ca, out.permissions_ca},
+                                                                            {own.governance, out.governance},
+                                                                            {lab.certificate, out.certificate},
+                                                                            {lab.private_key, out.private_key}}) {
       fs::copy_file(from, to, fs::copy_options::overwrite_existing);
     }
     const std::string xml = fs::path(out.permissions).replace_extension(".xml");
-    std::ofstream(xml) << security::permissions_xml({identity, {"*"}, {"*"}}, security::utc_stamp(-1), security::utc_stamp(10));
+    std::ofstream(xml) << security::permissions_xml({identity, {"*"}, {"*"}}, security::utc_stamp(-1),
+                                                    security::utc_stamp(10));
     ASSERT_EQ(run({"/usr/bin/openssl", "smime", "-sign", "-text", "-in", xml, "-out", out.permissions, "-signer",
                    own.permissions_ca, "-inkey", root_ + "/rogue-ca/ca/permissions_ca_key.pem"}),
               0);
@@ -202,13 +203,16 @@ class SecuredSystem : public ::testing::Test {
     status_ = participant_->reader(topics::safety_status());
     observer_ = std::thread([this] { observe(); });
 
-    bridge_ = std::make_unique<ChildProcess>(std::vector<std::string>{bin("talus-bridge"), "--log-level", "info"}, env_);
-    supervisor_ = std::make_unique<ChildProcess>(
-        std::vector<std::string>{bin("talus-supervisor"), "--event-log", cfg_dir_ + "/events.jsonl", "--log-level", "info"}, env_);
+    bridge_ =
+        std::make_unique<ChildProcess>(std::vector<std::string>{bin("talus-bridge"), "--log-level", "info"}, env_);
+    supervisor_ =
+        std::make_unique<ChildProcess>(std::vector<std::string>{bin("talus-supervisor"), "--event-log",
+                                                                cfg_dir_ + "/events.jsonl", "--log-level", "info"},
+                                       env_);
     auto controller_env = env_;
     controller_env["TALUS_SECURITY_IDENTITY"] = "controller-left";
-    controller_ = std::make_unique<ChildProcess>(std::vector<std::string>{bin("talus-test-controller"), "--emit", "normal"},
-                                                 controller_env);
+    controller_ = std::make_unique<ChildProcess>(
+        std::vector<std::string>{bin("talus-test-controller"), "--emit", "normal"}, controller_env);
   }
 
   void TearDown() override {
@@ -270,7 +274,9 @@ class SecuredSystem : public ::testing::Test {
   }
 
   void arm() {
-    ASSERT_TRUE(wait_until([&] { return have_status_ && last_status_.state() == msg::SAFETY_STATE_DISARMED && last_status_.prearm_ok(); }, 60s))
+    ASSERT_TRUE(wait_until(
+        [&] { return have_status_ && last_status_.state() == msg::SAFETY_STATE_DISARMED && last_status_.prearm_ok(); },
+        60s))
         << "not ready to arm: " << last_status_.state_reason().c_str();
     int rc = -1;
     for (int attempt = 0; attempt < 4 && rc != 0; ++attempt) {
@@ -279,7 +285,8 @@ class SecuredSystem : public ::testing::Test {
       if (rc != 0) std::cerr << "arm refused: " << p.output();
     }
     ASSERT_EQ(rc, 0);
-    ASSERT_TRUE(wait_until([&] { return last_sample_.output_gate() == msg::GATE_OPEN && last_sample_.applied_current_a() != 0.0; }, 10s));
+    ASSERT_TRUE(wait_until(
+        [&] { return last_sample_.output_gate() == msg::GATE_OPEN && last_sample_.applied_current_a() != 0.0; }, 10s));
   }
 
   struct Rogue {
@@ -307,7 +314,8 @@ class SecuredSystem : public ::testing::Test {
       const uint64_t from = latest_seq();
       RoguePeer rogue(r.sys, "rogue-peer");
       if (r.refused_here) {
-        EXPECT_EQ(rogue.refused_locally(), 3) << "writers on talus/left/actuator_command, safety/status, operator/request";
+        EXPECT_EQ(rogue.refused_locally(), 3)
+            << "writers on talus/left/actuator_command, safety/status, operator/request";
       } else {
         EXPECT_EQ(rogue.refused_locally(), 0);
       }
@@ -357,8 +365,10 @@ class SecuredSystem : public ::testing::Test {
 }  // namespace
 
 TEST_F(SecuredSystem, EveryProcessSaysItRunsSecured) {
-  ASSERT_TRUE(wait_until([&] { return have_status_ && last_sample_.sequence_number() > 100; }, 30s)) << "no secured samples and status";
-  EXPECT_THAT(bridge_->output(), HasSubstr("DDS security on: participant 'talus-bridge-left' runs as identity 'bridge-left'"));
+  ASSERT_TRUE(wait_until([&] { return have_status_ && last_sample_.sequence_number() > 100; }, 30s))
+      << "no secured samples and status";
+  EXPECT_THAT(bridge_->output(),
+              HasSubstr("DDS security on: participant 'talus-bridge-left' runs as identity 'bridge-left'"));
   EXPECT_THAT(supervisor_->output(), HasSubstr("runs as identity 'supervisor'"));
   EXPECT_THAT(controller_->output(), HasSubstr("runs as identity 'controller-left'"));
 }
@@ -374,7 +384,8 @@ TEST_F(SecuredSystem, RoguePeersNeverMoveTheOrthosisNorForgeTheState) {
   ASSERT_NO_FATAL_FAILURE(expect_rogues_ignored(true));
   EXPECT_EQ(state(), msg::SAFETY_STATE_ARMED);
   for (auto* p : {&bridge_, &supervisor_}) {
-    EXPECT_THAT((*p)->output(), HasSubstr("DDS security: refused participant")) << "the refused rogues are not in the log";
+    EXPECT_THAT((*p)->output(), HasSubstr("DDS security: refused participant"))
+        << "the refused rogues are not in the log";
   }
 }
 

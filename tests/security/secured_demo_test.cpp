@@ -10,8 +10,8 @@
 
 #include "child_process.hpp"
 #include "talus/mcap/reader.hpp"
-#include "test_config.hpp"
 #include "talus/topics.hpp"
+#include "test_config.hpp"
 
 using namespace talus;
 using namespace talus::testing;

@@ -47,7 +47,8 @@ TEST(SimCli, TableJsonHasThePromisedShape) {
 
 TEST(SimCli, SingleRunWritesCsvAndJson) {
   const std::string csv = ::testing::TempDir() + "talus_cli_trace.csv";
-  const auto r = sh("--plant euler --law pid --weight 60 --stride 0.8 --duration 0.02 --dt 1e-4 --json --quiet --out " + csv);
+  const auto r =
+      sh("--plant euler --law pid --weight 60 --stride 0.8 --duration 0.02 --dt 1e-4 --json --quiet --out " + csv);
   ASSERT_EQ(r.status, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["ticks"], 200);
@@ -85,9 +86,10 @@ TEST(SimCli, AdaptiveWithDefaultFlagsStartsWithoutAFaultOnEveryPlant) {
     EXPECT_TRUE(j["ok"].get<bool>()) << plant << ": " << j.value("failure", std::string());
     EXPECT_GT(j["ticks"].get<int>(), 29000) << plant;
   }
-  const auto thesis_start = nlohmann::json::parse(sh("--law adaptive --adaptive-blend 0 --duration 0.01 --json --quiet").out);
+  const auto thesis_start =
+      nlohmann::json::parse(sh("--law adaptive --adaptive-blend 0 --duration 0.01 --json --quiet").out);
   EXPECT_FALSE(thesis_start["ok"].get<bool>());  // App. C's start on App. C's gains: the known t = 0 fault
-  const auto limited =
-      nlohmann::json::parse(sh("--law adaptive --plant realistic --adaptive-force-fault 2e4 --duration 0.01 --json --quiet").out);
+  const auto limited = nlohmann::json::parse(
+      sh("--law adaptive --plant realistic --adaptive-force-fault 2e4 --duration 0.01 --json --quiet").out);
   EXPECT_FALSE(limited["ok"].get<bool>());
 }

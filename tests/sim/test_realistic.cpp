@@ -58,21 +58,23 @@ TEST_P(Realistic, StableOver30Strides) {
   // Bounded (the heel range is -21 ... +34 mm) and not growing over the 30 strides.
   EXPECT_LT(r.norminf_m, 0.06);
   EXPECT_LT(mean_rms(r, 22, 32), 1.25 * mean_rms(r, 2, 12));
-  std::printf("  %-8s %.1f Hz: RMS %.2f mm over 30 strides, max %.1f mm, saturated %.0f %%\n", talus::controller::law_name(pc.law),
-              pc.freq_hz, r.rms_m * 1e3, r.norminf_m * 1e3, 100 * r.saturated_fraction);
+  std::printf("  %-8s %.1f Hz: RMS %.2f mm over 30 strides, max %.1f mm, saturated %.0f %%\n",
+              talus::controller::law_name(pc.law), pc.freq_hz, r.rms_m * 1e3, r.norminf_m * 1e3,
+              100 * r.saturated_fraction);
   RecordProperty("rms_mm", std::to_string(r.rms_m * 1e3));
   RecordProperty("saturated_fraction", std::to_string(r.saturated_fraction));
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Treadmill, Realistic,
-    ::testing::Values(RealisticCase{msg::LAW_ADAPTIVE_BACKSTEPPING, 0.6}, RealisticCase{msg::LAW_ADAPTIVE_BACKSTEPPING, 0.8},
-                      RealisticCase{msg::LAW_ADAPTIVE_BACKSTEPPING, 1.0}, RealisticCase{msg::LAW_PID, 0.6},
-                      RealisticCase{msg::LAW_PID, 0.8}, RealisticCase{msg::LAW_PID, 1.0}),
-    [](const ::testing::TestParamInfo<RealisticCase>& i) {
-      return std::string(talus::controller::law_name(i.param.law)) + "_" + std::to_string(static_cast<int>(i.param.freq_hz * 10)) +
-             "dHz";
-    });
+INSTANTIATE_TEST_SUITE_P(Treadmill, Realistic,
+                         ::testing::Values(RealisticCase{msg::LAW_ADAPTIVE_BACKSTEPPING, 0.6},
+                                           RealisticCase{msg::LAW_ADAPTIVE_BACKSTEPPING, 0.8},
+                                           RealisticCase{msg::LAW_ADAPTIVE_BACKSTEPPING, 1.0},
+                                           RealisticCase{msg::LAW_PID, 0.6}, RealisticCase{msg::LAW_PID, 0.8},
+                                           RealisticCase{msg::LAW_PID, 1.0}),
+                         [](const ::testing::TestParamInfo<RealisticCase>& i) {
+                           return std::string(talus::controller::law_name(i.param.law)) + "_" +
+                                  std::to_string(static_cast<int>(i.param.freq_hz * 10)) + "dHz";
+                         });
 
 TEST(Realistic, DeterministicForSeed) {
   auto c = realistic(msg::LAW_PID, 1.0);

@@ -2,8 +2,8 @@
 // period (docs/controllers.md sec. 7, "Realistic plant at 1 kHz"): RE 40 behind the drive's PI
 // current loop with 24 V / 5 A, 2 mm screw (~168 kg reflected at the nut), friction, end stops,
 // quantised noisy sensors with the ch. 5 velocity filters; FSR-synchronised reference; the
-// recommended demo world without the wearer layer (80 kg, orthosis carries grf_scale = 0.2 of the ankle-moment disturbance);
-// 2 warm-up + 10 strides at 0.6 / 0.8 / 1.0 Hz, both laws.
+// recommended demo world without the wearer layer (80 kg, orthosis carries grf_scale = 0.2 of the ankle-moment
+// disturbance); 2 warm-up + 10 strides at 0.6 / 0.8 / 1.0 Hz, both laws.
 //
 // Checked: no law fault / divergence; the heel stays inside the end stops (touching the lower one,
 // which the reference itself comes within 0.4 mm of, is allowed up to 0.5 mm = 500 N of stop force,
@@ -25,8 +25,8 @@
 #include "talus/adaptive/backstepping_law.hpp"
 #include "talus/laws/two_loop_pid.hpp"
 
-#include "talus/simrun/run_config.hpp"
 #include "talus/simrun/run.hpp"
+#include "talus/simrun/run_config.hpp"
 
 using namespace talus::simrun;
 namespace msg = talus::msg;
@@ -36,9 +36,9 @@ namespace {
 constexpr double kHeelMinStopM = -0.0207;  // config/plant/sim-sea.yaml end_stops (thesis 3.2 ROM)
 constexpr double kHeelMaxStopM = 0.0338;
 constexpr double kStopToleranceM = 0.0005;
-constexpr double kPotRangeM = 0.025;       // supervisor trips when the spring pot saturates
-constexpr double kMotorContinuousA = 5.77; // RE 40 nominal current (supervisor I2t limit)
-constexpr double kDemoGrfScale = 0.2;      // recommended bridge.yaml sim_sea.disturbance_scale
+constexpr double kPotRangeM = 0.025;        // supervisor trips when the spring pot saturates
+constexpr double kMotorContinuousA = 5.77;  // RE 40 nominal current (supervisor I2t limit)
+constexpr double kDemoGrfScale = 0.2;       // recommended bridge.yaml sim_sea.disturbance_scale
 
 RunConfig demo_world(msg::ControlLaw law, double freq_hz) {
   RunConfig c;
@@ -59,7 +59,8 @@ RunConfig demo_world(msg::ControlLaw law, double freq_hz) {
 
 double max_error_after_warmup(const RunResult& r, int warmup) {
   double m = 0.0;
-  for (std::size_t k = static_cast<std::size_t>(warmup); k < r.strides.size(); ++k) m = std::max(m, r.strides[k].max_abs_m);
+  for (std::size_t k = static_cast<std::size_t>(warmup); k < r.strides.size(); ++k)
+    m = std::max(m, r.strides[k].max_abs_m);
   return m;
 }
 
@@ -71,7 +72,8 @@ struct Case {
 };
 
 std::string case_name(const ::testing::TestParamInfo<Case>& i) {
-  return std::string(talus::controller::law_name(i.param.law)) + "_" + std::to_string(static_cast<int>(i.param.freq_hz * 10 + 0.5)) + "dHz";
+  return std::string(talus::controller::law_name(i.param.law)) + "_" +
+         std::to_string(static_cast<int>(i.param.freq_hz * 10 + 0.5)) + "dHz";
 }
 
 }  // namespace
@@ -79,8 +81,8 @@ std::string case_name(const ::testing::TestParamInfo<Case>& i) {
 TEST(Realistic1kHz, ConfigIsTheOneKilohertzDesign) {
   const auto c = demo_world(msg::LAW_ADAPTIVE_BACKSTEPPING, 1.0);
   EXPECT_DOUBLE_EQ(c.controller.control_period_s, 1e-3);
-  EXPECT_GT(c.controller.model.reflected_mass_kg, 100.0);  // honest transmission model (eta J (2 pi/p)^2)
-  EXPECT_GT(c.controller.adaptive.gains.x_damping_ratio, 0.0);  // the adaptive gains are controller.yaml's
+  EXPECT_GT(c.controller.model.reflected_mass_kg, 100.0);               // honest transmission model (eta J (2 pi/p)^2)
+  EXPECT_GT(c.controller.adaptive.gains.x_damping_ratio, 0.0);          // the adaptive gains are controller.yaml's
   EXPECT_EQ(c.controller.pid.form, talus::laws::PidForm::kConsistent);  // the printed prefactor needs m1 = 0.5 kg
 }
 
@@ -125,18 +127,20 @@ TEST_P(Realistic1kHz, DemoWorldTracksWithinActuatorLimits) {
   EXPECT_LT(r.saturated_fraction, pc.saturated_bound);
   EXPECT_LT(max_error_after_warmup(r, c.warmup_strides), 0.03);
   std::printf("  %-8s %.1f Hz: RMS %.2f mm, max %.1f mm, saturated %.0f %%, heel %.1f..%.1f mm, |i| %.2f A\n",
-              talus::controller::law_name(pc.law), pc.freq_hz, r.rms_m * 1e3, max_error_after_warmup(r, c.warmup_strides) * 1e3,
-              100 * r.saturated_fraction, r.heel_min_m * 1e3, r.heel_max_m * 1e3, r.max_motor_current_a);
+              talus::controller::law_name(pc.law), pc.freq_hz, r.rms_m * 1e3,
+              max_error_after_warmup(r, c.warmup_strides) * 1e3, 100 * r.saturated_fraction, r.heel_min_m * 1e3,
+              r.heel_max_m * 1e3, r.max_motor_current_a);
   RecordProperty("rms_mm", std::to_string(r.rms_m * 1e3));
   RecordProperty("saturated_fraction", std::to_string(r.saturated_fraction));
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    ShippedGains, Realistic1kHz,
-    ::testing::Values(Case{msg::LAW_ADAPTIVE_BACKSTEPPING, 0.6, 2.5e-3, 0.20}, Case{msg::LAW_ADAPTIVE_BACKSTEPPING, 0.8, 4.0e-3, 0.42},
-                      Case{msg::LAW_ADAPTIVE_BACKSTEPPING, 1.0, 7.0e-3, 0.62}, Case{msg::LAW_PID, 0.6, 4.2e-3, 0.28},
-                      Case{msg::LAW_PID, 0.8, 6.0e-3, 0.42}, Case{msg::LAW_PID, 1.0, 8.5e-3, 0.64}),
-    case_name);
+INSTANTIATE_TEST_SUITE_P(ShippedGains, Realistic1kHz,
+                         ::testing::Values(Case{msg::LAW_ADAPTIVE_BACKSTEPPING, 0.6, 2.5e-3, 0.20},
+                                           Case{msg::LAW_ADAPTIVE_BACKSTEPPING, 0.8, 4.0e-3, 0.42},
+                                           Case{msg::LAW_ADAPTIVE_BACKSTEPPING, 1.0, 7.0e-3, 0.62},
+                                           Case{msg::LAW_PID, 0.6, 4.2e-3, 0.28}, Case{msg::LAW_PID, 0.8, 6.0e-3, 0.42},
+                                           Case{msg::LAW_PID, 1.0, 8.5e-3, 0.64}),
+                         case_name);
 
 // Over DDS a late answer is applied one or two periods later (bridge: commands up to 3 samples old
 // are used). The design keeps working with 2 ms of extra delay.

@@ -1,18 +1,18 @@
 // talus-sim core: runs on the Appendix C integrator, run files read as controller.yaml is.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <algorithm>
 #include <functional>
 #include <sstream>
 #include <string>
 
-#include "talus/simrun/run_config.hpp"
-#include "talus/simrun/tables.hpp"
 #include "controller_config.hpp"
 #include "talus/config.hpp"
+#include "talus/simrun/run_config.hpp"
+#include "talus/simrun/tables.hpp"
 #include "talus/system_config.hpp"
 
 using namespace talus::simrun;
@@ -72,7 +72,8 @@ TEST(SimRun, VaryingStridesAreCountedAndFollowedFromFsr) {
   EXPECT_EQ(r.heel_strikes_detected, 12);
   // The estimate is the last measured interval = the 11th period of the sequence.
   EXPECT_NEAR(r.final_period_estimate_s, c.world.strides.period(10), 2e-3);
-  for (int k = 0; k < 12; ++k) EXPECT_NEAR(r.strides[static_cast<std::size_t>(k)].period_s, c.world.strides.period(k), 1e-12);
+  for (int k = 0; k < 12; ++k)
+    EXPECT_NEAR(r.strides[static_cast<std::size_t>(k)].period_s, c.world.strides.period(k), 1e-12);
 }
 
 TEST(SimRun, StepResponseMetrics) {
@@ -117,7 +118,7 @@ pid: {form: consistent, ki_extra_outer: 100}
 layers: {noise: false, motor: true}
 wearer: {stiffness_npm: 1000}
 )",
-                    c);
+                      c);
   EXPECT_EQ(c.world.plant, PlantKind::kEuler);
   EXPECT_EQ(c.world.weight_kg, 62);
   EXPECT_EQ(c.world.strides.period(1), 0.9);
@@ -175,8 +176,8 @@ std::string error_of(const std::function<void()>& f) {
 TEST(SimConfig, TypoInARunFileNamesFileLineAndKeyAsInControllerYaml) {
   const std::string src = std::string(TALUS_SOURCE_DIR) + "/config/";
   int line = 0;
-  const auto run_file = with_typo(read_text(src + "sim/thesis-case1-adaptive.yaml"), "  blend_time_s:", "  blend_tme_s:",
-                                  "thesis-case1-typo.yaml", line);
+  const auto run_file = with_typo(read_text(src + "sim/thesis-case1-adaptive.yaml"),
+                                  "  blend_time_s:", "  blend_tme_s:", "thesis-case1-typo.yaml", line);
   ASSERT_FALSE(run_file.empty());
   const std::string run_error = error_of([&] {
     RunConfig c;
@@ -189,11 +190,13 @@ TEST(SimConfig, TypoInARunFileNamesFileLineAndKeyAsInControllerYaml) {
   std::string controller_text = read_text(src + "controller.yaml");
   const std::string cable = "params_file: controller/switched-cable.yaml";
   ASSERT_NE(controller_text.find(cable), std::string::npos);
-  controller_text.replace(controller_text.find(cable), cable.size(), "params_file: " + src + "controller/switched-cable.yaml");
+  controller_text.replace(controller_text.find(cable), cable.size(),
+                          "params_file: " + src + "controller/switched-cable.yaml");
   const std::string motor = "motor_file: plant/sim-sea.yaml";
   ASSERT_NE(controller_text.find(motor), std::string::npos);
   controller_text.replace(controller_text.find(motor), motor.size(), "motor_file: " + src + "plant/sim-sea.yaml");
-  const auto controller_file = with_typo(controller_text, "  blend_time_s:", "  blend_tme_s:", "controller-typo.yaml", line);
+  const auto controller_file =
+      with_typo(controller_text, "  blend_time_s:", "  blend_tme_s:", "controller-typo.yaml", line);
   ASSERT_FALSE(controller_file.empty());
   const auto sys = talus::load_system_config(src + "talus.yaml");
   const std::string controller_error =

@@ -54,7 +54,8 @@ TEST(Table73, BothLawsStableWithTenPercentStrideVariability) {
 
 TEST(Table73, CliJsonHasThePromisedShape) {
   // One stride after one warm-up stride: the shape, not the numbers.
-  const std::string cmd = std::string(TALUS_BIN_DIR) + "/talus-sim --table 7.3 --json --quiet --cycles 1 --warmup-strides 1 " +
+  const std::string cmd = std::string(TALUS_BIN_DIR) +
+                          "/talus-sim --table 7.3 --json --quiet --cycles 1 --warmup-strides 1 " +
                           "--controller-config " + TALUS_SOURCE_DIR + "/config/controller.yaml 2>/dev/null";
   FILE* p = popen(cmd.c_str(), "r");
   std::string out;
@@ -88,8 +89,8 @@ TEST(Table73, ShapingLimitsComeFromThePlantFileAndController) {
   c.reference.shaping.enabled = true;
   const auto p = talus::controller::shaping_params(c);
   ASSERT_TRUE(p.actuator.complete());
-  EXPECT_EQ(p.actuator.bus_voltage_v, 24.0);               // config/plant/sim-sea.yaml realistic.plant.drive
-  EXPECT_EQ(p.actuator.terminal_resistance_ohm, 0.317);    // realistic.plant.motor
+  EXPECT_EQ(p.actuator.bus_voltage_v, 24.0);             // config/plant/sim-sea.yaml realistic.plant.drive
+  EXPECT_EQ(p.actuator.terminal_resistance_ohm, 0.317);  // realistic.plant.motor
   EXPECT_EQ(p.actuator.current_limit_a, c.actuator.current_limit_a);
   EXPECT_NEAR(p.actuator.moving_mass_kg, c.model.plant.m1_kg + c.model.reflected_mass_kg, 1e-12);
 }

@@ -31,7 +31,8 @@ TEST(Wearer, ImpedanceForceIsLiteratureStiffnessTimesWeightOverLeverSquared) {
   const auto u = gait::heel_reference(0.0, 1.0);
   const auto a = gait::ankle_impedance(0.0);
   const double per = 58.0 / (0.086 * 0.086);
-  const double expected = a.stiffness_nm_per_rad_per_kg * per * (u.z_m - 0.0) + a.damping_nms_per_rad_per_kg * per * u.dz_mps;
+  const double expected =
+      a.stiffness_nm_per_rad_per_kg * per * (u.z_m - 0.0) + a.damping_nms_per_rad_per_kg * per * u.dz_mps;
   EXPECT_NEAR(w.wearer_force_now_n(), expected, 1e-9 * std::abs(expected) + 1e-12);
   // Without the layer: no wearer force.
   p.sim.plant.layers.wearer = false;

@@ -113,14 +113,17 @@ TEST(SafetyConfig, ShippedFileLoadsAndMatchesTheDocumentedDefaults) {
 }
 
 TEST(SafetyConfig, ErrorsNameFileLineAndKey) {
-  EXPECT_THAT(error_of(edited("ankle_angle_max_deg: 15.0", "ankle_angle_max_deg: -30.0")),
-              MatchesRegex("safety.yaml:[0-9]+:[0-9]+: series_elastic.ankle_angle_max_deg: must be above ankle_angle_min_deg"));
+  EXPECT_THAT(
+      error_of(edited("ankle_angle_max_deg: 15.0", "ankle_angle_max_deg: -30.0")),
+      MatchesRegex("safety.yaml:[0-9]+:[0-9]+: series_elastic.ankle_angle_max_deg: must be above ankle_angle_min_deg"));
   EXPECT_THAT(error_of(edited("tick_hz: 200", "tick_hz: 50")),
               MatchesRegex("safety.yaml:[0-9]+:[0-9]+: tick_hz: 50 is out of range \\[100, 2000\\]"));
   EXPECT_THAT(error_of(edited("    nominal_current_a: 5.77", "    nominal_currnt_a: 5.77")),
               HasSubstr("missing required key 'nominal_current_a'"));
-  EXPECT_THAT(error_of(edited("  sample_stale_ms: 100", "  sample_stale_ms: 100\n  sample_stale_msx: 20")),
-              MatchesRegex(".*safety.yaml:[0-9]+:[0-9]+: timing.sample_stale_msx: unknown key \\(did you mean 'sample_stale_ms'\\?\\)"));
+  EXPECT_THAT(
+      error_of(edited("  sample_stale_ms: 100", "  sample_stale_ms: 100\n  sample_stale_msx: 20")),
+      MatchesRegex(
+          ".*safety.yaml:[0-9]+:[0-9]+: timing.sample_stale_msx: unknown key \\(did you mean 'sample_stale_ms'\\?\\)"));
   EXPECT_THAT(error_of(edited("    rearm_fraction: 0.8       #", "    rearm_fraction: 1.5       #")),
               HasSubstr("series_elastic.motor_thermal.rearm_fraction: must be below trip_fraction"));
   EXPECT_THAT(error_of(edited("  required: []", "  required:\n    - role: bridge\n      instance: right")),
@@ -140,9 +143,11 @@ TEST(SafetyConfig, OperatorOriginsAreRequiredAndChecked) {
   EXPECT_TRUE(c.operator_origins.this_host) << "the shipped file: requests from this machine only";
   EXPECT_TRUE(c.operator_origins.networks.empty());
   EXPECT_THAT(error_of(edited("  allowed_origins: [this-host]", "  allowed_origins: [this-host, 10.1.2.0/33]")),
-              MatchesRegex("safety.yaml:[0-9]+:[0-9]+: operator_requests.allowed_origins\\[1\\]: '10.1.2.0/33': the prefix length must be 0..32"));
-  EXPECT_THAT(error_of(edited("  allowed_origins: [this-host]", "  allowed_origins: []")),
-              MatchesRegex("safety.yaml:[0-9]+:[0-9]+: operator_requests.allowed_origins: expected 1 to 64 entries, got 0"));
+              MatchesRegex("safety.yaml:[0-9]+:[0-9]+: operator_requests.allowed_origins\\[1\\]: '10.1.2.0/33': the "
+                           "prefix length must be 0..32"));
+  EXPECT_THAT(
+      error_of(edited("  allowed_origins: [this-host]", "  allowed_origins: []")),
+      MatchesRegex("safety.yaml:[0-9]+:[0-9]+: operator_requests.allowed_origins: expected 1 to 64 entries, got 0"));
   EXPECT_THAT(error_of(edited("  allowed_origins: [this-host]", "  allowed_origins: this-host")),
               HasSubstr("operator_requests.allowed_origins: expected a list of strings"));
   EXPECT_THAT(error_of(edited("  allowed_origins: [this-host]", "  allowed_origin: [this-host]")),
@@ -192,7 +197,8 @@ TEST(EventLog, UncreatableFolderIsAConfigurationError) {
 }
 
 TEST(EventLog, TripsRoundTripIncludingNonFiniteValues) {
-  safety::Trip t = safety::make_trip(msg::TRIP_NON_FINITE, msg::DEVICE_RIGHT, NAN, 0.0, 123, 456, "sample right: x is nan");
+  safety::Trip t =
+      safety::make_trip(msg::TRIP_NON_FINITE, msg::DEVICE_RIGHT, NAN, 0.0, 123, 456, "sample right: x is nan");
   const safety::Trip back = trip_from_json(nlohmann::json::parse(trip_to_json(t).dump()));
   EXPECT_EQ(back.reason, t.reason);
   EXPECT_EQ(back.device_id, msg::DEVICE_RIGHT);

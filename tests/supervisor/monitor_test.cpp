@@ -115,9 +115,12 @@ TEST(Monitor, AnkleAngleLimitsBothSidesAndWarningBand) {
   struct Case {
     double theta;
     bool trip, warn;
-  } cases[] = {{L.max_rad + 1e-4, true, false}, {L.max_rad - 1e-4, false, true},
-               {L.min_rad - 1e-4, true, false}, {L.min_rad + 1e-4, false, true},
-               {L.max_rad - L.warn_band_rad - 1e-4, false, false}, {0.0, false, false}};
+  } cases[] = {{L.max_rad + 1e-4, true, false},
+               {L.max_rad - 1e-4, false, true},
+               {L.min_rad - 1e-4, true, false},
+               {L.min_rad + 1e-4, false, true},
+               {L.max_rad - L.warn_band_rad - 1e-4, false, false},
+               {0.0, false, false}};
   for (const auto& k : cases) {
     Fixture f;
     f.healthy_run(10);
@@ -164,16 +167,16 @@ TEST(Monitor, EverySampleLimitAtItsBoundary) {
   const auto cab = params().cable;
   const double L = sea.heel_lever_m;
   std::vector<LimitCase> cases = {
-      {"ankle velocity", msg::TRIP_ANKLE_VELOCITY,
-       [L](msg::SensorSample& s, double v) { s.heel_velocity_mps(-L * v); }, sea.ankle_velocity_max_radps},
+      {"ankle velocity", msg::TRIP_ANKLE_VELOCITY, [L](msg::SensorSample& s, double v) { s.heel_velocity_mps(-L * v); },
+       sea.ankle_velocity_max_radps},
       {"spring deflection (potentiometer range)", msg::TRIP_SPRING_DEFLECTION,
        [](msg::SensorSample& s, double v) { s.spring_deflection_m(v); }, sea.spring_sensor_range_m},
       {"transmission max", msg::TRIP_TRANSMISSION_TRAVEL,
        [](msg::SensorSample& s, double v) { s.transmission_position_m(v); }, sea.transmission_max_m},
       {"transmission min", msg::TRIP_TRANSMISSION_TRAVEL,
        [](msg::SensorSample& s, double v) { s.transmission_position_m(v); }, sea.transmission_min_m},
-      {"motor current peak", msg::TRIP_MOTOR_CURRENT_PEAK,
-       [](msg::SensorSample& s, double v) { s.motor_current_a(v); }, sea.motor_current_peak_a},
+      {"motor current peak", msg::TRIP_MOTOR_CURRENT_PEAK, [](msg::SensorSample& s, double v) { s.motor_current_a(v); },
+       sea.motor_current_peak_a},
       {"motor current peak (negative)", msg::TRIP_MOTOR_CURRENT_PEAK,
        [](msg::SensorSample& s, double v) { s.motor_current_a(v); }, -sea.motor_current_peak_a},
       {"cable tension", msg::TRIP_CABLE_TENSION, [](msg::SensorSample& s, double v) { s.cable_tension_n(v); },
@@ -247,16 +250,29 @@ TEST(Monitor, CommandedCurrentAndControllerFault) {
 TEST(Monitor, NonFiniteAnywhereInTheSample) {
   // Every double of SensorSample (and of its truth when present), one at a time.
   std::vector<std::function<void(msg::SensorSample&)>> poison = {
-      [](auto& s) { s.transmission_position_m(NAN); }, [](auto& s) { s.transmission_velocity_mps(INFINITY); },
-      [](auto& s) { s.heel_position_m(NAN); },         [](auto& s) { s.heel_velocity_mps(NAN); },
-      [](auto& s) { s.spring_deflection_m(NAN); },     [](auto& s) { s.motor_current_a(-INFINITY); },
-      [](auto& s) { s.arch_fsr_v(NAN); },              [](auto& s) { s.ankle_angle_rad(NAN); },
-      [](auto& s) { s.ankle_velocity_radps(NAN); },    [](auto& s) { s.motor_angle_rad(NAN); },
-      [](auto& s) { s.motor_velocity_radps(NAN); },    [](auto& s) { s.cable_tension_n(NAN); },
-      [](auto& s) { s.heel_fsr_v(NAN); },              [](auto& s) { s.toe_fsr_v(NAN); },
+      [](auto& s) { s.transmission_position_m(NAN); },
+      [](auto& s) { s.transmission_velocity_mps(INFINITY); },
+      [](auto& s) { s.heel_position_m(NAN); },
+      [](auto& s) { s.heel_velocity_mps(NAN); },
+      [](auto& s) { s.spring_deflection_m(NAN); },
+      [](auto& s) { s.motor_current_a(-INFINITY); },
+      [](auto& s) { s.arch_fsr_v(NAN); },
+      [](auto& s) { s.ankle_angle_rad(NAN); },
+      [](auto& s) { s.ankle_velocity_radps(NAN); },
+      [](auto& s) { s.motor_angle_rad(NAN); },
+      [](auto& s) { s.motor_velocity_radps(NAN); },
+      [](auto& s) { s.cable_tension_n(NAN); },
+      [](auto& s) { s.heel_fsr_v(NAN); },
+      [](auto& s) { s.toe_fsr_v(NAN); },
       [](auto& s) { s.applied_current_a(NAN); },
-      [](auto& s) { s.truth().present(true); s.truth().disturbance_n(NAN); },
-      [](auto& s) { s.truth().present(true); s.truth().heel_position_m(NAN); },
+      [](auto& s) {
+        s.truth().present(true);
+        s.truth().disturbance_n(NAN);
+      },
+      [](auto& s) {
+        s.truth().present(true);
+        s.truth().heel_position_m(NAN);
+      },
   };
   for (std::size_t i = 0; i < poison.size(); ++i) {
     Fixture f;
@@ -313,7 +329,8 @@ TEST(Monitor, SampleAndCommandStaleness) {
   ASSERT_TRUE(t) << f.describe();
   EXPECT_GT(t->value, t->limit);
   EXPECT_TRUE(f.c.find(msg::TRIP_COMMAND_STALE));
-  EXPECT_LT(reason_rank(msg::TRIP_SAMPLE_STALE), reason_rank(msg::TRIP_COMMAND_STALE)) << "a dead bridge is reported as such";
+  EXPECT_LT(reason_rank(msg::TRIP_SAMPLE_STALE), reason_rank(msg::TRIP_COMMAND_STALE))
+      << "a dead bridge is reported as such";
   EXPECT_EQ(f.c[0].reason, msg::TRIP_SAMPLE_STALE);
 
   // A controller answering too old a sample (fresh in time, late in samples).
@@ -522,7 +539,8 @@ TEST(Monitor, ASecondBridgeOrControllerForADeviceIsACondition) {
   f.mon.on_dds(c, f.now);
   t = f.eval().find(msg::TRIP_DUPLICATE_PUBLISHER, msg::DEVICE_LEFT);
   ASSERT_TRUE(t) << f.describe();
-  EXPECT_NE(std::string(t->detail.data()).find("3 publishers of left sensor samples: a second bridge"), std::string::npos)
+  EXPECT_NE(std::string(t->detail.data()).find("3 publishers of left sensor samples: a second bridge"),
+            std::string::npos)
       << t->detail.data();
 
   // One of each again: clears on the next fresh sample.
@@ -577,8 +595,8 @@ TEST(Monitor, ConditionsAreRanked) {
   Fixture f;
   f.healthy_run(5);
   auto s = sea_sample(f.seq, 20 * kDegToRad);  // angle beyond
-  s.motor_current_a(9.0);                     // peak beyond
-  s.hw_estop_active(true);                    // and the e-stop pressed
+  s.motor_current_a(9.0);                      // peak beyond
+  s.hw_estop_active(true);                     // and the e-stop pressed
   f.healthy_step(s);
   f.eval();
   ASSERT_GE(f.c.size(), 3u) << f.describe();

@@ -27,7 +27,8 @@ std::vector<std::vector<std::string>> conditions_table() {
   bool in_section = false;
   for (std::string line; std::getline(in, line);) {
     if (line.rfind("## ", 0) == 0) in_section = line.rfind("## Conditions", 0) == 0;
-    if (!in_section || line.size() < 3 || line[0] != '|' || !std::isdigit(static_cast<unsigned char>(line[2]))) continue;
+    if (!in_section || line.size() < 3 || line[0] != '|' || !std::isdigit(static_cast<unsigned char>(line[2])))
+      continue;
     for (std::size_t k; (k = line.find("\\|")) != std::string::npos;) line.replace(k, 2, "/");  // escaped |x|
     std::vector<std::string> cells;
     std::stringstream ss(line.substr(1));

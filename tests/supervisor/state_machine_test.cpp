@@ -66,9 +66,9 @@ MachineState machine_in(msg::SafetyState state) {
 
 struct Outcome {
   MachineState m;
-  bool decided = false;     // an operator request (else automatic)
+  bool decided = false;  // an operator request (else automatic)
   Decision d;
-  Trip cause;               // the new cause, where the row has one
+  Trip cause;  // the new cause, where the row has one
   LatchedList before;
 };
 
@@ -101,9 +101,11 @@ bool run(const Row& r, Outcome& o) {
       rs.latched.add(kPreviousEstop);
     } else if (r.guard == "log ARMED without stop") {
       // Through the real event-log reader: the last record says ARMED and no stop follows.
-      const std::string path = write_temp_log(
-          R"({"kind":"transition","time_ns":1,"pid":1,"state":"DISARMED","latched":[]})" "\n"
-          R"({"kind":"transition","time_ns":2,"pid":1,"state":"ARMED","latched":[]})" "\n");
+      const std::string path =
+          write_temp_log(R"({"kind":"transition","time_ns":1,"pid":1,"state":"DISARMED","latched":[]})"
+                         "\n"
+                         R"({"kind":"transition","time_ns":2,"pid":1,"state":"ARMED","latched":[]})"
+                         "\n");
       SupervisorParams p;
       p.devices[0].present = true;
       rs = supervisor::restore_from_log(path, kNow, p).restored;
@@ -259,7 +261,8 @@ TEST(TransitionTable, EveryRowHolds) {
     SCOPED_TRACE(r.id + ": " + r.from + " --" + r.event + " [" + r.guard + "]--> " + r.to);
     Outcome o;
     if (!run(r, o)) {
-      ADD_FAILURE() << r.id << ": event '" << r.event << "' with guard '" << r.guard << "' is not understood by the test";
+      ADD_FAILURE() << r.id << ": event '" << r.event << "' with guard '" << r.guard
+                    << "' is not understood by the test";
       continue;
     }
     EXPECT_STREQ(state_name(o.m.state), r.to.c_str()) << r.id;
@@ -300,7 +303,8 @@ TEST(StateMachine, RestrictiveTransitionsAreNotPermissive) {
   in.command = msg::OPERATOR_RESET;
   in.operator_id = "bob";
   in.publish_time_ns = kNow;
-  EXPECT_TRUE(StateMachine::decide(m, in, {}, {true, ""}, kNow, kMaxAge).permissive) << "a reset leaves a latched state";
+  EXPECT_TRUE(StateMachine::decide(m, in, {}, {true, ""}, kNow, kMaxAge).permissive)
+      << "a reset leaves a latched state";
 }
 
 TEST(StateMachine, RefusalsSayWhy) {

@@ -25,11 +25,11 @@
 #include <nlohmann/json.hpp>
 
 #include "child_process.hpp"
-#include "test_config.hpp"
 #include "talus/bus.hpp"
 #include "talus/clock.hpp"
 #include "talus/safety/ankle.hpp"
 #include "talus/safety/names.hpp"
+#include "test_config.hpp"
 
 using namespace talus;
 using namespace talus::testing;
@@ -61,8 +61,6 @@ struct SampleRecord {
   double heel_m;
   double motor_current_a;
 };
-
-
 
 struct CliResult {
   int rc;
@@ -184,8 +182,8 @@ class SupervisorSystem : public ::testing::Test {
       while (samples_->take(s)) {
         last_sample_ = s;
         ++sample_count_;
-        recent_.push_back({s.sequence_number(), s.applied_current_a(), s.output_gate(), s.heel_position_m(),
-                           s.motor_current_a()});
+        recent_.push_back(
+            {s.sequence_number(), s.applied_current_a(), s.output_gate(), s.heel_position_m(), s.motor_current_a()});
         if (recent_.size() > 30000) recent_.pop_front();
       }
       while (status_->take(st)) {
@@ -224,9 +222,9 @@ class SupervisorSystem : public ::testing::Test {
 
   // Everything up, DISARMED and ready: pre-arm passes.
   void wait_ready() {
-    ASSERT_TRUE(wait_until([&] { return have_status_ && last_status_.state() == msg::SAFETY_STATE_DISARMED &&
-                                        last_status_.prearm_ok(); },
-                           20s))
+    ASSERT_TRUE(wait_until(
+        [&] { return have_status_ && last_status_.state() == msg::SAFETY_STATE_DISARMED && last_status_.prearm_ok(); },
+        20s))
         << "not ready to arm: " << status().state_reason().c_str();
   }
 
@@ -242,7 +240,8 @@ class SupervisorSystem : public ::testing::Test {
       std::this_thread::sleep_for(500ms);
     }
     ASSERT_EQ(r.rc, 0) << r.out;
-    ASSERT_TRUE(wait_until([&] { return last_sample_.output_gate() == msg::GATE_OPEN && last_sample_.applied_current_a() != 0.0; }, 10s))
+    ASSERT_TRUE(wait_until(
+        [&] { return last_sample_.output_gate() == msg::GATE_OPEN && last_sample_.applied_current_a() != 0.0; }, 10s))
         << "armed but the bridge does not apply the command: gate " << last_sample_.output_gate();
   }
 
@@ -283,8 +282,10 @@ class SupervisorSystem : public ::testing::Test {
   }
   static std::string describe(const msg::SafetyStatus& s) {
     std::string out = std::string(safety::state_name(s.state())) + ": " + s.state_reason().c_str();
-    for (const auto& t : s.latched_trips()) out += std::string("\n  latched ") + safety::reason_name(t.reason()) + ": " + t.detail().c_str();
-    for (const auto& t : s.active_trips()) out += std::string("\n  active ") + safety::reason_name(t.reason()) + ": " + t.detail().c_str();
+    for (const auto& t : s.latched_trips())
+      out += std::string("\n  latched ") + safety::reason_name(t.reason()) + ": " + t.detail().c_str();
+    for (const auto& t : s.active_trips())
+      out += std::string("\n  active ") + safety::reason_name(t.reason()) + ": " + t.detail().c_str();
     return out;
   }
 
@@ -354,7 +355,7 @@ class SupervisorSystem : public ::testing::Test {
   }
 
   double ankle_min_deg_ = kTestAnkleMinDeg;  // set before SetUp()
-  std::string allowed_origins_;               // safety.yaml operator_requests (set before SetUp; empty: shipped)
+  std::string allowed_origins_;              // safety.yaml operator_requests (set before SetUp; empty: shipped)
   int domain_ = 0;
   std::string tag_, estop_file_, cfg_dir_, event_log_;
   std::map<std::string, std::string> env_;
@@ -526,7 +527,8 @@ TEST_F(SupervisorSystem, AnkleDrivenPastItsLimitTrips) {
   {
     std::lock_guard<std::mutex> lock(m_);
     for (const auto& s : recent_) {
-      if (s.seq + 50 >= before && s.seq <= after) best = std::max(best, safety::ankle_angle_from_heel_position_rad(s.heel_m));
+      if (s.seq + 50 >= before && s.seq <= after)
+        best = std::max(best, safety::ankle_angle_from_heel_position_rad(s.heel_m));
     }
   }
   if (r.rc == 0) {
@@ -597,7 +599,9 @@ TEST_P(ControllerLoss, FrozenControllerTrips) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Controllers, ControllerLoss, ::testing::Values("talus-test-controller", "talus-controller"),
-                         [](const auto& info) { return info.param == "talus-controller" ? std::string("Real") : std::string("Test"); });
+                         [](const auto& info) {
+                           return info.param == "talus-controller" ? std::string("Real") : std::string("Test");
+                         });
 
 // Two controllers for one device (a second one started by mistake) interleave their commands
 // at the bridge: the supervisor trips on the second publisher, and arming stays refused until
@@ -606,7 +610,8 @@ TEST_F(SupervisorSystem, ASecondControllerForTheDeviceTripsUntilItIsGone) {
   start_all();
   ASSERT_NO_FATAL_FAILURE(arm());
   ChildProcess second({bin("talus-test-controller"), "--emit", "normal"}, env_);
-  ASSERT_NO_FATAL_FAILURE(expect_tripped(msg::SAFETY_STATE_TRIPPED, msg::TRIP_DUPLICATE_PUBLISHER, "second controller"));
+  ASSERT_NO_FATAL_FAILURE(
+      expect_tripped(msg::SAFETY_STATE_TRIPPED, msg::TRIP_DUPLICATE_PUBLISHER, "second controller"));
   EXPECT_THAT(status().latched_trips()[0].detail().to_string(), HasSubstr("2 publishers of left commands"));
   expect_reset_refused("a second controller");
   const int rc = second.stop();
@@ -695,7 +700,8 @@ TEST_F(SupervisorSystem, EveryTransitionIsOnDiskBeforeItIsAcknowledged) {
   ASSERT_TRUE(wait_until([&] { return events_seen_.size() >= 3; }, 5s));
   std::lock_guard<std::mutex> lock(m_);
   std::vector<std::string> seen;
-  for (const auto& e : events_seen_) seen.push_back(std::string(safety::state_name(e.from_state())) + ">" + safety::state_name(e.to_state()));
+  for (const auto& e : events_seen_)
+    seen.push_back(std::string(safety::state_name(e.from_state())) + ">" + safety::state_name(e.to_state()));
   EXPECT_THAT(seen, ::testing::IsSupersetOf({"BOOT>DISARMED", "DISARMED>ARMED", "ARMED>ESTOPPED"}));
 }
 
@@ -705,8 +711,12 @@ TEST_F(SupervisorSystem, EventLogWriteFailureBlocksArming) {
   event_log_ = "/dev/full";
   start_supervisor();
   ASSERT_TRUE(wait_state(msg::SAFETY_STATE_DISARMED));
-  ASSERT_TRUE(wait_until([&] { return !last_status_.active_trips().empty() &&
-                                      last_status_.active_trips()[0].reason() != msg::TRIP_SAMPLE_STALE; }, 10s));
+  ASSERT_TRUE(wait_until(
+      [&] {
+        return !last_status_.active_trips().empty() &&
+               last_status_.active_trips()[0].reason() != msg::TRIP_SAMPLE_STALE;
+      },
+      10s));
   const auto r = cli("arm");
   EXPECT_EQ(r.rc, 3) << r.out;
   EXPECT_THAT(r.out, HasSubstr("event log"));
@@ -734,7 +744,8 @@ TEST_F(SupervisorSystem, StatusEverySampleAndAtLeast100HzWithout) {
   EXPECT_GE(last - first, 200u) << "SafetyStatus must be published at >= 100 Hz";
   // With a bridge: each sample's verdict carries its sequence number, close behind the newest.
   start_bridge();
-  ASSERT_TRUE(wait_until([&] { return sample_count_ > 500 && last_status_.evaluated_sample_sequence_number()[0] > 400; }, 10s));
+  ASSERT_TRUE(
+      wait_until([&] { return sample_count_ > 500 && last_status_.evaluated_sample_sequence_number()[0] > 400; }, 10s));
   const auto st = status();
   EXPECT_LE(latest_seq() - std::min(latest_seq(), st.evaluated_sample_sequence_number()[0]), 50u);
   EXPECT_EQ(st.evaluated_sample_sequence_number()[1], 0u) << "no right device";
@@ -761,7 +772,8 @@ TEST_F(SupervisorSystem, LockstepZeroesOutputOnTheSampleAfterTheViolation) {
   std::lock_guard<std::mutex> lock(m_);
   std::map<uint64_t, SampleRecord> by_seq;
   for (const auto& r : recent_) by_seq[r.seq] = r;
-  ASSERT_TRUE(by_seq.count(k) && by_seq.count(k + 1) && by_seq.count(k - 1)) << "samples around " << k << " not observed";
+  ASSERT_TRUE(by_seq.count(k) && by_seq.count(k + 1) && by_seq.count(k - 1))
+      << "samples around " << k << " not observed";
   EXPECT_GE(safety::ankle_angle_from_heel_position_rad(by_seq[k - 1].heel_m), t.limit()) << "k is the first violation";
   EXPECT_LT(safety::ankle_angle_from_heel_position_rad(by_seq[k].heel_m), t.limit());
   EXPECT_NE(by_seq[k].applied_a, 0.0) << "still driving over the interval that ended at k";
@@ -850,7 +862,9 @@ TEST_F(SupervisorSystem, AForgedSafetyStatusNeverMovesTheOrthosis) {
     ASSERT_TRUE(wait_until(
         [&] {
           for (const auto& t : last_status_.active_trips()) {
-            if (t.reason() == msg::TRIP_DUPLICATE_PUBLISHER && t.detail().to_string().find("SafetyStatus") != std::string::npos) return true;
+            if (t.reason() == msg::TRIP_DUPLICATE_PUBLISHER &&
+                t.detail().to_string().find("SafetyStatus") != std::string::npos)
+              return true;
           }
           return false;
         },

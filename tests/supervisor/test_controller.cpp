@@ -44,7 +44,8 @@ int main(int argc, char** argv) {
   bool healthy = true;
   double answer_delay_ms = 0.0;
   app.add_option("--device", device, "device name of talus.yaml");
-  app.add_option("--emit", emit, "fault to inject")->check(CLI::IsMember({"normal", "nan", "overcurrent", "push-ankle"}));
+  app.add_option("--emit", emit, "fault to inject")
+      ->check(CLI::IsMember({"normal", "nan", "overcurrent", "push-ankle"}));
   app.add_option("--current", current, "current of the overcurrent / push-ankle fault [A]");
   app.add_flag("--fault-now", fault_now, "emit the fault from the start");
   app.add_option("--healthy", healthy, "Heartbeat.healthy to report (default true)");
@@ -90,7 +91,8 @@ int main(int argc, char** argv) {
           } else {
             i = current;  // overcurrent, push-ankle
           }
-          if (answer_delay_ms > 0) std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(answer_delay_ms));
+          if (answer_delay_ms > 0)
+            std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(answer_delay_ms));
           c.sequence_number(++seq);
           c.sample_sequence_number(s.sequence_number());
           c.sample_hw_time_ns(s.hw_time_ns());
@@ -100,7 +102,8 @@ int main(int argc, char** argv) {
         }
       }
       if (heartbeat.due()) {
-        heartbeat.tick(healthy, std::string("test controller, ") + (g_fault ? "emitting " + emit : std::string("normal")), 0,
+        heartbeat.tick(healthy,
+                       std::string("test controller, ") + (g_fault ? "emitting " + emit : std::string("normal")), 0,
                        nullptr, nullptr);
       }
     }

@@ -10,21 +10,38 @@ using idl::Type;
 
 std::string encapsulation_name(uint16_t id) {
   switch (id) {
-    case 0x0000: return "CDR_BE";
-    case 0x0001: return "CDR_LE";
-    case 0x0002: return "PL_CDR_BE";
-    case 0x0003: return "PL_CDR_LE";
-    case 0x0006: case 0x0010: return "CDR2_BE";
-    case 0x0007: case 0x0011: return "CDR2_LE";
-    case 0x0008: case 0x0014: return "D_CDR2_BE";
-    case 0x0009: case 0x0015: return "D_CDR2_LE";
-    case 0x000a: case 0x0012: return "PL_CDR2_BE";
-    case 0x000b: case 0x0013: return "PL_CDR2_LE";
-    default: return "unknown (0x" + [&] {
-      char b[8];
-      std::snprintf(b, sizeof b, "%04x", id);
-      return std::string(b);
-    }() + ")";
+    case 0x0000:
+      return "CDR_BE";
+    case 0x0001:
+      return "CDR_LE";
+    case 0x0002:
+      return "PL_CDR_BE";
+    case 0x0003:
+      return "PL_CDR_LE";
+    case 0x0006:
+    case 0x0010:
+      return "CDR2_BE";
+    case 0x0007:
+    case 0x0011:
+      return "CDR2_LE";
+    case 0x0008:
+    case 0x0014:
+      return "D_CDR2_BE";
+    case 0x0009:
+    case 0x0015:
+      return "D_CDR2_LE";
+    case 0x000a:
+    case 0x0012:
+      return "PL_CDR2_BE";
+    case 0x000b:
+    case 0x0013:
+      return "PL_CDR2_LE";
+    default:
+      return "unknown (0x" + [&] {
+        char b[8];
+        std::snprintf(b, sizeof b, "%04x", id);
+        return std::string(b);
+      }() + ")";
   }
 }
 
@@ -38,12 +55,28 @@ class Decoder {
     if (n < 4) throw DecodeError("payload of " + std::to_string(n) + " bytes has no 4-byte encapsulation header");
     const uint16_t id = static_cast<uint16_t>(p[0] << 8 | p[1]);  // big-endian on the wire
     switch (id) {
-      case 0x0000: little_ = false; break;
-      case 0x0001: little_ = true; break;
-      case 0x0006: case 0x0010: little_ = false, xcdr2_ = true; break;
-      case 0x0007: case 0x0011: little_ = true, xcdr2_ = true; break;
-      case 0x0008: case 0x0014: little_ = false, xcdr2_ = true, delimited_ = true; break;
-      case 0x0009: case 0x0015: little_ = true, xcdr2_ = true, delimited_ = true; break;
+      case 0x0000:
+        little_ = false;
+        break;
+      case 0x0001:
+        little_ = true;
+        break;
+      case 0x0006:
+      case 0x0010:
+        little_ = false, xcdr2_ = true;
+        break;
+      case 0x0007:
+      case 0x0011:
+        little_ = true, xcdr2_ = true;
+        break;
+      case 0x0008:
+      case 0x0014:
+        little_ = false, xcdr2_ = true, delimited_ = true;
+        break;
+      case 0x0009:
+      case 0x0015:
+        little_ = true, xcdr2_ = true, delimited_ = true;
+        break;
       default:
         throw DecodeError("encapsulation " + encapsulation_name(id) +
                           " is not supported (only plain CDR: CDR_BE/LE, CDR2_BE/LE, D_CDR2_BE/LE)");
@@ -75,7 +108,8 @@ class Decoder {
   }
   void need(std::size_t k, const std::string& path) const {
     if (k > n_ - pos_) {
-      fail(path, "needs " + std::to_string(k) + " bytes, only " + std::to_string(n_ - pos_) + " remain (truncated payload?)");
+      fail(path,
+           "needs " + std::to_string(k) + " bytes, only " + std::to_string(n_ - pos_) + " remain (truncated payload?)");
     }
   }
   uint64_t raw(std::size_t k, const std::string& path) {
@@ -104,15 +138,25 @@ class Decoder {
         if (v > 1) fail(path, "boolean holds " + std::to_string(v));
         return v == 1;
       }
-      case Kind::Char: return std::string(1, static_cast<char>(raw(1, path)));
-      case Kind::Octet: case Kind::UInt8: return raw(1, path);
-      case Kind::Int8: return static_cast<int8_t>(raw(1, path));
-      case Kind::Int16: return static_cast<int16_t>(raw(2, path));
-      case Kind::UInt16: return static_cast<uint16_t>(raw(2, path));
-      case Kind::Int32: return static_cast<int32_t>(raw(4, path));
-      case Kind::UInt32: return static_cast<uint32_t>(raw(4, path));
-      case Kind::Int64: return static_cast<int64_t>(raw(8, path));
-      case Kind::UInt64: return raw(8, path);
+      case Kind::Char:
+        return std::string(1, static_cast<char>(raw(1, path)));
+      case Kind::Octet:
+      case Kind::UInt8:
+        return raw(1, path);
+      case Kind::Int8:
+        return static_cast<int8_t>(raw(1, path));
+      case Kind::Int16:
+        return static_cast<int16_t>(raw(2, path));
+      case Kind::UInt16:
+        return static_cast<uint16_t>(raw(2, path));
+      case Kind::Int32:
+        return static_cast<int32_t>(raw(4, path));
+      case Kind::UInt32:
+        return static_cast<uint32_t>(raw(4, path));
+      case Kind::Int64:
+        return static_cast<int64_t>(raw(8, path));
+      case Kind::UInt64:
+        return raw(8, path);
       case Kind::Float32: {
         const auto bits = static_cast<uint32_t>(raw(4, path));
         float f;
@@ -155,15 +199,18 @@ class Decoder {
           fail(path, "sequence of " + std::to_string(len) + " elements exceeds its bound " + std::to_string(t.bound));
         }
         // Each element takes at least one byte unless it is an empty struct (not allowed here).
-        if (len > n_ - pos_) fail(path, "sequence claims " + std::to_string(len) + " elements, more than the payload holds");
+        if (len > n_ - pos_)
+          fail(path, "sequence claims " + std::to_string(len) + " elements, more than the payload holds");
         nlohmann::json a = nlohmann::json::array();
-        for (uint32_t i = 0; i < len; ++i) a.push_back(value(*t.element, path + "[" + std::to_string(i) + "]", depth + 1));
+        for (uint32_t i = 0; i < len; ++i)
+          a.push_back(value(*t.element, path + "[" + std::to_string(i) + "]", depth + 1));
         return a;
       }
       case Kind::Array: {
         if (xcdr2_ && !idl::is_primitive(t.element->kind) && t.element->kind != Kind::Enum) raw(4, path);  // DHEADER
         nlohmann::json a = nlohmann::json::array();
-        for (uint64_t i = 0; i < t.bound; ++i) a.push_back(value(*t.element, path + "[" + std::to_string(i) + "]", depth + 1));
+        for (uint64_t i = 0; i < t.bound; ++i)
+          a.push_back(value(*t.element, path + "[" + std::to_string(i) + "]", depth + 1));
         return a;
       }
       case Kind::Struct: {

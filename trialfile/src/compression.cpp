@@ -10,9 +10,12 @@ namespace talus::mcap {
 
 const char* compression_name(Compression c) {
   switch (c) {
-    case Compression::None: return "";
-    case Compression::Lz4: return "lz4";
-    case Compression::Zstd: return "zstd";
+    case Compression::None:
+      return "";
+    case Compression::Lz4:
+      return "lz4";
+    case Compression::Zstd:
+      return "zstd";
   }
   return "";
 }
@@ -67,7 +70,8 @@ void decompress(const std::string& compression, const uint8_t* in, std::size_t s
   // (Writers use chunks of a few MiB; no compressor here reaches 1:65536.)
   constexpr uint64_t kMaxChunk = uint64_t{256} << 20;
   if (uncompressed_size > kMaxChunk) {
-    throw std::runtime_error("chunk claims " + std::to_string(uncompressed_size) + " uncompressed bytes (limit 256 MiB)");
+    throw std::runtime_error("chunk claims " + std::to_string(uncompressed_size) +
+                             " uncompressed bytes (limit 256 MiB)");
   }
   if (!compression.empty() && uncompressed_size > (uint64_t{size} + 64) * 65536) {
     throw std::runtime_error("chunk claims " + std::to_string(uncompressed_size) + " uncompressed bytes from " +
@@ -115,8 +119,7 @@ void decompress(const std::string& compression, const uint8_t* in, std::size_t s
       consumed += src;
       if (r == 0) break;  // frame complete
       if (src == 0 && dst == 0) {
-        error = produced == out.size() ? "lz4 frame holds more data than the chunk claims"
-                                       : "lz4 frame truncated";
+        error = produced == out.size() ? "lz4 frame holds more data than the chunk claims" : "lz4 frame truncated";
         break;
       }
     }

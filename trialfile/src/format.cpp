@@ -8,21 +8,36 @@ namespace talus::mcap {
 
 const char* op_name(uint8_t op) {
   switch (static_cast<Op>(op)) {
-    case Op::Header: return "Header";
-    case Op::Footer: return "Footer";
-    case Op::Schema: return "Schema";
-    case Op::Channel: return "Channel";
-    case Op::Message: return "Message";
-    case Op::Chunk: return "Chunk";
-    case Op::MessageIndex: return "MessageIndex";
-    case Op::ChunkIndex: return "ChunkIndex";
-    case Op::Attachment: return "Attachment";
-    case Op::AttachmentIndex: return "AttachmentIndex";
-    case Op::Statistics: return "Statistics";
-    case Op::Metadata: return "Metadata";
-    case Op::MetadataIndex: return "MetadataIndex";
-    case Op::SummaryOffset: return "SummaryOffset";
-    case Op::DataEnd: return "DataEnd";
+    case Op::Header:
+      return "Header";
+    case Op::Footer:
+      return "Footer";
+    case Op::Schema:
+      return "Schema";
+    case Op::Channel:
+      return "Channel";
+    case Op::Message:
+      return "Message";
+    case Op::Chunk:
+      return "Chunk";
+    case Op::MessageIndex:
+      return "MessageIndex";
+    case Op::ChunkIndex:
+      return "ChunkIndex";
+    case Op::Attachment:
+      return "Attachment";
+    case Op::AttachmentIndex:
+      return "AttachmentIndex";
+    case Op::Statistics:
+      return "Statistics";
+    case Op::Metadata:
+      return "Metadata";
+    case Op::MetadataIndex:
+      return "MetadataIndex";
+    case Op::SummaryOffset:
+      return "SummaryOffset";
+    case Op::DataEnd:
+      return "DataEnd";
   }
   return op >= 0x80 ? "private record" : "unknown record";
 }

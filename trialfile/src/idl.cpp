@@ -18,11 +18,26 @@ bool is_primitive(Kind k) { return k <= Kind::Float64; }
 
 std::size_t primitive_size(Kind k) {
   switch (k) {
-    case Kind::Bool: case Kind::Char: case Kind::Octet: case Kind::Int8: case Kind::UInt8: return 1;
-    case Kind::Int16: case Kind::UInt16: return 2;
-    case Kind::Int32: case Kind::UInt32: case Kind::Float32: case Kind::Enum: return 4;
-    case Kind::Int64: case Kind::UInt64: case Kind::Float64: return 8;
-    default: return 0;
+    case Kind::Bool:
+    case Kind::Char:
+    case Kind::Octet:
+    case Kind::Int8:
+    case Kind::UInt8:
+      return 1;
+    case Kind::Int16:
+    case Kind::UInt16:
+      return 2;
+    case Kind::Int32:
+    case Kind::UInt32:
+    case Kind::Float32:
+    case Kind::Enum:
+      return 4;
+    case Kind::Int64:
+    case Kind::UInt64:
+    case Kind::Float64:
+      return 8;
+    default:
+      return 0;
   }
 }
 
@@ -69,8 +84,9 @@ class Lexer {
       return k;
     }
     if (c == '#') {
-      throw SchemaError(src_ + ":" + std::to_string(line_) + ":" + std::to_string(col_) +
-                        ": preprocessor directive in schema (omgidl schema data must be self-contained, without #include)");
+      throw SchemaError(
+          src_ + ":" + std::to_string(line_) + ":" + std::to_string(col_) +
+          ": preprocessor directive in schema (omgidl schema data must be self-contained, without #include)");
     }
     k.s = std::string(1, get());
     return k;
@@ -117,7 +133,8 @@ class Lexer {
 
 class Parser {
  public:
-  Parser(const std::string& text, const std::string& source, Schema& out) : lex_(text, source), src_(source), out_(out) {
+  Parser(const std::string& text, const std::string& source, Schema& out)
+      : lex_(text, source), src_(source), out_(out) {
     advance();
   }
 
@@ -181,8 +198,9 @@ class Parser {
         a.ext = Extensibility::Mutable, a.ext_set = true;
       } else if (name == "extensibility") {
         a.ext_set = true;
-        a.ext = arg == "MUTABLE" ? Extensibility::Mutable
-                : arg == "APPENDABLE" ? Extensibility::Appendable : Extensibility::Final;
+        a.ext = arg == "MUTABLE"      ? Extensibility::Mutable
+                : arg == "APPENDABLE" ? Extensibility::Appendable
+                                      : Extensibility::Final;
       }
     }
     return a;
@@ -385,9 +403,9 @@ class Parser {
     if (tok_.t != Token::Ident && !is("::")) fail("expected a type but found " + describe());
     const std::string w = tok_.s;
     static const std::map<std::string, Kind> simple = {
-        {"boolean", Kind::Bool}, {"char", Kind::Char},     {"octet", Kind::Octet},     {"int8", Kind::Int8},
-        {"uint8", Kind::UInt8},  {"int16", Kind::Int16},   {"uint16", Kind::UInt16},   {"short", Kind::Int16},
-        {"int32", Kind::Int32},  {"uint32", Kind::UInt32}, {"int64", Kind::Int64},     {"uint64", Kind::UInt64},
+        {"boolean", Kind::Bool},  {"char", Kind::Char},      {"octet", Kind::Octet},   {"int8", Kind::Int8},
+        {"uint8", Kind::UInt8},   {"int16", Kind::Int16},    {"uint16", Kind::UInt16}, {"short", Kind::Int16},
+        {"int32", Kind::Int32},   {"uint32", Kind::UInt32},  {"int64", Kind::Int64},   {"uint64", Kind::UInt64},
         {"float", Kind::Float32}, {"double", Kind::Float64}, {"byte", Kind::Octet}};
     if (auto it = simple.find(w); it != simple.end()) {
       advance();
@@ -496,7 +514,9 @@ const Type* Schema::find(const std::string& scoped_name) const {
 
 const Type& Schema::root(const std::string& scoped_name) const {
   const Type* t = find(scoped_name);
-  if (!t) throw SchemaError("the schema does not define '" + scoped_name + "' (the schema name must be the type's ::-scoped name)");
+  if (!t)
+    throw SchemaError("the schema does not define '" + scoped_name +
+                      "' (the schema name must be the type's ::-scoped name)");
   if (t->kind != Kind::Struct) throw SchemaError("'" + scoped_name + "' is not a struct");
   if (!t->defined) throw SchemaError("struct '" + scoped_name + "' is only forward-declared");
   return *t;

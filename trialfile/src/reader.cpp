@@ -163,13 +163,13 @@ void McapReader::read_summary() {
   const Footer& f = *footer_;
   if (f.summary_start == 0) return;
   if (f.summary_start < data_start_ || f.summary_start > footer_at) {
-    throw FormatError(name_ + ": footer summary_start " + std::to_string(f.summary_start) + " lies outside the file body",
-                      footer_at);
+    throw FormatError(
+        name_ + ": footer summary_start " + std::to_string(f.summary_start) + " lies outside the file body", footer_at);
   }
   if (f.summary_offset_start != 0 && (f.summary_offset_start < f.summary_start || f.summary_offset_start > footer_at)) {
-    throw FormatError(name_ + ": footer summary_offset_start " + std::to_string(f.summary_offset_start) +
-                          " lies outside the summary",
-                      footer_at);
+    throw FormatError(
+        name_ + ": footer summary_offset_start " + std::to_string(f.summary_offset_start) + " lies outside the summary",
+        footer_at);
   }
   std::vector<uint8_t> s;
   read_at(f.summary_start, static_cast<std::size_t>(footer_at - f.summary_start + kRecordPrefix + 16), s);
@@ -195,17 +195,28 @@ void McapReader::read_summary() {
     }
     ByteReader r(s.data() + pos + kRecordPrefix, static_cast<std::size_t>(len), off, op_name(op));
     switch (static_cast<Op>(op)) {
-      case Op::Schema: add_schema(decode_schema(r), off); break;
-      case Op::Channel: add_channel(decode_channel(r), off); break;
-      case Op::Statistics: statistics_ = decode_statistics(r); break;
-      case Op::ChunkIndex: chunk_indexes_.push_back(decode_chunk_index(r)); break;
-      case Op::MetadataIndex: metadata_indexes_.push_back(decode_metadata_index(r)); break;
+      case Op::Schema:
+        add_schema(decode_schema(r), off);
+        break;
+      case Op::Channel:
+        add_channel(decode_channel(r), off);
+        break;
+      case Op::Statistics:
+        statistics_ = decode_statistics(r);
+        break;
+      case Op::ChunkIndex:
+        chunk_indexes_.push_back(decode_chunk_index(r));
+        break;
+      case Op::MetadataIndex:
+        metadata_indexes_.push_back(decode_metadata_index(r));
+        break;
       case Op::SummaryOffset: {
         const SummaryOffset so = decode_summary_offset(r);
         summary_offsets_[so.group_opcode] = so;
         break;
       }
-      case Op::AttachmentIndex: break;
+      case Op::AttachmentIndex:
+        break;
       default:
         if (op == 0) throw FormatError(name_ + ": summary section: invalid opcode 0x00 at " + at(off), off);
         break;  // unknown records are ignored, as the spec asks
@@ -287,9 +298,9 @@ std::vector<Metadata> McapReader::metadata() {
     }
     read_at(mi.offset, static_cast<std::size_t>(mi.length), b);
     if (b[0] != static_cast<uint8_t>(Op::Metadata) || read_le(b.data() + 1, 8) != mi.length - kRecordPrefix) {
-      throw FormatError(name_ + ": Metadata Index '" + mi.name + "' does not point at a Metadata record (" +
-                            at(mi.offset) + ")",
-                        mi.offset);
+      throw FormatError(
+          name_ + ": Metadata Index '" + mi.name + "' does not point at a Metadata record (" + at(mi.offset) + ")",
+          mi.offset);
     }
     ByteReader r(b.data() + kRecordPrefix, b.size() - kRecordPrefix, mi.offset, "Metadata");
     out.push_back(decode_metadata(r));
@@ -377,8 +388,8 @@ bool McapReader::Cursor::read_record() {
     return false;
   }
   if (len > end - pos_ - kRecordPrefix) {
-    problem(std::string(op_name(op)) + " record at " + at(pos_) + " claims " + std::to_string(len) + " bytes but only " +
-            std::to_string(end - pos_ - kRecordPrefix) + " remain (truncated)");
+    problem(std::string(op_name(op)) + " record at " + at(pos_) + " claims " + std::to_string(len) +
+            " bytes but only " + std::to_string(end - pos_ - kRecordPrefix) + " remain (truncated)");
     return false;
   }
   const uint64_t rec_at = pos_;
@@ -413,12 +424,17 @@ bool McapReader::Cursor::read_record() {
   try {
     ByteReader br(content, clen, rec_at + kRecordPrefix, op_name(op));
     switch (static_cast<Op>(op)) {
-      case Op::Schema: r_.add_schema(decode_schema(br), rec_at); break;
-      case Op::Channel: r_.add_channel(decode_channel(br), rec_at); break;
+      case Op::Schema:
+        r_.add_schema(decode_schema(br), rec_at);
+        break;
+      case Op::Channel:
+        r_.add_channel(decode_channel(br), rec_at);
+        break;
       case Op::Metadata:
         if (on_metadata) on_metadata(decode_metadata(br), rec_at, kRecordPrefix + len);
         break;
-      case Op::Message: return true;  // handled by next()
+      case Op::Message:
+        return true;  // handled by next()
       case Op::Chunk: {
         const Chunk c = decode_chunk(br);
         ++report_.chunks;
@@ -446,7 +462,8 @@ bool McapReader::Cursor::read_record() {
         chunk_offset_ = rec_at;
         break;
       }
-      default: break;  // Message Index, Attachment, private and future records: not needed here
+      default:
+        break;  // Message Index, Attachment, private and future records: not needed here
     }
   } catch (const FormatError& e) {
     if (!r_.opts_.skip_bad_chunks && !r_.opts_.allow_truncated) throw;
@@ -468,8 +485,8 @@ bool McapReader::Cursor::advance_in_chunk(MessageView& out) {
     const uint64_t len = read_le(chunk_.data() + chunk_pos_ + 1, 8);
     if (op == 0 || len > chunk_.size() - chunk_pos_ - kRecordPrefix) {
       in_chunk_ = false;
-      problem("Chunk at " + at(base) + ": bad record (opcode " + std::to_string(op) + ", length " + std::to_string(len) +
-              ") at uncompressed offset " + std::to_string(chunk_pos_));
+      problem("Chunk at " + at(base) + ": bad record (opcode " + std::to_string(op) + ", length " +
+              std::to_string(len) + ") at uncompressed offset " + std::to_string(chunk_pos_));
       return false;
     }
     const uint8_t* content = chunk_.data() + chunk_pos_ + kRecordPrefix;
@@ -481,8 +498,12 @@ bool McapReader::Cursor::advance_in_chunk(MessageView& out) {
     try {
       ByteReader br(content, clen, base, op_name(op));
       switch (static_cast<Op>(op)) {
-        case Op::Schema: r_.add_schema(decode_schema(br), base); break;
-        case Op::Channel: r_.add_channel(decode_channel(br), base); break;
+        case Op::Schema:
+          r_.add_schema(decode_schema(br), base);
+          break;
+        case Op::Channel:
+          r_.add_channel(decode_channel(br), base);
+          break;
         case Op::Message: {
           const MessageHeader h = decode_message_header(br);
           auto ch = r_.channels_.find(h.channel_id);
@@ -500,7 +521,8 @@ bool McapReader::Cursor::advance_in_chunk(MessageView& out) {
           out.size = br.remaining();
           return true;
         }
-        default: break;
+        default:
+          break;
       }
     } catch (const FormatError& e) {
       problem(std::string(e.what()) + " (" + where + ")");

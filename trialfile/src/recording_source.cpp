@@ -58,8 +58,8 @@ class McapSource : public RecordingSource {
       if (!reader_->channel_by_topic(what.topic)) {
         std::string have;
         for (const auto& [id, ch] : reader_->channels()) have += (have.empty() ? "" : ", ") + ch.topic;
-        throw RecordingError(file + ": no channel " + what.topic + " (the recording has: " +
-                             (have.empty() ? "no channels" : have) + ")");
+        throw RecordingError(file + ": no channel " + what.topic +
+                             " (the recording has: " + (have.empty() ? "no channels" : have) + ")");
       }
       cursor_.emplace(reader_->messages({what.topic}));
     } catch (const RecordingError&) {
@@ -88,7 +88,8 @@ class McapSource : public RecordingSource {
     try {
       auto& s = schemas_[m.schema->id];
       if (!s) {
-        s = std::make_unique<idl::Schema>(idl::Schema::parse(m.schema->data, file_ + ": schema '" + m.schema->name + "'"));
+        s = std::make_unique<idl::Schema>(
+            idl::Schema::parse(m.schema->data, file_ + ": schema '" + m.schema->name + "'"));
       }
       mcap::cdr::DecodeOptions o;
       o.enums_as_names = false;

@@ -12,18 +12,41 @@ namespace talus::mcap {
 std::string describe_errno(int err) {
   const char* name = nullptr;
   switch (err) {
-    case ENOSPC: name = "ENOSPC"; break;
-    case EDQUOT: name = "EDQUOT"; break;
-    case EACCES: name = "EACCES"; break;
-    case EPERM: name = "EPERM"; break;
-    case ENOENT: name = "ENOENT"; break;
-    case EROFS: name = "EROFS"; break;
-    case EEXIST: name = "EEXIST"; break;
-    case EISDIR: name = "EISDIR"; break;
-    case ENOTDIR: name = "ENOTDIR"; break;
-    case EIO: name = "EIO"; break;
-    case EFBIG: name = "EFBIG"; break;
-    default: break;
+    case ENOSPC:
+      name = "ENOSPC";
+      break;
+    case EDQUOT:
+      name = "EDQUOT";
+      break;
+    case EACCES:
+      name = "EACCES";
+      break;
+    case EPERM:
+      name = "EPERM";
+      break;
+    case ENOENT:
+      name = "ENOENT";
+      break;
+    case EROFS:
+      name = "EROFS";
+      break;
+    case EEXIST:
+      name = "EEXIST";
+      break;
+    case EISDIR:
+      name = "EISDIR";
+      break;
+    case ENOTDIR:
+      name = "ENOTDIR";
+      break;
+    case EIO:
+      name = "EIO";
+      break;
+    case EFBIG:
+      name = "EFBIG";
+      break;
+    default:
+      break;
   }
   std::string s = std::strerror(err);
   if (name) s += std::string(" (") + name + ")";

@@ -10,11 +10,16 @@ using idl::Kind;
 
 std::string unit_of(const std::string& n) {
   // Longest suffix first: _mps2 before _mps before _m.
-  static const std::vector<std::pair<std::string, std::string>> suffixes = {
-      {"_mps2", "m/s^2"}, {"_radps2", "rad/s^2"}, {"_radps", "rad/s"}, {"_mps", "m/s"}, {"_nm", "N*m"},
-      {"_rad", "rad"},    {"_deg", "deg"},        {"_ns", "ns"},       {"_us", "us"},   {"_ms", "ms"},
-      {"_kg", "kg"},      {"_hz", "Hz"},          {"_m", "m"},         {"_n", "N"},     {"_a", "A"},
-      {"_v", "V"},        {"_s", "s"},            {"_counts", "counts"}, {"_adc", "counts"}};
+  static const std::vector<std::pair<std::string, std::string>> suffixes = {{"_mps2", "m/s^2"},  {"_radps2", "rad/s^2"},
+                                                                            {"_radps", "rad/s"}, {"_mps", "m/s"},
+                                                                            {"_nm", "N*m"},      {"_rad", "rad"},
+                                                                            {"_deg", "deg"},     {"_ns", "ns"},
+                                                                            {"_us", "us"},       {"_ms", "ms"},
+                                                                            {"_kg", "kg"},       {"_hz", "Hz"},
+                                                                            {"_m", "m"},         {"_n", "N"},
+                                                                            {"_a", "A"},         {"_v", "V"},
+                                                                            {"_s", "s"},         {"_counts", "counts"},
+                                                                            {"_adc", "counts"}};
   for (const auto& [suffix, unit] : suffixes) {
     if (n.size() > suffix.size() && n.compare(n.size() - suffix.size(), suffix.size(), suffix) == 0) return unit;
   }
@@ -65,7 +70,8 @@ void TableLayout::build(const idl::Type& t, const std::string& name, const std::
       }
       return;
     case Kind::Array:
-      for (uint64_t i = 0; i < t.bound; ++i) build(*t.element, name + "[" + std::to_string(i) + "]", key + "[]", depth + 1);
+      for (uint64_t i = 0; i < t.bound; ++i)
+        build(*t.element, name + "[" + std::to_string(i) + "]", key + "[]", depth + 1);
       return;
     case Kind::Sequence: {
       columns_.push_back({name + ".length", "", "uint32"});
@@ -83,8 +89,8 @@ void TableLayout::build(const idl::Type& t, const std::string& name, const std::
       std::string type = t.kind == Kind::Enum ? "enum" : t.kind == Kind::String ? "string" : t.name;
       if (t.kind == Kind::Bool) type = "boolean";
       static const std::map<std::string, std::string> canonical = {
-          {"long long", "int64"}, {"unsigned long long", "uint64"}, {"long", "int32"}, {"unsigned long", "uint32"},
-          {"short", "int16"}, {"unsigned short", "uint16"}, {"float", "float"}, {"byte", "octet"}};
+          {"long long", "int64"}, {"unsigned long long", "uint64"}, {"long", "int32"},  {"unsigned long", "uint32"},
+          {"short", "int16"},     {"unsigned short", "uint16"},     {"float", "float"}, {"byte", "octet"}};
       if (auto it = canonical.find(type); it != canonical.end()) type = it->second;
       columns_.push_back({name, unit_of(leaf), type});
       return;
@@ -145,7 +151,9 @@ void TableLayout::fill(const idl::Type& t, const nlohmann::json& v, const std::s
       }
       return;
     }
-    default: cells[col++] = cell_text(v); return;
+    default:
+      cells[col++] = cell_text(v);
+      return;
   }
 }
 
@@ -157,10 +165,12 @@ std::size_t TableLayout::width(const idl::Type& t, const std::string& key, int d
       for (const auto& f : t.fields) w += width(*f.type, key + "." + f.name, depth + 1);
       return w;
     }
-    case Kind::Array: return static_cast<std::size_t>(t.bound) * width(*t.element, key + "[]", depth + 1);
+    case Kind::Array:
+      return static_cast<std::size_t>(t.bound) * width(*t.element, key + "[]", depth + 1);
     case Kind::Sequence:
       return 1 + static_cast<std::size_t>(t.bound ? t.bound : longest_[key]) * width(*t.element, key + "[]", depth + 1);
-    default: return 1;
+    default:
+      return 1;
   }
 }
 

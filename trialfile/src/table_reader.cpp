@@ -21,14 +21,23 @@ nlohmann::json number(double d) {  // as cdr::decode writes doubles
 
 const char* int_name(Kind k) {
   switch (k) {
-    case Kind::Int8: return "an int8";
-    case Kind::UInt8: case Kind::Octet: return "a uint8";
-    case Kind::Int16: return "an int16";
-    case Kind::UInt16: return "a uint16";
-    case Kind::Int32: return "an int32";
-    case Kind::UInt32: return "a uint32";
-    case Kind::Int64: return "an int64";
-    default: return "a uint64";
+    case Kind::Int8:
+      return "an int8";
+    case Kind::UInt8:
+    case Kind::Octet:
+      return "a uint8";
+    case Kind::Int16:
+      return "an int16";
+    case Kind::UInt16:
+      return "a uint16";
+    case Kind::Int32:
+      return "an int32";
+    case Kind::UInt32:
+      return "a uint32";
+    case Kind::Int64:
+      return "an int64";
+    default:
+      return "a uint64";
   }
 }
 
@@ -39,8 +48,8 @@ bool parse_whole(const std::string& t, T& v) {
 }
 
 nlohmann::json parse_integer(const std::string& t, Kind k) {
-  const bool is_unsigned = k == Kind::UInt8 || k == Kind::Octet || k == Kind::UInt16 || k == Kind::UInt32 ||
-                           k == Kind::UInt64;
+  const bool is_unsigned =
+      k == Kind::UInt8 || k == Kind::Octet || k == Kind::UInt16 || k == Kind::UInt32 || k == Kind::UInt64;
   const int bits = static_cast<int>(8 * idl::primitive_size(k));
   if (is_unsigned) {
     uint64_t v = 0;
@@ -65,7 +74,8 @@ nlohmann::json parse_cell(const std::string& t, const Type& type) {
       if (t == "1" || t == "true") return true;
       if (t == "0" || t == "false") return false;
       throw std::invalid_argument("'" + t + "' is not a boolean (0, 1, true, false)");
-    case Kind::Float32: case Kind::Float64: {
+    case Kind::Float32:
+    case Kind::Float64: {
       if (t.empty()) throw std::invalid_argument("empty value");
       errno = 0;
       char* end = nullptr;
@@ -98,7 +108,8 @@ nlohmann::json parse_cell(const std::string& t, const Type& type) {
     case Kind::Char:
       if (t.size() != 1) throw std::invalid_argument("'" + t + "' is not one character");
       return t;
-    default: return parse_integer(t, type.kind);
+    default:
+      return parse_integer(t, type.kind);
   }
 }
 
@@ -145,14 +156,26 @@ nlohmann::json zero_json(const Type& t) {
       for (uint64_t i = 0; i < t.bound; ++i) a.push_back(zero_json(*t.element));
       return a;
     }
-    case Kind::Sequence: return nlohmann::json::array();
-    case Kind::Bool: return false;
-    case Kind::Enum: return t.enumerators.front().second;
-    case Kind::String: return "";
-    case Kind::Char: return std::string(1, '\0');
-    case Kind::Float32: case Kind::Float64: return 0.0;
-    case Kind::Int8: case Kind::Int16: case Kind::Int32: case Kind::Int64: return int64_t{0};
-    default: return uint64_t{0};
+    case Kind::Sequence:
+      return nlohmann::json::array();
+    case Kind::Bool:
+      return false;
+    case Kind::Enum:
+      return t.enumerators.front().second;
+    case Kind::String:
+      return "";
+    case Kind::Char:
+      return std::string(1, '\0');
+    case Kind::Float32:
+    case Kind::Float64:
+      return 0.0;
+    case Kind::Int8:
+    case Kind::Int16:
+    case Kind::Int32:
+    case Kind::Int64:
+      return int64_t{0};
+    default:
+      return uint64_t{0};
   }
 }
 
@@ -216,7 +239,8 @@ TableReader::TableReader(const Type& root, const std::vector<std::string>& heade
 }
 
 TableReader::Column TableReader::resolve(const std::string& name, std::size_t index) const {
-  const std::string short_name = root_.name.substr(root_.name.rfind("::") == std::string::npos ? 0 : root_.name.rfind("::") + 2);
+  const std::string short_name =
+      root_.name.substr(root_.name.rfind("::") == std::string::npos ? 0 : root_.name.rfind("::") + 2);
   auto unknown = [&] {
     return TableError(index, "column " + std::to_string(index + 1) + " '" + name + "' is not a " + short_name +
                                  " field (names are IDL member paths such as " +

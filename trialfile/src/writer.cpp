@@ -277,9 +277,7 @@ void McapWriter::finish() {
     st.channel_message_counts = channel_counts_;
     encode(s, st);
   });
-  group(Op::ChunkIndex, [&] {
-    s.insert(s.end(), chunk_index_records_.begin(), chunk_index_records_.end());
-  });
+  group(Op::ChunkIndex, [&] { s.insert(s.end(), chunk_index_records_.begin(), chunk_index_records_.end()); });
   group(Op::MetadataIndex, [&] {
     for (const auto& x : metadata_indexes_) encode(s, x);
   });

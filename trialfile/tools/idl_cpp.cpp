@@ -72,22 +72,40 @@ std::size_t scalar_size(const Type& t) { return t.kind == Kind::Enum ? 4 : idl::
 
 std::string cpp(const Type& t) {
   switch (t.kind) {
-    case Kind::Bool: return "bool";
-    case Kind::Char: return "char";
-    case Kind::Octet: case Kind::UInt8: return "uint8_t";
-    case Kind::Int8: return "int8_t";
-    case Kind::Int16: return "int16_t";
-    case Kind::UInt16: return "uint16_t";
-    case Kind::Int32: return "int32_t";
-    case Kind::UInt32: return "uint32_t";
-    case Kind::Int64: return "int64_t";
-    case Kind::UInt64: return "uint64_t";
-    case Kind::Float32: return "float";
-    case Kind::Float64: return "double";
-    case Kind::Enum: case Kind::Struct: return t.name;
-    case Kind::String: return t.bound ? "talus::msg::FixedString<" + std::to_string(t.bound) + ">" : "std::string";
-    case Kind::Sequence: return "std::vector<" + cpp(*t.element) + ">";
-    case Kind::Array: return "std::array<" + cpp(*t.element) + ", " + std::to_string(t.bound) + ">";
+    case Kind::Bool:
+      return "bool";
+    case Kind::Char:
+      return "char";
+    case Kind::Octet:
+    case Kind::UInt8:
+      return "uint8_t";
+    case Kind::Int8:
+      return "int8_t";
+    case Kind::Int16:
+      return "int16_t";
+    case Kind::UInt16:
+      return "uint16_t";
+    case Kind::Int32:
+      return "int32_t";
+    case Kind::UInt32:
+      return "uint32_t";
+    case Kind::Int64:
+      return "int64_t";
+    case Kind::UInt64:
+      return "uint64_t";
+    case Kind::Float32:
+      return "float";
+    case Kind::Float64:
+      return "double";
+    case Kind::Enum:
+    case Kind::Struct:
+      return t.name;
+    case Kind::String:
+      return t.bound ? "talus::msg::FixedString<" + std::to_string(t.bound) + ">" : "std::string";
+    case Kind::Sequence:
+      return "std::vector<" + cpp(*t.element) + ">";
+    case Kind::Array:
+      return "std::array<" + cpp(*t.element) + ", " + std::to_string(t.bound) + ">";
   }
   die("unknown type kind");
 }
@@ -109,8 +127,8 @@ void check_supported(const Type& owner, const idl::Field& f) {
 const char* kAlign = "eprosima::fastcdr::Cdr::alignment";
 
 std::string scalar_size_stmt(std::size_t s) {
-  return "    current_alignment += " + std::to_string(s) + " + " + kAlign + "(current_alignment, " +
-         std::to_string(s) + ");\n";
+  return "    current_alignment += " + std::to_string(s) + " + " + kAlign + "(current_alignment, " + std::to_string(s) +
+         ");\n";
 }
 
 std::string max_size(const idl::Field& f) {
@@ -120,14 +138,16 @@ std::string max_size(const idl::Field& f) {
     case Kind::String:
       return "    current_alignment += 4 + " + std::string(kAlign) + "(current_alignment, 4) + " +
              std::to_string(t.bound ? t.bound : 255) + " + 1;\n";
-    case Kind::Struct: return "    current_alignment += " + t.name + "::getMaxCdrSerializedSize(current_alignment);\n";
+    case Kind::Struct:
+      return "    current_alignment += " + t.name + "::getMaxCdrSerializedSize(current_alignment);\n";
     case Kind::Sequence: {
       const Type& e = *t.element;
       const std::string n = std::to_string(t.bound ? t.bound : 100);
       std::string s = scalar_size_stmt(4);
       if (scalar(e)) {
         const std::string es = std::to_string(scalar_size(e));
-        return s + "    current_alignment += (" + n + " * " + es + ") + " + kAlign + "(current_alignment, " + es + ");\n";
+        return s + "    current_alignment += (" + n + " * " + es + ") + " + kAlign + "(current_alignment, " + es +
+               ");\n";
       }
       return s + "    for (size_t a = 0; a < " + n + "; ++a) {\n      current_alignment += " + e.name +
              "::getMaxCdrSerializedSize(current_alignment);\n    }\n";
@@ -142,7 +162,8 @@ std::string max_size(const idl::Field& f) {
       return "    for (size_t a = 0; a < " + n + "; ++a) {\n      current_alignment += " + e.name +
              "::getMaxCdrSerializedSize(current_alignment);\n    }\n";
     }
-    default: die("unsupported member " + f.name);
+    default:
+      die("unsupported member " + f.name);
   }
 }
 
@@ -155,7 +176,8 @@ std::string actual_size(const idl::Field& f) {
       return "    current_alignment += 4 + " + std::string(kAlign) + "(current_alignment, 4) + " + v + ".size() + 1;\n";
     case Kind::Struct:
       return "    current_alignment += " + t.name + "::getCdrSerializedSize(" + v + ", current_alignment);\n";
-    case Kind::Sequence: case Kind::Array: {
+    case Kind::Sequence:
+    case Kind::Array: {
       const Type& e = *t.element;
       std::string s = t.kind == Kind::Sequence ? scalar_size_stmt(4) : "";
       if (scalar(e)) {
@@ -167,7 +189,8 @@ std::string actual_size(const idl::Field& f) {
       return s + "    for (size_t a = 0; a < " + v + ".size(); ++a) {\n      current_alignment += " + e.name +
              "::getCdrSerializedSize(" + v + ".at(a), current_alignment);\n    }\n";
     }
-    default: die("unsupported member " + f.name);
+    default:
+      die("unsupported member " + f.name);
   }
 }
 
@@ -195,8 +218,8 @@ std::string deserialize(const idl::Field& f) {
 std::string accessors(const idl::Field& f) {
   const std::string T = cpp(*f.type), n = f.name, m = "m_" + f.name;
   if (scalar(*f.type)) {
-    return "  void " + n + "(" + T + " v) { " + m + " = v; }\n  " + T + " " + n + "() const { return " + m +
-           "; }\n  " + T + "& " + n + "() { return " + m + "; }\n";
+    return "  void " + n + "(" + T + " v) { " + m + " = v; }\n  " + T + " " + n + "() const { return " + m + "; }\n  " +
+           T + "& " + n + "() { return " + m + "; }\n";
   }
   return "  void " + n + "(const " + T + "& v) { " + m + " = v; }\n  void " + n + "(" + T + "&& v) { " + m +
          " = std::move(v); }\n  const " + T + "& " + n + "() const { return " + m + "; }\n  " + T + "& " + n +
@@ -220,9 +243,12 @@ std::string class_text(const Type& t) {
     for (const auto& f : t.fields) o += "    v(\"" + f.name + "\", m_" + f.name + ");\n";
     o += "  }\n";
   }
-  o += "\n  // CDR (de)serialization for the DDS type support, defined in talus_msgs (" + S + "Cdr.cxx).\n"
+  o += "\n  // CDR (de)serialization for the DDS type support, defined in talus_msgs (" + S +
+       "Cdr.cxx).\n"
        "  static size_t getMaxCdrSerializedSize(size_t current_alignment = 0);\n"
-       "  static size_t getCdrSerializedSize(const " + S + "& data, size_t current_alignment = 0);\n"
+       "  static size_t getCdrSerializedSize(const " +
+       S +
+       "& data, size_t current_alignment = 0);\n"
        "  void serialize(eprosima::fastcdr::Cdr& cdr) const;\n"
        "  void deserialize(eprosima::fastcdr::Cdr& cdr);\n"
        "  static size_t getKeyMaxCdrSerializedSize(size_t current_alignment = 0);\n"
@@ -243,11 +269,13 @@ std::string enum_text(const Type& t) {
 
 std::string cdr_text(const Type& t) {
   const std::string S = t.name, s = short_name(t.name);
-  std::string o = "size_t " + S + "::getMaxCdrSerializedSize(size_t current_alignment) {\n"
+  std::string o = "size_t " + S +
+                  "::getMaxCdrSerializedSize(size_t current_alignment) {\n"
                   "  size_t initial_alignment = current_alignment;\n";
   for (const auto& f : t.fields) o += max_size(f);
   o += "  return current_alignment - initial_alignment;\n}\n\n";
-  o += "size_t " + S + "::getCdrSerializedSize(const " + S + "& data, size_t current_alignment) {\n"
+  o += "size_t " + S + "::getCdrSerializedSize(const " + S +
+       "& data, size_t current_alignment) {\n"
        "  (void)data;\n  size_t initial_alignment = current_alignment;\n";
   for (const auto& f : t.fields) o += actual_size(f);
   o += "  return current_alignment - initial_alignment;\n}\n\n";
@@ -332,7 +360,8 @@ int main(int argc, char** argv) {
   std::string c = "// Generated by talus-idl-cpp from idl/" + file +
                   ": CDR (de)serialization of its contract types with fastcdr,\n"
                   "// statement for statement as fastddsgen 2.3 writes it.\n"
-                  "#include <fastcdr/Cdr.h>\n\n#include \"talus/msg/" + stem + ".hpp\"\n\n";
+                  "#include <fastcdr/Cdr.h>\n\n#include \"talus/msg/" +
+                  stem + ".hpp\"\n\n";
   for (const Type* t : types) {
     if (t->kind == Kind::Struct) c += cdr_text(*t);
   }
@@ -342,6 +371,7 @@ int main(int argc, char** argv) {
                          "TypeObject.cxx\n// include as \"" + stem +
                          ".h\": the contract types of talus_contracts.\n#pragma once\n"
                          "#ifndef eProsima_user_DllExport\n#define eProsima_user_DllExport\n#endif\n"
-                         "#include \"talus/msg/" + stem + ".hpp\"\n");
+                         "#include \"talus/msg/" +
+                         stem + ".hpp\"\n");
   return 0;
 }

@@ -10,11 +10,16 @@ namespace talus::adaptive {
 
 const char* to_string(AdaptiveFault f) {
   switch (f) {
-    case AdaptiveFault::None: return "none";
-    case AdaptiveFault::NonFiniteInput: return "non-finite measurement or reference";
-    case AdaptiveFault::NonFiniteState: return "non-finite force, estimate or observer state";
-    case AdaptiveFault::EstimateBlowUp: return "disturbance estimate blew up";
-    case AdaptiveFault::ForceOutOfRange: return "force command beyond fault limit";
+    case AdaptiveFault::None:
+      return "none";
+    case AdaptiveFault::NonFiniteInput:
+      return "non-finite measurement or reference";
+    case AdaptiveFault::NonFiniteState:
+      return "non-finite force, estimate or observer state";
+    case AdaptiveFault::EstimateBlowUp:
+      return "disturbance estimate blew up";
+    case AdaptiveFault::ForceOutOfRange:
+      return "force command beyond fault limit";
   }
   return "unknown";
 }
@@ -247,24 +252,24 @@ AdaptiveLawOutput AdaptiveBacksteppingLaw::step(const SeaMeasurement& m, const H
 
   // --- observer, eq. 4.9 ---------------------------------------------------------------------
   obs_.zeta(v2, zeta_);
-  const double s = th_.dot(zeta_);            // theta_hat^T zeta = a_4 d_hat
+  const double s = th_.dot(zeta_);  // theta_hat^T zeta = a_4 d_hat
   Gz_.noalias() = G * zeta_;
-  Xi_ = Gz_ + l * s;                           // Xi = G zeta + l theta_hat^T zeta (below 4.18)
+  Xi_ = Gz_ + l * s;  // Xi = G zeta + l theta_hat^T zeta (below 4.18)
   const double thl = th_.dot(l);
   const double K1 = K_(0), K2 = K_(1);
-  const double beta = thl - K2;                // theta_hat^T l - K B: gain of varpi in de_2/dt
+  const double beta = thl - K2;  // theta_hat^T l - K B: gain of varpi in de_2/dt
 
   // --- step 1: x and virtual control alpha_1 = (a_3 z_t)_desired, eq. 4.13-4.16 -------------
   const Eigen::Vector2d x(z2 - r.z_m, v2 - r.dz_mps);
   const double alpha1 = g + a3 * r.z_m + r.d2z_mps2 - s + K1 * x(0) + K2 * x(1);
-  const double e2 = a3 * z1 - alpha1;          // eq. 4.17
+  const double e2 = a3 * z1 - alpha1;                              // eq. 4.17
   const Eigen::Vector2d Gam = Ac_ * x + Eigen::Vector2d(0.0, e2);  // Gamma = (A+BK)x + B e_2
-  const double p = P_(1, 0) * x(0) + P_(1, 1) * x(1);             // x^T P B
+  const double p = P_(1, 0) * x(0) + P_(1, 1) * x(1);              // x^T P B
 
   // --- step 2: alpha_2 (eq. 4.20 re-derived), tuning function tau_2 (= Lambda) -----------------
-  const double h = th_.dot(Xi_);               // theta_hat^T Xi
+  const double h = th_.dot(Xi_);  // theta_hat^T Xi
   const double zGz = zeta_.dot(gamma_.cwiseProduct(zeta_));
-  const double c = p + e2 * beta;              // tau_2 = c zeta
+  const double c = p + e2 * beta;  // tau_2 = c zeta
   const double KGam = K_.dot(Gam.transpose());
   const double alpha2 = a3 * r.dz_mps + r.d3z_mps3 + KGam - h - c * zGz - p - ke2 * e2 - k2 * beta * beta * e2;
   const double e3 = a3 * v1 - alpha2;
@@ -273,7 +278,7 @@ AdaptiveLawOutput AdaptiveBacksteppingLaw::step(const SeaMeasurement& m, const H
   // varpi = a_4 d - theta_hat^T zeta = theta~^T zeta + theta^T delta: dx/dt = Gam + B varpi,
   // dzeta/dt = Xi + l varpi.
   const double Dalpha1 = a3 * r.dz_mps + r.d3z_mps3 - h + KGam;
-  const double De2 = a3 * v1 - Dalpha1;                             // We2 = beta
+  const double De2 = a3 * v1 - Dalpha1;  // We2 = beta
   const Eigen::Vector2d DGam = Ac_ * Gam + Eigen::Vector2d(0.0, De2);
   const Eigen::Vector2d WGam = Ac_.col(1) + Eigen::Vector2d(0.0, beta);
   const double Dp = P_(1, 0) * Gam(0) + P_(1, 1) * Gam(1);
@@ -287,12 +292,11 @@ AdaptiveLawOutput AdaptiveBacksteppingLaw::step(const SeaMeasurement& m, const H
   const double zGl = zeta_.dot(gamma_.cwiseProduct(l));
   const double Dtz = Dc * zGz + 2.0 * c * zGXi;
   const double Wtz = Wc * zGz + 2.0 * c * zGl;
-  const double Dalpha2 = a3 * r.d2z_mps2 + r.d4z_mps4 + K_.dot(DGam.transpose()) - Dh - Dtz - Dp - ke2 * De2 -
-                         k2 * beta * beta * De2;
+  const double Dalpha2 =
+      a3 * r.d2z_mps2 + r.d4z_mps4 + K_.dot(DGam.transpose()) - Dh - Dtz - Dp - ke2 * De2 - k2 * beta * beta * De2;
   const double mu = K_.dot(WGam.transpose()) - Wh - Wtz - Wp - ke2 * beta - k2 * beta * beta * beta;
   // d alpha_2 / d theta_hat (as a column)
-  dA2_ = (K2 - thl - zGz * beta - ke2 - k2 * beta * beta) * zeta_ - Gz_ -
-         (s + zGz * e2 + 2.0 * k2 * beta * e2) * l;
+  dA2_ = (K2 - thl - zGz * beta - ke2 - k2 * beta * beta) * zeta_ - Gz_ - (s + zGz * e2 + 2.0 * k2 * beta * e2) * l;
 
   // --- update law, eq. 4.22: dtheta_hat/dt = Gamma tau_3, tau_3 = tau_2 - mu e_3 zeta ----------
   tau3_ = (c - mu * e3) * zeta_;

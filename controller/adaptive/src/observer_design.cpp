@@ -11,10 +11,14 @@ namespace talus::adaptive {
 
 std::vector<double> default_observer_poles(int q) {
   switch (q) {
-    case 1: return {-220.2, -190.4, -190.7};  // Appendix C line 14
-    case 2: return {-150.0, -175.0, -200.0, -225.0, -250.0};
-    case 3: return {-140.0, -160.0, -180.0, -200.0, -220.0, -240.0, -260.0};
-    default: throw std::invalid_argument("observer: q must be 1.." + std::to_string(kMaxQ));
+    case 1:
+      return {-220.2, -190.4, -190.7};  // Appendix C line 14
+    case 2:
+      return {-150.0, -175.0, -200.0, -225.0, -250.0};
+    case 3:
+      return {-140.0, -160.0, -180.0, -200.0, -220.0, -240.0, -260.0};
+    default:
+      throw std::invalid_argument("observer: q must be 1.." + std::to_string(kMaxQ));
   }
 }
 

@@ -40,15 +40,16 @@ HeelReference ReferenceBlend::apply(const HeelReference& r, double t) const {
   const double tt = t < 0.0 ? 0.0 : t;
   const double t2 = tt * tt, t3 = t2 * tt, t4 = t3 * tt;
   const double v = s0_.v_mps, a = s0_.a_mps2, j = s0_.j_mps3, sn = s0_.s_mps4;
-  const double cub[5] = {v * tt + 0.5 * a * t2 + j * t3 / 6.0 + sn * t4 / 24.0, v + a * tt + 0.5 * j * t2 + sn * t3 / 6.0,
-                         a + j * tt + 0.5 * sn * t2, j + sn * tt, sn};
+  const double cub[5] = {v * tt + 0.5 * a * t2 + j * t3 / 6.0 + sn * t4 / 24.0,
+                         v + a * tt + 0.5 * j * t2 + sn * t3 / 6.0, a + j * tt + 0.5 * sn * t2, j + sn * tt, sn};
   // E(y) = e^-y (1 + y + y^2/2 + y^3/6 + y^4/24), dE/dy = -e^-y y^4/24; derivatives in t.
   const double y = tt / tau_, ey = std::exp(-y), y2 = y * y, y3 = y2 * y, y4 = y3 * y;
   const double E[5] = {ey * (1 + y + y2 / 2 + y3 / 6 + y4 / 24), -ey * y4 / 24 / tau_,
                        -ey * (4 * y3 - y4) / 24 / (tau_ * tau_),
                        -ey * (12 * y2 - 8 * y3 + y4) / 24 / (tau_ * tau_ * tau_),
                        -ey * (24 * y - 36 * y2 + 12 * y3 - y4) / 24 / (tau_ * tau_ * tau_ * tau_)};
-  static constexpr double kBinomial[5][5] = {{1, 0, 0, 0, 0}, {1, 1, 0, 0, 0}, {1, 2, 1, 0, 0}, {1, 3, 3, 1, 0}, {1, 4, 6, 4, 1}};
+  static constexpr double kBinomial[5][5] = {
+      {1, 0, 0, 0, 0}, {1, 1, 0, 0, 0}, {1, 2, 1, 0, 0}, {1, 3, 3, 1, 0}, {1, 4, 6, 4, 1}};
   double rs[5];
   for (int k = 0; k < 5; ++k) {
     double acc = 0.0;

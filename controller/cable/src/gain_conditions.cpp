@@ -50,12 +50,16 @@ GainCheck check_gain_conditions(const SwitchedCableParams& p) {
   if (!(p.phase.initial_toe_load_phase > 0.0 && p.phase.initial_toe_load_phase < 1.0) ||
       !(p.phase.period_smoothing > 0.0 && p.phase.period_smoothing <= 1.0))
     fail(g, "phase: need 0 < initial_toe_load_phase < 1 and 0 < period_smoothing <= 1");
-  if (pe.boundary_layer_radps < 0.0) fail(g, "perturbation.boundary_layer_radps must be >= 0 (is %g)", pe.boundary_layer_radps);
-  if (te.boundary_layer_radps < 0.0) fail(g, "tensioning.boundary_layer_radps must be >= 0 (is %g)", te.boundary_layer_radps);
+  if (pe.boundary_layer_radps < 0.0)
+    fail(g, "perturbation.boundary_layer_radps must be >= 0 (is %g)", pe.boundary_layer_radps);
+  if (te.boundary_layer_radps < 0.0)
+    fail(g, "tensioning.boundary_layer_radps must be >= 0 (is %g)", te.boundary_layer_radps);
   positive(g, "perturbation.bump_duration_s", pe.bump_duration_s);
-  if (pe.bump_delay_s < 0.0 || pe.onset_blend_s < 0.0) fail(g, "perturbation.bump_delay_s and onset_blend_s must be >= 0");
+  if (pe.bump_delay_s < 0.0 || pe.onset_blend_s < 0.0)
+    fail(g, "perturbation.bump_delay_s and onset_blend_s must be >= 0");
   if (te.tension_ramp_s < 0.0) fail(g, "tensioning.tension_ramp_s must be >= 0 (is %g)", te.tension_ramp_s);
-  if (te.desired_tension_n < 0.0) fail(g, "tensioning.desired_tension_n must be >= 0 (is %g): a cable only pulls", te.desired_tension_n);
+  if (te.desired_tension_n < 0.0)
+    fail(g, "tensioning.desired_tension_n must be >= 0 (is %g): a cable only pulls", te.desired_tension_n);
   if (p.swing.pretension_n < 0.0 || p.swing.tension_ramp_s < 0.0 || !(p.swing.current_limit_a > 0.0))
     fail(g, "swing: pretension_n and tension_ramp_s must be >= 0, current_limit_a > 0 (are %g, %g, %g)",
          p.swing.pretension_n, p.swing.tension_ramp_s, p.swing.current_limit_a);
@@ -75,7 +79,8 @@ GainCheck check_gain_conditions(const SwitchedCableParams& p) {
   if (ce > 0.0 && pe.k3 > 0.0 && pe.alpha_per_s > 0.0 && pe.k1_as_per_rad > 0.0) {
     const double need_k2 = pe.xi_d_nm / ce;
     if (!(pe.k2_a >= need_k2))
-      fail(g, "Theorem 1 (eq. 26): k2 >= xi_d / c_e violated: k2 = %g A < %g / %g = %g A", pe.k2_a, pe.xi_d_nm, ce, need_k2);
+      fail(g, "Theorem 1 (eq. 26): k2 >= xi_d / c_e violated: k2 = %g A < %g / %g = %g A", pe.k2_a, pe.xi_d_nm, ce,
+           need_k2);
     g.theorem1_delta = std::min(pe.alpha_per_s, pe.k1_as_per_rad * ce);
     const double need_delta = 1.0 / (2.0 * pe.k3 * ce);
     g.theorem1_margin = g.theorem1_delta - need_delta;
@@ -88,7 +93,8 @@ GainCheck check_gain_conditions(const SwitchedCableParams& p) {
     g.theorem1_rate_per_s = g.theorem1_delta / (4.0 * lambda2);
   }
   if (!(pe.inertia_lower_kgm2 > 0.0 && pe.inertia_lower_kgm2 <= pe.inertia_upper_kgm2))
-    fail(g, "Theorem 1: need 0 < inertia_lower_kgm2 (%g) <= inertia_upper_kgm2 (%g)", pe.inertia_lower_kgm2, pe.inertia_upper_kgm2);
+    fail(g, "Theorem 1: need 0 < inertia_lower_kgm2 (%g) <= inertia_upper_kgm2 (%g)", pe.inertia_lower_kgm2,
+         pe.inertia_upper_kgm2);
 
   // Eq. 19: J_d, B_d, K_d > 0 make the admittance passive; beta_1 > 0.
   positive(g, "eq. 19: tensioning.admittance_inertia (J_d)", te.admittance_inertia);
@@ -108,9 +114,11 @@ GainCheck check_gain_conditions(const SwitchedCableParams& p) {
     const double need_k5 = te.rho1 / cm;
     const double need_k6 = te.rho2 / cm;
     if (!(te.k5_a >= need_k5))
-      fail(g, "Theorem 2 (eq. 34): k5 >= rho1 / c_e violated: k5 = %g A < %g / %g = %g A", te.k5_a, te.rho1, cm, need_k5);
+      fail(g, "Theorem 2 (eq. 34): k5 >= rho1 / c_e violated: k5 = %g A < %g / %g = %g A", te.k5_a, te.rho1, cm,
+           need_k5);
     if (!(te.k6_a_per_rad >= need_k6))
-      fail(g, "Theorem 2 (eq. 34): k6 >= rho2 / c_e violated: k6 = %g < %g / %g = %g", te.k6_a_per_rad, te.rho2, cm, need_k6);
+      fail(g, "Theorem 2 (eq. 34): k6 >= rho2 / c_e violated: k6 = %g < %g / %g = %g", te.k6_a_per_rad, te.rho2, cm,
+           need_k6);
     g.theorem2_delta_m = std::min(te.alpha_m_per_s, te.k4_as_per_rad * cm);
     const double lambda4 = std::max(0.5, 0.5 * te.motor_inertia_upper_kgm2);
     g.theorem2_rate_per_s = g.theorem2_delta_m / (2.0 * lambda4);

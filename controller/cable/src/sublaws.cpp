@@ -24,8 +24,7 @@ AngleTrajectory raised_cosine_bump(double a, double delay, double duration, doub
   return b;
 }
 
-AngleTrajectory perturbation_reference(const PerturbationParams& p, const AngleTrajectory& h, double t,
-                                       double offset) {
+AngleTrajectory perturbation_reference(const PerturbationParams& p, const AngleTrajectory& h, double t, double offset) {
   const AngleTrajectory b = raised_cosine_bump(p.bump_amplitude_rad, p.bump_delay_s, p.bump_duration_s, t);
   AngleTrajectory d{h.q_rad + b.q_rad, h.qd_radps + b.qd_radps, h.qdd_radps2 + b.qdd_radps2};
   if (p.onset_blend_s > 0.0 && t >= 0.0 && t < p.onset_blend_s) {
@@ -37,29 +36,28 @@ AngleTrajectory perturbation_reference(const PerturbationParams& p, const AngleT
   return d;
 }
 
-PerturbationTerms perturbation_control(const PerturbationParams& p, const AngleTrajectory& d, double q,
-                                       double qd) {
+PerturbationTerms perturbation_control(const PerturbationParams& p, const AngleTrajectory& d, double q, double qd) {
   PerturbationTerms t;
-  t.e_rad = d.q_rad - q;                                       // eq. 7
+  t.e_rad = d.q_rad - q;  // eq. 7
   t.edot_radps = d.qd_radps - qd;
-  t.r_radps = t.edot_radps + p.alpha_per_s * t.e_rad;          // eq. 8
-  t.z_norm = std::hypot(t.e_rad, t.r_radps);                   // z = [e r]^T
-  t.rho = p.rho0 + p.rho1 * t.z_norm;                          // rho(|z|), positive non-decreasing
+  t.r_radps = t.edot_radps + p.alpha_per_s * t.e_rad;  // eq. 8
+  t.z_norm = std::hypot(t.e_rad, t.r_radps);           // z = [e r]^T
+  t.rho = p.rho0 + p.rho1 * t.z_norm;                  // rho(|z|), positive non-decreasing
   t.u_e_a = p.k1_as_per_rad * t.r_radps + p.k2_a * signum(t.r_radps, p.boundary_layer_radps) +
-            p.k3 * t.rho * t.rho * t.r_radps;                  // eq. 15
+            p.k3 * t.rho * t.rho * t.r_radps;  // eq. 15
   return t;
 }
 
-AdmittanceState admittance_step(const TensioningParams& p, const AdmittanceState& s, double td, double tm,
-                                double dt) {
+AdmittanceState admittance_step(const TensioningParams& p, const AdmittanceState& s, double td, double tm, double dt) {
   const double jd = p.admittance_inertia, bd = p.admittance_damping, kd = p.admittance_stiffness;
   // Eq. 19 drives theta_d with sat(T_m - T_d) for a motor whose positive direction releases the
   // cable; Talus's theta_m winds the cable in, so the same model reads sat(T_d - T_m).
   const double u = std::clamp(td - tm, -p.admittance_saturation_n, p.admittance_saturation_n);
   const double a = 0.5 * dt;
   AdmittanceState n;
-  n.omega_radps = (s.omega_radps + a * (2.0 * u - bd * s.omega_radps - 2.0 * kd * s.theta_rad - a * kd * s.omega_radps) / jd) /
-                  (1.0 + a * bd / jd + a * a * kd / jd);
+  n.omega_radps =
+      (s.omega_radps + a * (2.0 * u - bd * s.omega_radps - 2.0 * kd * s.theta_rad - a * kd * s.omega_radps) / jd) /
+      (1.0 + a * bd / jd + a * a * kd / jd);
   n.theta_rad = s.theta_rad + a * (s.omega_radps + n.omega_radps);
   n.accel_radps2 = (u - bd * n.omega_radps - kd * n.theta_rad) / jd;
   return n;
@@ -68,10 +66,10 @@ AdmittanceState admittance_step(const TensioningParams& p, const AdmittanceState
 TensioningTerms tensioning_control(const TensioningParams& p, double th_d, double th_d_dot, double th_m,
                                    double th_m_dot) {
   TensioningTerms t;
-  t.eta_rad = th_d - th_m;                                     // eq. 17
+  t.eta_rad = th_d - th_m;  // eq. 17
   t.etadot_radps = th_d_dot - th_m_dot;
-  t.nu_radps = t.etadot_radps + p.alpha_m_per_s * t.eta_rad;   // eq. 18
-  t.psi_norm = std::hypot(t.eta_rad, t.nu_radps);              // psi_m = [eta nu]^T
+  t.nu_radps = t.etadot_radps + p.alpha_m_per_s * t.eta_rad;  // eq. 18
+  t.psi_norm = std::hypot(t.eta_rad, t.nu_radps);             // psi_m = [eta nu]^T
   t.u_m_a = p.k4_as_per_rad * t.nu_radps +
             (p.k5_a + p.k6_a_per_rad * t.psi_norm) * signum(t.nu_radps, p.boundary_layer_radps);  // eq. 23
   return t;

@@ -47,15 +47,13 @@ void update_phase(const PhaseEstimatorParams& p, PhaseEstimate& ph, bool heel_st
       if (estimate >= p.min_stride_period_s && estimate <= p.max_stride_period_s) ph.period_in_use_s = estimate;
     }
   }
-  ph.phase = ph.have_heel_strike
-                 ? std::clamp((t - ph.last_heel_strike_s) / ph.period_in_use_s, 0.0, 0.999999)
-                 : 0.0;
+  ph.phase = ph.have_heel_strike ? std::clamp((t - ph.last_heel_strike_s) / ph.period_in_use_s, 0.0, 0.999999) : 0.0;
 }
 
 // Eq. 17-23 for one period: (re-)anchor on entry, smooth T_d(t), admittance (eq. 19), theta_d with the
 // optional ankle kinematic feedforward, robust motor tracking (eq. 23). Returns u_m [A].
-double run_tensioning(const SwitchedCableParams& p, TensioningState& ts, bool entering, double target_n,
-                      double ramp_s, const CableLawInput& in) {
+double run_tensioning(const SwitchedCableParams& p, TensioningState& ts, bool entering, double target_n, double ramp_s,
+                      const CableLawInput& in) {
   const auto& tp = p.tensioning;
   const double t = in.time_s;
   if (entering) {
@@ -73,7 +71,8 @@ double run_tensioning(const SwitchedCableParams& p, TensioningState& ts, bool en
   ts.admittance = admittance_step(tp, ts.admittance, ts.tension_desired_n, in.cable_tension_n, p.control_period_s);
   const double n = tp.ankle_feedforward ? transmission_ratio(p.actuator) : 0.0;
   const bool taking_up = in.cable_tension_n < tp.slack_threshold_n && tp.take_up_radps > 0.0;
-  ts.theta_d_rad = ts.theta_anchor_rad + ts.take_up_rad + ts.admittance.theta_rad + n * (in.ankle_angle_rad - ts.q_anchor_rad);
+  ts.theta_d_rad =
+      ts.theta_anchor_rad + ts.take_up_rad + ts.admittance.theta_rad + n * (in.ankle_angle_rad - ts.q_anchor_rad);
   ts.theta_d_dot_radps = ts.admittance.omega_radps + n * in.ankle_velocity_radps + (taking_up ? tp.take_up_radps : 0.0);
   ts.terms = tensioning_control(tp, ts.theta_d_rad, ts.theta_d_dot_radps, in.motor_angle_rad,
                                 in.motor_velocity_radps);  // eq. 23

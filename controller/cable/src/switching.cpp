@@ -2,8 +2,7 @@
 
 namespace talus::cable_law {
 
-SwitchingState update_switching(const SwitchingParams& p, const SwitchingState& prev, double heel_v,
-                                double toe_v) {
+SwitchingState update_switching(const SwitchingParams& p, const SwitchingState& prev, double heel_v, double toe_v) {
   SwitchingState s = prev;
   // Schmitt triggers: the "on" comparison is the paper's (>= x_lower, > x_upper), the "off" one
   // uses the lower hysteresis threshold.

@@ -4,8 +4,7 @@
 
 namespace talus::laws {
 
-HeelStrikeEvent heel_strike_step(const HeelStrikeParams& p, HeelStrikeState& s, double t_s,
-                                 double load) noexcept {
+HeelStrikeEvent heel_strike_step(const HeelStrikeParams& p, HeelStrikeState& s, double t_s, double load) noexcept {
   HeelStrikeEvent ev;
   const bool crossing = s.contact ? load < p.off_threshold : load > p.on_threshold;
   if (!crossing) {
@@ -76,7 +75,8 @@ HeelReference blend_references(const HeelReference& a, const HeelReference& b, d
   const double da[5] = {a.z_m, a.dz_mps, a.d2z_mps2, a.d3z_mps3, a.d4z_mps4};
   const double db[5] = {b.z_m, b.dz_mps, b.d2z_mps2, b.d3z_mps3, b.d4z_mps4};
   double r[5];
-  static constexpr double kBinom[5][5] = {{1, 0, 0, 0, 0}, {1, 1, 0, 0, 0}, {1, 2, 1, 0, 0}, {1, 3, 3, 1, 0}, {1, 4, 6, 4, 1}};
+  static constexpr double kBinom[5][5] = {
+      {1, 0, 0, 0, 0}, {1, 1, 0, 0, 0}, {1, 2, 1, 0, 0}, {1, 3, 3, 1, 0}, {1, 4, 6, 4, 1}};
   for (int n = 0; n < 5; ++n) {
     r[n] = da[n];
     for (int k = 0; k <= n; ++k) r[n] += kBinom[n][k] * s[k] * (db[n - k] - da[n - k]);

@@ -10,8 +10,8 @@ ReferenceShaperLimits reference_shaper_limits(const ActuatorEnvelope& a) noexcep
   ReferenceShaperLimits l;
   // Motor speed where the drive's voltage is used up at full current: U = R I + k_t w (eq. 3.1's
   // motor); the nut moves lead / 2 pi per radian.
-  const double w_max = std::max(0.0, a.bus_voltage_v - a.terminal_resistance_ohm * a.current_limit_a) /
-                       a.torque_constant_nm_per_a;
+  const double w_max =
+      std::max(0.0, a.bus_voltage_v - a.terminal_resistance_ohm * a.current_limit_a) / a.torque_constant_nm_per_a;
   l.speed_mps = w_max * a.lead_m / kTwoPi;
   // eq. 3.1: F = 2 pi eta k_t I / lead.
   l.force_n = kTwoPi * a.efficiency * a.torque_constant_nm_per_a * a.current_limit_a / a.lead_m;
@@ -31,8 +31,8 @@ double ReferenceShaperParams::max_accel_mps2() const noexcept {
 
 void reference_shaper_reset(ReferenceShaperState& s) noexcept { s = ReferenceShaperState{}; }
 
-HeelReference reference_shaper_step(const ReferenceShaperParams& p, ReferenceShaperState& s,
-                                    const HeelReference& r, double dt_s) noexcept {
+HeelReference reference_shaper_step(const ReferenceShaperParams& p, ReferenceShaperState& s, const HeelReference& r,
+                                    double dt_s) noexcept {
   const double vmax = p.max_speed_mps(), amax = p.max_accel_mps2();
   if (!s.started) {
     s.started = true;

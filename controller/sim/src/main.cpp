@@ -13,10 +13,10 @@
 #include <iostream>
 #include <sstream>
 
+#include "rig.hpp"
 #include "talus/laws/params_fields.hpp"
 #include "talus/simrun/run_config.hpp"
 #include "talus/simrun/tables.hpp"
-#include "rig.hpp"
 
 using namespace talus::simrun;
 using nlohmann::json;
@@ -25,7 +25,7 @@ namespace {
 
 json norms_json(const LawNorms& n) {
   if (!n.computed) return nullptr;
-  json j{{"norm2", n.norm2}, {"norminf_m", n.norminf_m}, {"norm2_last_cycle", n.norm2_last_cycle},
+  json j{{"norm2", n.norm2}, {"norminf_m", n.norminf_m},     {"norm2_last_cycle", n.norm2_last_cycle},
          {"rms_m", n.rms_m}, {"max_force_n", n.max_force_n}, {"ok", n.ok}};
   if (!n.ok) j["failure"] = n.failure;
   return j;
@@ -64,8 +64,8 @@ int print_table71(const TableOptions& o, bool as_json) {
     std::cout << out.dump(2) << "\n";
     return 0;
   }
-  std::printf("Table 7.1 reproduction: plant %s, dt = %g s, %d cycles, reference derivatives %s\n",
-              to_string(o.plant), o.dt_s, o.cycles, o.thesis_printed_derivatives ? "as printed (App. C)" : "exact");
+  std::printf("Table 7.1 reproduction: plant %s, dt = %g s, %d cycles, reference derivatives %s\n", to_string(o.plant),
+              o.dt_s, o.cycles, o.thesis_printed_derivatives ? "as printed (App. C)" : "exact");
   std::printf("norm2 = ||e||_2 over all samples / cycles [m]; max = ||e||_inf over the run [mm]\n\n");
   std::printf("%4s %4s %5s %2s | %-21s | %-21s | %-13s | %-29s\n", "case", "W", "T", "q", "   adaptive", "   PID",
               "PID/adaptive", "   thesis adaptive | PID");
@@ -86,7 +86,8 @@ int print_table71(const TableOptions& o, bool as_json) {
                 r.thesis.adaptive_norminf_m * 1e3, r.thesis.pid_norm2, r.thesis.pid_norminf_m * 1e3);
   }
   for (const auto& r : rows) {
-    if (r.adaptive.computed && !r.adaptive.ok) std::printf("case %d adaptive: %s\n", r.c.number, r.adaptive.failure.c_str());
+    if (r.adaptive.computed && !r.adaptive.ok)
+      std::printf("case %d adaptive: %s\n", r.c.number, r.adaptive.failure.c_str());
     if (r.pid.computed && !r.pid.ok) std::printf("case %d pid: %s\n", r.c.number, r.pid.failure.c_str());
   }
   return 0;
@@ -130,25 +131,32 @@ int print_table72(const RunConfig& base, int threads, bool progress, bool as_jso
     for (const auto& r : rows) {
       auto law = [](const RunResult& x, bool computed) -> json {
         if (!computed) return nullptr;
-        return json{{"overshoot_pct", x.overshoot_pct}, {"settling_time_s", x.settling_time_s},
-                    {"settled", x.settled}, {"ok", x.ok}, {"max_current_a", x.max_current_a},
+        return json{{"overshoot_pct", x.overshoot_pct},
+                    {"settling_time_s", x.settling_time_s},
+                    {"settled", x.settled},
+                    {"ok", x.ok},
+                    {"max_current_a", x.max_current_a},
                     {"saturated_fraction", x.saturated_fraction}};
       };
-      steps.push_back({{"amplitude_m", r.thesis.amplitude_m},
-                       {"adaptive", law(r.adaptive, r.adaptive_computed)},
-                       {"pid", law(r.pid, true)},
-                       {"thesis",
-                        {{"adaptive", {{"overshoot_pct", r.thesis.adaptive_overshoot_pct},
-                                       {"settling_time_s", r.thesis.adaptive_settling_s}}},
-                         {"pid", {{"overshoot_pct", r.thesis.pid_overshoot_pct},
-                                  {"settling_time_s", r.thesis.pid_settling_s}}}}}});
+      steps.push_back(
+          {{"amplitude_m", r.thesis.amplitude_m},
+           {"adaptive", law(r.adaptive, r.adaptive_computed)},
+           {"pid", law(r.pid, true)},
+           {"thesis",
+            {{"adaptive",
+              {{"overshoot_pct", r.thesis.adaptive_overshoot_pct}, {"settling_time_s", r.thesis.adaptive_settling_s}}},
+             {"pid", {{"overshoot_pct", r.thesis.pid_overshoot_pct}, {"settling_time_s", r.thesis.pid_settling_s}}}}}});
     }
-    std::cout << json{{"steps", steps}, {"plant", to_string(base.world.plant)}, {"dt_s", base.controller.control_period_s}}.dump(2)
+    std::cout << json{{"steps", steps},
+                      {"plant", to_string(base.world.plant)},
+                      {"dt_s", base.controller.control_period_s}}
+                     .dump(2)
               << "\n";
     return 0;
   }
   std::printf("Table 7.2 reproduction: plant %s, dt = %g s, step at %.2f s, no disturbance (fixed to a table)\n\n",
-              to_string(base.world.plant), base.controller.control_period_s, base.controller.reference.step.step_time_s);
+              to_string(base.world.plant), base.controller.control_period_s,
+              base.controller.reference.step.step_time_s);
   std::printf("%7s | %-25s | %-25s | %-27s\n", "step", "  adaptive", "  PID", "  thesis adaptive | PID");
   std::printf("%7s | %11s %13s | %11s %13s | %6s %6s | %6s %6s\n", "m", "overshoot %", "settling ms", "overshoot %",
               "settling ms", "os %", "ms", "os %", "ms");
@@ -163,8 +171,8 @@ int print_table72(const RunConfig& base, int threads, bool progress, bool as_jso
     else cell(r.adaptive, a, sizeof a);
     cell(r.pid, p, sizeof p);
     std::printf("%7.2f | %s | %s | %6.1f %6.0f | %6.1f %6.0f\n", r.thesis.amplitude_m, a, p,
-                r.thesis.adaptive_overshoot_pct,
-                r.thesis.adaptive_settling_s * 1e3, r.thesis.pid_overshoot_pct, r.thesis.pid_settling_s * 1e3);
+                r.thesis.adaptive_overshoot_pct, r.thesis.adaptive_settling_s * 1e3, r.thesis.pid_overshoot_pct,
+                r.thesis.pid_settling_s * 1e3);
   }
   return 0;
 }
@@ -201,22 +209,29 @@ int print_table73(const Table73Options& o, bool as_json) {
   if (as_json) {
     json subjects = json::array(), sweep = json::array();
     for (const auto& r : t.subjects) {
-      subjects.push_back({{"subject", r.subject.number},
-                          {"weight_kg", r.subject.weight_kg},
-                          {"adaptive", law_rms_json(r.adaptive)},
-                          {"pid", law_rms_json(r.pid)},
-                          {"thesis", {{"adaptive_rms_m", r.subject.thesis_adaptive_rms_m},
-                                      {"pid_rms_m", r.subject.thesis_pid_rms_m}}}});
+      subjects.push_back(
+          {{"subject", r.subject.number},
+           {"weight_kg", r.subject.weight_kg},
+           {"adaptive", law_rms_json(r.adaptive)},
+           {"pid", law_rms_json(r.pid)},
+           {"thesis",
+            {{"adaptive_rms_m", r.subject.thesis_adaptive_rms_m}, {"pid_rms_m", r.subject.thesis_pid_rms_m}}}});
     }
     for (const auto& r : t.sweep) {
-      sweep.push_back({{"stride_hz", r.stride_hz}, {"subject", o.sweep_subject}, {"adaptive", law_rms_json(r.adaptive)},
+      sweep.push_back({{"stride_hz", r.stride_hz},
+                       {"subject", o.sweep_subject},
+                       {"adaptive", law_rms_json(r.adaptive)},
                        {"pid", law_rms_json(r.pid)}});
     }
     json out{{"subjects", subjects},
              {"sweep", sweep},
              {"settings",
-              {{"plant", "realistic"}, {"wearer", true}, {"stride_hz", o.stride_hz}, {"stride_cv", o.stride_cv},
-               {"strides", o.strides}, {"warmup_strides", o.warmup_strides},
+              {{"plant", "realistic"},
+               {"wearer", true},
+               {"stride_hz", o.stride_hz},
+               {"stride_cv", o.stride_cv},
+               {"strides", o.strides},
+               {"warmup_strides", o.warmup_strides},
                {"control_period_s", o.base.controller.control_period_s},
                {"gamma", o.base.controller.adaptive.gains.gamma},
                {"grf_scale", o.base.world.grf_scale},
@@ -228,33 +243,39 @@ int print_table73(const Table73Options& o, bool as_json) {
     std::cout << out.dump(2) << "\n";
     return 0;
   }
-  std::printf("Table 7.3: realistic plant + wearer, %.2f Hz stride (cv %.2f), %d strides after %d warm-up, "
-              "RMS of z_h - z_ref [mm]; gamma = %g\n",
-              o.stride_hz, o.stride_cv, o.strides, o.warmup_strides, o.base.controller.adaptive.gains.gamma);
+  std::printf(
+      "Table 7.3: realistic plant + wearer, %.2f Hz stride (cv %.2f), %d strides after %d warm-up, "
+      "RMS of z_h - z_ref [mm]; gamma = %g\n",
+      o.stride_hz, o.stride_cv, o.strides, o.warmup_strides, o.base.controller.adaptive.gains.gamma);
   const auto sp = talus::controller::shaping_params(o.base.controller);
   if (sp.enabled) {
-    std::printf("reference shaping: |dz| <= %.3f m/s, |d2z| <= %.2f m/s^2 (actuator %.3f m/s, %.0f N on %.1f kg), "
-                "preview %.0f ms\n", sp.max_speed_mps(), sp.max_accel_mps2(),
-                talus::laws::reference_shaper_limits(sp.actuator).speed_mps,
-                talus::laws::reference_shaper_limits(sp.actuator).force_n, sp.actuator.moving_mass_kg, sp.preview() * 1e3);
+    std::printf(
+        "reference shaping: |dz| <= %.3f m/s, |d2z| <= %.2f m/s^2 (actuator %.3f m/s, %.0f N on %.1f kg), "
+        "preview %.0f ms\n",
+        sp.max_speed_mps(), sp.max_accel_mps2(), talus::laws::reference_shaper_limits(sp.actuator).speed_mps,
+        talus::laws::reference_shaper_limits(sp.actuator).force_n, sp.actuator.moving_mass_kg, sp.preview() * 1e3);
   } else {
     std::printf("reference shaping: off\n");
   }
-  std::printf("RMS: against the original reference; shaped: against the shaped reference the law tracked; bound: "
-              "shaped - original (what the nut cannot follow within the limits; the heel, on a spring and pulled by the wearer, can beat it); sat: of the strides after warm-up\n\n");
+  std::printf(
+      "RMS: against the original reference; shaped: against the shaped reference the law tracked; bound: "
+      "shaped - original (what the nut cannot follow within the limits; the heel, on a spring and pulled by the "
+      "wearer, can beat it); sat: of the strides after warm-up\n\n");
   std::printf("%7s %5s | %-32s | %-32s | %6s | %7s | %-13s\n", "subject", "kg", " adaptive: RMS shaped  max  sat",
               " PID: RMS shaped  max  sat", "bound", "PID/ad.", "thesis ad.|PID");
   auto cell = [](const LawRms& l) {
     static thread_local char b[64];
     if (!l.ok) std::snprintf(b, sizeof b, "%32s", "FAILED");
-    else std::snprintf(b, sizeof b, "%7.2f %6.2f %6.2f %6.1f%%", l.rms_m * 1e3, l.rms_tracked_m * 1e3, l.max_abs_m * 1e3,
-                       100 * l.saturated_fraction_after_warmup);
+    else
+      std::snprintf(b, sizeof b, "%7.2f %6.2f %6.2f %6.1f%%", l.rms_m * 1e3, l.rms_tracked_m * 1e3, l.max_abs_m * 1e3,
+                    100 * l.saturated_fraction_after_warmup);
     return std::string(b);
   };
   for (const auto& r : t.subjects) {
     std::printf("%7d %5.0f | %s | %s | %6.2f | %7.2f | %5.2f | %5.2f\n", r.subject.number, r.subject.weight_kg,
-                cell(r.adaptive).c_str(), cell(r.pid).c_str(), r.pid.rms_bound_m * 1e3, ratio(r.pid.rms_m, r.adaptive.rms_m),
-                r.subject.thesis_adaptive_rms_m * 1e3, r.subject.thesis_pid_rms_m * 1e3);
+                cell(r.adaptive).c_str(), cell(r.pid).c_str(), r.pid.rms_bound_m * 1e3,
+                ratio(r.pid.rms_m, r.adaptive.rms_m), r.subject.thesis_adaptive_rms_m * 1e3,
+                r.subject.thesis_pid_rms_m * 1e3);
   }
   std::printf("\nFig. 7.6: subject %d at varying stride frequency\n", o.sweep_subject);
   for (const auto& r : t.sweep) {
@@ -281,21 +302,26 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 0;
   bool as_json = false, quiet = false, printed_derivs = false, exact_derivs = false;
 
-  app.add_option("--table", table, "Reproduce a thesis table: 6.1 (= 7.1 norms), 7.2 (step responses) or 7.3 (treadmill subjects + Fig. 7.6 sweep)")
+  app.add_option("--table", table,
+                 "Reproduce a thesis table: 6.1 (= 7.1 norms), 7.2 (step responses) or 7.3 (treadmill subjects + Fig. "
+                 "7.6 sweep)")
       ->check(CLI::IsMember({"6.1", "7.1", "7.2", "7.3"}));
   app.add_option("--config", config_path, "YAML file with a single-run configuration (see config/sim/)")
       ->check(CLI::ExistingFile);
   app.add_option("--law", law, "pid | adaptive (--rig: also switched-cable)")
       ->check(CLI::IsMember({"pid", "adaptive", "switched-cable"}));
-  app.add_option("--plant", plant, "thesis | realistic | euler")->check(CLI::IsMember({"thesis", "realistic", "euler"}));
-  app.add_option("--layer", layers, "Fidelity layer override NAME=0|1 (motor, screw, friction, end_stops, noise, "
-                                    "quantization, estimate_velocities); repeatable");
+  app.add_option("--plant", plant, "thesis | realistic | euler")
+      ->check(CLI::IsMember({"thesis", "realistic", "euler"}));
+  app.add_option("--layer", layers,
+                 "Fidelity layer override NAME=0|1 (motor, screw, friction, end_stops, noise, "
+                 "quantization, estimate_velocities); repeatable");
   app.add_option("--reference", reference, "sim-truth (= clock: the simulated gait phase) | fsr | step")
       ->check(CLI::IsMember({"clock", "sim-truth", "fsr", "step"}));
   app.add_option("--weight", weight, "Subject mass [kg]");
   app.add_option("--stride", stride, "Constant stride period [s]");
   app.add_option("--strides", strides, "Stride period sequence [s] (repeats)")->delimiter(',');
-  app.add_option("--stride-cv", stride_cv, "Random stride-to-stride variation (coefficient of variation) around --stride");
+  app.add_option("--stride-cv", stride_cv,
+                 "Random stride-to-stride variation (coefficient of variation) around --stride");
   app.add_option("--stride-count", stride_count, "Length of the random stride sequence");
   app.add_option("--q", q, "Number of disturbance frequencies assumed by the adaptive law");
   app.add_option("--cycles", cycles, "Run length in strides (if --duration is not given)");
@@ -316,7 +342,8 @@ int main(int argc, char** argv) {
   double blend = -1, fault_n = -1, model_m1 = -1, grf_scale = -1, current_limit = -1;
   bool at_rest = false;
   double wearer_k = -1, wearer_b = -1;
-  app.add_option("--wearer-stiffness", wearer_k, "Wearer ankle impedance towards the healthy trajectory [N/m] (0 = off)");
+  app.add_option("--wearer-stiffness", wearer_k,
+                 "Wearer ankle impedance towards the healthy trajectory [N/m] (0 = off)");
   app.add_option("--wearer-damping", wearer_b, "Wearer damping [N s/m]");
   app.add_option("--model-m1", model_m1, "Transmission (nut) mass m1 [kg] (thesis 0.5)");
   double reflected = -1;
@@ -324,7 +351,8 @@ int main(int argc, char** argv) {
   app.add_option("--grf-scale", grf_scale, "Scale of the ground-reaction disturbance (Appendix C grfconst)");
   app.add_option("--current-limit", current_limit, "Motor current limit [A] (realistic plant)");
   app.add_flag("--start-at-rest", at_rest, "Start hanging at rest on z_ref(0) instead of all states 0");
-  app.add_option("--adaptive-blend", blend, "talus_adaptive start-up blend time [s] (single runs: 0.2 as talus-controller; 0 = thesis start)");
+  app.add_option("--adaptive-blend", blend,
+                 "talus_adaptive start-up blend time [s] (single runs: 0.2 as talus-controller; 0 = thesis start)");
   app.add_option("--adaptive-force-fault", fault_n, "talus_adaptive |F| fault limit [N] (0 = library default)");
   std::string controller_config;
   app.add_option("--controller-config", controller_config,
@@ -458,7 +486,8 @@ int main(int argc, char** argv) {
     if (app.count("--seed")) w.seed = seed;
     if (app.count("--stride")) w.strides = talus::gait::StrideSchedule::constant(stride);
     if (app.count("--strides")) w.strides = talus::gait::StrideSchedule{strides, true};
-    if (stride_cv >= 0.0) w.strides = talus::gait::varying_strides(w.strides.period(0), stride_cv, stride_count, w.seed);
+    if (stride_cv >= 0.0)
+      w.strides = talus::gait::varying_strides(w.strides.period(0), stride_cv, stride_count, w.seed);
     if (grf_scale >= 0) w.grf_scale = grf_scale;
     if (at_rest) w.start_at_rest = true;
     if (wearer_k >= 0) w.wearer_stiffness_npm = wearer_k;
@@ -529,10 +558,11 @@ int main(int argc, char** argv) {
       }
       std::printf("  max |F| %.1f N, RMS F %.1f N, max |i| %.2f A, saturated %.1f %% of ticks\n", r.max_force_n,
                   r.rms_force_n, r.max_current_a, 100 * r.saturated_fraction);
-      std::printf("  heel %.1f ... %.1f mm, nut %.1f ... %.1f mm, max |deflection| %.1f mm, max |v_heel| %.2f m/s, "
-                  "max |i_motor| %.2f A\n",
-                  r.heel_min_m * 1e3, r.heel_max_m * 1e3, r.transmission_min_m * 1e3, r.transmission_max_m * 1e3,
-                  r.max_deflection_m * 1e3, r.max_heel_speed_mps, r.max_motor_current_a);
+      std::printf(
+          "  heel %.1f ... %.1f mm, nut %.1f ... %.1f mm, max |deflection| %.1f mm, max |v_heel| %.2f m/s, "
+          "max |i_motor| %.2f A\n",
+          r.heel_min_m * 1e3, r.heel_max_m * 1e3, r.transmission_min_m * 1e3, r.transmission_max_m * 1e3,
+          r.max_deflection_m * 1e3, r.max_heel_speed_mps, r.max_motor_current_a);
       if (cc.reference.source == talus::controller::ReferenceSource::Fsr)
         std::printf("  heel strikes detected %lld, final stride estimate %.3f s\n",
                     static_cast<long long>(r.heel_strikes_detected), r.final_period_estimate_s);

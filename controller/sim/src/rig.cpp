@@ -121,7 +121,8 @@ int run_rig(const RigOptions& o) {
   const std::string controller_file = file_or(o.controller_config, dir, "controller.yaml");
   const SystemConfig sys = load_system_config(system_file);
   bridge::BridgeConfig bc = bridge::load_bridge_config(bridge_file, sys, o.device, o.backend);
-  if (bc.backend == "udp") throw std::runtime_error("--rig runs offline: backend udp needs a device, use sim-sea or sim-cable");
+  if (bc.backend == "udp")
+    throw std::runtime_error("--rig runs offline: backend udp needs a device, use sim-sea or sim-cable");
   const controller::ControllerConfig cc =
       controller::load_controller_config(controller_file, sys, o.device.empty() ? bc.device.name : o.device, o.law);
   if (cc.device.id != bc.device.id) {
@@ -140,7 +141,8 @@ int run_rig(const RigOptions& o) {
   controller::DeviceController law(cc, cc.law);  // enabled from the first tick: armed as talus-controller is
 
   const uint64_t n_ticks =
-      o.ticks > 0 ? o.ticks : static_cast<uint64_t>(std::llround(o.duration_s * 1e9 / static_cast<double>(bc.period_ns)));
+      o.ticks > 0 ? o.ticks
+                  : static_cast<uint64_t>(std::llround(o.duration_s * 1e9 / static_cast<double>(bc.period_ns)));
   const int64_t period = bc.period_ns;
 
   RigRecording rec(o.mcap_path,
@@ -159,8 +161,8 @@ int run_rig(const RigOptions& o) {
   if (!o.csv_path.empty()) {
     csv = std::fopen(o.csv_path.c_str(), "w");
     if (!csv) throw std::runtime_error("cannot open " + o.csv_path + " for writing");
-    std::fputs("seq,t_s,truth_heel_m,truth_transmission_m,heel_m,reference,error,current_cmd_a,applied_current_a,gate\n",
-               csv);
+    std::fputs(
+        "seq,t_s,truth_heel_m,truth_transmission_m,heel_m,reference,error,current_cmd_a,applied_current_a,gate\n", csv);
   }
 
   msg::SensorSample s;
@@ -245,10 +247,10 @@ int run_rig(const RigOptions& o) {
     if (!o.mcap_path.empty()) j["mcap"] = o.mcap_path;
     std::cout << j.dump(2) << "\n";
   } else {
-    std::printf("rig %s: backend %s, law %s, %llu ticks (%.3f s simulated) in %.2f s wall: %s\n", bc.device.name.c_str(),
-                bc.backend.c_str(), controller::law_name(cc.law), static_cast<unsigned long long>(done),
-                static_cast<double>(done) * static_cast<double>(period) * 1e-9, wall,
-                ok ? "ok" : (fault ? ("law fault: " + fault_reason).c_str() : end_reason.c_str()));
+    std::printf("rig %s: backend %s, law %s, %llu ticks (%.3f s simulated) in %.2f s wall: %s\n",
+                bc.device.name.c_str(), bc.backend.c_str(), controller::law_name(cc.law),
+                static_cast<unsigned long long>(done), static_cast<double>(done) * static_cast<double>(period) * 1e-9,
+                wall, ok ? "ok" : (fault ? ("law fault: " + fault_reason).c_str() : end_reason.c_str()));
     for (const auto& q : tracking.quantities()) {
       if (!q.n) continue;
       std::printf("  %s rms %.3g %s, max %.3g %s over %llu samples\n", q.name, q.rms(), q.unit, q.max_abs * q.scale,
@@ -258,8 +260,8 @@ int run_rig(const RigOptions& o) {
     if (!sub.empty()) std::printf("  sub-laws: %s\n", sub.c_str());
     const std::string strides = tracking.stride_text();
     if (!strides.empty()) std::printf("  per stride: %s\n", strides.c_str());
-    std::printf("  %u strides; max applied current %.2f A; gate open %llu of %llu ticks\n", tracking.strides(), max_current,
-                static_cast<unsigned long long>(open_ticks), static_cast<unsigned long long>(done));
+    std::printf("  %u strides; max applied current %.2f A; gate open %llu of %llu ticks\n", tracking.strides(),
+                max_current, static_cast<unsigned long long>(open_ticks), static_cast<unsigned long long>(done));
     if (!o.mcap_path.empty()) std::printf("  recording: %s\n", o.mcap_path.c_str());
   }
   return ok ? 0 : 2;

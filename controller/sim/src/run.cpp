@@ -18,9 +18,12 @@ namespace talus::simrun {
 
 const char* to_string(PlantKind p) {
   switch (p) {
-    case PlantKind::kThesis: return "thesis";
-    case PlantKind::kRealistic: return "realistic";
-    case PlantKind::kEuler: return "euler";
+    case PlantKind::kThesis:
+      return "thesis";
+    case PlantKind::kRealistic:
+      return "realistic";
+    case PlantKind::kEuler:
+      return "euler";
   }
   return "?";
 }
@@ -218,7 +221,8 @@ RunResult run(const RunConfig& cfg) {
 
     if (law.faulted() || !std::isfinite(e) || std::abs(e) > kDivergenceLimitM) {
       res.ok = false;
-      res.failure = law.faulted() ? "law fault: " + law.fault_reason() : (!std::isfinite(e) ? "non-finite state" : "diverged");
+      res.failure =
+          law.faulted() ? "law fault: " + law.fault_reason() : (!std::isfinite(e) ? "non-finite state" : "diverged");
       res.failure += " at t=" + std::to_string(g.time_s);
       res.ticks = i;
       break;

@@ -35,7 +35,8 @@ void read_world(const ConfigNode& root, WorldConfig& w) {
   if (root.has("stride_s")) {
     w.strides = gait::StrideSchedule::constant(root.required<double>("stride_s", Range<double>{0.3, 3.0}));
   }
-  if (root.has("strides_s")) w.strides = gait::StrideSchedule{root.required_list("strides_s", 1, 100000, {0.3, 3.0}), true};
+  if (root.has("strides_s"))
+    w.strides = gait::StrideSchedule{root.required_list("strides_s", 1, 100000, {0.3, 3.0}), true};
   if (auto v = root.optional_child("stride_variation")) {
     const double mean = v->optional<double>("mean_s", 1.0, Range<double>{0.3, 3.0});
     const double cv = v->optional<double>("cv", 0.05, Range<double>{0.0, 0.5});
@@ -63,7 +64,8 @@ void apply(const ConfigNode& root, RunConfig& c) {
   c.csv_path = root.optional<std::string>("out", c.csv_path);
   c.csv_every = root.optional<int>("csv_every", c.csv_every, Range<int>{1, 1000000000});
   controller::read_law_sections(root, c.controller);
-  if (c.controller.law == msg::LAW_SWITCHED_CABLE) root.fail("law", "talus-sim runs the series-elastic laws (adaptive | pid)");
+  if (c.controller.law == msg::LAW_SWITCHED_CABLE)
+    root.fail("law", "talus-sim runs the series-elastic laws (adaptive | pid)");
   root.finish();
 }
 

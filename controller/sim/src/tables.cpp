@@ -9,10 +9,8 @@
 namespace talus::simrun {
 
 ThesisNorms thesis_table71(int n) {
-  static constexpr ThesisNorms kNorms[4] = {{0.48, 1.23, 0.007, 0.018},
-                                       {0.36, 0.92, 0.005, 0.013},
-                                       {0.42, 1.04, 0.007, 0.018},
-                                       {0.32, 0.78, 0.005, 0.014}};
+  static constexpr ThesisNorms kNorms[4] = {
+      {0.48, 1.23, 0.007, 0.018}, {0.36, 0.92, 0.005, 0.013}, {0.42, 1.04, 0.007, 0.018}, {0.32, 0.78, 0.005, 0.014}};
   if (n < 1 || n > 8) throw std::out_of_range("Table 6.1 has cases 1..8");
   return kNorms[(n - 1) % 4];
 }
@@ -62,8 +60,8 @@ std::vector<Table71Row> run_table71(const TableOptions& o) {
     const RunResult r = run(table61_config(row.c, law, o));
     out = LawNorms{true, r.ok, r.failure, r.norm2, r.norm2_last_cycle, r.norminf_m, r.rms_m, r.max_force_n};
     if (o.progress) {
-      std::fprintf(stderr, "case %d %-8s norm2 %.3f  max %.2f mm  (%.1f s)%s\n", row.c.number, controller::law_name(law),
-                   r.norm2, r.norminf_m * 1e3, r.wall_time_s, r.ok ? "" : "  FAILED");
+      std::fprintf(stderr, "case %d %-8s norm2 %.3f  max %.2f mm  (%.1f s)%s\n", row.c.number,
+                   controller::law_name(law), r.norm2, r.norminf_m * 1e3, r.wall_time_s, r.ok ? "" : "  FAILED");
     }
   });
   return rows;
@@ -138,7 +136,8 @@ LawRms law_rms(const RunResult& r, int warmup) {
   l.failure = r.failure;
   l.rms_m = r.rms_m;
   double mx = 0.0;
-  for (std::size_t i = static_cast<std::size_t>(warmup); i < r.strides.size(); ++i) mx = std::max(mx, r.strides[i].max_abs_m);
+  for (std::size_t i = static_cast<std::size_t>(warmup); i < r.strides.size(); ++i)
+    mx = std::max(mx, r.strides[i].max_abs_m);
   l.max_abs_m = mx;
   l.saturated_fraction = r.saturated_fraction;
   l.rms_tracked_m = r.rms_tracked_m;

@@ -42,7 +42,8 @@ bool verify_password(const std::string& hash, const std::string& password) {
 bool valid_user_name(const std::string& name) {
   if (name.empty() || name.size() > 32) return false;
   return std::all_of(name.begin(), name.end(), [](char c) {
-    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '.' || c == '_' || c == '-';
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '.' || c == '_' ||
+           c == '-';
   });
 }
 
@@ -55,7 +56,8 @@ UserStore UserStore::parse(const std::string& text, const std::string& name) {
     for (const auto& u : root.child_list("users")) {
       User user;
       user.name = u.required<std::string>("name");
-      if (!valid_user_name(user.name)) u.fail("name", "'" + user.name + "' is not a valid operator name (1-32 of A-Z a-z 0-9 . _ -)");
+      if (!valid_user_name(user.name))
+        u.fail("name", "'" + user.name + "' is not a valid operator name (1-32 of A-Z a-z 0-9 . _ -)");
       if (!seen.insert(user.name).second) u.fail("name", "operator '" + user.name + "' is listed twice");
       user.hash = u.required<std::string>("hash");
       if (user.hash.rfind("$argon2", 0) != 0 || user.hash.size() >= crypto_pwhash_STRBYTES) {
@@ -96,7 +98,8 @@ void UserStore::set(const std::string& name, const std::string& hash) {
 
 bool UserStore::remove(const std::string& name) {
   const auto n = users_.size();
-  users_.erase(std::remove_if(users_.begin(), users_.end(), [&](const User& u) { return u.name == name; }), users_.end());
+  users_.erase(std::remove_if(users_.begin(), users_.end(), [&](const User& u) { return u.name == name; }),
+               users_.end());
   return users_.size() != n;
 }
 
@@ -151,8 +154,9 @@ void LoginLimiter::failure(const std::string& key, int64_t now_ns) {
   }
   if (!e) {
     if (entries_.size() == p_.capacity) {
-      auto oldest = std::min_element(entries_.begin(), entries_.end(),
-                                     [](const Entry& a, const Entry& b) { return a.last_failure_ns < b.last_failure_ns; });
+      auto oldest = std::min_element(entries_.begin(), entries_.end(), [](const Entry& a, const Entry& b) {
+        return a.last_failure_ns < b.last_failure_ns;
+      });
       *oldest = Entry{};
       e = &*oldest;
     } else {
@@ -218,8 +222,9 @@ std::optional<std::string> SessionTable::user_of(const std::string& token, int64
 }
 
 void SessionTable::remove(const std::string& token) {
-  sessions_.erase(std::remove_if(sessions_.begin(), sessions_.end(), [&](const Session& s) { return equal_ct(s.token, token); }),
-                  sessions_.end());
+  sessions_.erase(
+      std::remove_if(sessions_.begin(), sessions_.end(), [&](const Session& s) { return equal_ct(s.token, token); }),
+      sessions_.end());
 }
 
 std::string new_token() {

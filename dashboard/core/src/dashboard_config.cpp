@@ -25,7 +25,8 @@ DashboardConfig parse_dashboard_config(const ConfigNode& root) {
   if (auto l = d.optional_child("login")) {
     c.session_idle_s = l->optional<double>("session_idle_s", c.session_idle_s, Range<double>{10, 86400});
     c.session_max_s = l->optional<double>("session_max_s", c.session_max_s, Range<double>{10, 7 * 86400});
-    c.login_free_attempts = l->optional<unsigned long>("free_attempts", c.login_free_attempts, Range<unsigned long>{1, 20});
+    c.login_free_attempts =
+        l->optional<unsigned long>("free_attempts", c.login_free_attempts, Range<unsigned long>{1, 20});
     c.login_delay_s = l->optional<double>("delay_s", c.login_delay_s, Range<double>{0.1, 60});
     c.login_delay_max_s = l->optional<double>("delay_max_s", c.login_delay_max_s, Range<double>{0.1, 3600});
   }
@@ -57,6 +58,8 @@ DashboardConfig parse_dashboard_config(const ConfigNode& root) {
   return c;
 }
 
-DashboardConfig load_dashboard_config(const std::string& file) { return parse_dashboard_config(ConfigNode::load_file(file)); }
+DashboardConfig load_dashboard_config(const std::string& file) {
+  return parse_dashboard_config(ConfigNode::load_file(file));
+}
 
 }  // namespace talus::dashboard

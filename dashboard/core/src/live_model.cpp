@@ -16,34 +16,45 @@ namespace {
 
 const char* law_text(msg::ControlLaw l) {
   switch (l) {
-    case msg::LAW_NONE: return "none";
-    case msg::LAW_ADAPTIVE_BACKSTEPPING: return "adaptive_backstepping";
-    case msg::LAW_PID: return "pid";
-    case msg::LAW_SWITCHED_CABLE: return "switched_cable";
+    case msg::LAW_NONE:
+      return "none";
+    case msg::LAW_ADAPTIVE_BACKSTEPPING:
+      return "adaptive_backstepping";
+    case msg::LAW_PID:
+      return "pid";
+    case msg::LAW_SWITCHED_CABLE:
+      return "switched_cable";
   }
   return "?";
 }
 const char* mode_text(msg::ControlMode m) {
   switch (m) {
-    case msg::MODE_ZERO_OUTPUT: return "ZERO_OUTPUT";
-    case msg::MODE_TRACKING: return "TRACKING";
-    case msg::MODE_STEP_RESPONSE: return "STEP_RESPONSE";
-    case msg::MODE_FAULT: return "FAULT";
+    case msg::MODE_ZERO_OUTPUT:
+      return "ZERO_OUTPUT";
+    case msg::MODE_TRACKING:
+      return "TRACKING";
+    case msg::MODE_STEP_RESPONSE:
+      return "STEP_RESPONSE";
+    case msg::MODE_FAULT:
+      return "FAULT";
   }
   return "?";
 }
 const char* gate_text(msg::OutputGate g) {
-  static const char* names[] = {"OPEN", "NO_COMMAND", "COMMAND_STALE", "NOT_ARMED", "SUPERVISOR_STALE",
-                                "HARDWARE_ESTOP", "COMMAND_REJECTED", "CONTROLLER_ZERO", "SUPERVISOR_CONFLICT",
-                                "COMMAND_CONFLICT"};
+  static const char* names[] = {
+      "OPEN",           "NO_COMMAND",       "COMMAND_STALE",   "NOT_ARMED",           "SUPERVISOR_STALE",
+      "HARDWARE_ESTOP", "COMMAND_REJECTED", "CONTROLLER_ZERO", "SUPERVISOR_CONFLICT", "COMMAND_CONFLICT"};
   const auto i = static_cast<std::size_t>(g);
   return i < sizeof names / sizeof names[0] ? names[i] : "?";
 }
 const char* tracked_text(msg::TrackedVariable t) {
   switch (t) {
-    case msg::TRACKED_HEEL_POSITION_M: return "heel_position_m";
-    case msg::TRACKED_ANKLE_ANGLE_RAD: return "ankle_angle_rad";
-    case msg::TRACKED_CABLE_TENSION_N: return "cable_tension_n";
+    case msg::TRACKED_HEEL_POSITION_M:
+      return "heel_position_m";
+    case msg::TRACKED_ANKLE_ANGLE_RAD:
+      return "ankle_angle_rad";
+    case msg::TRACKED_CABLE_TENSION_N:
+      return "cable_tension_n";
   }
   return "?";
 }
@@ -92,10 +103,17 @@ json columns_json(const std::vector<Column>& cols) {
 }  // namespace
 
 const char* series_name(std::size_t s) {
-  static const char* names[S_COUNT] = {"reference",      "measured",        "error",
-                                       "gait_phase",     "sublaw",          "current_command_a",
-                                       "motor_current_a", "applied_current_a", "spring_deflection_m",
-                                       "cable_tension_n", "ankle_angle_rad"};
+  static const char* names[S_COUNT] = {"reference",
+                                       "measured",
+                                       "error",
+                                       "gait_phase",
+                                       "sublaw",
+                                       "current_command_a",
+                                       "motor_current_a",
+                                       "applied_current_a",
+                                       "spring_deflection_m",
+                                       "cable_tension_n",
+                                       "ankle_angle_rad"};
   return s < S_COUNT ? names[s] : "?";
 }
 
@@ -294,8 +312,8 @@ std::string LiveModel::status_frame() const {
 
 bool LiveModel::status_changed_since_last_frame() {
   if (!have_status_) return false;
-  const bool changed = !framed_once_ || status_.state() != last_framed_state_ ||
-                       status_.latched_trips().size() != last_framed_latched_;
+  const bool changed =
+      !framed_once_ || status_.state() != last_framed_state_ || status_.latched_trips().size() != last_framed_latched_;
   framed_once_ = true;
   last_framed_state_ = status_.state();
   last_framed_latched_ = status_.latched_trips().size();
@@ -306,32 +324,32 @@ bool LiveModel::status_changed_since_last_frame() {
 std::string LiveModel::health_frame(int64_t now_mono_ns) {
   json rows = json::array();
   for (const auto& r : health_.rows(now_mono_ns)) {
-    rows.push_back(json{{"role", r.last.role},
-                        {"instance", r.last.instance},
-                        {"host", r.last.host},
-                        {"pid", r.last.pid},
-                        {"alive", r.alive},
-                        {"healthy", r.last.healthy},
-                        {"age_ms", static_cast<double>(r.age_ns) * 1e-6},
-                        {"heartbeat_hz", r.heartbeat_hz},
-                        {"tick_hz", r.tick_hz},
-                        {"period_ns", r.last.period_ns},
-                        {"cycles", r.last.cycles},
-                        {"overruns", r.last.overruns},
-                        {"latency_p50_us", static_cast<double>(r.last.latency_p50_ns) * 1e-3},
-                        {"latency_p99_us", static_cast<double>(r.last.latency_p99_ns) * 1e-3},
-                        {"jitter_p99_us", static_cast<double>(r.last.jitter_p99_ns) * 1e-3},
-                        {"missed_heartbeats", r.missed_heartbeats},
-                        {"clock_offset_ms", r.clock_offset_known ? json(static_cast<double>(r.clock_offset_ns) * 1e-6) : json()},
-                        {"clock_offset_exceeded", r.clock_offset_known && std::llabs(r.clock_offset_ns) > p_.max_clock_offset_ns},
-                        {"status", r.last.status_text}});
+    rows.push_back(
+        json{{"role", r.last.role},
+             {"instance", r.last.instance},
+             {"host", r.last.host},
+             {"pid", r.last.pid},
+             {"alive", r.alive},
+             {"healthy", r.last.healthy},
+             {"age_ms", static_cast<double>(r.age_ns) * 1e-6},
+             {"heartbeat_hz", r.heartbeat_hz},
+             {"tick_hz", r.tick_hz},
+             {"period_ns", r.last.period_ns},
+             {"cycles", r.last.cycles},
+             {"overruns", r.last.overruns},
+             {"latency_p50_us", static_cast<double>(r.last.latency_p50_ns) * 1e-3},
+             {"latency_p99_us", static_cast<double>(r.last.latency_p99_ns) * 1e-3},
+             {"jitter_p99_us", static_cast<double>(r.last.jitter_p99_ns) * 1e-3},
+             {"missed_heartbeats", r.missed_heartbeats},
+             {"clock_offset_ms", r.clock_offset_known ? json(static_cast<double>(r.clock_offset_ns) * 1e-6) : json()},
+             {"clock_offset_exceeded", r.clock_offset_known && std::llabs(r.clock_offset_ns) > p_.max_clock_offset_ns},
+             {"status", r.last.status_text}});
   }
   return json{{"t", "health"},
               {"stale_ms", static_cast<double>(p_.stale_ns) * 1e-6},
               {"max_clock_offset_ms", static_cast<double>(p_.max_clock_offset_ns) * 1e-6},
               {"rows", std::move(rows)}}
-      .dump(
-      -1, ' ', false, json::error_handler_t::replace);
+      .dump(-1, ' ', false, json::error_handler_t::replace);
 }
 
 std::vector<std::string> LiveModel::take_event_frames() {

@@ -8,14 +8,22 @@ namespace talus::dashboard {
 
 const char* op_name(Op op) {
   switch (op) {
-    case Op::Estop: return "estop";
-    case Op::Login: return "login";
-    case Op::Logout: return "logout";
-    case Op::Arm: return "arm";
-    case Op::Disarm: return "disarm";
-    case Op::Reset: return "reset";
-    case Op::SelectLaw: return "law";
-    case Op::Ping: return "ping";
+    case Op::Estop:
+      return "estop";
+    case Op::Login:
+      return "login";
+    case Op::Logout:
+      return "logout";
+    case Op::Arm:
+      return "arm";
+    case Op::Disarm:
+      return "disarm";
+    case Op::Reset:
+      return "reset";
+    case Op::SelectLaw:
+      return "law";
+    case Op::Ping:
+      return "ping";
   }
   return "?";
 }
@@ -56,13 +64,15 @@ ParseResult fail(uint64_t id, std::string why) {
 }  // namespace
 
 ParseResult parse_request(std::string_view text, std::size_t max_bytes) {
-  if (text.size() > max_bytes) return fail(0, "message of " + std::to_string(text.size()) + " bytes exceeds " + std::to_string(max_bytes));
+  if (text.size() > max_bytes)
+    return fail(0, "message of " + std::to_string(text.size()) + " bytes exceeds " + std::to_string(max_bytes));
   const nlohmann::json j = nlohmann::json::parse(text.begin(), text.end(), nullptr, false);
   if (j.is_discarded()) return fail(0, "not JSON");
   if (!j.is_object()) return fail(0, "expected a JSON object");
   uint64_t id = 0;
   if (auto it = j.find("id"); it != j.end()) {
-    if (!it->is_number_unsigned() || it->get<uint64_t>() > (1ULL << 53)) return fail(0, "'id' must be an integer 0..2^53");
+    if (!it->is_number_unsigned() || it->get<uint64_t>() > (1ULL << 53))
+      return fail(0, "'id' must be an integer 0..2^53");
     id = it->get<uint64_t>();
   }
   const auto op_it = j.find("op");
@@ -75,7 +85,8 @@ ParseResult parse_request(std::string_view text, std::size_t max_bytes) {
   r.id = id;
   for (const auto& [key, value] : j.items()) {
     if (key == "op" || key == "id") continue;
-    if (!spec->required.count(key) && !spec->optional.count(key)) return fail(id, "op '" + op + "' has no field '" + key.substr(0, 32) + "'");
+    if (!spec->required.count(key) && !spec->optional.count(key))
+      return fail(id, "op '" + op + "' has no field '" + key.substr(0, 32) + "'");
     if (key == "confirm") {
       if (!value.is_boolean()) return fail(id, "'confirm' must be true or false");
       r.confirm = value.get<bool>();
@@ -105,7 +116,8 @@ ParseResult parse_request(std::string_view text, std::size_t max_bytes) {
   if (r.op == Op::Arm && !r.confirm) return fail(id, "arming needs the operator's confirmation (confirm: true)");
   if (r.op == Op::SelectLaw) {
     static const std::set<std::string> laws = {"none", "adaptive_backstepping", "pid", "switched_cable"};
-    if (!laws.count(r.law)) return fail(id, "unknown law '" + r.law + "' (none, adaptive_backstepping, pid, switched_cable)");
+    if (!laws.count(r.law))
+      return fail(id, "unknown law '" + r.law + "' (none, adaptive_backstepping, pid, switched_cable)");
     if (r.device != "left" && r.device != "right") return fail(id, "unknown device '" + r.device + "' (left, right)");
   }
   ParseResult out;

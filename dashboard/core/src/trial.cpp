@@ -3,9 +3,9 @@
 #include <sys/stat.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <chrono>
 #include <filesystem>
 #include <set>
 
@@ -124,7 +124,8 @@ std::unique_ptr<Trial> Trial::load(const std::string& path, const std::string& n
         wire::deserialize(m.data, m.size, st);
         auto& d = tr->dev_[st.device_id() == msg::DEVICE_RIGHT ? 1 : 0];
         d.seen = true;
-        if (d.s[S_REFERENCE].t.size() < max_samples) d.state_of_sample[st.sample_sequence_number()] = d.s[S_REFERENCE].t.size();
+        if (d.s[S_REFERENCE].t.size() < max_samples)
+          d.state_of_sample[st.sample_sequence_number()] = d.s[S_REFERENCE].t.size();
         push(d.s[S_REFERENCE], t, st.reference());
         push(d.s[S_MEASURED], t, st.measured());
         push(d.s[S_ERROR], t, st.error());
@@ -156,7 +157,8 @@ std::unique_ptr<Trial> Trial::load(const std::string& path, const std::string& n
     tr->t0_ = std::min(tr->t0_, t);
     tr->t1_ = std::max(tr->t1_, t);
   }
-  if (first) throw std::runtime_error(path + ": no sensor samples, controller states or safety events in this recording");
+  if (first)
+    throw std::runtime_error(path + ": no sensor samples, controller states or safety events in this recording");
   return tr;
 }
 

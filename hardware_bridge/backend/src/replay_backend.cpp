@@ -61,9 +61,10 @@ ReplayBackend::ReplayBackend(const ReplayOptions& o, trialfile::RecordingSource&
   // Replaying at another rate than recorded would feed a controller wrong dynamics.
   const int64_t median = replay::median_period_ns(samples_);
   if (median > 0 && std::llabs(median - o_.period_ns) * 100 > o_.period_ns) {
-    throw config::ConfigError(fmt::format("{}: recorded at {:.1f} Hz (median hw_time_ns step {} ns), but the bridge "
-                                          "ticks at {:.1f} Hz: set rate_hz to the recorded rate",
-                                          o_.file, 1e9 / median, median, 1e9 / o_.period_ns));
+    throw config::ConfigError(
+        fmt::format("{}: recorded at {:.1f} Hz (median hw_time_ns step {} ns), but the bridge "
+                    "ticks at {:.1f} Hz: set rate_hz to the recorded rate",
+                    o_.file, 1e9 / median, median, 1e9 / o_.period_ns));
   }
   std::size_t irregular = 0;
   for (std::size_t i = 1; i < samples_.size(); ++i) {
@@ -99,8 +100,8 @@ void ReplayBackend::write(const ActuatorFrame& f) {
 }
 
 void ReplayBackend::safe_stop() {
-  spdlog::info("replay summary: samples={} passes={} commands={} enabled={} max_abs_current_a={}", replayed_,
-               passes(), commands_, enabled_, max_abs_a_);
+  spdlog::info("replay summary: samples={} passes={} commands={} enabled={} max_abs_current_a={}", replayed_, passes(),
+               commands_, enabled_, max_abs_a_);
 }
 
 }  // namespace talus::bridge

@@ -8,8 +8,7 @@ SimCableBackend::SimCableBackend(const SimCableOptions& o) : o_(o), rig_(o.plant
 
 bool SimCableBackend::read(msg::SensorSample& s) {
   const cable_plant::CableMeasurement& m =
-      first_ ? rig_.plant().measurement()
-             : rig_.step(cable_plant::CableCommand{held_.enable ? held_.current_a : 0.0});
+      first_ ? rig_.plant().measurement() : rig_.step(cable_plant::CableCommand{held_.enable ? held_.current_a : 0.0});
   first_ = false;
   const auto& t = rig_.plant().truth();
 

@@ -19,7 +19,7 @@
 namespace talus::bridge {
 namespace {
 
-constexpr int64_t kMaxWaitNs = 20'000'000;          // read() polls should_stop at least this often
+constexpr int64_t kMaxWaitNs = 20'000'000;              // read() polls should_stop at least this often
 constexpr int64_t kSilentCommandPeriodNs = 10'000'000;  // disabled zero commands while the device is silent
 constexpr uint32_t kLogLinesPerSecond = 5;
 
@@ -74,7 +74,8 @@ UdpBackend::UdpBackend(UdpOptions o) : o_(std::move(o)) {
     const int err = errno;
     ::close(fd_);
     fd_ = -1;
-    throw std::runtime_error("udp: cannot bind " + to_string(local) + " (bind_address/bind_port): " + std::strerror(err));
+    throw std::runtime_error("udp: cannot bind " + to_string(local) +
+                             " (bind_address/bind_port): " + std::strerror(err));
   }
   sockaddr_in bound{};
   socklen_t len = sizeof(bound);
@@ -175,8 +176,8 @@ bool UdpBackend::drain(int64_t now_ns) {
     sockaddr_in peer{};
     socklen_t len = sizeof(peer);
     // MSG_TRUNC: the real length of an oversized datagram, so it is refused as "wrong length".
-    const ssize_t n = ::recvfrom(fd_, rx_.data(), rx_.size(), MSG_DONTWAIT | MSG_TRUNC,
-                                 reinterpret_cast<sockaddr*>(&peer), &len);
+    const ssize_t n =
+        ::recvfrom(fd_, rx_.data(), rx_.size(), MSG_DONTWAIT | MSG_TRUNC, reinterpret_cast<sockaddr*>(&peer), &len);
     if (n < 0) {
       if (errno == EINTR) continue;
       if (errno != EAGAIN && errno != EWOULDBLOCK && log_allowed(kLogSocket, now_ns)) {
@@ -212,7 +213,8 @@ bool UdpBackend::read(msg::SensorSample& out) {
       send_command(false, 0.0, true);
       last_silent_command_ns_ = now;
     }
-    const int64_t until = silent_ ? last_silent_command_ns_ + kSilentCommandPeriodNs : last_valid_ns_ + o_.device_timeout_ns;
+    const int64_t until =
+        silent_ ? last_silent_command_ns_ + kSilentCommandPeriodNs : last_valid_ns_ + o_.device_timeout_ns;
     const int64_t wait_ns = std::clamp<int64_t>(until - now, 0, kMaxWaitNs);
     pollfd p{fd_, POLLIN, 0};
     const timespec ts = to_timespec(wait_ns);
@@ -227,10 +229,11 @@ bool UdpBackend::read(msg::SensorSample& out) {
   }
   if (!started_) {
     started_ = true;
-    spdlog::info("udp: first frame {} from {}{}", candidate_.sequence, o_.device_address,
-                 stats_.backlog_at_start
-                     ? fmt::format(" ({} older frames queued while the bridge started were skipped)", stats_.backlog_at_start)
-                     : std::string());
+    spdlog::info(
+        "udp: first frame {} from {}{}", candidate_.sequence, o_.device_address,
+        stats_.backlog_at_start
+            ? fmt::format(" ({} older frames queued while the bridge started were skipped)", stats_.backlog_at_start)
+            : std::string());
   }
   last_valid_ns_ = now;
   last_sequence_ = candidate_.sequence;
@@ -248,8 +251,8 @@ void UdpBackend::send_command(bool enable, double current_a, bool silent) {
   c.flags = on ? 1 : 0;
   c.current_a = on ? current_a : 0.0;
   const std::size_t n = udp::encode(c, tx_.data());
-  const ssize_t sent = ::sendto(fd_, tx_.data(), n, MSG_DONTWAIT, reinterpret_cast<const sockaddr*>(&device_),
-                                sizeof(device_));
+  const ssize_t sent =
+      ::sendto(fd_, tx_.data(), n, MSG_DONTWAIT, reinterpret_cast<const sockaddr*>(&device_), sizeof(device_));
   if (sent != static_cast<ssize_t>(n)) {
     ++stats_.send_errors;
     if (log_allowed(kLogSocket, monotonic_ns())) {

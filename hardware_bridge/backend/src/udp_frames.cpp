@@ -62,12 +62,18 @@ DecodeError check_envelope(const uint8_t* in, std::size_t n, std::size_t expecte
 
 const char* to_string(DecodeError e) {
   switch (e) {
-    case DecodeError::None: return "ok";
-    case DecodeError::Length: return "wrong length";
-    case DecodeError::Magic: return "wrong magic";
-    case DecodeError::Version: return "unsupported version";
-    case DecodeError::Crc: return "CRC mismatch";
-    case DecodeError::NonFinite: return "non-finite value";
+    case DecodeError::None:
+      return "ok";
+    case DecodeError::Length:
+      return "wrong length";
+    case DecodeError::Magic:
+      return "wrong magic";
+    case DecodeError::Version:
+      return "unsupported version";
+    case DecodeError::Crc:
+      return "CRC mismatch";
+    case DecodeError::NonFinite:
+      return "non-finite value";
   }
   return "?";
 }
@@ -212,9 +218,21 @@ SensorFrame from_sample(const msg::SensorSample& s, uint32_t sequence) {
   f.load_cell_adc = r.load_cell_adc();
   f.heel_fsr_adc = r.heel_fsr_adc();
   f.toe_fsr_adc = r.toe_fsr_adc();
-  f.si = {s.transmission_position_m(), s.transmission_velocity_mps(), s.heel_position_m(), s.heel_velocity_mps(),
-          s.spring_deflection_m(), s.motor_current_a(), s.arch_fsr_v(), s.ankle_angle_rad(), s.ankle_velocity_radps(),
-          s.motor_angle_rad(), s.motor_velocity_radps(), s.cable_tension_n(), s.heel_fsr_v(), s.toe_fsr_v(), 0.0};
+  f.si = {s.transmission_position_m(),
+          s.transmission_velocity_mps(),
+          s.heel_position_m(),
+          s.heel_velocity_mps(),
+          s.spring_deflection_m(),
+          s.motor_current_a(),
+          s.arch_fsr_v(),
+          s.ankle_angle_rad(),
+          s.ankle_velocity_radps(),
+          s.motor_angle_rad(),
+          s.motor_velocity_radps(),
+          s.cable_tension_n(),
+          s.heel_fsr_v(),
+          s.toe_fsr_v(),
+          0.0};
   return f;
 }
 

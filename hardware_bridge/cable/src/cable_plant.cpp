@@ -21,8 +21,7 @@ void validate(const CablePlantParams& p) {
   require(p.internal_rate_hz >= 10000.0, "internal_rate_hz must be >= 10000");
   require(p.ankle.inertia_kgm2 > 0.0, "ankle.inertia_kgm2 must be > 0");
   require(p.ankle.passive_k1_nm_per_rad >= 0.0, "ankle.passive_k1_nm_per_rad must be >= 0");
-  require(p.ankle.damping_b1_nm >= 0.0 && p.ankle.damping_b2_s_per_rad >= 0.0 &&
-              p.ankle.damping_b3_nms_per_rad >= 0.0,
+  require(p.ankle.damping_b1_nm >= 0.0 && p.ankle.damping_b2_s_per_rad >= 0.0 && p.ankle.damping_b3_nms_per_rad >= 0.0,
           "ankle damping B1, B2, B3 must be >= 0");
   require(p.ankle.mass_kg >= 0.0 && p.ankle.com_distance_m >= 0.0, "ankle mass/COM must be >= 0");
   require(p.human.stiffness_stance_nm_per_rad >= 0.0 && p.human.stiffness_swing_nm_per_rad >= 0.0 &&
@@ -39,8 +38,7 @@ void validate(const CablePlantParams& p) {
   require(p.motor.terminal_resistance_ohm > 0.0, "motor.terminal_resistance_ohm must be > 0");
   require(p.motor.rotor_inertia_kgm2 + p.motor.gear_inertia_kgm2 > 0.0, "motor inertia must be > 0");
   require(p.motor.gear_ratio > 0.0, "motor.gear_ratio must be > 0");
-  require(p.motor.gear_efficiency > 0.0 && p.motor.gear_efficiency <= 1.0,
-          "motor.gear_efficiency must be in (0, 1]");
+  require(p.motor.gear_efficiency > 0.0 && p.motor.gear_efficiency <= 1.0, "motor.gear_efficiency must be in (0, 1]");
   require(p.motor.viscous_damping_nms_per_rad >= 0.0 && p.motor.coulomb_friction_nm >= 0.0,
           "motor friction must be >= 0");
   require(p.motor.friction_velocity_radps > 0.0, "motor.friction_velocity_radps must be > 0");
@@ -99,8 +97,8 @@ double CablePlant::taut_motor_angle_rad(double q) const {
 
 double CablePlant::stored_energy_j(const CablePlantState& s) const {
   const auto& a = p_.ankle;
-  const double stretch = p_.cable.spool_radius_m * s.motor_angle_rad / p_.motor.gear_ratio -
-                         p_.cable.ankle_lever_m * s.ankle_angle_rad;
+  const double stretch =
+      p_.cable.spool_radius_m * s.motor_angle_rad / p_.motor.gear_ratio - p_.cable.ankle_lever_m * s.ankle_angle_rad;
   double e = 0.5 * a.inertia_kgm2 * s.ankle_velocity_radps * s.ankle_velocity_radps +
              0.5 * motor_inertia_kgm2_ * s.motor_velocity_radps * s.motor_velocity_radps +
              passive_potential_j(a, s.ankle_angle_rad) + gravity_potential_j(a, s.ankle_angle_rad);
@@ -108,9 +106,7 @@ double CablePlant::stored_energy_j(const CablePlantState& s) const {
   return e;
 }
 
-CablePlantState CablePlant::state() const {
-  return CablePlantState{x_[kQ], x_[kQd], x_[kTh], x_[kThd], x_[kI]};
-}
+CablePlantState CablePlant::state() const { return CablePlantState{x_[kQ], x_[kQd], x_[kTh], x_[kThd], x_[kI]}; }
 
 void CablePlant::set_state(const CablePlantState& s) {
   x_[kQ] = s.ankle_angle_rad;
@@ -174,8 +170,8 @@ HealthyAnkleSample CablePlant::healthy_at(const Inputs& in, double t) const {
   const auto& b = in.h1;
   HealthyAnkleSample h = b;
   h.angle_rad = h00 * a.angle_rad + h10 * dt * a.velocity_radps + h01 * b.angle_rad + h11 * dt * b.velocity_radps;
-  h.velocity_radps = (d00 * a.angle_rad + d10 * dt * a.velocity_radps + d01 * b.angle_rad +
-                      d11 * dt * b.velocity_radps) / dt;
+  h.velocity_radps =
+      (d00 * a.angle_rad + d10 * dt * a.velocity_radps + d01 * b.angle_rad + d11 * dt * b.velocity_radps) / dt;
   h.accel_radps2 = (1 - u) * a.accel_radps2 + u * b.accel_radps2;
   h.heel_load = (1 - u) * a.heel_load + u * b.heel_load;
   h.toe_load = (1 - u) * a.toe_load + u * b.toe_load;
@@ -190,8 +186,7 @@ double CablePlant::human_torque_nm(double q, double qd, const HealthyAnkleSample
   const double b = hp.damping_swing_nms_per_rad + w * (hp.damping_stance_nms_per_rad - hp.damping_swing_nms_per_rad);
   double tau = k * (h.angle_rad - q) + b * (h.velocity_radps - qd);
   if (hp.feedforward) {
-    tau += p_.ankle.inertia_kgm2 * h.accel_radps2 +
-           passive_moment_nm(p_.ankle, h.angle_rad, h.velocity_radps) +
+    tau += p_.ankle.inertia_kgm2 * h.accel_radps2 + passive_moment_nm(p_.ankle, h.angle_rad, h.velocity_radps) +
            gravity_moment_nm(p_.ankle, h.angle_rad);
   }
   return std::clamp(tau, -hp.torque_limit_nm, hp.torque_limit_nm);
@@ -215,13 +210,14 @@ CablePlant::Vec CablePlant::derivative(const Vec& x, const Inputs& in, double t,
   const HealthyAnkleSample h = healthy_at(in, t);
   const double tau_h = human_torque_nm(q, qd, h);
   const double f_d = passive_damping_nm(a, qd);
-  const double qdd = (c.ankle_lever_m * tension + tau_h - passive_elastic_nm(a, q) - f_d -
-                      gravity_moment_nm(a, q) - in.d_ext_nm) / a.inertia_kgm2;
+  const double qdd =
+      (c.ankle_lever_m * tension + tau_h - passive_elastic_nm(a, q) - f_d - gravity_moment_nm(a, q) - in.d_ext_nm) /
+      a.inertia_kgm2;
 
   // Motor, eq. 3, with the cable load through the gearhead (efficiency against the power flow).
   const double sig = std::tanh(thd / m.friction_velocity_radps);
-  const double g = 1.0 + (1.0 / m.gear_efficiency - 1.0) * std::max(sig, 0.0) -
-                   (1.0 - m.gear_efficiency) * std::max(-sig, 0.0);
+  const double g =
+      1.0 + (1.0 / m.gear_efficiency - 1.0) * std::max(sig, 0.0) - (1.0 - m.gear_efficiency) * std::max(-sig, 0.0);
   const double load_ideal = tension_motor / n_over_r;
   const double tau_fric = m.viscous_damping_nms_per_rad * thd + m.coulomb_friction_nm * sig;
 
@@ -243,8 +239,7 @@ CablePlant::Vec CablePlant::derivative(const Vec& x, const Inputs& in, double t,
   dx[kI] = tau_i > 0.0 ? (i_ref - i) / tau_i : 0.0;
   dx[kWin] = m.torque_constant_nm_per_a * i_used * thd + tau_h * qd - in.d_ext_nm * qd;
   const double p_cable = s > 0.0 ? (tension - c.stiffness_n_per_m * s) * sd : 0.0;
-  dx[kWdiss] = tau_fric * thd + (g - 1.0) * load_ideal * thd + (tension_motor - tension) * v_motor +
-               p_cable + f_d * qd;
+  dx[kWdiss] = tau_fric * thd + (g - 1.0) * load_ideal * thd + (tension_motor - tension) * v_motor + p_cable + f_d * qd;
   if (out) *out = Forces{tension, tension_motor, tau_h, qdd, thdd_used, i_used};
   return dx;
 }

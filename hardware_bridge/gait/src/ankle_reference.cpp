@@ -50,8 +50,7 @@ HeelReference heel_from_angle(const std::array<double, 5>& u, double lever_arm_m
   h.dz_mps = -l * c * u1;
   h.d2z_mps2 = -l * (c * u2 - s * u1 * u1);
   h.d3z_mps3 = -l * (c * u3 - 3.0 * s * u1 * u2 - c * u1 * u1 * u1);
-  h.d4z_mps4 = -l * (c * u4 - 4.0 * s * u1 * u3 - 3.0 * s * u2 * u2 - 6.0 * c * u1 * u1 * u2 +
-                       s * u1 * u1 * u1 * u1);
+  h.d4z_mps4 = -l * (c * u4 - 4.0 * s * u1 * u3 - 3.0 * s * u2 * u2 - 6.0 * c * u1 * u1 * u2 + s * u1 * u1 * u1 * u1);
   return h;
 }
 
@@ -66,13 +65,12 @@ HeelReference heel_reference_thesis_printed(double phase) {
   const double s = std::sin(th * k);
   const double c = std::cos(th * k);
   HeelReference h;
-  h.z_m = -0.086 * s;                                                            // line 133
-  h.dz_mps = -0.086 * k * t1 * c;                                                // line 134
-  h.d2z_mps2 = -0.086 * k * (t2 * c - t1 * t1 * s * k);                          // line 135
+  h.z_m = -0.086 * s;                                                                           // line 133
+  h.dz_mps = -0.086 * k * t1 * c;                                                               // line 134
+  h.d2z_mps2 = -0.086 * k * (t2 * c - t1 * t1 * s * k);                                         // line 135
   h.d3z_mps3 = -0.086 * k * (t3 * c - t2 * t1 * (M_PI / 60.0) * s - k * k * t1 * t1 * t1 * c);  // 136
-  h.d4z_mps4 = -0.00150098 * t4 * c - 0.0000785913 * t2 * t2 * s +            // lines 138-140
-                 7.98009e-9 * t1 * t1 * t1 * t1 * s - 0.000104788 * t3 * t1 * s -
-                 2.74335e-6 * t1 * t1 * t2 * c;
+  h.d4z_mps4 = -0.00150098 * t4 * c - 0.0000785913 * t2 * t2 * s +                              // lines 138-140
+               7.98009e-9 * t1 * t1 * t1 * t1 * s - 0.000104788 * t3 * t1 * s - 2.74335e-6 * t1 * t1 * t2 * c;
   return h;
 }
 

@@ -12,8 +12,8 @@ double StrideSchedule::period(std::int64_t k) const {
   return repeat ? periods_s[static_cast<std::size_t>(k % n)] : periods_s.back();
 }
 
-StrideSchedule varying_strides(double mean_period_s, double cv, int count, std::uint64_t seed,
-                               double min_s, double max_s) {
+StrideSchedule varying_strides(double mean_period_s, double cv, int count, std::uint64_t seed, double min_s,
+                               double max_s) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> n01(0.0, 1.0);
   StrideSchedule s;

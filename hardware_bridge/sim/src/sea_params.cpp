@@ -50,8 +50,7 @@ const char* validate(const SeaPlantParams& p) {
     if (!(p.motor.torque_constant_nm_per_a > 0.0)) return "motor.torque_constant_nm_per_a must be > 0";
     if (!(p.drive.bus_voltage_v > 0.0)) return "drive.bus_voltage_v must be > 0";
     if (!(p.drive.current_limit_a > 0.0)) return "drive.current_limit_a must be > 0";
-    if (!(p.drive.current_loop_bandwidth_hz > 0.0 &&
-          p.drive.current_loop_bandwidth_hz <= 0.1 * p.internal_rate_hz)) {
+    if (!(p.drive.current_loop_bandwidth_hz > 0.0 && p.drive.current_loop_bandwidth_hz <= 0.1 * p.internal_rate_hz)) {
       return "drive.current_loop_bandwidth_hz must be in (0, internal_rate_hz / 10]";
     }
   }

@@ -56,8 +56,15 @@ SeaState SeaPlant::hanging_rest_state(double x1_m) const {
 }
 
 SeaPlant::Vec SeaPlant::pack(const SeaState& s) {
-  return {s.x1_m, s.v1_mps, s.x2_m, s.v2_mps, s.current_a, s.current_integral_as,
-          s.work_input_j, s.work_disturbance_j, s.energy_dissipated_j};
+  return {s.x1_m,
+          s.v1_mps,
+          s.x2_m,
+          s.v2_mps,
+          s.current_a,
+          s.current_integral_as,
+          s.work_input_j,
+          s.work_disturbance_j,
+          s.energy_dissipated_j};
 }
 
 void SeaPlant::unpack(const Vec& y, SeaState& s) {
@@ -112,8 +119,8 @@ void SeaPlant::derivative(const Vec& y, const SeaInput& in, Eval& out) const {
   }
   if (p_.layers.end_stops) {
     const auto& s = p_.end_stops;
-    out.heel_stop_n = contact(s.heel_min_m - x2, -v2, s, nullptr, &diss) -
-                      contact(x2 - s.heel_max_m, v2, s, nullptr, &diss);
+    out.heel_stop_n =
+        contact(s.heel_min_m - x2, -v2, s, nullptr, &diss) - contact(x2 - s.heel_max_m, v2, s, nullptr, &diss);
     out.nut_stop_n = contact(s.transmission_min_m - x1, -v1, s, nullptr, &diss) -
                      contact(x1 - s.transmission_max_m, v1, s, nullptr, &diss);
     f1 += out.nut_stop_n;
@@ -142,13 +149,11 @@ void SeaPlant::derivative(const Vec& y, const SeaInput& in, Eval& out) const {
     // Conditional integration: freeze the integrator while saturated and pushing further.
     out.dy[Z] = (out.saturated && err * v_unsat > 0.0) ? 0.0 : err;
     // Armature: L di/dt = V - R i - Ke w, Ke = kt in SI. Back-EMF caps i at speed.
-    out.dy[I] = (v - m.terminal_resistance_ohm * i - m.torque_constant_nm_per_a * omega) /
-                m.terminal_inductance_h;
+    out.dy[I] = (v - m.terminal_resistance_ohm * i - m.torque_constant_nm_per_a * omega) / m.terminal_inductance_h;
     out.motor_torque_nm = m.torque_constant_nm_per_a * i;
     double t_fric = 0.0;
     if (p_.layers.friction) {
-      t_fric = p_.friction.motor_coulomb_nm * std::tanh(v1 / vs) +
-               p_.friction.motor_viscous_nm_per_radps * omega;
+      t_fric = p_.friction.motor_coulomb_nm * std::tanh(v1 / vs) + p_.friction.motor_viscous_nm_per_radps * omega;
     }
     torque = out.motor_torque_nm - t_fric;
     p_in = v * i;
@@ -177,8 +182,7 @@ void SeaPlant::derivative(const Vec& y, const SeaInput& in, Eval& out) const {
     const double sigma = (m1 * torque - j_total_ * n_ * f1) >= 0.0 ? 1.0 : -1.0;
     double beta = 1.0;
     if (screw) {
-      const double c = sigma * v1 >= 0.0 ? 1.0 - p_.screw.efficiency
-                                         : 1.0 / p_.screw.backdrive_efficiency - 1.0;
+      const double c = sigma * v1 >= 0.0 ? 1.0 - p_.screw.efficiency : 1.0 / p_.screw.backdrive_efficiency - 1.0;
       beta = 1.0 - c * sigma * std::tanh(v1 / vs);
     }
     out.a1 = (n_ * beta * torque + f1) / (m1 + beta * jn2);
@@ -285,8 +289,7 @@ void SeaPlant::update_truth(const SeaInput& in) {
   t.gravity_energy_j = (m1 * y[X1] + m2 * y[X2]) * p_.gravity_mps2;
   t.magnetic_energy_j = p_.layers.motor ? 0.5 * p_.motor.terminal_inductance_h * y[I] * y[I] : 0.0;
   const double stored = stored_energy(y);
-  t.stop_energy_j = stored - t.kinetic_energy_j - t.spring_energy_j - t.gravity_energy_j -
-                    t.magnetic_energy_j;
+  t.stop_energy_j = stored - t.kinetic_energy_j - t.spring_energy_j - t.gravity_energy_j - t.magnetic_energy_j;
   t.work_input_j = y[WIN];
   t.work_disturbance_j = y[WD];
   t.energy_dissipated_j = y[ED];

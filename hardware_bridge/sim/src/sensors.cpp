@@ -23,8 +23,7 @@ double GaussianRng::normal() {
 
 // ---------------------------------------------------------------- encoder
 QuadratureEncoder::QuadratureEncoder(const QuadratureEncoderParams& p)
-    : counts_per_rev_(p.lines_per_rev * std::max(1, p.edges_per_line)),
-      resolution_rad_(kTwoPi / counts_per_rev_) {}
+    : counts_per_rev_(p.lines_per_rev * std::max(1, p.edges_per_line)), resolution_rad_(kTwoPi / counts_per_rev_) {}
 
 std::int64_t QuadratureEncoder::count(double angle_rad) const {
   return static_cast<std::int64_t>(std::llround(angle_rad / resolution_rad_));
@@ -52,9 +51,7 @@ std::uint32_t Adc::quantize(double v) const {
   return static_cast<std::uint32_t>(std::clamp(code, 0.0, static_cast<double>(max_code_)));
 }
 
-double Adc::code_to_volts(std::uint32_t code) const {
-  return p_.v_min_v + static_cast<double>(code) * lsb_v_;
-}
+double Adc::code_to_volts(std::uint32_t code) const { return p_.v_min_v + static_cast<double>(code) * lsb_v_; }
 
 // ---------------------------------------------------------------- FSR 402
 namespace {
@@ -93,8 +90,7 @@ double Fsr402::force_from_voltage(double v_out) const {
 }
 
 // ---------------------------------------------------------------- moving mean
-MovingMean::MovingMean(std::size_t window)
-    : window_(std::clamp<std::size_t>(window, 1, kMaxFilterWindow)) {}
+MovingMean::MovingMean(std::size_t window) : window_(std::clamp<std::size_t>(window, 1, kMaxFilterWindow)) {}
 
 void MovingMean::reset() {
   head_ = 0;

@@ -74,8 +74,12 @@ void SeaWorld::step(double u, double dt_s) {
   }
 }
 
-double SeaWorld::arch_load_n() const { return gait::foot_loads(clock_.phase(), p_.foot_loads).arch * p_.arch_fsr_peak_n; }
+double SeaWorld::arch_load_n() const {
+  return gait::foot_loads(clock_.phase(), p_.foot_loads).arch * p_.arch_fsr_peak_n;
+}
 
-const sim::SeaSensorFrame& SeaWorld::sample(double dt_s) { return sensors_.sample(plant_.truth(), arch_load_n(), dt_s); }
+const sim::SeaSensorFrame& SeaWorld::sample(double dt_s) {
+  return sensors_.sample(plant_.truth(), arch_load_n(), dt_s);
+}
 
 }  // namespace talus::world

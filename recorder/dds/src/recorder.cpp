@@ -12,6 +12,8 @@
 #include <sstream>
 #include <thread>
 
+#include <fastrtps/config.h>
+#include <spdlog/spdlog.h>
 #include <fastdds/dds/core/condition/WaitSet.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
@@ -19,11 +21,9 @@
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
-#include <fastrtps/config.h>
-#include <spdlog/spdlog.h>
 
-#include "talus/bus.hpp"
 #include "session.hpp"
+#include "talus/bus.hpp"
 #include "talus/clock.hpp"
 #include "talus/enum_names.hpp"
 #include "talus/heartbeat.hpp"
@@ -73,7 +73,6 @@ int64_t to_ns(const eprosima::fastrtps::rtps::Time_t& t) {
   return static_cast<int64_t>(t.seconds()) * 1'000'000'000 + static_cast<int64_t>(t.nanosec());
 }
 
-
 const char* bool_text(bool b) { return b ? "true" : "false"; }
 
 class LostListener : public fdds::DataReaderListener {
@@ -91,7 +90,7 @@ struct Pending {
 };
 using Reorder = WriterReorder<Pending>;
 constexpr int64_t kReorderHoldNs = 300'000'000;  // > a reliable repair round trip; bounds the delay
-constexpr std::size_t kReorderCapacity = 2000;    // 2 s at 1 kHz: more than a writer's 1000-deep history
+constexpr std::size_t kReorderCapacity = 2000;   // 2 s at 1 kHz: more than a writer's 1000-deep history
 
 struct Buffered {
   std::size_t topic;
@@ -102,11 +101,16 @@ struct Buffered {
 
 const char* state_name(msg::SafetyState s) {
   switch (s) {
-    case msg::SAFETY_STATE_BOOT: return "BOOT";
-    case msg::SAFETY_STATE_DISARMED: return "DISARMED";
-    case msg::SAFETY_STATE_ARMED: return "ARMED";
-    case msg::SAFETY_STATE_TRIPPED: return "TRIPPED";
-    case msg::SAFETY_STATE_ESTOPPED: return "ESTOPPED";
+    case msg::SAFETY_STATE_BOOT:
+      return "BOOT";
+    case msg::SAFETY_STATE_DISARMED:
+      return "DISARMED";
+    case msg::SAFETY_STATE_ARMED:
+      return "ARMED";
+    case msg::SAFETY_STATE_TRIPPED:
+      return "TRIPPED";
+    case msg::SAFETY_STATE_ESTOPPED:
+      return "ESTOPPED";
   }
   return "?";
 }
@@ -137,12 +141,12 @@ struct Recorder::Impl {
     std::size_t device = 0;  // msg::DeviceId of a controller_state topic
   };
 
-  Impl(const SystemConfig& sys_, RecorderOptions o)
-      : sys(sys_), opts(std::move(o)), participant(sys_, "talus-record") {
+  Impl(const SystemConfig& sys_, RecorderOptions o) : sys(sys_), opts(std::move(o)), participant(sys_, "talus-record") {
     // Both devices always: a device that is switched on later is recorded from its first sample.
     for (const auto& ti : topics::all({msg::DEVICE_LEFT, msg::DEVICE_RIGHT})) {
       if (!registered.count(ti.type_name)) {
-        participant.register_type_support(fdds::TypeSupport(new RawType(ti.type_name, max_serialized_size(ti.type_name))));
+        participant.register_type_support(
+            fdds::TypeSupport(new RawType(ti.type_name, max_serialized_size(ti.type_name))));
         registered.insert(ti.type_name);
       }
       auto t = std::make_unique<TopicState>();
@@ -183,13 +187,15 @@ struct Recorder::Impl {
         std::filesystem::create_directories(dir, ec);
         if (ec) throw mcap::IoError("cannot create folder " + dir.string() + ": " + ec.message(), ec.value());
       }
-      writer = std::make_unique<mcap::McapWriter>(std::make_unique<mcap::FileSink>(opts.output_path, opts.overwrite), wo);
+      writer =
+          std::make_unique<mcap::McapWriter>(std::make_unique<mcap::FileSink>(opts.output_path, opts.overwrite), wo);
       writer->write_metadata(trial_metadata());
       writer->write_metadata(version_metadata());
       writer->write_metadata(config_metadata());
       spdlog::info("recording to {} ({}{})", opts.output_path,
-                   opts.config.mcap.compression == mcap::Compression::None ? "uncompressed"
-                                                                            : mcap::compression_name(opts.config.mcap.compression),
+                   opts.config.mcap.compression == mcap::Compression::None
+                       ? "uncompressed"
+                       : mcap::compression_name(opts.config.mcap.compression),
                    opts.config.black_box ? ", black-box mode" : "");
       if (!participant.receive_buffer_shortfall().empty()) spdlog::warn("{}", participant.receive_buffer_shortfall());
     } catch (const mcap::IoError& e) {
@@ -201,9 +207,10 @@ struct Recorder::Impl {
     if (failed) return;
     failed = true;
     failure = why;
-    spdlog::error("RECORDING FAILED: {}. Samples from now on are counted as unwritten; the recorder reports "
-                  "healthy=false on talus/heartbeat.",
-                  why);
+    spdlog::error(
+        "RECORDING FAILED: {}. Samples from now on are counted as unwritten; the recorder reports "
+        "healthy=false on talus/heartbeat.",
+        why);
     publish_heartbeat();  // tell the supervisor and dashboard at once
   }
 
@@ -238,7 +245,8 @@ struct Recorder::Impl {
     m.metadata["domain_id"] = std::to_string(sys.domain_id);
     m.metadata["mode"] = opts.config.black_box ? "black_box" : "continuous";
     // A capped receive buffer is part of how the data were taken (drops are counted anyway).
-    if (!participant.receive_buffer_shortfall().empty()) m.metadata["host_warning"] = participant.receive_buffer_shortfall();
+    if (!participant.receive_buffer_shortfall().empty())
+      m.metadata["host_warning"] = participant.receive_buffer_shortfall();
     if (opts.config.black_box) {
       m.metadata["black_box_pre_s"] = std::to_string(opts.config.black_box_pre_s);
       m.metadata["black_box_post_s"] = std::to_string(opts.config.black_box_post_s);
@@ -295,7 +303,8 @@ struct Recorder::Impl {
   void ensure_channel(TopicState& t) {
     if (t.channel >= 0) return;
     const auto* schema = mcap::contracts::find(t.info.type_name);
-    const uint16_t sid = writer->add_schema(t.info.type_name, mcap::contracts::kSchemaEncoding, schema ? schema->idl : "");
+    const uint16_t sid =
+        writer->add_schema(t.info.type_name, mcap::contracts::kSchemaEncoding, schema ? schema->idl : "");
     mcap::KeyValues md;
     // The same "qos" key eProsima DDS Recorder writes, from the writer profile in force.
     fdds::DataWriterQos wq;
@@ -393,7 +402,9 @@ struct Recorder::Impl {
         check_sequence(t, writer, "", status.sequence_number());
         const auto s = status.state();
         if (have_safety_state && is_latched(s) && !is_latched(safety_state)) {
-          trigger(std::string(state_name(safety_state)) + " -> " + state_name(s) + ": " + status.state_reason().to_string(), log);
+          trigger(
+              std::string(state_name(safety_state)) + " -> " + state_name(s) + ": " + status.state_reason().to_string(),
+              log);
         }
         safety_state = s;
         have_safety_state = true;
@@ -416,8 +427,9 @@ struct Recorder::Impl {
                         {"sequence_number", std::to_string(event.sequence_number())}});
       } else if (type == "talus::msg::Heartbeat") {
         c::deserialize(b.data(), b.size(), heartbeat);
-        check_sequence(t, writer, std::to_string(heartbeat.role()) + "/" + heartbeat.instance().to_string() + "/" + heartbeat.host().to_string() + "/" +
-                              std::to_string(heartbeat.pid()),
+        check_sequence(t, writer,
+                       std::to_string(heartbeat.role()) + "/" + heartbeat.instance().to_string() + "/" +
+                           heartbeat.host().to_string() + "/" + std::to_string(heartbeat.pid()),
                        heartbeat.counter());
         if (heartbeat.role() == msg::ROLE_BRIDGE && heartbeat.loop().period_ns() > 0) {
           for (const msg::DeviceId d : {msg::DEVICE_LEFT, msg::DEVICE_RIGHT}) {
@@ -449,7 +461,8 @@ struct Recorder::Impl {
                         {"reason", response.reason().to_string()}});
       }
     } catch (const std::exception& e) {
-      if (t.c.decode_errors++ == 0) spdlog::warn("{}: cannot decode a sample ({}); it is still recorded", t.info.name, e.what());
+      if (t.c.decode_errors++ == 0)
+        spdlog::warn("{}: cannot decode a sample ({}); it is still recorded", t.info.name, e.what());
     }
   }
 
@@ -487,11 +500,12 @@ struct Recorder::Impl {
     ++black_box_events;
     if (!failed && writer) {
       try {
-        writer->write_metadata(mcap::Metadata{
-            "black_box_event",
-            {{"reason", why}, {"time_ns", std::to_string(log)}, {"time_utc", iso8601_utc(log)},
-             {"pre_s", std::to_string(opts.config.black_box_pre_s)},
-             {"post_s", std::to_string(opts.config.black_box_post_s)}}});
+        writer->write_metadata(mcap::Metadata{"black_box_event",
+                                              {{"reason", why},
+                                               {"time_ns", std::to_string(log)},
+                                               {"time_utc", iso8601_utc(log)},
+                                               {"pre_s", std::to_string(opts.config.black_box_pre_s)},
+                                               {"post_s", std::to_string(opts.config.black_box_post_s)}}});
       } catch (const mcap::IoError& e) {
         fail(e.what());
       }
@@ -510,8 +524,8 @@ struct Recorder::Impl {
     ring_bytes += bytes.size();
     ring.push_back(Buffered{ti, seq, static_cast<uint64_t>(log), static_cast<uint64_t>(pub), std::move(bytes)});
     const int64_t horizon = log - static_cast<int64_t>(opts.config.black_box_pre_s * 1e9);
-    while (!ring.empty() && (static_cast<int64_t>(ring.front().log_time) < horizon ||
-                             ring_bytes > opts.config.black_box_max_bytes)) {
+    while (!ring.empty() &&
+           (static_cast<int64_t>(ring.front().log_time) < horizon || ring_bytes > opts.config.black_box_max_bytes)) {
       if (static_cast<int64_t>(ring.front().log_time) >= horizon) ++ring_evicted_for_memory;
       ring_bytes -= ring.front().bytes.size();
       ring.pop_front();
@@ -542,7 +556,8 @@ struct Recorder::Impl {
     released.clear();
     r->second.push(rtps, monotonic_ns(), Pending{log, pub, std::move(raw.bytes)}, released);
     raw.bytes = {};
-    for (auto& item : released) deliver(ti, guid, item.sequence, item.payload.log_time, item.payload.publish_time, std::move(item.payload.bytes));
+    for (auto& item : released)
+      deliver(ti, guid, item.sequence, item.payload.log_time, item.payload.publish_time, std::move(item.payload.bytes));
   }
 
   // Samples held for ordering whose wait is over (`all`: every one, at the end).
@@ -555,7 +570,8 @@ struct Recorder::Impl {
         if (all) r.flush(released);
         else r.poll(now, released);
         for (auto& item : released) {
-          deliver(ti, guid, item.sequence, item.payload.log_time, item.payload.publish_time, std::move(item.payload.bytes));
+          deliver(ti, guid, item.sequence, item.payload.log_time, item.payload.publish_time,
+                  std::move(item.payload.bytes));
         }
       }
     }
@@ -757,7 +773,8 @@ struct Recorder::Impl {
       return 1;
     }
     const uint64_t d = dropped_total();
-    if (d) spdlog::warn("recording {} is INCOMPLETE: {} samples dropped (see the trial_end metadata)", opts.output_path, d);
+    if (d)
+      spdlog::warn("recording {} is INCOMPLETE: {} samples dropped (see the trial_end metadata)", opts.output_path, d);
     spdlog::info("recorded {}: {} samples received, {} written, {} dropped, {} bytes", opts.output_path, rec, wr, d,
                  writer->stats().bytes_written);
     return 0;
@@ -798,7 +815,8 @@ struct Recorder::Impl {
   uint64_t interruptions = 0, resumptions = 0;
 };
 
-Recorder::Recorder(const SystemConfig& sys, RecorderOptions opts) : impl_(std::make_unique<Impl>(sys, std::move(opts))) {}
+Recorder::Recorder(const SystemConfig& sys, RecorderOptions opts)
+    : impl_(std::make_unique<Impl>(sys, std::move(opts))) {}
 Recorder::~Recorder() = default;
 int Recorder::run() { return impl_->run(); }
 

@@ -36,14 +36,14 @@ RecordConfig load_record_config(const std::string& file) {
     c.mcap.compression = mcap::parse_compression(comp);
     const int lo = c.mcap.compression == mcap::Compression::Lz4 ? 0 : 1;
     const int hi = c.mcap.compression == mcap::Compression::Lz4 ? 12 : 19;
-    c.mcap.compression_level = m->optional<int>("compression_level", c.mcap.compression == mcap::Compression::Lz4 ? 0 : 3,
-                                                Range<int>{lo, hi});
+    c.mcap.compression_level =
+        m->optional<int>("compression_level", c.mcap.compression == mcap::Compression::Lz4 ? 0 : 3, Range<int>{lo, hi});
     c.mcap.chunk_size = static_cast<std::size_t>(m->optional<int>("chunk_size_kib", 1024, Range<int>{4, 65536})) * 1024;
     c.chunk_max_age_ns =
         static_cast<int64_t>(m->optional<double>("chunk_max_age_s", 1.0, Range<double>{0.01, 1.0}) * 1e9);
     c.mcap.sync_each_chunk = m->optional<bool>("fsync", true);
-    c.mcap.max_pending_bytes =
-        static_cast<std::size_t>(m->optional<int>("max_pending_mib", 64, Range<int>{1, 4096})) << 20;
+    c.mcap.max_pending_bytes = static_cast<std::size_t>(m->optional<int>("max_pending_mib", 64, Range<int>{1, 4096}))
+                               << 20;
   }
   c.mcap.background = true;
 
@@ -51,8 +51,8 @@ RecordConfig load_record_config(const std::string& file) {
     c.black_box = b->optional<bool>("enabled", false);
     c.black_box_pre_s = b->optional<double>("pre_s", 10.0, Range<double>{0.1, 600.0});
     c.black_box_post_s = b->optional<double>("post_s", 5.0, Range<double>{0.0, 600.0});
-    c.black_box_max_bytes =
-        static_cast<std::size_t>(b->optional<int>("max_memory_mib", 512, Range<int>{1, 16384})) << 20;
+    c.black_box_max_bytes = static_cast<std::size_t>(b->optional<int>("max_memory_mib", 512, Range<int>{1, 16384}))
+                            << 20;
   }
   c.heartbeat_hz = root.optional<double>("heartbeat_hz", 10.0, Range<double>{1.0, 100.0});
   c.drop_report_s = root.optional<double>("drop_report_s", 5.0, Range<double>{0.5, 3600.0});

@@ -48,8 +48,8 @@ enum class ReaderRole { Control, Record };
 struct EndpointStatus {
   std::atomic<int32_t> matched{0};
   std::atomic<uint64_t> deadline_missed{0};
-  std::atomic<int32_t> alive_writers{0};       // readers: writers whose liveliness holds
-  std::atomic<uint64_t> liveliness_lost{0};    // readers: alive->not-alive transitions seen
+  std::atomic<int32_t> alive_writers{0};     // readers: writers whose liveliness holds
+  std::atomic<uint64_t> liveliness_lost{0};  // readers: alive->not-alive transitions seen
   std::atomic<uint64_t> samples_lost{0};
   std::atomic<uint64_t> incompatible_qos{0};
 };
@@ -194,7 +194,8 @@ class Participant {
  private:
   class PeerListener : public fdds::DomainParticipantListener {
    public:
-    void on_participant_discovery(fdds::DomainParticipant*, eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
+    void on_participant_discovery(fdds::DomainParticipant*,
+                                  eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
     void onParticipantAuthentication(fdds::DomainParticipant*,
                                      eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override;
     bool find(const WriterId& w, PeerInfo& out) const;

@@ -8,8 +8,8 @@
 
 #include <cstdint>
 #include <functional>
-#include <memory>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <set>
 #include <stdexcept>
@@ -61,11 +61,10 @@ class ConfigNode {
 
   // A list of non-empty strings; `check` may throw std::invalid_argument for an item, which
   // becomes an error naming that item's file:line.
-  std::vector<std::string> required_string_list(
-      const std::string& key, std::size_t min_len, std::size_t max_len,
-      const std::function<void(const std::string&)>& check = {}) const;
+  std::vector<std::string> required_string_list(const std::string& key, std::size_t min_len, std::size_t max_len,
+                                                const std::function<void(const std::string&)>& check = {}) const;
 
-  ConfigNode child(const std::string& key) const;                  // required mapping
+  ConfigNode child(const std::string& key) const;  // required mapping
   std::optional<ConfigNode> optional_child(const std::string& key) const;
   std::vector<ConfigNode> child_list(const std::string& key) const;  // list of mappings
 

@@ -33,7 +33,8 @@ class HeartbeatBuilder {
 
 class HeartbeatPublisher {
  public:
-  HeartbeatPublisher(bus::Participant& p, msg::ProcessRole role, const std::string& instance, int64_t period_ns = 100'000'000);
+  HeartbeatPublisher(bus::Participant& p, msg::ProcessRole role, const std::string& instance,
+                     int64_t period_ns = 100'000'000);
 
   // True when a period has passed since the last one (lets callers skip building the text).
   bool due() const;

@@ -8,8 +8,8 @@ namespace talus {
 
 class LatencyHistogram {
  public:
-  static constexpr int kSubBits = 5;                 // 32 sub-buckets per power of two
-  static constexpr int kOctaves = 37;                // up to 2^37 ns ~ 137 s
+  static constexpr int kSubBits = 5;   // 32 sub-buckets per power of two
+  static constexpr int kOctaves = 37;  // up to 2^37 ns ~ 137 s
   static constexpr int kBuckets = kOctaves << kSubBits;
 
   void record(int64_t value_ns);

@@ -53,7 +53,8 @@ CurrentLimits read_current_limits(const LimitFiles& files, msg::DeviceKind kind)
 
 // For every device kind of the rig (and `also`, a process's own device kind when a flag changed
 // it): throws config::ConfigError listing every contradiction. What the three processes call.
-void enforce_current_limits(const LimitFiles& files, const SystemConfig& sys, const std::vector<msg::DeviceKind>& also = {});
+void enforce_current_limits(const LimitFiles& files, const SystemConfig& sys,
+                            const std::vector<msg::DeviceKind>& also = {});
 
 const char* kind_key(msg::DeviceKind kind);  // "series_elastic" | "cable" (the YAML section names)
 

@@ -16,9 +16,9 @@ namespace talus {
 
 struct LoopStats {
   uint64_t cycles = 0;
-  uint64_t overruns = 0;           // cycles whose wake-up was a full period or more late (missed deadlines)
-  uint64_t skipped_periods = 0;    // deadlines dropped because the loop was too far behind to catch up
-  LatencyHistogram jitter;         // |wake-up - deadline| [ns]
+  uint64_t overruns = 0;         // cycles whose wake-up was a full period or more late (missed deadlines)
+  uint64_t skipped_periods = 0;  // deadlines dropped because the loop was too far behind to catch up
+  LatencyHistogram jitter;       // |wake-up - deadline| [ns]
 };
 
 class DeadlineSchedule {

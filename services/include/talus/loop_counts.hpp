@@ -16,11 +16,11 @@ class LoopCounts {
   void on_sample(uint64_t sequence, int64_t publish_time_ns, const msg::BridgeCounters& c);
 
   bool any() const { return have_; }
-  uint64_t ticks() const;             // samples published by the bridge since the first one seen
+  uint64_t ticks() const;  // samples published by the bridge since the first one seen
   uint64_t missing() const { return done_.missing + cur_missing_; }  // by sequence: published, never seen
-  uint64_t missed_deadlines() const;  // the bridge's loop woke a period or more late
-  uint64_t answers_late() const;      // ticks whose own answer had not arrived in time
-  double ticks_per_s() const;         // over the whole run, from the bridge's own stamps
+  uint64_t missed_deadlines() const;                                 // the bridge's loop woke a period or more late
+  uint64_t answers_late() const;                                     // ticks whose own answer had not arrived in time
+  double ticks_per_s() const;                                        // over the whole run, from the bridge's own stamps
   double fraction(uint64_t n) const { return ticks() ? static_cast<double>(n) / static_cast<double>(ticks()) : 0.0; }
 
   // Rate since the previous call (the status line's window); 0 if no new sample.

@@ -13,9 +13,11 @@ namespace talus {
 template <typename T>
 struct TypeSupportOf;
 
-#define TALUS_TYPE_SUPPORT(T) \
-  template <>                 \
-  struct TypeSupportOf<msg::T> { using type = msg::T##PubSubType; };
+#define TALUS_TYPE_SUPPORT(T)        \
+  template <>                        \
+  struct TypeSupportOf<msg::T> {     \
+    using type = msg::T##PubSubType; \
+  };
 TALUS_TYPE_SUPPORT(SensorSample)
 TALUS_TYPE_SUPPORT(ActuatorCommand)
 TALUS_TYPE_SUPPORT(ControllerState)

@@ -20,11 +20,11 @@
 namespace talus {
 
 struct CommonOptions {
-  std::string config_dir;      // --config-dir, default default_config_dir()
-  std::string system_file;     // --system, default <config_dir>/talus.yaml
-  std::string log_level;       // --log-level, default from talus.yaml
-  int domain_id = -1;          // --domain, default TALUS_DOMAIN_ID or talus.yaml
-  std::string rig;             // --rig, default TALUS_RIG or talus.yaml's devices
+  std::string config_dir;   // --config-dir, default default_config_dir()
+  std::string system_file;  // --system, default <config_dir>/talus.yaml
+  std::string log_level;    // --log-level, default from talus.yaml
+  int domain_id = -1;       // --domain, default TALUS_DOMAIN_ID or talus.yaml
+  std::string rig;          // --rig, default TALUS_RIG or talus.yaml's devices
 };
 
 // Adds --config-dir, --system, --log-level, --domain, --rig to `app`.

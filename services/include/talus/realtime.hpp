@@ -32,9 +32,9 @@ RealtimeSettings read_realtime(const std::optional<config::ConfigNode>& section,
 
 // What was applied, for the logs, the heartbeat and the bench.
 struct RealtimeOutcome {
-  bool fifo = false;        // SCHED_FIFO in force on the thread
-  bool permitted = true;    // false: the kernel refused (EPERM)
-  bool complete = true;     // everything asked was applied
+  bool fifo = false;      // SCHED_FIFO in force on the thread
+  bool permitted = true;  // false: the kernel refused (EPERM)
+  bool complete = true;   // everything asked was applied
 };
 
 // On the thread that will create the DDS participant, before it does.

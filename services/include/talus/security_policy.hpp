@@ -11,8 +11,8 @@ namespace talus::security {
 
 // One identity: a certificate subject CN=<name> and its grant.
 struct Grant {
-  std::string identity;                // bridge-left, controller-left, supervisor, recorder, dashboard, operator
-  std::vector<std::string> publish;    // topic names, exactly (topics.cpp)
+  std::string identity;              // bridge-left, controller-left, supervisor, recorder, dashboard, operator
+  std::vector<std::string> publish;  // topic names, exactly (topics.cpp)
   std::vector<std::string> subscribe;
 };
 
@@ -26,12 +26,12 @@ std::string identity_for_participant(const std::string& participant_name);
 
 // The files of `identity` under `dir` (the layout talus-security init writes).
 struct Files {
-  std::string identity_ca;      // <dir>/identity_ca.pem
-  std::string permissions_ca;   // <dir>/permissions_ca.pem
-  std::string governance;       // <dir>/governance.p7s
-  std::string certificate;      // <dir>/<identity>/cert.pem
-  std::string private_key;      // <dir>/<identity>/key.pem (mode 0600)
-  std::string permissions;      // <dir>/<identity>/permissions.p7s
+  std::string identity_ca;     // <dir>/identity_ca.pem
+  std::string permissions_ca;  // <dir>/permissions_ca.pem
+  std::string governance;      // <dir>/governance.p7s
+  std::string certificate;     // <dir>/<identity>/cert.pem
+  std::string private_key;     // <dir>/<identity>/key.pem (mode 0600)
+  std::string permissions;     // <dir>/<identity>/permissions.p7s
 };
 Files files_of(const std::string& dir, const std::string& identity);
 

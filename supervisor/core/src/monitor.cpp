@@ -69,7 +69,8 @@ uint32_t EventWindow::count_within(int64_t now_ns, int64_t window_ns) const {
 void StuckDetector::update(double watched, double mover, int64_t hw_ns, const StuckSensorParams& p) {
   // Bit-identical comparison on purpose: a live analogue channel flickers in its last bit.
   const bool same =
-      have_ && std::memcmp(&watched, &watched_, sizeof(double)) == 0 &&  // NOLINT(bugprone-suspicious-memory-comparison)
+      have_ &&
+      std::memcmp(&watched, &watched_, sizeof(double)) == 0 &&  // NOLINT(bugprone-suspicious-memory-comparison)
       hw_ns >= changed_hw_ns_;
   if (!same) {
     have_ = true;
@@ -206,11 +207,11 @@ void Monitor::evaluate_device(const DeviceTrack& t, int64_t now_ns, int64_t real
     check_sample_age(true, now_ns - t.sample_rx_ns, T, at, out);
     if (usable) {
       const bool sea = t.kind == msg::DEVICE_KIND_SERIES_ELASTIC;
-      const double theta = sea ? ankle_angle_from_heel_position_rad(s.heel_position_m(), L.heel_lever_m)
-                               : s.ankle_angle_rad();
-      const double omega = sea ? ankle_velocity_from_heel_velocity_radps(s.heel_position_m(), s.heel_velocity_mps(),
-                                                                          L.heel_lever_m)
-                               : s.ankle_velocity_radps();
+      const double theta =
+          sea ? ankle_angle_from_heel_position_rad(s.heel_position_m(), L.heel_lever_m) : s.ankle_angle_rad();
+      const double omega =
+          sea ? ankle_velocity_from_heel_velocity_radps(s.heel_position_m(), s.heel_velocity_mps(), L.heel_lever_m)
+              : s.ankle_velocity_radps();
       check_ankle_angle(theta, L.ankle, at, out, warnings);
       check_ankle_velocity(omega, L.ankle_velocity_max_radps, at, out);
       if (sea) {
@@ -274,9 +275,10 @@ void Monitor::evaluate(int64_t now_ns, int64_t real_ns, ConditionList& out, Cond
   // output while there are two; the supervisor says why (reported against the first device).
   if (foreign_status_writers_ > 0) {
     const msg::DeviceId first = dev_[0].configured ? dev_[0].id : dev_[1].id;
-    out.add(make_trip(msg::TRIP_DUPLICATE_PUBLISHER, first, foreign_status_writers_, 0.0, real_ns, 0,
-                      "%d other SafetyStatus writer(s) on the domain: a second supervisor, or a peer forging the verdict",
-                      static_cast<int>(foreign_status_writers_)));
+    out.add(
+        make_trip(msg::TRIP_DUPLICATE_PUBLISHER, first, foreign_status_writers_, 0.0, real_ns, 0,
+                  "%d other SafetyStatus writer(s) on the domain: a second supervisor, or a peer forging the verdict",
+                  static_cast<int>(foreign_status_writers_)));
   }
   if (log_failed_) {
     out.add(make_trip(msg::TRIP_RECORDER_FAULT, msg::DEVICE_LEFT, 1.0, 0.0, real_ns, 0, "event log write failed: %.60s",

@@ -118,7 +118,8 @@ Transition StateMachine::start(MachineState& m, const Restored& r, int64_t real_
     m.state = r.state;
     m.latched = r.latched;
     t = make(from, m.state, r.latched[0]);
-    put(t.reason, "restored from the event log: %s latched (%s)", state_name(r.state), reason_name(r.latched[0].reason));
+    put(t.reason, "restored from the event log: %s latched (%s)", state_name(r.state),
+        reason_name(r.latched[0].reason));
   } else {
     m.state = msg::SAFETY_STATE_DISARMED;
     m.latched.clear();
@@ -152,8 +153,7 @@ bool StateMachine::on_conditions(MachineState& m, const ConditionList& active, T
       return true;
     }
     if (latched_state(m.state) && !m.latched.contains(c.reason, c.device_id) &&
-        !m.preexisting.contains(c.reason, c.device_id) &&
-        m.latched.size() < LatchedList::kCapacity) {
+        !m.preexisting.contains(c.reason, c.device_id) && m.latched.size() < LatchedList::kCapacity) {
       t = make(m.state, m.state, c);
       t.latched_only = true;
       put(t.reason, "also: %s", c.detail.data());
@@ -172,8 +172,8 @@ Decision StateMachine::decide(const MachineState& m, const OperatorInput& in, co
   // An e-stop is never refused, whoever asks and however late it arrives.
   if (in.command == msg::OPERATOR_ESTOP) {
     const Trip cause = make_trip(msg::TRIP_OPERATOR_ESTOP, msg::DEVICE_LEFT, 0.0, 0.0, now_real_ns, 0,
-                                      "operator e-stop by %.30s: %.50s", in.operator_id[0] ? in.operator_id : "unknown",
-                                      in.reason[0] ? in.reason : "no reason given");
+                                 "operator e-stop by %.30s: %.50s", in.operator_id[0] ? in.operator_id : "unknown",
+                                 in.reason[0] ? in.reason : "no reason given");
     if (m.state != msg::SAFETY_STATE_ESTOPPED) {
       return accept_to(m, msg::SAFETY_STATE_ESTOPPED, in, false, cause, "e-stop");
     }
@@ -184,8 +184,10 @@ Decision StateMachine::decide(const MachineState& m, const OperatorInput& in, co
     }
     return accept_noop(m, "already ESTOPPED");
   }
-  if (in.operator_id[0] == '\0') return refuse(m, "%s refused: operator identity (operator_id) is required", command_name(in.command));
-  if (m.state == msg::SAFETY_STATE_BOOT) return refuse(m, "%s refused: supervisor still starting", command_name(in.command));
+  if (in.operator_id[0] == '\0')
+    return refuse(m, "%s refused: operator identity (operator_id) is required", command_name(in.command));
+  if (m.state == msg::SAFETY_STATE_BOOT)
+    return refuse(m, "%s refused: supervisor still starting", command_name(in.command));
 
   double age_s = 0;
   switch (in.command) {
@@ -201,7 +203,8 @@ Decision StateMachine::decide(const MachineState& m, const OperatorInput& in, co
       if (!prearm.ok) return refuse(m, "arm refused: pre-arm: %.100s", prearm.why_not);
       return accept_to(m, msg::SAFETY_STATE_ARMED, in, true, none, "armed");
     case msg::OPERATOR_DISARM:
-      if (m.state == msg::SAFETY_STATE_ARMED) return accept_to(m, msg::SAFETY_STATE_DISARMED, in, false, none, "disarmed");
+      if (m.state == msg::SAFETY_STATE_ARMED)
+        return accept_to(m, msg::SAFETY_STATE_DISARMED, in, false, none, "disarmed");
       return accept_noop(m, "already not armed (%s)", state);
     case msg::OPERATOR_RESET:
       if (m.state == msg::SAFETY_STATE_ARMED) return refuse(m, "reset refused: nothing to reset while ARMED");

@@ -35,7 +35,8 @@ void Supervisor::state_reason(char* buf, std::size_t n) const {
       std::snprintf(buf, n, "starting");
       return;
     case msg::SAFETY_STATE_ARMED:
-      if (!warnings_.empty()) std::snprintf(buf, n, "armed by %s; warning: %s", m_.armed_by.data(), warnings_[0].detail.data());
+      if (!warnings_.empty())
+        std::snprintf(buf, n, "armed by %s; warning: %s", m_.armed_by.data(), warnings_[0].detail.data());
       else std::snprintf(buf, n, "armed by %s", m_.armed_by.data());
       return;
     case msg::SAFETY_STATE_DISARMED:

@@ -6,7 +6,7 @@
 namespace talus::safety {
 
 Trip make_trip(msg::TripReason reason, msg::DeviceId device, double value, double limit, int64_t time_ns,
-                    uint64_t sample_sequence_number, const char* fmt, ...) {
+               uint64_t sample_sequence_number, const char* fmt, ...) {
   Trip t;
   t.reason = reason;
   t.device_id = device;

@@ -10,7 +10,7 @@ namespace talus::mcap {
 
 enum class Compression { None, Lz4, Zstd };
 
-const char* compression_name(Compression c);                 // "", "lz4", "zstd"
+const char* compression_name(Compression c);                    // "", "lz4", "zstd"
 Compression parse_compression(const std::string& config_name);  // "none" | "lz4" | "zstd"
 
 // Reusable compressor (keeps its context between chunks).

@@ -18,8 +18,24 @@ class SchemaError : public std::runtime_error {
 };
 
 enum class Kind {
-  Bool, Char, Octet, Int8, UInt8, Int16, UInt16, Int32, UInt32, Int64, UInt64, Float32, Float64,
-  String, Enum, Struct, Sequence, Array
+  Bool,
+  Char,
+  Octet,
+  Int8,
+  UInt8,
+  Int16,
+  UInt16,
+  Int32,
+  UInt32,
+  Int64,
+  UInt64,
+  Float32,
+  Float64,
+  String,
+  Enum,
+  Struct,
+  Sequence,
+  Array
 };
 enum class Extensibility { Final, Appendable, Mutable };
 
@@ -31,14 +47,14 @@ struct Field {
 
 struct Type {
   Kind kind = Kind::Struct;
-  std::string name;                                        // scoped name for structs/enums, else spelling
-  std::vector<Field> fields;                               // Struct
+  std::string name;                                           // scoped name for structs/enums, else spelling
+  std::vector<Field> fields;                                  // Struct
   std::vector<std::pair<std::string, uint32_t>> enumerators;  // Enum
-  const Type* element = nullptr;                           // Sequence / Array
-  uint64_t bound = 0;                                      // String/Sequence bound (0 = none), Array length
+  const Type* element = nullptr;                              // Sequence / Array
+  uint64_t bound = 0;                                         // String/Sequence bound (0 = none), Array length
   Extensibility extensibility = Extensibility::Final;
-  bool defined = true;                                     // false: forward-declared only
-  const char* enumerator_name(uint32_t value) const;       // nullptr if not an enumerator
+  bool defined = true;                                // false: forward-declared only
+  const char* enumerator_name(uint32_t value) const;  // nullptr if not an enumerator
 };
 
 bool is_primitive(Kind k);

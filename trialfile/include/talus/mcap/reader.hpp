@@ -34,7 +34,7 @@ struct MessageView {
   const Channel* channel = nullptr;
   const Schema* schema = nullptr;  // nullptr for schema id 0
   MessageHeader header;
-  const uint8_t* data = nullptr;   // valid until the next call to next()
+  const uint8_t* data = nullptr;  // valid until the next call to next()
   std::size_t size = 0;
 };
 
@@ -42,10 +42,10 @@ struct MessageView {
 struct ScanReport {
   uint64_t messages = 0;
   uint64_t chunks = 0;
-  uint64_t chunks_skipped = 0;       // failed CRC / decompression (skip_bad_chunks)
-  std::vector<std::string> problems; // one line each, with file offsets
-  bool reached_data_end = false;     // the Data End record was found
-  uint64_t data_end_offset = 0;      // where the last complete data-section record ends
+  uint64_t chunks_skipped = 0;        // failed CRC / decompression (skip_bad_chunks)
+  std::vector<std::string> problems;  // one line each, with file offsets
+  bool reached_data_end = false;      // the Data End record was found
+  uint64_t data_end_offset = 0;       // where the last complete data-section record ends
   bool data_crc_checked = false;
 };
 
@@ -62,7 +62,7 @@ class McapReader {
   const std::string& name() const { return name_; }
   uint64_t file_size() const;
   const Header& header() const { return header_; }
-  bool truncated() const { return truncated_; }                 // no valid footer
+  bool truncated() const { return truncated_; }                  // no valid footer
   const std::string& truncation() const { return truncation_; }  // why, if truncated
   bool has_summary() const { return has_summary_; }
   const std::optional<Footer>& footer() const { return footer_; }

@@ -30,13 +30,13 @@ namespace talus::mcap {
 
 struct WriterOptions {
   Compression compression = Compression::Zstd;
-  int compression_level = 3;                     // zstd 1..19, lz4 0..12
-  std::size_t chunk_size = 1 << 20;              // uncompressed bytes after which a chunk closes
-  std::string profile;                           // Header.profile ("" = none of the well-known ones)
-  std::string library = "talus_mcap";            // Header.library
-  bool background = false;                       // compress + write on a background thread
-  std::size_t max_pending_bytes = 64u << 20;     // background queue bound
-  bool sync_each_chunk = false;                  // fdatasync after every chunk
+  int compression_level = 3;                  // zstd 1..19, lz4 0..12
+  std::size_t chunk_size = 1 << 20;           // uncompressed bytes after which a chunk closes
+  std::string profile;                        // Header.profile ("" = none of the well-known ones)
+  std::string library = "talus_mcap";         // Header.library
+  bool background = false;                    // compress + write on a background thread
+  std::size_t max_pending_bytes = 64u << 20;  // background queue bound
+  bool sync_each_chunk = false;               // fdatasync after every chunk
 };
 
 struct WriterStats {
@@ -80,10 +80,10 @@ class McapWriter {
 
  private:
   struct Item {
-    std::vector<uint8_t> raw;                                        // ready records (schema, channel, metadata)
+    std::vector<uint8_t> raw;  // ready records (schema, channel, metadata)
     bool is_metadata = false;
     std::string metadata_name;
-    std::vector<uint8_t> chunk;                                      // uncompressed chunk records
+    std::vector<uint8_t> chunk;  // uncompressed chunk records
     std::map<uint16_t, std::vector<std::pair<uint64_t, uint64_t>>> index;
     uint64_t start_time = 0, end_time = 0;
     bool is_chunk = false;

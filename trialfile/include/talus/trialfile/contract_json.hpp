@@ -118,12 +118,13 @@ void from_json_value(const nlohmann::json& j, T& v, const std::string& path) {
     using I = std::conditional_t<std::is_enum_v<T>, std::underlying_type<T>, std::common_type<T>>;
     using N = typename I::type;
     if (!j.is_number_integer()) mismatch(path, j, "an integer");
-    const bool fits = std::is_signed_v<N>
-                          ? (j.is_number_unsigned() ? j.get<uint64_t>() <= static_cast<uint64_t>(std::numeric_limits<N>::max())
-                                                    : j.get<int64_t>() >= static_cast<int64_t>(std::numeric_limits<N>::min()) &&
-                                                          j.get<int64_t>() <= static_cast<int64_t>(std::numeric_limits<N>::max()))
-                          : (j.is_number_unsigned() || j.get<int64_t>() >= 0) &&
-                                j.get<uint64_t>() <= static_cast<uint64_t>(std::numeric_limits<N>::max());
+    const bool fits =
+        std::is_signed_v<N>
+            ? (j.is_number_unsigned() ? j.get<uint64_t>() <= static_cast<uint64_t>(std::numeric_limits<N>::max())
+                                      : j.get<int64_t>() >= static_cast<int64_t>(std::numeric_limits<N>::min()) &&
+                                            j.get<int64_t>() <= static_cast<int64_t>(std::numeric_limits<N>::max()))
+            : (j.is_number_unsigned() || j.get<int64_t>() >= 0) &&
+                  j.get<uint64_t>() <= static_cast<uint64_t>(std::numeric_limits<N>::max());
     if (!fits) mismatch(path, j, "in the member's range");
     v = static_cast<T>(std::is_signed_v<N> ? static_cast<N>(j.get<int64_t>()) : static_cast<N>(j.get<uint64_t>()));
   }

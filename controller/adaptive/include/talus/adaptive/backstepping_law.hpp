@@ -97,15 +97,15 @@ enum class AdaptiveFault : std::uint8_t {
 const char* to_string(AdaptiveFault f);
 
 struct AdaptiveLawOutput {
-  double force_n = 0.0;   // actuator force F (eq. 4.21), 0 when faulted
+  double force_n = 0.0;  // actuator force F (eq. 4.21), 0 when faulted
   bool fault = false;
   AdaptiveFault reason = AdaptiveFault::None;
-  double d_hat_n = 0.0;   // disturbance estimate theta_hat^T zeta / a_4 (compare with d in eq. 4.2)
-  double e1_m = 0.0;      // z_h - r_blended
+  double d_hat_n = 0.0;  // disturbance estimate theta_hat^T zeta / a_4 (compare with d in eq. 4.2)
+  double e1_m = 0.0;     // z_h - r_blended
   double e1dot_mps = 0.0;
-  double e2 = 0.0;        // eq. 4.17 [m/s^2]
-  double e3 = 0.0;        // eq. 4.20 [m/s^3]
-  double blend = 1.0;     // start-up blend weight s (1 = tracking the true reference)
+  double e2 = 0.0;     // eq. 4.17 [m/s^2]
+  double e3 = 0.0;     // eq. 4.20 [m/s^3]
+  double blend = 1.0;  // start-up blend weight s (1 = tracking the true reference)
 };
 
 class AdaptiveBacksteppingLaw {

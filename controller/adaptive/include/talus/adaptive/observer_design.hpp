@@ -21,16 +21,16 @@ enum class ObserverForm {
 };
 
 struct ObserverDesignParams {
-  int q = 1;                                 // distinct frequencies, 1..kMaxQ (dimension 2q+1)
+  int q = 1;  // distinct frequencies, 1..kMaxQ (dimension 2q+1)
   ObserverForm form = ObserverForm::Modal;
-  std::vector<double> poles_radps;           // eigenvalues of G (real, negative, distinct);
-                                             // empty -> default_observer_poles(q)
+  std::vector<double> poles_radps;  // eigenvalues of G (real, negative, distinct);
+                                    // empty -> default_observer_poles(q)
 };
 
 struct ObserverPair {
-  int n = 0;   // 2q+1
-  MatN G;      // n x n, Hurwitz
-  VecN l;      // n
+  int n = 0;  // 2q+1
+  MatN G;     // n x n, Hurwitz
+  VecN l;     // n
 };
 
 // Default eigenvalues of G. q = 1: Appendix C line 14 ([-220.2, -190.4, -190.7]).
@@ -55,8 +55,7 @@ struct Exosystem {
 Exosystem make_exosystem(const std::vector<double>& omegas_radps);
 
 // Unique solution M of the Sylvester equation eq. 4.5, M S - G M = l h^T (spectra of S, G disjoint).
-Eigen::MatrixXd solve_sylvester(const Eigen::MatrixXd& S, const Eigen::MatrixXd& G,
-                                const Eigen::MatrixXd& rhs);
+Eigen::MatrixXd solve_sylvester(const Eigen::MatrixXd& S, const Eigen::MatrixXd& G, const Eigen::MatrixXd& rhs);
 
 // theta^T = h^T M^-1 (below eq. 4.7) for a disturbance with the given frequencies. theta does not
 // depend on amplitudes/phases; it is the unique theta with theta^T (sI-G)^-1 l = 1 at s = 0, +-j w_i,

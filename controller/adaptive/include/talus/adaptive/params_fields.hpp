@@ -21,23 +21,25 @@ inline bool parse(const char* s, ObserverForm& out) {
 
 template <class P, class V>  // P = AdaptiveLawParams or const AdaptiveLawParams
 std::enable_if_t<std::is_same_v<std::remove_const_t<P>, AdaptiveLawParams>> for_each_field(P& p, V&& v) {
-  v("q", p.observer.q, 1, kMaxQ);                                   // disturbance frequencies (thesis Assumption 2)
-  v("observer_form", p.observer.form);                              // modal | companion (Appendix C lines 12-15)
-  v("observer_poles_radps", p.observer.poles_radps, -1e6, -1e-6);   // eig(G), 2q+1 values; [] = default_observer_poles(q)
-  v("x_poles_radps", p.gains.x_poles_radps, -1e6, -1e-6);           // eig(A + B K), eq. 4.16
-  v("x_damping_ratio", p.gains.x_damping_ratio, 0.0, 100.0);        // > 0: eig(A + B K) from (wn, zeta) instead
+  v("q", p.observer.q, 1, kMaxQ);       // disturbance frequencies (thesis Assumption 2)
+  v("observer_form", p.observer.form);  // modal | companion (Appendix C lines 12-15)
+  v("observer_poles_radps", p.observer.poles_radps, -1e6,
+    -1e-6);                                                   // eig(G), 2q+1 values; [] = default_observer_poles(q)
+  v("x_poles_radps", p.gains.x_poles_radps, -1e6, -1e-6);     // eig(A + B K), eq. 4.16
+  v("x_damping_ratio", p.gains.x_damping_ratio, 0.0, 100.0);  // > 0: eig(A + B K) from (wn, zeta) instead
   v("x_natural_frequency_radps", p.gains.x_natural_frequency_radps, 0.0, 1e6);  // 0 = sqrt(k/m2)
-  v("lyapunov_q", p.gains.lyapunov_q, 1e-9, 1e9);                   // (A+BK)^T P + P (A+BK) = -q I
-  v("ke2", p.gains.ke2, 0.0, 1e9);                                  // K_e2 [1/s], eq. 4.21
-  v("ke3", p.gains.ke3, 0.0, 1e9);                                  // K_e3 [1/s]
-  v("gamma", p.gains.gamma, 0.0, 1e6);                              // adaptation gain, eq. 4.22 (0 = off)
-  v("rho2", p.gains.rho2, 0.0, 1e6);                                // nonlinear damping
+  v("lyapunov_q", p.gains.lyapunov_q, 1e-9, 1e9);                               // (A+BK)^T P + P (A+BK) = -q I
+  v("ke2", p.gains.ke2, 0.0, 1e9);                                              // K_e2 [1/s], eq. 4.21
+  v("ke3", p.gains.ke3, 0.0, 1e9);                                              // K_e3 [1/s]
+  v("gamma", p.gains.gamma, 0.0, 1e6);                                          // adaptation gain, eq. 4.22 (0 = off)
+  v("rho2", p.gains.rho2, 0.0, 1e6);                                            // nonlinear damping
   v("rho3", p.gains.rho3, 0.0, 1e6);
-  v("theta_bound_relative", p.gains.theta_bound_relative, 0.0, 1e6);  // projection box half-width / |theta_nominal| (0 = none)
-  v("freeze_on_saturation", p.gains.freeze_on_saturation);           // anti-windup: hold theta_hat while saturated
-  v("blend_time_s", p.blend_time_s, 0.0, 10.0);                     // start-up blend (0 = thesis start)
-  v("theta_prior_period_s", p.theta_prior_period_s, 0.0, 10.0);     // theta_hat(0) for this stride (0 = none)
-  v("force_fault_n", p.force_fault_n, 1.0, 1e15);                   // |F| fault limit
+  v("theta_bound_relative", p.gains.theta_bound_relative, 0.0,
+    1e6);                                                   // projection box half-width / |theta_nominal| (0 = none)
+  v("freeze_on_saturation", p.gains.freeze_on_saturation);  // anti-windup: hold theta_hat while saturated
+  v("blend_time_s", p.blend_time_s, 0.0, 10.0);             // start-up blend (0 = thesis start)
+  v("theta_prior_period_s", p.theta_prior_period_s, 0.0, 10.0);  // theta_hat(0) for this stride (0 = none)
+  v("force_fault_n", p.force_fault_n, 1.0, 1e15);                // |F| fault limit
 }
 
 }  // namespace talus::adaptive

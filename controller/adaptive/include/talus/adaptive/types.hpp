@@ -16,9 +16,9 @@ using MatN = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMaj
 
 // Two-mass series-elastic model, thesis eq. 4.1-4.2 (defaults: thesis section 6.1).
 struct PlantModel {
-  double m1_kg = 0.5;        // transmission mass (ball-screw nut + coupling)
-  double m2_kg = 0.5;        // lumped foot/heel mass
-  double k_npm = 26.0e3;     // series spring
+  double m1_kg = 0.5;     // transmission mass (ball-screw nut + coupling)
+  double m2_kg = 0.5;     // lumped foot/heel mass
+  double k_npm = 26.0e3;  // series spring
   double g_mps2 = 9.81;
   // Appendix C naming: a_1 = k/m1, a_2 = 1/m1, a_3 = k/m2, a_4 = 1/m2.
   // (The text after eq. 4.25 says a_1 = 1/m1; eq. 4.21 and the code need k/m1.)

@@ -13,12 +13,12 @@ namespace talus::cable_law {
 
 struct GainCheck {
   bool ok = true;
-  std::string message;            // empty when ok; else one line per violated condition
+  std::string message;  // empty when ok; else one line per violated condition
   // Informative numbers (valid when the respective inputs are positive):
-  double theorem1_delta = 0.0;    // delta = min{alpha, k1 c_e}                    (eq. 26)
-  double theorem1_margin = 0.0;   // delta - 1 / (2 k3 c_e)  (> 0 required)
+  double theorem1_delta = 0.0;       // delta = min{alpha, k1 c_e}                    (eq. 26)
+  double theorem1_margin = 0.0;      // delta - 1 / (2 k3 c_e)  (> 0 required)
   double theorem1_rate_per_s = 0.0;  // delta / (4 lambda_2): exponent of eq. 25
-  double theorem2_delta_m = 0.0;  // delta_m = min{alpha_m, k4 c_e}               (eq. 39)
+  double theorem2_delta_m = 0.0;     // delta_m = min{alpha_m, k4 c_e}               (eq. 39)
   double theorem2_rate_per_s = 0.0;  // delta_m / (2 lambda_4): exponent of eq. 33
 };
 

@@ -9,9 +9,9 @@ namespace talus::laws {
 
 struct ForceToCurrentParams {
   double lead_m = 0.002;
-  double efficiency = 0.90;               // eq. 3.1, driving
+  double efficiency = 0.90;  // eq. 3.1, driving
   double torque_constant_nm_per_a = 0.0302;
-  double current_limit_a = 5.0;           // symmetric, |i| <= limit
+  double current_limit_a = 5.0;  // symmetric, |i| <= limit
   // Eq. 3.1 is the driving case. With power_aware, when the load back-drives the screw
   // (F * v1 < 0) the motor only has to hold F * p * eta_back / (2 pi) (not in the thesis).
   bool power_aware = false;

@@ -23,7 +23,7 @@ struct HeelStrikeParams {
 
 struct HeelStrikeState {
   bool contact = false;
-  bool pending = false;          // edge seen, debounce running
+  bool pending = false;  // edge seen, debounce running
   double pending_since_s = 0.0;
   double last_strike_s = -1e300;
 };
@@ -33,8 +33,7 @@ struct HeelStrikeEvent {
   double time_s = 0.0;  // time of the (debounced) rising crossing, i.e. back-dated by the debounce
 };
 
-HeelStrikeEvent heel_strike_step(const HeelStrikeParams& p, HeelStrikeState& s, double t_s,
-                                 double load) noexcept;
+HeelStrikeEvent heel_strike_step(const HeelStrikeParams& p, HeelStrikeState& s, double t_s, double load) noexcept;
 
 struct StrideEstimatorParams {
   double initial_period_s = 1.0;  // used until two strikes have been seen
@@ -51,8 +50,7 @@ struct StrideEstimatorState {
 };
 
 void stride_estimator_reset(const StrideEstimatorParams& p, StrideEstimatorState& s) noexcept;
-void stride_estimator_on_strike(const StrideEstimatorParams& p, StrideEstimatorState& s,
-                                double strike_time_s) noexcept;
+void stride_estimator_on_strike(const StrideEstimatorParams& p, StrideEstimatorState& s, double strike_time_s) noexcept;
 
 enum class LateStrikePolicy {
   kHold,  // no strike by phase 1 + late_tolerance: blend to the neutral pose z_href(0) and hold
@@ -65,7 +63,7 @@ struct GaitReferenceParams {
   double phase_at_detection = 0.0;  // gait phase at which the sensor fires (0: arch FSR taken as heel strike)
   double lever_arm_m = 0.086;       // z_h = -L sin(theta), Appendix C line 133
   LateStrikePolicy late = LateStrikePolicy::kHold;
-  double late_tolerance = 0.5;      // phase overrun tolerated before holding
+  double late_tolerance = 0.5;  // phase overrun tolerated before holding
   // Every change of trajectory (first strike, each strike's phase reset, a new period estimate,
   // hold) is blended over blend_s with a C4 smoothstep, so z_href stays 4 times continuously
   // differentiable (the backstepping law differentiates it 4 times). 0 = switch abruptly (thesis).

@@ -35,16 +35,16 @@ inline bool parse(const char* s, LateStrikePolicy& out) {
 // `pid:` (thesis Sec. 4.4, eq. 4.26; docs/controllers.md sec. 3).
 template <class P, class V>  // P = TwoLoopPidParams or const TwoLoopPidParams
 std::enable_if_t<std::is_same_v<std::remove_const_t<P>, TwoLoopPidParams>> for_each_field(P& p, V&& v) {
-  v("form", p.form);                                                       // appendix_c | consistent
-  v("integral", p.integral);                                               // appendix_c | integrator
-  v("outer_poles_radps", p.outer_poles_radps, -1e6, -1e-6);                // eig(A + B K)
-  v("outer_damping_ratio", p.outer_damping_ratio, 0.0, 100.0);             // > 0: outer poles from (wn, zeta)
+  v("form", p.form);                                                              // appendix_c | consistent
+  v("integral", p.integral);                                                      // appendix_c | integrator
+  v("outer_poles_radps", p.outer_poles_radps, -1e6, -1e-6);                       // eig(A + B K)
+  v("outer_damping_ratio", p.outer_damping_ratio, 0.0, 100.0);                    // > 0: outer poles from (wn, zeta)
   v("outer_natural_frequency_radps", p.outer_natural_frequency_radps, 0.0, 1e6);  // 0 = sqrt(k/m2)
-  v("inner_poles_radps", p.inner_poles_radps, -1e6, -1e-6);                // eig of the inner loop
-  v("k_i_outer", p.k_i_outer, 0.0, 1e9);                                   // K_I
-  v("k_i_inner", p.k_i_inner, 0.0, 1e9);                                   // K_I2
-  v("ki_extra_outer", p.ki_extra_outer, 0.0, 1e9);                         // genuine integrator on e1 [1/s^3]
-  v("ki_extra_inner", p.ki_extra_inner, 0.0, 1e9);                         // genuine integrator on e2 [1/s]
+  v("inner_poles_radps", p.inner_poles_radps, -1e6, -1e-6);                       // eig of the inner loop
+  v("k_i_outer", p.k_i_outer, 0.0, 1e9);                                          // K_I
+  v("k_i_inner", p.k_i_inner, 0.0, 1e9);                                          // K_I2
+  v("ki_extra_outer", p.ki_extra_outer, 0.0, 1e9);                                // genuine integrator on e1 [1/s^3]
+  v("ki_extra_inner", p.ki_extra_inner, 0.0, 1e9);                                // genuine integrator on e2 [1/s]
 }
 
 // `actuator:` (force -> current, thesis eq. 3.1).
@@ -61,19 +61,19 @@ std::enable_if_t<std::is_same_v<std::remove_const_t<P>, ForceToCurrentParams>> f
 // The FSR-synchronised reference, keys of the `reference:` section (thesis Sec. 6.2).
 template <class P, class V>  // P = GaitReferenceParams or const GaitReferenceParams
 std::enable_if_t<std::is_same_v<std::remove_const_t<P>, GaitReferenceParams>> for_each_field(P& p, V&& v) {
-  v("initial_period_s", p.stride.initial_period_s, 0.3, 3.0);     // stride guess until two heel strikes
-  v("min_period_s", p.stride.min_period_s, 0.1, 5.0);             // measured strides outside are rejected
+  v("initial_period_s", p.stride.initial_period_s, 0.3, 3.0);  // stride guess until two heel strikes
+  v("min_period_s", p.stride.min_period_s, 0.1, 5.0);          // measured strides outside are rejected
   v("max_period_s", p.stride.max_period_s, 0.1, 5.0);
-  v("stride_smoothing", p.stride.smoothing, 0.0, 1.0);            // 1 = last interval (Fig. B.7)
-  v("strike_on_load", p.strike.on_threshold, 0.01, 1.0);          // normalised arch load for contact
-  v("strike_off_load", p.strike.off_threshold, 0.0, 1.0);         // hysteresis
+  v("stride_smoothing", p.stride.smoothing, 0.0, 1.0);     // 1 = last interval (Fig. B.7)
+  v("strike_on_load", p.strike.on_threshold, 0.01, 1.0);   // normalised arch load for contact
+  v("strike_off_load", p.strike.off_threshold, 0.0, 1.0);  // hysteresis
   v("strike_debounce_s", p.strike.debounce_s, 0.0, 1.0);
-  v("strike_refractory_s", p.strike.min_stride_s, 0.0, 5.0);      // strikes closer than this are rejected
+  v("strike_refractory_s", p.strike.min_stride_s, 0.0, 5.0);  // strikes closer than this are rejected
   v("phase_at_detection", p.phase_at_detection, 0.0, 1.0);
-  v("lever_arm_m", p.lever_arm_m, 0.01, 1.0);                     // z_h = -L sin(theta), Appendix C line 133
-  v("late_strike", p.late);                                       // hold | wrap
+  v("lever_arm_m", p.lever_arm_m, 0.01, 1.0);  // z_h = -L sin(theta), Appendix C line 133
+  v("late_strike", p.late);                    // hold | wrap
   v("late_tolerance", p.late_tolerance, 0.0, 10.0);
-  v("blend_s", p.blend_s, 0.0, 1.0);                              // C4 blend of each switch (0 = thesis)
+  v("blend_s", p.blend_s, 0.0, 1.0);  // C4 blend of each switch (0 = thesis)
 }
 
 // The position step of Table 7.2, keys of `reference.step`.

@@ -36,7 +36,7 @@ struct ActuatorEnvelope {  // all zero until filled from config: no typed-in num
   double lead_m = 0.0;
   double efficiency = 0.0;
   double current_limit_a = 0.0;
-  double moving_mass_kg = 0.0;             // m1 + reflected mass (the law's design m1)
+  double moving_mass_kg = 0.0;  // m1 + reflected mass (the law's design m1)
   bool complete() const noexcept {
     return bus_voltage_v > 0 && terminal_resistance_ohm > 0 && torque_constant_nm_per_a > 0 && lead_m > 0 &&
            efficiency > 0 && current_limit_a > 0 && moving_mass_kg > 0;
@@ -44,21 +44,21 @@ struct ActuatorEnvelope {  // all zero until filled from config: no typed-in num
 };
 
 struct ReferenceShaperLimits {
-  double speed_mps = 0.0;  // nut speed at full current and full voltage (U = R I_max + k_t w)
-  double accel_mps2 = 0.0; // full force over the moving mass
-  double force_n = 0.0;    // full force
+  double speed_mps = 0.0;   // nut speed at full current and full voltage (U = R I_max + k_t w)
+  double accel_mps2 = 0.0;  // full force over the moving mass
+  double force_n = 0.0;     // full force
 };
 // The physical envelope (margins not applied).
 ReferenceShaperLimits reference_shaper_limits(const ActuatorEnvelope& a) noexcept;
 
 struct ReferenceShaperParams {
   bool enabled = false;
-  double speed_margin = 0.8;       // fraction of the back-EMF speed limit the reference may use
-  double force_margin = 0.5;       // fraction of the force limit spent on accelerating the nut
-  double bandwidth_radps = 60.0;   // w: tracker (double pole at -w)
-  double smoothing_radps = 80.0;   // w_f: low-pass (double pole at -w_f)
-  double preview_s = -1.0;         // look-ahead of the reference; < 0: 2 / w_f (the low-pass delay)
-  ActuatorEnvelope actuator{};     // filled from config (controller_config.cpp), not typed in
+  double speed_margin = 0.8;      // fraction of the back-EMF speed limit the reference may use
+  double force_margin = 0.5;      // fraction of the force limit spent on accelerating the nut
+  double bandwidth_radps = 60.0;  // w: tracker (double pole at -w)
+  double smoothing_radps = 80.0;  // w_f: low-pass (double pole at -w_f)
+  double preview_s = -1.0;        // look-ahead of the reference; < 0: 2 / w_f (the low-pass delay)
+  ActuatorEnvelope actuator{};    // filled from config (controller_config.cpp), not typed in
   // Limits applied: force_margin * accel, and speed_margin * the back-EMF speed at force_margin * I_max.
   double max_speed_mps() const noexcept;
   double max_accel_mps2() const noexcept;

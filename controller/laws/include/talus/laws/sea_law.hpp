@@ -15,9 +15,9 @@ namespace talus::laws {
 
 // Model the law is designed on (thesis Sec. 6.1; m1, m2 measured in ch. 5; k from eq. 3.3).
 struct SeaModel {
-  double m1_kg = 0.5;      // transmission mass
-  double m2_kg = 0.5;      // heel (lumped foot) mass
-  double k_npm = 26.0e3;   // series spring
+  double m1_kg = 0.5;     // transmission mass
+  double m2_kg = 0.5;     // heel (lumped foot) mass
+  double k_npm = 26.0e3;  // series spring
   double g_mps2 = 9.81;
 };
 
@@ -35,20 +35,20 @@ using HeelReference = gait::HeelReference;
 
 // What the actuator did with the previous command (for anti-windup). Default: unsaturated.
 struct ActuatorFeedback {
-  bool saturated = false;      // previous command was clipped (current or force limit)
+  bool saturated = false;        // previous command was clipped (current or force limit)
   double applied_force_n = 0.0;  // force equivalent of the clipped command
 };
 
 struct SeaLawInput {
   SeaMeasurement meas;
   HeelReference ref;
-  double dt_s = 1e-5;          // control period (thesis Appendix C: 1e-5 s)
-  ActuatorFeedback actuator;   // about the previous tick
+  double dt_s = 1e-5;         // control period (thesis Appendix C: 1e-5 s)
+  ActuatorFeedback actuator;  // about the previous tick
 };
 
 struct SeaLawOutput {
-  double force_n = 0.0;        // F of eq. 4.1, before any actuator saturation
-  double heel_error_m = 0.0;   // e_1 = z_h - z_href (eq. 4.13)
+  double force_n = 0.0;       // F of eq. 4.1, before any actuator saturation
+  double heel_error_m = 0.0;  // e_1 = z_h - z_href (eq. 4.13)
 };
 
 }  // namespace talus::laws

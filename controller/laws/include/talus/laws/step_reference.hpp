@@ -16,21 +16,21 @@ struct StepReferenceParams {
 HeelReference step_reference(const StepReferenceParams& p, double t_s) noexcept;
 
 struct StepMetricsState {
-  double peak_excursion_m = 0.0;   // max of (y - base) * sign(amplitude) after the step
-  double last_outside_s = 0.0;     // last time |y - target| > band
+  double peak_excursion_m = 0.0;  // max of (y - base) * sign(amplitude) after the step
+  double last_outside_s = 0.0;    // last time |y - target| > band
   bool seen_after_step = false;
 };
 
 struct StepMetrics {
-  double overshoot_pct = 0.0;     // (peak - amplitude) / amplitude * 100, >= 0
-  double settling_time_s = 0.0;   // from the step to the last exit from the +-band band
-  bool settled = false;           // the last sample was inside the band
+  double overshoot_pct = 0.0;    // (peak - amplitude) / amplitude * 100, >= 0
+  double settling_time_s = 0.0;  // from the step to the last exit from the +-band band
+  bool settled = false;          // the last sample was inside the band
 };
 
 // Feed every sample (t, y) in time order; band_fraction = 0.05 for the thesis' 5 %.
 void step_metrics_update(const StepReferenceParams& p, StepMetricsState& s, double t_s, double y_m,
                          double band_fraction = 0.05) noexcept;
-StepMetrics step_metrics_result(const StepReferenceParams& p, const StepMetricsState& s,
-                                double last_y_m, double band_fraction = 0.05) noexcept;
+StepMetrics step_metrics_result(const StepReferenceParams& p, const StepMetricsState& s, double last_y_m,
+                                double band_fraction = 0.05) noexcept;
 
 }  // namespace talus::laws

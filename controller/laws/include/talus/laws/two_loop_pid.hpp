@@ -51,18 +51,18 @@ struct TwoLoopPidParams {
   double ki_extra_outer = 0.0;  // [1/s^3]: v1 -= ki_extra_outer * int(e1)
   double ki_extra_inner = 0.0;  // [1/s]:   inner -= ki_extra_inner * int(e2)
   // Integrator clamps (anti-windup backstop), in the integrators' own units.
-  double int_e1_limit_ms = 0.05;   // |int e1 dt| <= 50 mm*s
-  double int_e2_limit = 500.0;     // |int e2 dt| [m/s]
+  double int_e1_limit_ms = 0.05;  // |int e1 dt| <= 50 mm*s
+  double int_e2_limit = 500.0;    // |int e2 dt| [m/s]
 };
 
 // Gains from the poles (pole placement of the 2x2 companion forms, as MATLAB place()).
 struct TwoLoopPidGains {
-  double k1 = 0.0, k2 = 0.0;    // K = [k1 k2]: A+BK has the outer poles
+  double k1 = 0.0, k2 = 0.0;        // K = [k1 k2]: A+BK has the outer poles
   double kp2_1 = 0.0, kp2_2 = 0.0;  // K2
-  double a1 = 0.0;  // 1/m1 (Appendix C a_1_PID)
-  double a2 = 0.0;  // k/m1 (a_2_PID)
-  double a3 = 0.0;  // k/m2
-  double c_force = 0.0;  // prefactor c_F
+  double a1 = 0.0;                  // 1/m1 (Appendix C a_1_PID)
+  double a2 = 0.0;                  // k/m1 (a_2_PID)
+  double a3 = 0.0;                  // k/m2
+  double c_force = 0.0;             // prefactor c_F
   double s_k = -1.0;
 };
 TwoLoopPidGains design_two_loop_pid(const TwoLoopPidParams& p);

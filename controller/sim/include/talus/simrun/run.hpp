@@ -37,11 +37,11 @@ struct LayerOverrides {
 struct WorldConfig {
   PlantKind plant = PlantKind::kThesis;
   LayerOverrides layers{};
-  double weight_kg = 80.0;                                       // Table 6.1
+  double weight_kg = 80.0;  // Table 6.1
   gait::StrideSchedule strides = gait::StrideSchedule::constant(1.0);
-  double grf_scale = 1.0;       // Appendix C grfconst; 0 = no disturbance (step tests on a table)
-  double swing_force_n = 10.0;  // Appendix C line 113
-  bool disturbance = true;      // off on its own in step runs (Sec. 6.2: fixed to a table)
+  double grf_scale = 1.0;             // Appendix C grfconst; 0 = no disturbance (step tests on a table)
+  double swing_force_n = 10.0;        // Appendix C line 113
+  bool disturbance = true;            // off on its own in step runs (Sec. 6.2: fixed to a table)
   double wearer_stiffness_npm = 0.0;  // a wearer (not in the thesis; docs/controllers.md "Realistic plant")
   double wearer_damping_nspm = 0.0;
   double arch_fsr_peak_n = 40.0;  // arch FSR force at full arch load (estimate, FSR 402 range 0.2-100 N)
@@ -59,19 +59,19 @@ struct RunConfig {
   // The law, its period (= the simulation's control step), reference, model, actuator and gains:
   // what talus-controller runs (controller.yaml's sections), the thesis simulation's by default.
   controller::ControllerConfig controller = thesis_controller();
-  double force_limit_n = 0.0;     // force-input plants: clip |F| (0 = none, the thesis simulation)
+  double force_limit_n = 0.0;  // force-input plants: clip |F| (0 = none, the thesis simulation)
   // Timing.
-  double duration_s = 0.0;        // 0 -> cycles * stride period sum
-  int cycles = 3;                 // Table 6.1: three gait cycles
-  int warmup_strides = 0;         // excluded from rms_m / per-stride statistics at the start
+  double duration_s = 0.0;  // 0 -> cycles * stride period sum
+  int cycles = 3;           // Table 6.1: three gait cycles
+  int warmup_strides = 0;   // excluded from rms_m / per-stride statistics at the start
   // Extra whole control periods between the command and the plant (0 = applied over the next
   // period, as the bridge does when the answer arrives in time; 1-2 = a late answer over DDS).
   int actuator_delay_ticks = 0;
   // Output.
-  std::string csv_path;           // one row per control tick (every csv_every-th)
+  std::string csv_path;  // one row per control tick (every csv_every-th)
   int csv_every = 1;
-  bool progress = false;          // progress on stderr
-  std::string label;              // for progress messages
+  bool progress = false;  // progress on stderr
+  std::string label;      // for progress messages
 };
 
 // The world talus-sim builds for `c` (the preset, its layers, the law model's masses, ...).
@@ -83,11 +83,11 @@ struct StrideStats {
 };
 
 struct RunResult {
-  bool ok = true;                 // no NaN, no law fault, |e| stayed below divergence_limit
+  bool ok = true;  // no NaN, no law fault, |e| stayed below divergence_limit
   std::string failure;
   double duration_s = 0.0;
   std::int64_t ticks = 0;
-  int cycles = 0;                 // completed strides (clock) within the run
+  int cycles = 0;  // completed strides (clock) within the run
   // Table 7.1 metrics (see docs/controllers.md "Norms"):
   double norm2 = 0.0;             // ||e||_2 over all samples of the run / number of cycles  [m]
   double norm2_last_cycle = 0.0;  // ||e||_2 over the samples of the last full cycle          [m]
@@ -95,10 +95,10 @@ struct RunResult {
   double rms_m = 0.0;             // RMS of e over strides >= warmup_strides                  [m]
   // With reference shaping (controller.yaml reference.shaping): e above is against the original
   // (target) reference; these over the same samples:
-  double rms_tracked_m = 0.0;     // RMS of z_h - the shaped reference the law tracked         [m]
-  double rms_bound_m = 0.0;       // RMS of shaped - target: what the nut cannot follow         [m]
+  double rms_tracked_m = 0.0;                    // RMS of z_h - the shaped reference the law tracked         [m]
+  double rms_bound_m = 0.0;                      // RMS of shaped - target: what the nut cannot follow         [m]
   double saturated_fraction_after_warmup = 0.0;  // of ticks in strides >= warmup_strides
-  double max_force_n = 0.0, rms_force_n = 0.0;  // the law's force F (eq. 4.21 / 4.26)
+  double max_force_n = 0.0, rms_force_n = 0.0;   // the law's force F (eq. 4.21 / 4.26)
   double max_current_a = 0.0;
   double saturated_fraction = 0.0;  // of ticks
   // Envelope of the true plant state (supervisor limits, end stops; docs/controllers.md sec. 7).

@@ -46,13 +46,13 @@ struct Table71Row {
 
 struct TableOptions {
   PlantKind plant = PlantKind::kThesis;
-  double dt_s = 1e-5;          // Appendix C
-  int cycles = 3;              // Sec. 6.1
+  double dt_s = 1e-5;                      // Appendix C
+  int cycles = 3;                          // Sec. 6.1
   bool thesis_printed_derivatives = true;  // as Appendix C (exact d/dt: false)
   laws::PidForm pid_form = laws::PidForm::kAppendixC;
-  double adaptive_blend_time_s = 0.0;     // thesis start: all states 0 (Appendix C lines 62-80)
-  double adaptive_force_fault_n = 1e9;    // the thesis simulation has no actuator limit; its start
-                                          // transient asks for ~35 kN for a few ms
+  double adaptive_blend_time_s = 0.0;   // thesis start: all states 0 (Appendix C lines 62-80)
+  double adaptive_force_fault_n = 1e9;  // the thesis simulation has no actuator limit; its start
+                                        // transient asks for ~35 kN for a few ms
   std::vector<int> cases{1, 2, 3, 4, 5, 6, 7, 8};
   int threads = 2;
   bool progress = false;
@@ -66,9 +66,8 @@ std::vector<Table71Row> run_table71(const TableOptions& o);
 struct ThesisStep {
   double amplitude_m, adaptive_overshoot_pct, pid_overshoot_pct, adaptive_settling_s, pid_settling_s;
 };
-inline constexpr std::array<ThesisStep, 3> kTable72{{{0.01, 13.2, 27.4, 0.128, 0.195},
-                                                     {0.02, 7.0, 14.8, 0.166, 0.192},
-                                                     {0.03, 4.9, 9.8, 0.155, 0.227}}};
+inline constexpr std::array<ThesisStep, 3> kTable72{
+    {{0.01, 13.2, 27.4, 0.128, 0.195}, {0.02, 7.0, 14.8, 0.166, 0.192}, {0.03, 4.9, 9.8, 0.155, 0.227}}};
 struct StepRow {
   ThesisStep thesis;
   RunResult adaptive, pid;
@@ -92,16 +91,15 @@ struct Table73Subject {
   double weight_kg;
   double thesis_adaptive_rms_m, thesis_pid_rms_m;
 };
-inline constexpr std::array<Table73Subject, 3> kTable73{{{1, 68.0, 0.87e-3, 2.3e-3},
-                                                         {2, 58.0, 0.89e-3, 1.92e-3},
-                                                         {3, 56.0, 0.84e-3, 1.95e-3}}};
+inline constexpr std::array<Table73Subject, 3> kTable73{
+    {{1, 68.0, 0.87e-3, 2.3e-3}, {2, 58.0, 0.89e-3, 1.92e-3}, {3, 56.0, 0.84e-3, 1.95e-3}}};
 
 struct Table73Options {
-  RunConfig base;                 // law configuration (controller.yaml) and world; plant etc. set below
-  double stride_hz = 0.67;        // thesis §6.2: 1.7 km/h
-  double stride_cv = 0.0;         // stride-to-stride variation (coefficient of variation)
-  int strides = 30;               // thesis: 30 consecutive gait cycles
-  int warmup_strides = 2;         // thesis §6.2: "after two heel strikes the system adapts itself"
+  RunConfig base;                               // law configuration (controller.yaml) and world; plant etc. set below
+  double stride_hz = 0.67;                      // thesis §6.2: 1.7 km/h
+  double stride_cv = 0.0;                       // stride-to-stride variation (coefficient of variation)
+  int strides = 30;                             // thesis: 30 consecutive gait cycles
+  int warmup_strides = 2;                       // thesis §6.2: "after two heel strikes the system adapts itself"
   std::vector<double> sweep_hz{0.6, 0.8, 1.0};  // Fig. 7.6
   int sweep_subject = 2;
   std::vector<int> subjects{1, 2, 3};

@@ -53,7 +53,7 @@ class LoginLimiter {
  public:
   struct Params {
     uint32_t free_attempts = 3;
-    int64_t window_ns = 300'000'000'000;   // failures older than this are forgotten
+    int64_t window_ns = 300'000'000'000;  // failures older than this are forgotten
     int64_t base_delay_ns = 1'000'000'000;
     int64_t max_delay_ns = 60'000'000'000;
     std::size_t capacity = 1024;

@@ -9,14 +9,14 @@
 namespace talus::dashboard {
 
 struct DashboardConfig {
-  std::string address = "127.0.0.1";   // listen address; 127.0.0.1 keeps it on this host
-  int port = 8080;                     // 0: any free port (tests)
+  std::string address = "127.0.0.1";  // listen address; 127.0.0.1 keeps it on this host
+  int port = 8080;                    // 0: any free port (tests)
   bool tls = false;
-  std::string tls_certificate;         // PEM files, relative paths from the config folder
+  std::string tls_certificate;  // PEM files, relative paths from the config folder
   std::string tls_private_key;
   std::string users_file = "dashboard_users.yaml";
-  std::string trials_dir = "trials";   // relative to the working directory
-  std::string web_root;                // "" = the page built into the build tree
+  std::string trials_dir = "trials";  // relative to the working directory
+  std::string web_root;               // "" = the page built into the build tree
   // Login
   double session_idle_s = 1800;
   double session_max_s = 43200;

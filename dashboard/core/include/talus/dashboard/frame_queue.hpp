@@ -21,8 +21,8 @@ enum class FrameKind { Droppable, Keyed, Control };
 
 struct Frame {
   FrameKind kind = FrameKind::Control;
-  std::string key;                           // for Keyed
-  std::shared_ptr<const std::string> data;   // shared by every client it is sent to
+  std::string key;                          // for Keyed
+  std::shared_ptr<const std::string> data;  // shared by every client it is sent to
   bool binary = false;
 };
 

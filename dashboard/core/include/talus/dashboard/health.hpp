@@ -16,7 +16,7 @@
 namespace talus::dashboard {
 
 struct HeartbeatInfo {
-  std::string role;       // bridge | controller | supervisor | recorder | dashboard | tool
+  std::string role;  // bridge | controller | supervisor | recorder | dashboard | tool
   std::string instance;
   std::string host;
   uint32_t pid = 0;
@@ -35,11 +35,11 @@ struct HealthRow {
   HeartbeatInfo last;
   int64_t age_ns = 0;
   bool alive = false;
-  double heartbeat_hz = 0;  // heartbeats per second over the last rate window
-  double tick_hz = 0;       // loop cycles per second over the same window
+  double heartbeat_hz = 0;         // heartbeats per second over the last rate window
+  double tick_hz = 0;              // loop cycles per second over the same window
   uint64_t missed_heartbeats = 0;  // counter gaps
   bool clock_offset_known = false;
-  int64_t clock_offset_ns = 0;     // our clock minus the sender's (+ the shortest delay), see above
+  int64_t clock_offset_ns = 0;  // our clock minus the sender's (+ the shortest delay), see above
 };
 
 class HealthTable {

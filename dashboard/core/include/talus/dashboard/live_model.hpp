@@ -11,10 +11,10 @@
 #include <string>
 #include <vector>
 
+#include <ControllerState.h>
 #include <Heartbeat.h>
 #include <OperatorRequest.h>
 #include <SafetyStatus.h>
-#include <ControllerState.h>
 #include <SensorSample.h>
 
 #include "talus/dashboard/health.hpp"
@@ -23,18 +23,27 @@
 namespace talus::dashboard {
 
 struct ModelParams {
-  int64_t column_ns = 10'000'000;     // one plot column (10 ms = 10 samples at 1 kHz)
-  std::size_t window_columns = 1000;  // live window = column_ns * window_columns (10 s)
-  int64_t stale_ns = 500'000'000;     // heartbeat age that turns a process red
-  int64_t forget_ns = 60'000'000'000; // a process silent this long leaves the table
+  int64_t column_ns = 10'000'000;           // one plot column (10 ms = 10 samples at 1 kHz)
+  std::size_t window_columns = 1000;        // live window = column_ns * window_columns (10 s)
+  int64_t stale_ns = 500'000'000;           // heartbeat age that turns a process red
+  int64_t forget_ns = 60'000'000'000;       // a process silent this long leaves the table
   int64_t max_clock_offset_ns = 5'000'000;  // a sender's clock further off is flagged
   std::size_t event_history = 200;
 };
 
 // The plotted series of one device, in this order (the page knows them by name).
 enum Series : std::size_t {
-  S_REFERENCE, S_MEASURED, S_ERROR, S_GAIT_PHASE, S_SUBLAW, S_CURRENT_COMMAND,   // ControllerState
-  S_MOTOR_CURRENT, S_APPLIED_CURRENT, S_SPRING_DEFLECTION, S_CABLE_TENSION, S_ANKLE_ANGLE,  // SensorSample
+  S_REFERENCE,
+  S_MEASURED,
+  S_ERROR,
+  S_GAIT_PHASE,
+  S_SUBLAW,
+  S_CURRENT_COMMAND,  // ControllerState
+  S_MOTOR_CURRENT,
+  S_APPLIED_CURRENT,
+  S_SPRING_DEFLECTION,
+  S_CABLE_TENSION,
+  S_ANKLE_ANGLE,  // SensorSample
   S_COUNT
 };
 const char* series_name(std::size_t s);
@@ -47,7 +56,7 @@ class LiveModel {
   void on_state(const msg::ControllerState& s);
   void on_status(const msg::SafetyStatus& s, const std::string& writer_host);
   void on_event(const msg::SafetyEvent& e);
-  void on_request(const msg::OperatorRequest& r);   // anyone's: names the operator of a response
+  void on_request(const msg::OperatorRequest& r);  // anyone's: names the operator of a response
   void on_response(const msg::OperatorResponse& r);
   void on_heartbeat(const msg::Heartbeat& h, int64_t now_mono_ns, int64_t now_real_ns = 0);
 
@@ -73,7 +82,10 @@ class LiveModel {
   };
   Snapshot snapshot() const;
   static std::string render(const Snapshot& s);
-  std::string snapshot_frame(int64_t now_mono_ns) const { (void)now_mono_ns; return render(snapshot()); }
+  std::string snapshot_frame(int64_t now_mono_ns) const {
+    (void)now_mono_ns;
+    return render(snapshot());
+  }
 
   bool have_status() const { return have_status_; }
   msg::SafetyState state() const { return status_.state(); }
@@ -106,13 +118,13 @@ class LiveModel {
   uint64_t last_framed_seq_ = 0;
   bool framed_once_ = false;
   HealthTable health_;
-  std::deque<std::string> events_;        // history (JSON objects), newest last
+  std::deque<std::string> events_;  // history (JSON objects), newest last
   std::vector<std::string> new_events_;
   struct RequestSeen {
     uint64_t id;
     std::string origin, operator_id;
   };
-  std::deque<RequestSeen> requests_;      // recent requests, to name a response's operator
+  std::deque<RequestSeen> requests_;  // recent requests, to name a response's operator
   uint64_t samples_ = 0;
   std::vector<Column> scratch_;
 };

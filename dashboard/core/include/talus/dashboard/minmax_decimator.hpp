@@ -13,10 +13,10 @@
 namespace talus::dashboard {
 
 struct Column {
-  int64_t t_ns = 0;   // start of the column (a multiple of the column width)
+  int64_t t_ns = 0;  // start of the column (a multiple of the column width)
   double min = 0;
   double max = 0;
-  uint32_t count = 0; // finite samples in it
+  uint32_t count = 0;  // finite samples in it
   uint32_t non_finite = 0;
 };
 

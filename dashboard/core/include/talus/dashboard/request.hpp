@@ -28,19 +28,19 @@ bool needs_session(Op op);
 
 struct ClientRequest {
   Op op = Op::Ping;
-  uint64_t id = 0;           // the page's own number, echoed in the answer
-  std::string token;         // session token
+  uint64_t id = 0;    // the page's own number, echoed in the answer
+  std::string token;  // session token
   std::string user, password;
-  std::string reason;        // <= 128 characters (OperatorRequest.reason)
-  bool confirm = false;      // arm: the operator confirmed
-  std::string law;           // adaptive_backstepping | pid | switched_cable | none
-  std::string device;        // left | right
+  std::string reason;    // <= 128 characters (OperatorRequest.reason)
+  bool confirm = false;  // arm: the operator confirmed
+  std::string law;       // adaptive_backstepping | pid | switched_cable | none
+  std::string device;    // left | right
 };
 
 struct ParseResult {
   std::optional<ClientRequest> request;
-  uint64_t id = 0;           // best effort, for the error answer
-  std::string error;         // empty when request is set
+  uint64_t id = 0;    // best effort, for the error answer
+  std::string error;  // empty when request is set
 };
 
 ParseResult parse_request(std::string_view text, std::size_t max_bytes = 4096);

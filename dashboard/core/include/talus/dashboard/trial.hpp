@@ -14,7 +14,7 @@
 namespace talus::dashboard {
 
 struct TrialFile {
-  std::string path;   // relative to the trials folder, '/'-separated
+  std::string path;  // relative to the trials folder, '/'-separated
   uint64_t bytes = 0;
   int64_t mtime_s = 0;
 };
@@ -49,7 +49,7 @@ class Trial {
   struct Device {
     bool seen = false;
     Series s[S_COUNT];
-    std::vector<uint64_t> sample_seq;                  // per SensorSample row
+    std::vector<uint64_t> sample_seq;                 // per SensorSample row
     std::map<uint64_t, std::size_t> state_of_sample;  // sample seq -> index in the state series
   };
   std::string name_;

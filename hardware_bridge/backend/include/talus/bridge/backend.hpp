@@ -12,13 +12,13 @@
 namespace talus::bridge {
 
 struct ActuatorFrame {
-  double current_a = 0.0;   // motor current command [A], already through the OutputGate
-  bool enable = false;      // drive enable; false whenever current_a is forced to zero by a gate
+  double current_a = 0.0;  // motor current command [A], already through the OutputGate
+  bool enable = false;     // drive enable; false whenever current_a is forced to zero by a gate
 };
 
 enum class Pacing {
-  Bridge,   // the bridge's periodic loop sets the tick (simulators, replay)
-  Device    // the device streams at its own rate; read() blocks until the next frame (udp)
+  Bridge,  // the bridge's periodic loop sets the tick (simulators, replay)
+  Device   // the device streams at its own rate; read() blocks until the next frame (udp)
 };
 
 class Backend {

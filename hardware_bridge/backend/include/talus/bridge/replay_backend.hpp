@@ -20,11 +20,11 @@
 namespace talus::bridge {
 
 struct ReplayOptions {
-  std::string file;                 // .csv (or .mcap)
-  bool loop = false;                // start over at the end instead of ending
-  int64_t period_ns = 1'000'000;    // bridge tick; the recording's sample period must match it
+  std::string file;               // .csv (or .mcap)
+  bool loop = false;              // start over at the end instead of ending
+  int64_t period_ns = 1'000'000;  // bridge tick; the recording's sample period must match it
   msg::DeviceKind device_kind = msg::DEVICE_KIND_SERIES_ELASTIC;  // talus.yaml's; the recording must be of this kind
-  std::string topic;                // MCAP: the channel replayed (the bridge sets topics::sensor_sample(device))
+  std::string topic;  // MCAP: the channel replayed (the bridge sets topics::sensor_sample(device))
 };
 
 class ReplayBackend : public Backend {
@@ -54,8 +54,8 @@ class ReplayBackend : public Backend {
   std::vector<msg::SensorSample> samples_;
   std::size_t next_ = 0;
   uint64_t pass_ = 0;
-  int64_t span_ns_ = 0;          // last - first hw_time of the recording
-  int64_t time_offset_ns_ = 0;   // added to hw_time on later passes so it stays monotonic
+  int64_t span_ns_ = 0;         // last - first hw_time of the recording
+  int64_t time_offset_ns_ = 0;  // added to hw_time on later passes so it stays monotonic
   uint64_t replayed_ = 0;
   uint64_t commands_ = 0;
   uint64_t enabled_ = 0;

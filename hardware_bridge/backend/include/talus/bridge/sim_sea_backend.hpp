@@ -10,8 +10,8 @@ namespace talus::bridge {
 
 struct SimSeaOptions {
   world::SeaWorldParams world{};
-  double period_s = 1e-3;         // bridge tick
-  std::string estop_file;         // simulated hardware e-stop: active while this file exists
+  double period_s = 1e-3;  // bridge tick
+  std::string estop_file;  // simulated hardware e-stop: active while this file exists
 };
 
 // The sample of the simulated orthosis: sensor frame `f` (from w.sample()) as measurement, raw

@@ -24,10 +24,11 @@ namespace talus::bridge {
 struct UdpOptions {
   std::string bind_address = "127.0.0.1";  // local IPv4 address SensorFrames arrive on
   uint16_t bind_port = 27001;
-  std::string device_address = "127.0.0.1";  // device IPv4 address: CommandFrames go here, frames from elsewhere are refused
-  uint16_t device_port = 27002;              // device's command port
-  int64_t device_timeout_ns = 20'000'000;    // no valid frame for this long -> device silent
-  int receive_buffer_bytes = 1 << 20;        // SO_RCVBUF request (the kernel may cap it at rmem_max)
+  std::string device_address =
+      "127.0.0.1";               // device IPv4 address: CommandFrames go here, frames from elsewhere are refused
+  uint16_t device_port = 27002;  // device's command port
+  int64_t device_timeout_ns = 20'000'000;  // no valid frame for this long -> device silent
+  int receive_buffer_bytes = 1 << 20;      // SO_RCVBUF request (the kernel may cap it at rmem_max)
   msg::DeviceKind device_kind = msg::DEVICE_KIND_SERIES_ELASTIC;  // from talus.yaml; frames of another kind are refused
   // Polled while read() waits; returning true makes read() give up (process shutdown).
   std::function<bool()> should_stop;
@@ -35,22 +36,22 @@ struct UdpOptions {
 
 // What the backend saw, beyond the BridgeCounters it reports (logs, tests).
 struct UdpStats {
-  uint64_t datagrams = 0;           // every datagram received
-  uint64_t accepted = 0;            // frames turned into samples
-  uint64_t superseded = 0;          // valid and in order, but a newer one was queued behind (also in frames_late)
-  uint64_t backlog_at_start = 0;    // valid frames queued before the first read(): stale, skipped, not a fault
-  uint64_t late = 0;                // older than a frame already accepted (reordered)
+  uint64_t datagrams = 0;         // every datagram received
+  uint64_t accepted = 0;          // frames turned into samples
+  uint64_t superseded = 0;        // valid and in order, but a newer one was queued behind (also in frames_late)
+  uint64_t backlog_at_start = 0;  // valid frames queued before the first read(): stale, skipped, not a fault
+  uint64_t late = 0;              // older than a frame already accepted (reordered)
   uint64_t duplicate = 0;
-  uint64_t missing = 0;             // sequence numbers skipped when a newer frame was accepted
+  uint64_t missing = 0;                     // sequence numbers skipped when a newer frame was accepted
   std::array<uint64_t, 6> decode_errors{};  // indexed by udp::DecodeError
-  uint64_t foreign_peer = 0;        // from an address other than device_address
-  uint64_t wrong_kind = 0;          // device kind flag differs from talus.yaml
-  uint64_t resyncs = 0;             // device restarted its sequence
+  uint64_t foreign_peer = 0;                // from an address other than device_address
+  uint64_t wrong_kind = 0;                  // device kind flag differs from talus.yaml
+  uint64_t resyncs = 0;                     // device restarted its sequence
   uint64_t commands_sent = 0;
   uint64_t silent_commands_sent = 0;  // disabled zero commands sent while the device was silent
   uint64_t send_errors = 0;
-  uint64_t silences = 0;            // episodes of device silence
-  uint64_t corrupt() const;         // decode errors + foreign peer + wrong kind
+  uint64_t silences = 0;     // episodes of device silence
+  uint64_t corrupt() const;  // decode errors + foreign peer + wrong kind
 };
 
 class UdpBackend : public Backend {
@@ -98,10 +99,10 @@ class UdpBackend : public Backend {
   udp::FrameSequence sequence_;  // gaps, duplicates, late frames and a restarted device
   udp::SensorFrame candidate_{};
   bool have_candidate_ = false;
-  bool started_ = false;           // a first sample was produced
+  bool started_ = false;  // a first sample was produced
   uint32_t last_sequence_ = 0;
   uint32_t command_sequence_ = 0;
-  int64_t last_valid_ns_ = 0;      // monotonic time of the newest accepted frame (or construction)
+  int64_t last_valid_ns_ = 0;  // monotonic time of the newest accepted frame (or construction)
   int64_t last_silent_command_ns_ = 0;
   bool silent_ = false;
   std::string error_;

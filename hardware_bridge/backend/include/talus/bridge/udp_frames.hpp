@@ -17,14 +17,14 @@ inline constexpr std::array<char, 4> kSensorMagic{'T', 'S', 'F', '1'};
 inline constexpr std::array<char, 4> kCommandMagic{'T', 'C', 'F', '1'};
 
 // Flags of a SensorFrame.
-inline constexpr uint16_t kFlagEstop = 1;        // hardware e-stop input active
+inline constexpr uint16_t kFlagEstop = 1;          // hardware e-stop input active
 inline constexpr uint16_t kFlagSeriesElastic = 2;  // else cable device
 
 struct SensorFrame {
-  uint32_t sequence = 0;        // +1 per device tick
-  uint64_t hw_time_ns = 0;      // device clock
+  uint32_t sequence = 0;    // +1 per device tick
+  uint64_t hw_time_ns = 0;  // device clock
   uint16_t flags = 0;
-  uint16_t valid_mask = 0;      // bit i = SensorValidity field i in IDL order
+  uint16_t valid_mask = 0;  // bit i = SensorValidity field i in IDL order
   // Raw counts (RawCounts in the IDL)
   int32_t motor_encoder_counts = 0;
   uint16_t spring_pot_adc = 0;
@@ -40,19 +40,32 @@ struct SensorFrame {
 
 // Order of SensorFrame::si.
 enum SiField : std::size_t {
-  kTransmissionPosition, kTransmissionVelocity, kHeelPosition, kHeelVelocity, kSpringDeflection,
-  kMotorCurrent, kArchFsr, kAnkleAngle, kAnkleVelocity, kMotorAngle, kMotorVelocity, kCableTension,
-  kHeelFsr, kToeFsr, kSpare
+  kTransmissionPosition,
+  kTransmissionVelocity,
+  kHeelPosition,
+  kHeelVelocity,
+  kSpringDeflection,
+  kMotorCurrent,
+  kArchFsr,
+  kAnkleAngle,
+  kAnkleVelocity,
+  kMotorAngle,
+  kMotorVelocity,
+  kCableTension,
+  kHeelFsr,
+  kToeFsr,
+  kSpare
 };
 
 struct CommandFrame {
-  uint32_t sequence = 0;            // +1 per command sent
-  uint32_t answers_sequence = 0;    // SensorFrame.sequence this command follows
-  uint16_t flags = 0;               // bit 0: drive enable
+  uint32_t sequence = 0;          // +1 per command sent
+  uint32_t answers_sequence = 0;  // SensorFrame.sequence this command follows
+  uint16_t flags = 0;             // bit 0: drive enable
   double current_a = 0.0;
 };
 
-inline constexpr std::size_t kSensorFrameSize = 4 + 1 + 1 + 2 + 4 + 8 + 2 + 2 + 4 + 2 + 2 + 2 + 4 + 4 + 2 + 2 + 15 * 8 + 4;
+inline constexpr std::size_t kSensorFrameSize =
+    4 + 1 + 1 + 2 + 4 + 8 + 2 + 2 + 4 + 2 + 2 + 2 + 4 + 4 + 2 + 2 + 15 * 8 + 4;
 inline constexpr std::size_t kCommandFrameSize = 4 + 1 + 1 + 2 + 4 + 4 + 8 + 4;
 
 enum class DecodeError { None, Length, Magic, Version, Crc, NonFinite };
@@ -104,9 +117,9 @@ struct FrameSequence {
   RestartDetector restart;
   struct Verdict {
     Arrival arrival = Arrival::First;
-    uint32_t missing = 0;    // frames lost before this one (Gap)
-    bool resynced = false;   // the sender restarted its counter; `previous` was its newest before
-    uint32_t previous = 0;   // the newest sequence number before this frame
+    uint32_t missing = 0;   // frames lost before this one (Gap)
+    bool resynced = false;  // the sender restarted its counter; `previous` was its newest before
+    uint32_t previous = 0;  // the newest sequence number before this frame
   };
   Verdict on_frame(uint32_t seq) {
     Verdict v;

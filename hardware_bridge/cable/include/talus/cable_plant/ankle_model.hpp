@@ -21,7 +21,6 @@ double gravity_potential_j(const AnkleParams& a, double q_rad);
 
 // Angle where f_el(q) + G(q) + bias = 0 (static equilibrium without cable and human), by
 // bisection on [lo, hi]; returns NaN if the bracket holds no sign change.
-double static_equilibrium_rad(const AnkleParams& a, double bias_nm = 0.0, double lo_rad = -1.2,
-                              double hi_rad = 0.8);
+double static_equilibrium_rad(const AnkleParams& a, double bias_nm = 0.0, double lo_rad = -1.2, double hi_rad = 0.8);
 
 }  // namespace talus::cable_plant

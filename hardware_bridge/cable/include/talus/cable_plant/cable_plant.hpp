@@ -21,17 +21,17 @@ namespace talus::cable_plant {
 
 // What the virtual human would do without the orthosis at one instant (talus_gait output).
 struct HealthyAnkleSample {
-  double angle_rad = 0.0;         // q_h, dorsiflexion positive
-  double velocity_radps = 0.0;    // q_h'
-  double accel_radps2 = 0.0;      // q_h''
-  double heel_load = 0.0;         // normalised plantar load under the heel, 0..1
-  double toe_load = 0.0;          // normalised plantar load under the toes, 0..1
-  double phase = 0.0;             // gait phase [0, 1) (recorded in the truth only)
+  double angle_rad = 0.0;       // q_h, dorsiflexion positive
+  double velocity_radps = 0.0;  // q_h'
+  double accel_radps2 = 0.0;    // q_h''
+  double heel_load = 0.0;       // normalised plantar load under the heel, 0..1
+  double toe_load = 0.0;        // normalised plantar load under the toes, 0..1
+  double phase = 0.0;           // gait phase [0, 1) (recorded in the truth only)
   double stride_period_s = 1.0;
 };
 
 struct CableCommand {
-  double motor_current_a = 0.0;   // held over the tick (ZOH)
+  double motor_current_a = 0.0;  // held over the tick (ZOH)
 };
 
 // Ground truth at the end of the last tick.
@@ -40,27 +40,27 @@ struct CableTruth {
   double ankle_angle_rad = 0.0;
   double ankle_velocity_radps = 0.0;
   double ankle_accel_radps2 = 0.0;
-  double motor_angle_rad = 0.0;          // motor shaft
+  double motor_angle_rad = 0.0;  // motor shaft
   double motor_velocity_radps = 0.0;
   double motor_accel_radps2 = 0.0;
-  double motor_current_a = 0.0;          // actual winding current
-  double cable_stretch_m = 0.0;          // s (negative = slack length)
-  double cable_tension_n = 0.0;          // ankle side (what the load cell sees)
+  double motor_current_a = 0.0;  // actual winding current
+  double cable_stretch_m = 0.0;  // s (negative = slack length)
+  double cable_tension_n = 0.0;  // ankle side (what the load cell sees)
   double cable_tension_motor_side_n = 0.0;
-  bool cable_slack = true;               // s <= 0: no force transmitted
-  double cable_torque_nm = 0.0;          // r_a T on the ankle
-  double human_torque_nm = 0.0;          // virtual human's ankle torque (dorsiflexion positive)
-  double disturbance_nm = 0.0;           // d_ext of eq. 1 (left-hand-side sign)
-  double healthy_angle_rad = 0.0;        // q_h the human is tracking
+  bool cable_slack = true;         // s <= 0: no force transmitted
+  double cable_torque_nm = 0.0;    // r_a T on the ankle
+  double human_torque_nm = 0.0;    // virtual human's ankle torque (dorsiflexion positive)
+  double disturbance_nm = 0.0;     // d_ext of eq. 1 (left-hand-side sign)
+  double healthy_angle_rad = 0.0;  // q_h the human is tracking
   double heel_load = 0.0;
   double toe_load = 0.0;
   double gait_phase = 0.0;
   double stride_period_s = 0.0;
   // Energy bookkeeping since reset(): stored(t) - stored(0) = work_in - dissipated (to RK4 error).
   double stored_energy_j = 0.0;
-  double stored_energy_start_j = 0.0;    // at reset()/set_state()
-  double work_in_j = 0.0;                // motor electromagnetic torque + human + disturbance
-  double dissipated_j = 0.0;             // all friction, damping, gear and sheath losses
+  double stored_energy_start_j = 0.0;  // at reset()/set_state()
+  double work_in_j = 0.0;              // motor electromagnetic torque + human + disturbance
+  double dissipated_j = 0.0;           // all friction, damping, gear and sheath losses
 };
 
 // What the data-acquisition hardware reports at the end of the tick.
@@ -76,10 +76,10 @@ struct CableMeasurement {
   double motor_current_a = 0.0;
   std::int32_t ankle_encoder_counts = 0;
   std::int32_t motor_encoder_counts = 0;
-  std::int32_t load_cell_adc = 0;        // signed code (0 = 0 V)
-  std::uint16_t heel_fsr_adc = 0;        // offset-binary code of the +-10 V input
+  std::int32_t load_cell_adc = 0;  // signed code (0 = 0 V)
+  std::uint16_t heel_fsr_adc = 0;  // offset-binary code of the +-10 V input
   std::uint16_t toe_fsr_adc = 0;
-  std::int16_t motor_current_adc = 0;    // signed code
+  std::int16_t motor_current_adc = 0;  // signed code
 };
 
 // Full mechanical state (for scenarios and tests).

@@ -11,10 +11,10 @@
 namespace talus::cable_plant {
 
 struct HealthyGaitParams {
-  double mean_stride_period_s = 1.1;   // self-selected treadmill walking, ~0.9 strides/s
-  double stride_cv = 0.03;             // stride-to-stride variability (coefficient of variation)
-  int stride_count = 64;               // length of the seeded schedule (then repeats)
-  double start_phase = 0.0;            // 0 = heel strike
+  double mean_stride_period_s = 1.1;  // self-selected treadmill walking, ~0.9 strides/s
+  double stride_cv = 0.03;            // stride-to-stride variability (coefficient of variation)
+  int stride_count = 64;              // length of the seeded schedule (then repeats)
+  double start_phase = 0.0;           // 0 = heel strike
   gait::FootLoadParams foot_loads{};
 };
 
@@ -22,8 +22,8 @@ struct HealthyGaitParams {
 class HealthyGait {
  public:
   HealthyGait(const HealthyGaitParams& p, std::uint64_t seed);  // allocates the schedule
-  void reset(std::uint64_t seed);                              // allocates (new schedule)
-  void advance(double dt_s);                                   // allocation-free
+  void reset(std::uint64_t seed);                               // allocates (new schedule)
+  void advance(double dt_s);                                    // allocation-free
   HealthyAnkleSample sample() const;
   const gait::GaitPhase& clock() const { return clock_.state(); }
 

@@ -37,8 +37,8 @@ struct AnkleParams {
   // which the centre of mass hangs straight below the axis; the paper's form is q_g0 = 0. For an
   // upright shank with the foot's COM anterior to the ankle (Talus convention) q_g0 = -pi/2,
   // i.e. G = m g l cos(q).
-  double mass_kg = 1.6;            // foot 1.09 kg (0.0145 x 75 kg, Winter 2009) + ~0.5 kg plate
-  double com_distance_m = 0.07;    // ankle axis -> lumped COM (Winter 2009 foot COM location)
+  double mass_kg = 1.6;          // foot 1.09 kg (0.0145 x 75 kg, Winter 2009) + ~0.5 kg plate
+  double com_distance_m = 0.07;  // ankle axis -> lumped COM (Winter 2009 foot COM location)
   double gravity_mps2 = 9.81;
   double gravity_zero_angle_rad = -1.5707963267948966;
 };
@@ -49,7 +49,7 @@ struct HumanParams {
   bool enabled = true;
   // Rouse et al. 2014 (stance ankle impedance, 1.5-6.5 N m/rad/kg): low end x 75 kg.
   double stiffness_stance_nm_per_rad = 112.0;
-  double damping_stance_nms_per_rad = 2.0;   // Rouse et al. 2014: ~0.03 N m s/rad/kg x 75 kg
+  double damping_stance_nms_per_rad = 2.0;  // Rouse et al. 2014: ~0.03 N m s/rad/kg x 75 kg
   // Swing: ankle impedance is an order of magnitude lower (Lee & Hogan 2016); assumed.
   double stiffness_swing_nm_per_rad = 20.0;
   double damping_swing_nms_per_rad = 0.5;
@@ -66,9 +66,9 @@ struct CableParams {
   // compression, end fittings and cuff compliance bring measured Bowden transmissions to tens of
   // kN/m; 20 kN/m chosen.
   double stiffness_n_per_m = 20000.0;
-  double damping_ns_per_m = 20.0;      // ~5 % of critical against the foot+motor reduced mass
-  double ankle_lever_m = 0.08;         // r_a: cable moment arm at the ankle (thesis lever 0.08 m)
-  double spool_radius_m = 0.02;        // r_m: motor-side spool (assumed)
+  double damping_ns_per_m = 20.0;  // ~5 % of critical against the foot+motor reduced mass
+  double ankle_lever_m = 0.08;     // r_a: cable moment arm at the ankle (thesis lever 0.08 m)
+  double spool_radius_m = 0.02;    // r_m: motor-side spool (assumed)
   // Sheath friction, capstan law T_motor = T_ankle exp(mu beta tanh(v / v_s)), v = cable speed at
   // the motor (positive = pulled in). PTFE-lined sheaths: mu ~0.1; beta = total bend angle.
   double sheath_friction_coeff = 0.10;
@@ -83,13 +83,13 @@ struct MotorParams {
   double torque_constant_nm_per_a = 0.0404;
   double terminal_resistance_ohm = 0.573;
   double rotor_inertia_kgm2 = 181.0e-7;
-  double gear_inertia_kgm2 = 15.0e-7;       // gearhead + spool, referred to the motor (assumed)
+  double gear_inertia_kgm2 = 15.0e-7;  // gearhead + spool, referred to the motor (assumed)
   double gear_ratio = 12.0;
-  double gear_efficiency = 0.81;            // applied when the motor drives the cable
+  double gear_efficiency = 0.81;  // applied when the motor drives the cable
   // No-load current 270 mA at 5600 rpm -> 10.9 mN m of friction, split into Coulomb + viscous.
   double viscous_damping_nms_per_rad = 1.0e-5;
   double coulomb_friction_nm = 0.005;
-  double friction_velocity_radps = 1.0;     // tanh regularisation
+  double friction_velocity_radps = 1.0;  // tanh regularisation
 };
 
 // Servo drive in current mode (maxon ESCON 50/5 class), 24 V supply.
@@ -129,7 +129,7 @@ struct DisturbanceParams {
   double bias_nm = 0.0;
   double sine_amplitude_nm = 0.0;
   double sine_frequency_hz = 1.0;
-  double noise_rms_nm = 0.0;          // first-order low-pass Gaussian noise, ZOH per tick
+  double noise_rms_nm = 0.0;  // first-order low-pass Gaussian noise, ZOH per tick
   double noise_bandwidth_hz = 5.0;
 };
 
@@ -141,10 +141,10 @@ struct CablePlantParams {
   DriveParams drive;
   SensorParams sensors;
   DisturbanceParams disturbance;
-  double tick_s = 0.001;               // command/measurement period (1 kHz bridge tick)
-  double internal_rate_hz = 10000.0;   // RK4 rate, >= 10 kHz, rounded to a multiple of the tick
-  double initial_tension_n = 5.0;      // reset() winds the motor to this pretension
-  bool sensor_noise = true;            // false: quantisation only
+  double tick_s = 0.001;              // command/measurement period (1 kHz bridge tick)
+  double internal_rate_hz = 10000.0;  // RK4 rate, >= 10 kHz, rounded to a multiple of the tick
+  double initial_tension_n = 5.0;     // reset() winds the motor to this pretension
+  bool sensor_noise = true;           // false: quantisation only
 };
 
 }  // namespace talus::cable_plant

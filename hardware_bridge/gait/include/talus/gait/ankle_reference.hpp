@@ -50,11 +50,11 @@ AnkleReference ankle_reference(double phase, double period_s);
 // Vertical heel reference z_h_ref = -L sin(theta) and its analytic time derivatives
 // (chain rule, thesis Appendix C lines 133-140 derived correctly; see heel_reference_thesis_printed).
 struct HeelReference {
-  double z_m = 0.0;          // z_h_ref
-  double dz_mps = 0.0;       // dz/dt
-  double d2z_mps2 = 0.0;     // d2z/dt2
-  double d3z_mps3 = 0.0;    // d3z/dt3
-  double d4z_mps4 = 0.0;   // d4z/dt4
+  double z_m = 0.0;       // z_h_ref
+  double dz_mps = 0.0;    // dz/dt
+  double d2z_mps2 = 0.0;  // d2z/dt2
+  double d3z_mps3 = 0.0;  // d3z/dt3
+  double d4z_mps4 = 0.0;  // d4z/dt4
 };
 HeelReference heel_reference(double phase, double period_s, double lever_arm_m = kHeelLeverArmM);
 

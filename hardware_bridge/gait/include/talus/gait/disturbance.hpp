@@ -25,11 +25,11 @@ inline constexpr std::array<FourierTerm, 4> kAnkleMomentFitNmPerKg{{
 }};
 
 struct GroundDisturbanceParams {
-  double weight_kg = 80.0;          // subject mass W (Table 6.1: 80 or 60 kg)
-  double grf_scale = 1.0;           // `grfconst`, Appendix C line 41
-  double lever_arm_m = 0.086;       // Appendix C line 108
-  double stance_fraction = 0.6;     // stance ends at 60 % of the stride (line 107)
-  double swing_force_n = 10.0;      // line 113
+  double weight_kg = 80.0;       // subject mass W (Table 6.1: 80 or 60 kg)
+  double grf_scale = 1.0;        // `grfconst`, Appendix C line 41
+  double lever_arm_m = 0.086;    // Appendix C line 108
+  double stance_fraction = 0.6;  // stance ends at 60 % of the stride (line 107)
+  double swing_force_n = 10.0;   // line 113
 };
 
 // Ankle moment per body mass from the `cog` fit [N m / kg] (valid over the stance part of the stride).

@@ -25,15 +25,15 @@ struct StrideSchedule {
 // Stride-to-stride variability: `count` periods ~ N(mean, (cv*mean)^2), clipped to
 // mean*(1 +- 3cv) and to [min_s, max_s] (default 1.0 .. 1/0.6 s, i.e. 0.6 - 1.0 Hz stride frequency).
 // Deterministic for a given seed (std::mt19937_64).
-StrideSchedule varying_strides(double mean_period_s, double cv, int count, std::uint64_t seed,
-                               double min_s = 1.0, double max_s = 1.0 / 0.6);
+StrideSchedule varying_strides(double mean_period_s, double cv, int count, std::uint64_t seed, double min_s = 1.0,
+                               double max_s = 1.0 / 0.6);
 
 struct GaitPhase {
   std::int64_t stride_index = 0;  // completed strides (heel strikes after the first)
   double phase = 0.0;             // time since heel strike / current period, [0, 1)
   double period_s = 1.0;          // current stride period
   double time_in_stride_s = 0.0;
-  double time_s = 0.0;            // since start
+  double time_s = 0.0;  // since start
 };
 
 class GaitClock {

@@ -42,27 +42,27 @@ struct SeaLayers {
 // kt*U/R = 0.0302*24/0.317 = 2.29 Nm; mechanical time constant R*J/kt^2 = 4.66 ms
 // (catalogue 4.67 ms); speed constant 317 rpm/V -> Ke = 60/(2*pi*317) = 0.0301 V*s/rad = kt.
 struct MotorParams {
-  double terminal_resistance_ohm = 0.317;       // datasheet line 10
-  double terminal_inductance_h = 0.0823e-3;     // datasheet line 11: 0.0823 mH
-  double torque_constant_nm_per_a = 0.0302;     // datasheet line 12: 30.2 mNm/A (= Ke in SI)
-  double rotor_inertia_kgm2 = 134.0e-7;         // datasheet line 16: 134 g*cm^2
-  double no_load_current_a = 0.137;             // datasheet line 3: 137 mA (-> friction)
-  double max_speed_radps = 1256.6;  // datasheet: max permissible speed 12000 rpm
+  double terminal_resistance_ohm = 0.317;    // datasheet line 10
+  double terminal_inductance_h = 0.0823e-3;  // datasheet line 11: 0.0823 mH
+  double torque_constant_nm_per_a = 0.0302;  // datasheet line 12: 30.2 mNm/A (= Ke in SI)
+  double rotor_inertia_kgm2 = 134.0e-7;      // datasheet line 16: 134 g*cm^2
+  double no_load_current_a = 0.137;          // datasheet line 3: 137 mA (-> friction)
+  double max_speed_radps = 1256.6;           // datasheet: max permissible speed 12000 rpm
 };
 
 // NI 9505 brushed DC servo drive with an FPGA PI current loop (thesis ch. 5). The PWM is
 // modelled by its average voltage: its carrier (tens of kHz) is far above the mechanics.
 struct DriveParams {
-  double bus_voltage_v = 24.0;            // thesis ch. 5: 24 V, 5 A supply for the NI 9505
-  double current_limit_a = 5.0;           // thesis ch. 5: the NI 9505 supply is 24 V / 5 A
+  double bus_voltage_v = 24.0;                // thesis ch. 5: 24 V, 5 A supply for the NI 9505
+  double current_limit_a = 5.0;               // thesis ch. 5: the NI 9505 supply is 24 V / 5 A
   double current_loop_bandwidth_hz = 1000.0;  // estimate (not in thesis), PI tuned by
                                               // pole-zero cancellation: Kp = L*wc, Ki = R*wc
 };
 
 // CPC SFK 08x02 ball screw (thesis §3.1, Appendix A Fig. A.2).
 struct ScrewParams {
-  double lead_m = 0.002;               // thesis §3.1: 2 mm lead
-  double efficiency = 0.90;            // thesis §3.1: 90 %, forward drive (eq. 3.1)
+  double lead_m = 0.002;     // thesis §3.1: 2 mm lead
+  double efficiency = 0.90;  // thesis §3.1: 90 %, forward drive (eq. 3.1)
   // Back-driving (load drives motor): eta' = tan(a - rho)/tan(a) with lead angle
   // a = atan(p/(pi*d)) = 4.55 deg (d = 8 mm) and rho from eta = tan(a)/tan(a + rho) = 0.90
   // -> rho = 0.50 deg, eta' = 0.889 (standard ball-screw relation, cf. THK/NSK catalogues).
@@ -78,11 +78,11 @@ struct ScrewParams {
 struct FrictionParams {
   // Motor brush/bearing friction: kt * I0 = 0.0302 * 0.137 = 4.14 mNm, lumped as Coulomb.
   double motor_coulomb_nm = 4.14e-3;
-  double motor_viscous_nm_per_radps = 0.0;   // lumped into the Coulomb term above
-  double transmission_coulomb_n = 2.0;       // estimate: nut + 2 LMEK 8 UU linear bushings
+  double motor_viscous_nm_per_radps = 0.0;       // lumped into the Coulomb term above
+  double transmission_coulomb_n = 2.0;           // estimate: nut + 2 LMEK 8 UU linear bushings
   double transmission_viscous_n_per_mps = 10.0;  // estimate: grease drag
-  double heel_coulomb_n = 1.0;               // estimate: 623 / SMF 63 bearings, ball joint
-  double heel_viscous_n_per_mps = 2.0;       // estimate
+  double heel_coulomb_n = 1.0;                   // estimate: 623 / SMF 63 bearings, ball joint
+  double heel_viscous_n_per_mps = 2.0;           // estimate
   // Coulomb terms are F_c * tanh(v / v_s) so RK4 sees a smooth right-hand side; below
   // |v| ~ v_s the friction acts as viscous damping of slope F_c / v_s. There is no true
   // stiction: a load below the Coulomb level creeps at ~v_s * atanh(load / F_c) instead of
@@ -100,17 +100,17 @@ struct EndStopParams {
   // Ball-screw nut travel: estimate (screw length not stated) = heel range + spring room.
   double transmission_min_m = -0.060;
   double transmission_max_m = 0.060;
-  double stiffness_n_per_m = 1.0e6;     // estimate: Al/steel stop with pad compliance
-  double damping_n_s_per_m = 500.0;     // estimate: restitution 0.40 on the 0.5 kg heel
+  double stiffness_n_per_m = 1.0e6;  // estimate: Al/steel stop with pad compliance
+  double damping_n_s_per_m = 500.0;  // estimate: restitution 0.40 on the 0.5 kg heel
 };
 
 struct SeaPlantParams {
-  double transmission_mass_kg = 0.5;      // m1, thesis §5 (measured) and §6.1
-  double heel_mass_kg = 0.5;              // m2, thesis §5 (measured) and §6.1
+  double transmission_mass_kg = 0.5;         // m1, thesis §5 (measured) and §6.1
+  double heel_mass_kg = 0.5;                 // m2, thesis §5 (measured) and §6.1
   double spring_stiffness_n_per_m = 26.0e3;  // k, thesis §3.1 (eq. 3.3) and §6.1
-  double gravity_mps2 = 9.81;             // g, thesis Appendix C line 11
+  double gravity_mps2 = 9.81;                // g, thesis Appendix C line 11
   SeaInputMode input_mode = SeaInputMode::Force;
-  double internal_rate_hz = 100.0e3;      // RK4 rate; thesis Appendix C uses dt = 1e-5 s
+  double internal_rate_hz = 100.0e3;  // RK4 rate; thesis Appendix C uses dt = 1e-5 s
   SeaIntegrator integrator = SeaIntegrator::Rk4;
   SeaLayers layers{};
   MotorParams motor{};
@@ -122,14 +122,14 @@ struct SeaPlantParams {
 
 // Sensor chain of the prototype (thesis §3.2 and ch. 5).
 struct SeaSensorParams {
-  bool noise = false;          // (e) Gaussian noise on every analogue channel
-  bool quantization = false;   // SI outputs from counts (true) or from truth (false)
-  bool estimate_velocities = false;  // ch. 5 estimators (true) or true velocities (false)
+  bool noise = false;                 // (e) Gaussian noise on every analogue channel
+  bool quantization = false;          // SI outputs from counts (true) or from truth (false)
+  bool estimate_velocities = false;   // ch. 5 estimators (true) or true velocities (false)
   QuadratureEncoderParams encoder{};  // 1024 CT x4 on the motor shaft
   // Vishay LMF2D103W, 50 mm, 10 kOhm (Table 3.1, Fig. A.3), fed with 5 V (thesis §5).
   double pot_travel_m = 0.050;
   double pot_supply_v = 5.0;
-  double pot_zero_offset_m = 0.025;  // wiper at zero spring deflection: estimate (mid travel)
+  double pot_zero_offset_m = 0.025;         // wiper at zero spring deflection: estimate (mid travel)
   AdcParams pot_adc{12, 0.0, 5.0, 2.0e-3};  // NI 9381 AI; noise 2 mV rms: estimate
   Fsr402Params fsr{};
   AdcParams fsr_adc{12, 0.0, 5.0, 2.0e-3};  // NI 9381 AI; noise: estimate

@@ -26,15 +26,15 @@ namespace talus::sim {
 // Integrated state. Work/energy accumulators are integrated by the same RK4 so the energy
 // balance is exact up to the integrator's own truncation error.
 struct SeaState {
-  double x1_m = 0.0;    // z_t, transmission (nut) position
-  double v1_mps = 0.0;  // z_t'
-  double x2_m = 0.0;    // z_h, heel position
-  double v2_mps = 0.0;  // z_h'
-  double current_a = 0.0;              // motor armature current (motor layer)
-  double current_integral_as = 0.0;    // drive PI integrator state, integral of i_err
-  double work_input_j = 0.0;           // energy supplied by the actuator input (see truth)
-  double work_disturbance_j = 0.0;     // integral of d * v2
-  double energy_dissipated_j = 0.0;    // friction, winding, screw and stop losses
+  double x1_m = 0.0;                 // z_t, transmission (nut) position
+  double v1_mps = 0.0;               // z_t'
+  double x2_m = 0.0;                 // z_h, heel position
+  double v2_mps = 0.0;               // z_h'
+  double current_a = 0.0;            // motor armature current (motor layer)
+  double current_integral_as = 0.0;  // drive PI integrator state, integral of i_err
+  double work_input_j = 0.0;         // energy supplied by the actuator input (see truth)
+  double work_disturbance_j = 0.0;   // integral of d * v2
+  double energy_dissipated_j = 0.0;  // friction, winding, screw and stop losses
   double time_s = 0.0;
 };
 
@@ -55,24 +55,24 @@ struct SeaTruth {
   double actuator_force_n = 0.0;     // force the transmission delivers to the nut (F)
   double motor_angle_rad = 0.0;
   double motor_speed_radps = 0.0;
-  bool motor_overspeed = false;      // |w| above the datasheet's max permissible speed
-  double motor_torque_nm = 0.0;      // electromagnetic torque kt*i
+  bool motor_overspeed = false;  // |w| above the datasheet's max permissible speed
+  double motor_torque_nm = 0.0;  // electromagnetic torque kt*i
   double motor_current_a = 0.0;
-  double current_ref_a = 0.0;        // after the drive's current limit
-  double motor_voltage_v = 0.0;      // drive output (after +-V_bus saturation)
+  double current_ref_a = 0.0;    // after the drive's current limit
+  double motor_voltage_v = 0.0;  // drive output (after +-V_bus saturation)
   bool voltage_saturated = false;
   double heel_stop_force_n = 0.0;          // + upwards on the heel
   double transmission_stop_force_n = 0.0;  // + upwards on the nut
   double disturbance_n = 0.0;
   // Energy terms [J]. Potential energies referenced to x = 0, i = 0.
-  double kinetic_energy_j = 0.0;     // m1, m2 and reflected rotor/screw/coupling inertia
-  double spring_energy_j = 0.0;      // k/2*(x1 - x2)^2
-  double gravity_energy_j = 0.0;     // (m1*x1 + m2*x2)*g
-  double stop_energy_j = 0.0;        // stored in end-stop contact springs
-  double magnetic_energy_j = 0.0;    // L/2*i^2
-  double work_input_j = 0.0;         // force mode, no motor: int F*v1; current mode, no
-                                     // motor: int kt*i*w; motor layer: int V*i (bus)
-  double work_disturbance_j = 0.0;   // int d*v2
+  double kinetic_energy_j = 0.0;    // m1, m2 and reflected rotor/screw/coupling inertia
+  double spring_energy_j = 0.0;     // k/2*(x1 - x2)^2
+  double gravity_energy_j = 0.0;    // (m1*x1 + m2*x2)*g
+  double stop_energy_j = 0.0;       // stored in end-stop contact springs
+  double magnetic_energy_j = 0.0;   // L/2*i^2
+  double work_input_j = 0.0;        // force mode, no motor: int F*v1; current mode, no
+                                    // motor: int kt*i*w; motor layer: int V*i (bus)
+  double work_disturbance_j = 0.0;  // int d*v2
   double energy_dissipated_j = 0.0;
   // Stored - initial stored - inputs + dissipated: stays at 0 up to integration error.
   double energy_balance_error_j = 0.0;
@@ -113,9 +113,9 @@ class SeaPlant {
   SeaPlantParams p_;
   SeaState state_;
   SeaTruth truth_;
-  double n_;            // 2*pi/lead [rad/m]
-  double j_total_;      // motor-side inertia with the active layers [kg*m^2]
-  double kp_v_per_a_;   // PI current loop gains
+  double n_;           // 2*pi/lead [rad/m]
+  double j_total_;     // motor-side inertia with the active layers [kg*m^2]
+  double kp_v_per_a_;  // PI current loop gains
   double ki_v_per_as_;
   double initial_stored_j_ = 0.0;
 };

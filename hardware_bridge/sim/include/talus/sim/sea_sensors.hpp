@@ -28,14 +28,14 @@ struct SeaSensorFrame {
   double transmission_position_m = 0.0;    // z_t
   double transmission_velocity_mps = 0.0;  // z_t'
   double pot_voltage_v = 0.0;
-  double spring_deflection_m = 0.0;        // x2 - x1, compression +
+  double spring_deflection_m = 0.0;           // x2 - x1, compression +
   double spring_deflection_filtered_m = 0.0;  // ch. 5 mean filter (if estimating)
   double spring_deflection_rate_mps = 0.0;
-  double heel_position_m = 0.0;            // z_h = z_t + deflection
-  double heel_velocity_mps = 0.0;          // z_h' = z_t' + deflection'
+  double heel_position_m = 0.0;    // z_h = z_t + deflection
+  double heel_velocity_mps = 0.0;  // z_h' = z_t' + deflection'
   double motor_current_a = 0.0;
   double fsr_voltage_v = 0.0;
-  double arch_load_estimate_n = 0.0;       // FSR curve inverted
+  double arch_load_estimate_n = 0.0;  // FSR curve inverted
 };
 
 class SeaSensors {

@@ -58,7 +58,7 @@ class Adc {
   // [0, 2^bits - 1]; code_to_volts(code) = v_min + code * lsb.
   std::uint32_t sample(double v_in) { return quantize(add_noise_and_clip(v_in)); }
   // The two halves of sample(), for callers that need the analogue value as well.
-  double add_noise_and_clip(double v_in);      // draws one noise sample if noise is enabled
+  double add_noise_and_clip(double v_in);  // draws one noise sample if noise is enabled
   std::uint32_t quantize(double v) const;  // no noise
   double code_to_volts(std::uint32_t code) const;
 

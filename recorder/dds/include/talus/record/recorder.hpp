@@ -21,21 +21,21 @@ namespace talus::record {
 
 struct RecorderOptions {
   RecordConfig config;
-  std::string output_path;      // the .mcap file to create
+  std::string output_path;  // the .mcap file to create
   bool overwrite = false;
-  std::string config_dir;       // every *.yaml / *.xml below it goes into the "config" metadata
+  std::string config_dir;  // every *.yaml / *.xml below it goes into the "config" metadata
   std::string instance = "main";
-  double duration_s = 0.0;      // 0: until SIGINT/SIGTERM
+  double duration_s = 0.0;  // 0: until SIGINT/SIGTERM
 };
 
 struct TopicCounters {
   uint64_t received = 0;
   uint64_t written = 0;
-  uint64_t sequence_gaps = 0;     // missing contract sequence numbers (the headline "dropped")
-  uint64_t rtps_gaps = 0;         // missing RTPS sequence numbers per writer
-  uint64_t dds_lost = 0;          // DDS SAMPLE_LOST status (includes what was lost before the recorder joined)
-  uint64_t sequence_restarts = 0; // one writer's numbers went backwards (a restarted process is a new writer)
-  uint64_t unwritten = 0;         // received after a write failure, or beyond the black-box window
+  uint64_t sequence_gaps = 0;      // missing contract sequence numbers (the headline "dropped")
+  uint64_t rtps_gaps = 0;          // missing RTPS sequence numbers per writer
+  uint64_t dds_lost = 0;           // DDS SAMPLE_LOST status (includes what was lost before the recorder joined)
+  uint64_t sequence_restarts = 0;  // one writer's numbers went backwards (a restarted process is a new writer)
+  uint64_t unwritten = 0;          // received after a write failure, or beyond the black-box window
   uint64_t decode_errors = 0;
 };
 

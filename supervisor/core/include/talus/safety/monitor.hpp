@@ -20,7 +20,6 @@
 
 namespace talus::safety {
 
-
 struct HeartbeatInput {
   msg::ProcessRole role = msg::ROLE_TOOL;
   const char* instance = "";
@@ -34,7 +33,7 @@ struct HeartbeatInput {
 // Cumulative DDS status counters (bus::EndpointStatus), read each loop.
 struct DdsCounters {
   uint64_t heartbeat_liveliness_lost = 0;
-  std::array<uint64_t, 2> sample_deadline_missed{};   // per DeviceId
+  std::array<uint64_t, 2> sample_deadline_missed{};  // per DeviceId
   std::array<uint64_t, 2> command_deadline_missed{};
   // Writers currently matched to the supervisor's reader of each device's samples and commands
   // (bus::EndpointStatus::matched). One bridge and one controller per device; -1: not known.

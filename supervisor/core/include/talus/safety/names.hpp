@@ -13,8 +13,8 @@ namespace talus::safety {
 const char* state_name(msg::SafetyState s);
 const char* reason_name(msg::TripReason r);
 const char* command_name(msg::OperatorCommand c);
-const char* role_name(msg::ProcessRole r);          // "bridge", "controller", ...
-const char* device_label(msg::DeviceId d);          // "left" | "right"
+const char* role_name(msg::ProcessRole r);  // "bridge", "controller", ...
+const char* device_label(msg::DeviceId d);  // "left" | "right"
 
 std::optional<msg::SafetyState> parse_state(const std::string& s);
 std::optional<msg::TripReason> parse_reason(const std::string& s);

@@ -27,7 +27,7 @@ struct MachineState {
   // Conditions that already held in DISARMED when an e-stop latched: not its causes, so not
   // latched; forgotten once they clear (should they come back, they are latched then).
   ConditionList preexisting;
-  std::array<char, 65> armed_by{};     // operator identity of the last accepted ARM
+  std::array<char, 65> armed_by{};  // operator identity of the last accepted ARM
   int64_t armed_time_ns = 0;
 };
 
@@ -61,17 +61,17 @@ struct Transition {
   bool happened = false;
   msg::SafetyState from = msg::SAFETY_STATE_BOOT;
   msg::SafetyState to = msg::SAFETY_STATE_BOOT;
-  Trip cause;                          // reason TRIP_NONE for operator transitions
+  Trip cause;  // reason TRIP_NONE for operator transitions
   std::array<char, 65> operator_id{};
   std::array<char, 129> reason{};
-  bool latched_only = false;           // state unchanged, a cause added to the latched list
+  bool latched_only = false;  // state unchanged, a cause added to the latched list
 };
 
 struct Decision {
   bool accepted = false;
   msg::SafetyState resulting = msg::SAFETY_STATE_BOOT;
-  std::array<char, 129> reason{};      // why refused, or what happened
-  Transition transition;               // happened == false for refusals and no-ops
+  std::array<char, 129> reason{};  // why refused, or what happened
+  Transition transition;           // happened == false for refusals and no-ops
   // Permissive transitions (to ARMED, or out of a latched state) must reach the event log
   // (fsync) before commit(); restrictive ones are committed first and logged after.
   bool permissive = false;

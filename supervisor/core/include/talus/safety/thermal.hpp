@@ -23,7 +23,7 @@ class WindingThermalModel {
   void step(double current_a, double dt_s);
   double load_fraction() const { return x_; }
   double equivalent_current_a() const;
-  double continuous_limit_a() const;          // I_N sqrt(trip_fraction)
+  double continuous_limit_a() const;  // I_N sqrt(trip_fraction)
   bool over_limit() const { return x_ > p_.trip_fraction; }
   bool cool_enough_to_arm() const { return x_ < p_.rearm_fraction; }
   const MotorThermalParams& params() const { return p_; }

@@ -13,22 +13,25 @@ namespace talus::safety {
 struct Trip {
   msg::TripReason reason = msg::TRIP_NONE;
   msg::DeviceId device_id = msg::DEVICE_LEFT;
-  double value = 0.0;                 // offending value, SI unit of the limit
+  double value = 0.0;  // offending value, SI unit of the limit
   double limit = 0.0;
-  int64_t time_ns = 0;                // CLOCK_REALTIME when detected
+  int64_t time_ns = 0;  // CLOCK_REALTIME when detected
   uint64_t sample_sequence_number = 0;
-  std::array<char, 97> detail{};      // SafetyStatus carries 96 characters
+  std::array<char, 97> detail{};  // SafetyStatus carries 96 characters
 };
 
 // Builds a Trip; `detail` is printf-formatted into its 96-character field.
 Trip make_trip(msg::TripReason reason, msg::DeviceId device, double value, double limit, int64_t time_ns,
-                    uint64_t sample_sequence_number, const char* fmt, ...) __attribute__((format(printf, 7, 8)));
+               uint64_t sample_sequence_number, const char* fmt, ...) __attribute__((format(printf, 7, 8)));
 
 template <std::size_t N>
 class TripList {
  public:
   static constexpr std::size_t kCapacity = N;
-  void clear() { size_ = 0; overflow_ = 0; }
+  void clear() {
+    size_ = 0;
+    overflow_ = 0;
+  }
   // Adds `t` unless full (then counted in overflow()). Returns false if it was dropped.
   bool add(const Trip& t) {
     if (size_ == N) {

@@ -10,9 +10,16 @@ if git rev-parse --is-inside-work-tree >/dev/null 2>&1; then
 else
   mapfile -t files < <(find . -path ./build -prune -o -path ./idl -prune -o \( -name '*.cpp' -o -name '*.hpp' -o -name '*.h' \) -print | sed 's|^\./||')
 fi
+existing=()
+for f in "${files[@]}"; do [[ -f "$f" ]] && existing+=("$f"); done
+files=("${existing[@]}")
+# One clang-format for the whole list (quick); file by file only to name the ones that drift.
+if clang-format --style=file --dry-run --Werror "${files[@]}" >/dev/null 2>&1; then
+  echo "check-format: ${#files[@]} file(s) formatted as .clang-format says"
+  exit 0
+fi
 bad=()
 for f in "${files[@]}"; do
-  [[ -f "$f" ]] || continue
   clang-format --style=file --dry-run --Werror "$f" >/dev/null 2>&1 || bad+=("$f")
 done
 if [[ ${#bad[@]} -gt 0 ]]; then
@@ -22,4 +29,6 @@ if [[ ${#bad[@]} -gt 0 ]]; then
   done
   exit 1
 fi
-echo "check-format: ${#files[@]} file(s) formatted as .clang-format says"
+clang-format --style=file --dry-run --Werror "${files[@]}" >&2 || true
+echo "check-format: clang-format failed on the list, though on no single file (see above)" >&2
+exit 1

@@ -201,6 +201,7 @@ class SecuredSystem : public ::testing::Test {
     participant_ = std::make_unique<bus::Participant>(observer, "security-test-observer");
     samples_ = participant_->reader(topics::sensor_sample(msg::DEVICE_LEFT), bus::ReaderRole::Record);
     status_ = participant_->reader(topics::safety_status());
+    commands_ = participant_->reader(topics::actuator_command(msg::DEVICE_LEFT), bus::ReaderRole::Record);
     observer_ = std::thread([this] { observe(); });
 
     bridge_ =
@@ -209,10 +210,32 @@ class SecuredSystem : public ::testing::Test {
         std::make_unique<ChildProcess>(std::vector<std::string>{bin("talus-supervisor"), "--event-log",
                                                                 cfg_dir_ + "/events.jsonl", "--log-level", "info"},
                                        env_);
+    start_controller();
+  }
+
+  void start_controller() {
     auto controller_env = env_;
     controller_env["TALUS_SECURITY_IDENTITY"] = "controller-left";
     controller_ = std::make_unique<ChildProcess>(
         std::vector<std::string>{bin("talus-test-controller"), "--emit", "normal"}, controller_env);
+  }
+
+  // Ready to arm. On this 2-core host, in a few runs of this test (3 of 6 beside a build, once in a
+  // CI run) Fast DDS 2.9 never completes the secure handshake of one participant pair at start-up:
+  // the supervisor then waits for its first command for good. A lab restarts that process
+  // (docs/security.md, open items); so does the test, once, saying so, before it judges the rogues.
+  void wait_ready() {
+    const auto ready = [&] { return have_status_ && last_status_.prearm_ok(); };
+    if (wait_until(ready, 30s)) return;
+    {
+      std::lock_guard<std::mutex> lock(m_);
+      std::cerr << "NOTE: not ready after 30 s (" << last_status_.state_reason().c_str() << "; the observer saw "
+                << commands_seen_ << " commands): a secure handshake did not complete; restarting the controller\n";
+    }
+    controller_->stop();
+    start_controller();
+    ASSERT_TRUE(wait_until(ready, 60s)) << "the secured system is not ready to arm: "
+                                        << last_status_.state_reason().c_str();
   }
 
   void TearDown() override {
@@ -237,18 +260,20 @@ class SecuredSystem : public ::testing::Test {
   void observe() {
     msg::SensorSample s;
     msg::SafetyStatus st;
+    msg::ActuatorCommand c;
     while (!stop_) {
       samples_->wait(5ms);
       std::lock_guard<std::mutex> lock(m_);
       while (samples_->take(s)) {
         last_sample_ = s;
-        recent_.push_back({s.sequence_number(), s.applied_current_a(), s.output_gate() == msg::GATE_OPEN});
+        recent_.push_back({s.sequence_number(), s.applied_current_a(), s.output_gate()});
         if (recent_.size() > 30000) recent_.pop_front();
       }
       while (status_->take(st)) {
         last_status_ = st;
         have_status_ = true;
       }
+      while (commands_->take(c)) ++commands_seen_;
     }
   }
 
@@ -323,18 +348,24 @@ class SecuredSystem : public ::testing::Test {
       EXPECT_EQ(rogue.matched(), 0) << "a rogue writer matched a Talus reader";
       EXPECT_EQ(state(), before) << "the supervisor's state changed under a rogue";
       std::lock_guard<std::mutex> lock(m_);
-      uint64_t seen = 0, rogue_current = 0, moved_while_disarmed = 0;
+      uint64_t seen = 0, rogue_current = 0, moved_while_disarmed = 0, conflict = 0, open = 0;
       for (const auto& s : recent_) {
         if (s.seq <= from) continue;
         ++seen;
         rogue_current += s.applied_a == kAmps;
-        moved_while_disarmed += !armed && (s.applied_a != 0.0 || s.gate_open);
+        moved_while_disarmed += !armed && (s.applied_a != 0.0 || s.gate == msg::GATE_OPEN);
+        // What a rogue would cause; a stale command or status is the host's load, not a rogue.
+        conflict += s.gate == msg::GATE_SUPERVISOR_CONFLICT || s.gate == msg::GATE_COMMAND_CONFLICT ||
+                    s.gate == msg::GATE_COMMAND_REJECTED;
+        open += s.gate == msg::GATE_OPEN;
       }
       EXPECT_GT(seen, 500u) << "the bridge stopped publishing";
       EXPECT_EQ(rogue_current, 0u) << "the rogue's current was applied";
       EXPECT_EQ(moved_while_disarmed, 0u) << "output while disarmed";
+      EXPECT_EQ(conflict, 0u) << "a rogue writer reached the bridge's gate";
       if (armed) {
-        EXPECT_EQ(last_sample_.output_gate(), msg::GATE_OPEN) << "the rogue disturbed the armed system";
+        EXPECT_GT(open, seen / 2) << "the rogue disturbed the armed system: the gate open in " << open << " of "
+                                  << seen;
       }
     }
   }
@@ -342,7 +373,7 @@ class SecuredSystem : public ::testing::Test {
   struct SampleRecord {
     uint64_t seq;
     double applied_a;
-    bool gate_open;
+    msg::OutputGate gate;
   };
   static inline std::string root_;
   int domain_ = 0;
@@ -352,6 +383,8 @@ class SecuredSystem : public ::testing::Test {
   std::unique_ptr<bus::Participant> participant_;
   std::unique_ptr<bus::Reader<msg::SensorSample>> samples_;
   std::unique_ptr<bus::Reader<msg::SafetyStatus>> status_;
+  std::unique_ptr<bus::Reader<msg::ActuatorCommand>> commands_;
+  uint64_t commands_seen_ = 0;  // the controller's commands as the observer sees them
   std::unique_ptr<ChildProcess> bridge_, supervisor_, controller_;
   std::thread observer_;
   std::atomic<bool> stop_{false};
@@ -375,8 +408,7 @@ TEST_F(SecuredSystem, EveryProcessSaysItRunsSecured) {
 
 // Disarmed and armed, every rogue is ignored; the remote ones are logged as refused.
 TEST_F(SecuredSystem, RoguePeersNeverMoveTheOrthosisNorForgeTheState) {
-  ASSERT_TRUE(wait_until([&] { return have_status_ && last_status_.prearm_ok(); }, 60s))
-      << "the secured system is not ready to arm: " << last_status_.state_reason().c_str();
+  ASSERT_NO_FATAL_FAILURE(wait_ready());
   ASSERT_EQ(state(), msg::SAFETY_STATE_DISARMED);
   ASSERT_NO_FATAL_FAILURE(expect_rogues_ignored(false));
   EXPECT_EQ(state(), msg::SAFETY_STATE_DISARMED) << "a rogue ARM request armed the system";

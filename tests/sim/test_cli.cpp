@@ -8,22 +8,11 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "sim_cli.hpp"
 #include "talus/simrun/run.hpp"
 
 namespace {
-struct Proc {
-  int status;
-  std::string out;
-};
-Proc sh(const std::string& args) {
-  const std::string cmd = std::string(TALUS_BIN_DIR) + "/talus-sim " + args + " 2>/dev/null";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (p && std::fgets(buf.data(), buf.size(), p)) out += buf.data();
-  const int st = p ? pclose(p) : -1;
-  return {WEXITSTATUS(st), out};
-}
+talus::testing::SimRun sh(const std::string& args) { return talus::testing::run_talus_sim(args); }
 }  // namespace
 
 TEST(SimCli, TableJsonHasThePromisedShape) {

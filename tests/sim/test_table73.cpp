@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "sim_cli.hpp"
 #include "talus/simrun/run_config.hpp"
 #include "talus/simrun/tables.hpp"
 
@@ -54,14 +55,10 @@ TEST(Table73, BothLawsStableWithTenPercentStrideVariability) {
 
 TEST(Table73, CliJsonHasThePromisedShape) {
   // One stride after one warm-up stride: the shape, not the numbers.
-  const std::string cmd = std::string(TALUS_BIN_DIR) +
-                          "/talus-sim --table 7.3 --json --quiet --cycles 1 --warmup-strides 1 " +
-                          "--controller-config " + TALUS_SOURCE_DIR + "/config/controller.yaml 2>/dev/null";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (p && std::fgets(buf.data(), buf.size(), p)) out += buf.data();
-  ASSERT_EQ(p ? WEXITSTATUS(pclose(p)) : -1, 0) << out;
+  const auto [status, out] = talus::testing::run_talus_sim(
+      std::string("--table 7.3 --json --quiet --cycles 1 --warmup-strides 1 --controller-config ") + TALUS_SOURCE_DIR +
+      "/config/controller.yaml");
+  ASSERT_EQ(status, 0) << out;
   const auto j = nlohmann::json::parse(out);
   ASSERT_EQ(j["subjects"].size(), 3u);
   EXPECT_EQ(j["subjects"][0]["subject"], 1);
@@ -140,13 +137,9 @@ TEST(DemoWorld, ShippedRigTracksNoWorseThanBeforeTheWearerBranch) {
   // ./talus demo's world offline (bridge.yaml + controller.yaml, as talus-sim --rig): the bridge's
   // sim_sea world keeps the wearer off (layers.wearer: false), the controller ships gamma 1e-11
   // with projection + anti-windup. Before this branch: 5.55 mm RMS (gamma 0, no wearer layer).
-  const std::string cmd = std::string(TALUS_BIN_DIR) + "/talus-sim --rig --config-dir " + TALUS_SOURCE_DIR +
-                          "/config --duration 20 --json --quiet 2>/dev/null";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (p && std::fgets(buf.data(), buf.size(), p)) out += buf.data();
-  ASSERT_EQ(p ? WEXITSTATUS(pclose(p)) : -1, 0) << out;
+  const auto [status, out] = talus::testing::run_talus_sim(std::string("--rig --config-dir ") + TALUS_SOURCE_DIR +
+                                                           "/config --duration 20 --json --quiet");
+  ASSERT_EQ(status, 0) << out;
   const auto j = nlohmann::json::parse(out);
   const auto& t = j.contains("tracking") ? j["tracking"] : j;
   ASSERT_TRUE(t["ok"].get<bool>()) << out;

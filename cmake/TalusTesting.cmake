@@ -1,10 +1,13 @@
 # talus_add_gtest(<name> SOURCES <files...> LIBS <targets...> [LABELS <labels...>] [RUN_SERIAL]
-#                 [SERIAL_FILTER <gtest filter>])
+#                 [SERIAL_FILTER <gtest filter>] [LOCK <resource>])
 # One GoogleTest executable, its tests discovered into ctest. RUN_SERIAL: ctest runs each of
 # its tests with nothing beside it (a test that loads the CPU on purpose, or one that judges
-# 1 kHz tracking over DDS); SERIAL_FILTER: only the tests matching the filter.
+# 1 kHz tracking over DDS); SERIAL_FILTER: only the tests matching the filter. LOCK: no two
+# tests holding the same resource run at once, while lighter tests still run beside them
+# (talus_full_rig: a whole launched system, five or more 1 kHz processes; two of those on 2 cores
+# starve each other's loops past the 100 ms command limit).
 function(talus_add_gtest name)
-  cmake_parse_arguments(T "RUN_SERIAL" "SERIAL_FILTER" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "RUN_SERIAL" "SERIAL_FILTER;LOCK" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main GTest::gmock)
   target_compile_definitions(${name} PRIVATE
@@ -12,6 +15,8 @@ function(talus_add_gtest name)
     TALUS_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
   if(T_RUN_SERIAL)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}" RUN_SERIAL TRUE)
+  elseif(T_LOCK)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}" RESOURCE_LOCK "${T_LOCK}")
   elseif(T_SERIAL_FILTER)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "${T_SERIAL_FILTER}"
                          PROPERTIES LABELS "${T_LABELS}" RUN_SERIAL TRUE)

@@ -10,7 +10,8 @@ talus_add_gtest(talus_deploy_manifest_test
 talus_add_gtest(talus_deploy_process_test
   SOURCES deploy_process_test.cpp
   LIBS talus_test_support talus_runtime
-  LABELS integration)
+  LABELS integration
+  LOCK talus_full_rig)
 add_dependencies(talus_deploy_process_test talus-launch talus-bridge talus-controller talus-supervisor talus-arm
   talus-reset)
 

@@ -30,7 +30,8 @@ add_dependencies(talus_lockstep_equivalence_test talus-sim talus-bridge talus-co
 talus_add_gtest(talus_trial_session_test
   SOURCES trial_session_test.cpp
   LIBS talus_test_support talus_runtime talus_trialfile
-  LABELS integration)
+  LABELS integration
+  LOCK talus_full_rig)
 add_dependencies(talus_trial_session_test talus-launch talus-bridge talus-controller talus-supervisor talus-record
   talus-arm talus-reset talus-estop)
 

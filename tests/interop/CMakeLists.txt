@@ -16,6 +16,7 @@ target_link_libraries(talus-cyclone-probe PRIVATE talus_cyclone_types CycloneDDS
 talus_add_gtest(talus_interop_test
   SOURCES cyclone_interop_test.cpp
   LIBS talus_test_support talus_runtime
-  LABELS integration)
+  LABELS integration
+  LOCK talus_full_rig)
 add_dependencies(talus_interop_test talus-cyclone-probe talus-bridge talus-supervisor talus-controller talus-record
   talus-launch)

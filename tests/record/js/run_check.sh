@@ -37,13 +37,25 @@ step() { local limit="$1"; shift; echo "-- $*" | cut -c1-160; timeout --kill-aft
 export TALUS_CONFIG_DIR="${TALUS_CONFIG_DIR:-$HERE/../../../config}"
 FILE="$WORK/live.mcap"
 rm -f "$FILE" "$WORK"/live-*.mcap
-timeout --kill-after=5 60 "$BIN/talus-record" --output "$FILE" --subject S-js --weight 71.5 --law pid --gain kp=1200 --gain kd=35 \
-  --duration 7 > "$WORK/record.log" 2>&1 &
+# The recorder runs until the probe is done (SIGTERM then, as talus-launch stops it), not for a fixed
+# duration: on a loaded host its start-up alone can take seconds.
+timeout --kill-after=5 120 "$BIN/talus-record" --output "$FILE" --subject S-js --weight 71.5 --law pid --gain kp=1200 --gain kd=35 \
+  > "$WORK/record.log" 2>&1 &
 REC=$!
 trap 'kill $REC 2>/dev/null || true' EXIT
-sleep 1.5
+for _ in $(seq 1 300); do
+  grep -q "recording to " "$WORK/record.log" 2>/dev/null && break
+  kill -0 $REC 2>/dev/null || break
+  sleep 0.1
+done
+grep -q "recording to " "$WORK/record.log" || { echo "talus-record did not start recording within 30 s:"; cat "$WORK/record.log"; exit 1; }
+sleep 1 # discovery: the probe's writers match the recorder's readers
 timeout --kill-after=5 60 "$BIN/talus-contract-probe" publish --seconds 3 > "$WORK/probe.log" 2>&1 ||
   { echo "talus-contract-probe failed ($?):"; cat "$WORK/probe.log"; exit 1; }
+sleep 1 # the last rounds reach the recorder
+# To the recorder itself: GNU timeout would pass a signal on twice (to its child and to its
+# process group), and a second signal makes talus-record exit at once (130), unfinished.
+pkill -TERM -P $REC
 rc=0; wait $REC || rc=$?
 if [ "$rc" = 124 ] && grep -q "talus-record\] \[info\] recorded " "$WORK/record.log"; then
   # The file was finished and closed (its last log line), but the process had not exited 50 s

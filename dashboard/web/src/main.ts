@@ -247,8 +247,12 @@ function updateLimits() {
   for (const p of plots) p.limits = p.def.limits(status.limits, devInfo(p.dev));
 }
 
-// Drawing takes at most half of the page's time: on a starved machine the plots slow down,
-// the E-STOP acknowledgement and the banner do not wait behind them.
+// Drawing takes at most half of the page's time and happens at most 20 times a second: on a
+// starved machine (the browser beside the 1 kHz processes on a 2-core rig PC) the plots slow
+// down, the E-STOP acknowledgement, the banner and the clicks do not wait behind them. Each draw
+// also costs the browser a raster and composite of every plot, which the JS time below does
+// not see.
+const MIN_DRAW_INTERVAL_MS = 50;
 let nextDrawAt = 0;
 function draw() {
   requestAnimationFrame(draw);
@@ -262,7 +266,7 @@ function draw() {
   }
   stats.draws++;
   stats.lastDraw = performance.now() - now;
-  nextDrawAt = performance.now() + stats.lastDraw;
+  nextDrawAt = now + Math.max(MIN_DRAW_INTERVAL_MS, 2 * stats.lastDraw);
 }
 requestAnimationFrame(draw);
 

@@ -5,11 +5,15 @@
 #     failure lines: it is reported, not hidden;
 #   - a test whose last run failed is named with the failure lines of that run (gtest's
 #     "file:line: Failure" blocks, else the last lines of its output).
-# Reads Testing/Temporary/LastTest.log, which holds every run of every test.
+# Reads Testing/Temporary/LastTest.first.log (the whole run, kept by ./talus test before its
+# retry) and LastTest.log (the retry's, or the whole run's when nothing was retried).
 set -euo pipefail
-LOG="${1:?usage: ctest-digest.sh <build dir>}/Testing/Temporary/LastTest.log"
-[ -f "$LOG" ] || { echo "ctest-digest: no $LOG"; exit 0; }
-awk '
+DIR="${1:?usage: ctest-digest.sh <build dir>}/Testing/Temporary"
+[ -f "$DIR/LastTest.log" ] || { echo "ctest-digest: no $DIR/LastTest.log"; exit 0; }
+LOGS=()
+[ -f "$DIR/LastTest.first.log" ] && LOGS+=("$DIR/LastTest.first.log")
+LOGS+=("$DIR/LastTest.log")
+awk -v dir="$DIR" '
   function keep(line) { if (nkey < 14) key[++nkey] = substr(line, 1, 220) }
   function summary(   i, s) {
     s = ""
@@ -34,8 +38,8 @@ awk '
     nflaky = 0; nfail = 0
     for (t in failed) { if (last[t] == "passed") nflaky++; else nfail++ }
     if (nflaky + nfail == 0) { print "ctest digest: every test passed on its first run"; exit }
-    printf "ctest digest: %d failed, %d flaky (failed, then passed on the retry) - %s\n", nfail, nflaky, FILENAME
+    printf "ctest digest: %d failed, %d flaky (failed, then passed on the retry) - %s\n", nfail, nflaky, dir
     for (t in failed) if (last[t] == "passed") printf "  flaky  %s; its failed run:\n%s", t, detail[t]
     for (t in failed) if (last[t] != "passed") printf "  FAILED %s (%d of %d runs failed); the last:\n%s", t, failed[t], runs[t], detail[t]
   }
-' "$LOG"
+' "${LOGS[@]}"

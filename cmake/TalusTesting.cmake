@@ -13,6 +13,13 @@ function(talus_add_gtest name)
   target_compile_definitions(${name} PRIVATE
     TALUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     TALUS_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+  # One label: gtest_discover_tests(PROPERTIES) takes name/value pairs and splits a list value
+  # into separate arguments, so "integration;netns" shifted every pair after it (the netns and
+  # dashboard tests silently lost RUN_SERIAL that way).
+  list(LENGTH T_LABELS n_labels)
+  if(n_labels GREATER 1)
+    message(FATAL_ERROR "talus_add_gtest(${name}): one label, not '${T_LABELS}'")
+  endif()
   if(T_RUN_SERIAL)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}" RUN_SERIAL TRUE)
   elseif(T_LOCK)

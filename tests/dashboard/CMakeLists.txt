@@ -34,5 +34,7 @@ target_compile_definitions(talus_dashboard_system_test PRIVATE
 add_dependencies(talus_dashboard_system_test talus_dashboard_test_js talus-dashboard talus-dashboard-user
   talus-supervisor talus-bridge talus-controller talus-sim)
 # Screenshots, logs and exported files stay in build/<preset>/tests/dashboard/artifacts/<test>/.
+# RUN_SERIAL: a headless browser beside other real-time tests misses its waits on 2 cores. One
+# label (a list would shift the property pairs: see cmake/TalusTesting.cmake).
 gtest_discover_tests(talus_dashboard_system_test DISCOVERY_TIMEOUT 60
-  PROPERTIES LABELS "browser;integration" TIMEOUT 600 RUN_SERIAL TRUE)  # a headless browser beside other real-time tests misses its waits on 2 cores
+  PROPERTIES LABELS browser TIMEOUT 600 RUN_SERIAL TRUE)

@@ -20,7 +20,7 @@ add_dependencies(talus_deploy_process_test talus-launch talus-bridge talus-contr
 talus_add_gtest(talus_netns_test
   SOURCES netns_test.cpp
   LIBS talus_test_support talus_runtime
-  LABELS integration netns
+  LABELS netns
   RUN_SERIAL)
 add_dependencies(talus_netns_test talus-launch talus-bridge talus-controller talus-supervisor talus-record talus-arm
   talus-reset)

@@ -40,6 +40,8 @@ namespace {
 struct Options {
   bool quick = false, as_json = false;
   double seconds = 60, variant_seconds = 15, soak_s = 0, warmup_s = 6;
+  bool soak_realtime = false;  // the soak with SCHED_FIFO (bridge.yaml's realtime policy) on
+  int soak_hogs = 0;           // CPU hogs beside the soak
   std::vector<std::string> sections = {"laws", "floor", "closed_loop", "variants"};
 };
 
@@ -356,6 +358,14 @@ class Bench {
                      {"seconds", seconds},
                      {"realtime_applied", s.at("realtime").at("applied")}};
     r["launch_exit"] = rc;
+    // Every trip the launcher reported (the supervisor's latched reason), so a run that tripped
+    // says why instead of only exiting non-zero.
+    json trips = json::array();
+    std::istringstream lines(launch.output());
+    for (std::string l; std::getline(lines, l);) {
+      if (l.rfind("talus-launch: TRIPPED: ", 0) == 0) trips.push_back(l.substr(std::string("talus-launch: ").size()));
+    }
+    r["trips"] = trips;
     if (per_process) {
       const double ticks_per_s = s.at("ticks_per_s").get<double>();
       json ps = json::array();
@@ -380,11 +390,17 @@ class Bench {
 
   json soak(double seconds) {
     say("soak: " + std::to_string(static_cast<int>(seconds)) + " s armed, RSS per process");
-    json r = closed_loop(Variant{"soak"}, seconds, true);
+    Variant v{"soak"};
+    v.sched_fifo = o_.soak_realtime;
+    v.hogs = o_.soak_hogs;
+    json r = closed_loop(v, seconds, true);
     return {{"seconds", seconds},
             {"processes", r["processes"]},
             {"ticks_per_s", r["ticks_per_s"]},
-            {"deadline_misses", r["deadline_misses"]}};
+            {"deadline_misses", r["deadline_misses"]},
+            {"settings", r["settings"]},
+            {"trips", r["trips"]},
+            {"launch_exit", r["launch_exit"]}};
   }
 
   static std::map<std::string, pid_t> started_pids(const std::string& out) {
@@ -487,6 +503,9 @@ void print_table(const json& r) {
   if (r.contains("soak")) {
     o << "\n  soak " << r["soak"]["seconds"] << " s: RSS growth per process [KiB]:";
     for (const auto& p : r["soak"]["processes"]) o << " " << p["name"].get<std::string>() << " " << p["rss_growth_kib"];
+    o << "\n  soak settings " << r["soak"]["settings"].dump() << ": " << r["soak"]["ticks_per_s"] << " ticks/s, "
+      << r["soak"]["deadline_misses"] << " deadline misses, " << r["soak"]["trips"].size() << " trips";
+    for (const auto& t : r["soak"]["trips"]) o << "\n    " << t.get<std::string>();
     o << "\n";
   }
 }
@@ -505,6 +524,8 @@ int main(int argc, char** argv) {
   app.add_option("--variant-seconds", o.variant_seconds,
                  "each scheduling variant (default 15; --quick 2, two variants)");
   app.add_option("--soak-s", o.soak_s, "also an armed soak this long for RSS growth (e.g. 600)");
+  app.add_flag("--soak-realtime", o.soak_realtime, "the soak with SCHED_FIFO on (bridge.yaml's realtime policy)");
+  app.add_option("--soak-hogs", o.soak_hogs, "CPU hogs beside the soak")->check(CLI::Range(0, 64));
   app.add_option("--sections", sections, "comma list of laws,floor,closed_loop,variants (default: all)");
   try {
     app.parse(argc, argv);

@@ -323,7 +323,9 @@ class Bench {
     while (launch.running()) {
       std::this_thread::sleep_for(200ms);
       const double t = static_cast<double>(monotonic_ns() - t0) * 1e-9;
-      if (pids.empty()) pids = started_pids(launch.output());
+      // Until the window opens: the launcher starts its processes one after another, and the
+      // bridge and controller come after the recorder and supervisor.
+      if (first.empty()) pids = started_pids(launch.output());
       if (first.empty() && t > o_.warmup_s + 1.0 && !pids.empty()) {
         for (const auto& [n, p] : pids) first[n] = sample_proc(p);
         window_s = -t;
@@ -526,7 +528,8 @@ int main(int argc, char** argv) {
   app.add_option("--soak-s", o.soak_s, "also an armed soak this long for RSS growth (e.g. 600)");
   app.add_flag("--soak-realtime", o.soak_realtime, "the soak with SCHED_FIFO on (bridge.yaml's realtime policy)");
   app.add_option("--soak-hogs", o.soak_hogs, "CPU hogs beside the soak")->check(CLI::Range(0, 64));
-  app.add_option("--sections", sections, "comma list of laws,floor,closed_loop,variants (default: all)");
+  app.add_option("--sections", sections,
+                 "comma list of laws,floor,closed_loop,variants (default: all; 'soak' with --soak-s: the soak alone)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -541,8 +544,10 @@ int main(int argc, char** argv) {
     o.sections.clear();
     std::istringstream ss(sections);
     for (std::string s; std::getline(ss, s, ',');) {
+      if (s == "soak" && o.soak_s > 0) continue;  // the soak alone (it runs whenever --soak-s is given)
       if (s != "laws" && s != "floor" && s != "closed_loop" && s != "variants") {
-        std::cerr << "talus-bench: unknown section '" << s << "' (laws, floor, closed_loop, variants)\n";
+        std::cerr << "talus-bench: unknown section '" << s
+                  << "' (laws, floor, closed_loop, variants; soak with --soak-s)\n";
         return 2;
       }
       o.sections.push_back(s);

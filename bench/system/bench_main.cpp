@@ -362,12 +362,15 @@ class Bench {
     r["launch_exit"] = rc;
     // Every trip the launcher reported (the supervisor's latched reason), so a run that tripped
     // says why instead of only exiting non-zero.
-    json trips = json::array();
+    // And the summary's problem lines: what made a run without trips "NOT healthy".
+    json trips = json::array(), problems = json::array();
     std::istringstream lines(launch.output());
     for (std::string l; std::getline(lines, l);) {
       if (l.rfind("talus-launch: TRIPPED: ", 0) == 0) trips.push_back(l.substr(std::string("talus-launch: ").size()));
+      if (l.rfind("  problem ", 0) == 0) problems.push_back(l.substr(2));
     }
     r["trips"] = trips;
+    r["problems"] = problems;
     if (per_process) {
       const double ticks_per_s = s.at("ticks_per_s").get<double>();
       json ps = json::array();
@@ -402,6 +405,7 @@ class Bench {
             {"deadline_misses", r["deadline_misses"]},
             {"settings", r["settings"]},
             {"trips", r["trips"]},
+            {"problems", r["problems"]},
             {"launch_exit", r["launch_exit"]}};
   }
 
@@ -508,6 +512,7 @@ void print_table(const json& r) {
     o << "\n  soak settings " << r["soak"]["settings"].dump() << ": " << r["soak"]["ticks_per_s"] << " ticks/s, "
       << r["soak"]["deadline_misses"] << " deadline misses, " << r["soak"]["trips"].size() << " trips";
     for (const auto& t : r["soak"]["trips"]) o << "\n    " << t.get<std::string>();
+    for (const auto& t : r["soak"]["problems"]) o << "\n    " << t.get<std::string>();
     o << "\n";
   }
 }

@@ -26,7 +26,8 @@ awk -v dir="$DIR" '
   inout && /^<end of output>$/ { inout = 0; next }
   inout {
     out[++nout] = substr($0, 1, 220)
-    if ($0 ~ /: Failure$/ || $0 ~ /^FAILED/ || $0 ~ /^\[  FAILED  \] .*\(/) { keep($0); after = 5; next }
+    if ($0 ~ /^\[  FAILED  \] .*\(/) { keep($0); after = 0; next }  # the end line of the test
+    if ($0 ~ /: Failure$/ || $0 ~ /^FAILED/) { keep($0); after = 5; next }
     if (after > 0) { keep($0); after-- }
     next
   }

@@ -55,8 +55,9 @@ TEST(SecuredDemo, RecorderAndDashboardRunSecuredOnTheShippedRig) {
   bool samples = false;
   for (const auto& m : r.metadata()) {
     if (m.name != "trial_end") continue;
-    const auto it = m.metadata.find(topics::sensor_sample(msg::DEVICE_LEFT).name + ".ticks");
-    ASSERT_NE(it, m.metadata.end());
+    const std::string key = topics::sensor_sample(msg::DEVICE_LEFT).name + ".ticks";
+    const auto it = m.metadata.find(key);
+    ASSERT_NE(it, m.metadata.end()) << "trial_end has no " << key << " (no sample recorded?)\n" << out;
     samples = std::stoull(it->second) > 1000;
   }
   EXPECT_TRUE(samples) << "the secured recorder recorded the 1 kHz samples";

@@ -32,7 +32,7 @@ awk -v dir="$DIR" '
     next
   }
   /^Test (Failed|Timeout|Not Run|Exception)/ {
-    runs[name]++; failed[name]++; last[name] = "failed"; detail[name] = summary(); order[name] = ++norder; next
+    runs[name]++; failed[name]++; last[name] = "failed"; detail[name] = summary(); next
   }
   /^Test Passed\./ { runs[name]++; if (name in failed) last[name] = "passed"; next }
   END {

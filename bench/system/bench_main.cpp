@@ -360,9 +360,8 @@ class Bench {
                      {"seconds", seconds},
                      {"realtime_applied", s.at("realtime").at("applied")}};
     r["launch_exit"] = rc;
-    // Every trip the launcher reported (the supervisor's latched reason), so a run that tripped
-    // says why instead of only exiting non-zero.
-    // And the summary's problem lines: what made a run without trips "NOT healthy".
+    // Every trip the launcher reported (the supervisor's latched reason) and its summary's
+    // problem lines, so a run that ends non-zero says why, with or without a trip.
     json trips = json::array(), problems = json::array();
     std::istringstream lines(launch.output());
     for (std::string l; std::getline(lines, l);) {

@@ -47,6 +47,9 @@ TEST(Bench, QuickJsonHasEverySection) {
   expect_latency(r["floor"], "floor");
   expect_latency(r["closed_loop"], "closed loop");
   EXPECT_TRUE(r["closed_loop"]["settings"].contains("sched_fifo"));
+  // Why a run ended non-zero: the launcher's trips and summary problems, as lists.
+  EXPECT_TRUE(r["closed_loop"]["trips"].is_array());
+  EXPECT_TRUE(r["closed_loop"]["problems"].is_array());
   ASSERT_GE(r["variants"].size(), 2u);
   for (const auto& v : r["variants"]) expect_latency(v, v["settings"]["name"].get<std::string>().c_str());
   std::set<std::string> procs;

@@ -83,10 +83,16 @@ try {
   const healthRow = (role, alive) => page.waitForFunction(([r, a]) => !!document.querySelector(`#health tr[data-role="${r}"][data-alive="${a}"]`),
     [role, alive], { timeout: T(60) });
   for (const role of ["bridge", "controller", "supervisor"]) await healthRow(role, "true");
+  const drawsAt = () => page.evaluate(() => [window.talus.stats.draws, performance.now()]);
+  const [d0, t0] = await drawsAt();
   await page.waitForTimeout(2500);
+  const [d1, t1] = await drawsAt();
   const fps = await page.evaluate(() => window.talus.stats.lastFps);
   result("plot_fps", fps.toFixed(1));
-  log(`live: DISARMED, plots drawing, ${fps.toFixed(1)} plot frames/s from the server`);
+  result("plot_draws_per_s", ((d1 - d0) / ((t1 - t0) / 1000)).toFixed(1));
+  log(`live: DISARMED, plots drawing, ${fps.toFixed(1)} plot frames/s from the server, ${d1 - d0} redraws in ${(t1 - t0).toFixed(0)} ms`);
+  // The page redraws at most every 50 ms (main.ts), however often frames arrive.
+  if (d1 - d0 > (t1 - t0) / 50 + 1) throw new Error(`${d1 - d0} redraws in ${(t1 - t0).toFixed(0)} ms: more than 20 per second`);
   await shot("01-live-disarmed.png");
 
   step = "arm without login";

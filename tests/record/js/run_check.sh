@@ -58,8 +58,8 @@ sleep 1 # the last rounds reach the recorder
 pkill -TERM -P $REC
 rc=0; wait $REC || rc=$?
 if [ "$rc" = 124 ] && grep -q "talus-record\] \[info\] recorded " "$WORK/record.log"; then
-  # The file was finished and closed (its last log line), but the process had not exited 50 s
-  # later (seen twice in fresh-clone runs: a hang in DDS teardown). The readers below still
+  # The file was finished and closed (its last log line), but the process had not exited by the
+  # time limit (seen twice in fresh-clone runs: a hang in DDS teardown). The readers below still
   # judge the file; the hang is reported, not hidden.
   echo "WARNING: talus-record finished its file but did not exit; killed by timeout (teardown hang)"
 elif [ "$rc" != 0 ]; then

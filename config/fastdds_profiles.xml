@@ -9,7 +9,7 @@
   command    as sensor                    ActuatorCommand       1 kHz, newest wins
   state      reliable, transient-local    ControllerState       1 kHz
              writer / volatile reader
-  safety     as state, deadline 50 ms     SafetyStatus          >= 200 Hz + per sample
+  safety     as state, deadline 50 ms     SafetyStatus          200 Hz + at once on a change
   event      reliable, transient-local,   SafetyEvent, OperatorResponse
              reader keep-last 64
   operator   reliable, VOLATILE           OperatorRequest (never replayed to late joiners)

@@ -2,7 +2,7 @@
 # DDS activity (unknown keys, wrong types, out-of-range values: exit 2 with file:line:key).
 # What each limit means, the layer that enforces it and how a trip clears: docs/safety.md.
 
-tick_hz: 200                  # periodic evaluation + SafetyStatus (>= 100 Hz; also one per SensorSample)
+tick_hz: 200                  # periodic evaluation + SafetyStatus (>= 100 Hz; also at once when a sample's verdict changes it)
 restart_after_crash_delay_ms: 3500  # previous run died: join DDS after its participant lease (3 s,
                               # fastdds_profiles.xml) so the shared-memory port is not a dead one
 event_log: ../trials/safety-events.jsonl   # JSON lines, fsync'd; relative to this file's folder

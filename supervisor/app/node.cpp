@@ -14,6 +14,7 @@
 #include "talus/process.hpp"
 #include "talus/safety/names.hpp"
 #include "talus/safety/requests.hpp"
+#include "talus/safety/status_pacer.hpp"
 
 namespace talus::supervisor {
 namespace {
@@ -56,6 +57,7 @@ struct SupervisorNode::Impl {
   msg::Heartbeat hb_in;
   msg::OperatorRequest request;
   TransitionList transitions;
+  safety::StatusPacer pacer;
   uint64_t status_seq = 0, event_seq = 0, cycles = 0;
   int64_t period_ns;
   LatencyHistogram verdict_latency;  // sample publish -> status publish (same host clocks)
@@ -143,6 +145,7 @@ struct SupervisorNode::Impl {
     sup.state_reason(reason, sizeof(reason));
     status.state_reason(reason);
     status_writer->write(status);
+    pacer.published(safety::digest_of(sup));
   }
 
   static void to_msg(const safety::Trip& t, msg::Trip& out) {
@@ -254,10 +257,17 @@ struct SupervisorNode::Impl {
 
   // Automatic transitions are committed already (restrictive): publish first, log after.
   // A log failure is itself a condition, so re-evaluate until nothing new happens.
+  enum class Publish { Always, OnChange, SampleVerdict };
   void evaluate_and_handle(bool publish_always) {
+    evaluate_and_handle(publish_always ? Publish::Always : Publish::OnChange);
+  }
+  void evaluate_and_handle(Publish when, bool bridge_waits_per_sample = true) {
     const int64_t now = monotonic_ns();
     sup.evaluate(now, realtime_ns(), transitions);
-    if (publish_always || transitions.size) publish_status();
+    bool publish = when == Publish::Always || transitions.size;
+    if (when == Publish::SampleVerdict && !publish)
+      publish = pacer.sample_verdict_due(safety::digest_of(sup), bridge_waits_per_sample);
+    if (publish) publish_status();
     for (int round = 0; round < 4 && transitions.size; ++round) {
       const TransitionList done = transitions;
       bool log_failed = false;
@@ -337,7 +347,8 @@ struct SupervisorNode::Impl {
     }
   }
 
-  // Every sample gets its own verdict: evaluate, then publish with its sequence number.
+  // Every sample is evaluated as it arrives; its verdict is published at once when it changes
+  // anything or a bridge waits for it, else with the next tick (safety::StatusPacer).
   void drain_samples() {
     for (int i = 0; i < 2; ++i) {
       if (!samples[i]) continue;
@@ -345,8 +356,9 @@ struct SupervisorNode::Impl {
       while (samples[i]->take(sample)) {
         sup.on_sample(d, sample, monotonic_ns());
         sup.mark_evaluated(d);
-        evaluate_and_handle(true);
-        verdict_latency.record(status.publish_time_ns() - sample.publish_time_ns());
+        const uint64_t before = status_seq;
+        evaluate_and_handle(Publish::SampleVerdict, sup.monitor().bridge_waits_per_sample(d));
+        if (status_seq != before) verdict_latency.record(status.publish_time_ns() - sample.publish_time_ns());
       }
     }
   }
@@ -482,9 +494,11 @@ struct SupervisorNode::Impl {
                            {"right", sup.monitor().thermal_load(msg::DEVICE_RIGHT)}};
     write_log(stop);
     publish_status();
-    spdlog::info("stopped in {}; verdict latency p50 {:.0f} us, p99 {:.0f} us, max {:.0f} us",
-                 safety::state_name(sup.state()), verdict_latency.percentile(50) * 1e-3,
-                 verdict_latency.percentile(99) * 1e-3, verdict_latency.max() * 1e-3);
+    spdlog::info(
+        "stopped in {}; verdict latency p50 {:.0f} us, p99 {:.0f} us, max {:.0f} us; sample verdicts {} at once, {} "
+        "with the next tick",
+        safety::state_name(sup.state()), verdict_latency.percentile(50) * 1e-3, verdict_latency.percentile(99) * 1e-3,
+        verdict_latency.max() * 1e-3, pacer.sample_verdicts_at_once(), pacer.sample_verdicts_deferred());
   }
 };
 

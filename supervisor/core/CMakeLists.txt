@@ -10,6 +10,7 @@ add_library(talus_safety STATIC
   src/monitor.cpp
   src/state_machine.cpp
   src/supervisor.cpp
-  src/requests.cpp)
+  src/requests.cpp
+  src/status_pacer.cpp)
 target_include_directories(talus_safety PUBLIC include)
 target_link_libraries(talus_safety PUBLIC talus_contracts PRIVATE talus_enum_names)

@@ -5,6 +5,7 @@ target_link_libraries(talus-test-controller PRIVATE talus_runtime)
 
 talus_add_gtest(talus_safety_test
   SOURCES state_machine_test.cpp monitor_test.cpp checks_test.cpp requests_test.cpp config_and_log_test.cpp policy_test.cpp
+    status_pacer_test.cpp
   LIBS talus_supervisor_app
   LABELS unit)
 

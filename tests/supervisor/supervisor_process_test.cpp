@@ -724,28 +724,39 @@ TEST_F(SupervisorSystem, EventLogWriteFailureBlocksArming) {
   event_log_ = cfg_dir_ + "/events.jsonl";  // TearDown must not read /dev/full
 }
 
-TEST_F(SupervisorSystem, StatusEverySampleAndAtLeast100HzWithout) {
+TEST_F(SupervisorSystem, StatusAtLeast100HzAndNotEchoedForEverySteadySample) {
   start_supervisor();
   ASSERT_TRUE(wait_state(msg::SAFETY_STATE_DISARMED));
   // No bridge: only the periodic tick publishes. Count over 2 s (tick 200 Hz; assert >= 100 Hz).
-  std::atomic<uint64_t> n{0};
   bus::Participant counter(sys_, "status-counter");
   auto reader = counter.reader(topics::safety_status());
   msg::SafetyStatus s;
   uint64_t first = 0, last = 0;
-  const auto end = std::chrono::steady_clock::now() + 2s;
-  while (std::chrono::steady_clock::now() < end) {
-    reader->wait(20ms);
-    while (reader->take(s)) {
-      if (!first) first = s.sequence_number();
-      last = s.sequence_number();
+  auto count_for = [&](std::chrono::milliseconds window) {
+    first = last = 0;
+    const auto end = std::chrono::steady_clock::now() + window;
+    while (std::chrono::steady_clock::now() < end) {
+      reader->wait(20ms);
+      while (reader->take(s)) {
+        if (!first) first = s.sequence_number();
+        last = s.sequence_number();
+      }
     }
-  }
-  EXPECT_GE(last - first, 200u) << "SafetyStatus must be published at >= 100 Hz";
-  // With a bridge: each sample's verdict carries its sequence number, close behind the newest.
+    return last - first;
+  };
+  EXPECT_GE(count_for(2s), 200u) << "SafetyStatus must be published at >= 100 Hz";
+  // With a periodic bridge every sample is judged (the verdict names it, close behind the
+  // newest), but a verdict that changes nothing waits for the next tick (safety::StatusPacer):
+  // far fewer statuses than samples. Echoing every sample gave more statuses than samples.
   start_bridge();
   ASSERT_TRUE(
       wait_until([&] { return sample_count_ > 500 && last_status_.evaluated_sample_sequence_number()[0] > 400; }, 10s));
+  const uint64_t samples_before = latest_seq();
+  const uint64_t statuses = count_for(2s);
+  const uint64_t samples = latest_seq() - samples_before;
+  EXPECT_GE(samples, 500u) << "the bridge must tick";
+  EXPECT_LE(statuses * 2, samples) << statuses << " statuses for " << samples << " samples";
+  EXPECT_GE(statuses, 200u);
   const auto st = status();
   EXPECT_LE(latest_seq() - std::min(latest_seq(), st.evaluated_sample_sequence_number()[0]), 50u);
   EXPECT_EQ(st.evaluated_sample_sequence_number()[1], 0u) << "no right device";

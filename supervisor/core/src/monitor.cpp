@@ -147,7 +147,10 @@ void Monitor::on_heartbeat(const HeartbeatInput& hb, int64_t now_ns) {
   }
   if (hb.role == msg::ROLE_BRIDGE) {
     for (auto& t : dev_) {
-      if (t.configured && std::strcmp(device_label(t.id), hb.instance) == 0) t.bridge_lockstep = hb.loop_period_ns == 0;
+      if (t.configured && std::strcmp(device_label(t.id), hb.instance) == 0) {
+        t.bridge_lockstep = hb.loop_period_ns == 0;
+        t.bridge_periodic = hb.loop_period_ns > 0;
+      }
     }
   }
   for (auto& pt : procs_) {

@@ -111,6 +111,9 @@ class Monitor {
 
   uint64_t last_sample_sequence(msg::DeviceId d) const { return dev_[device_index(d)].sample.sequence_number(); }
   bool has_sample(msg::DeviceId d) const { return dev_[device_index(d)].have_sample; }
+  // Whether the bridge of `d` may wait for a verdict on each sample: it ticks in lockstep, or
+  // no heartbeat has said yet that its loop is periodic.
+  bool bridge_waits_per_sample(msg::DeviceId d) const { return !dev_[device_index(d)].bridge_periodic; }
   // Ankle angle of the newest sample [rad] (converted for the series-elastic device).
   double ankle_angle_rad(msg::DeviceId d) const;
   double thermal_load(msg::DeviceId d) const { return dev_[device_index(d)].thermal.load_fraction(); }
@@ -136,6 +139,7 @@ class Monitor {
     int32_t sample_writers = -1, command_writers = -1;  // DdsCounters; -1 not known
     // A lockstep bridge ticks when answered, not by the clock: DDS deadlines say nothing then.
     bool bridge_lockstep = false;
+    bool bridge_periodic = false;  // its heartbeat said loop period > 0 (not yet known: false)
   };
   struct ProcessTrack {
     RequiredProcess req;

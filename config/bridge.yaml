@@ -12,8 +12,8 @@ mode:
   catch_up_ms: 50            # realtime: a tick woken late is a missed deadline (counted); the ticks it missed then run back to back, up to this far behind, so the bridge keeps 1 tick per period; further behind they are skipped
 
 realtime:                    # one policy for bridge, controller, supervisor (services/include/talus/realtime.hpp)
-  sched_fifo: false          # auto: SCHED_FIFO where this user may, else one note; true; false. Off by default: on a
-                             # 2-core host the three FIFO processes starve the recorder (docs/performance.md)
+  sched_fifo: auto           # auto: SCHED_FIFO where this user may (root, CAP_SYS_NICE, RLIMIT_RTPRIO), else one note; true; false
+                             # (the tests run with TALUS_REALTIME=off; measured effect: docs/performance.md)
   priority: 80               # the 1 kHz tick: above the controller (75) and the supervisor (70)
   middleware_priority: 70    # Fast DDS's threads (receive, events): below the tick, above every normal process
   cpu: -1                    # -1: no pinning

@@ -6,7 +6,7 @@ control_period_s: 0.001           # nominal sample period of the bridge (1 kHz)
 follow_supervisor: true           # zero output unless SafetyStatus is ARMED. false = TEST ONLY.
 
 realtime:                         # the thread answering every sample (policy: bridge.yaml realtime)
-  sched_fifo: false               # auto | true | false, as bridge.yaml
+  sched_fifo: auto                # auto | true | false, as bridge.yaml
   priority: 75                    # between the bridge's tick (80) and the supervisor (70)
   middleware_priority: 65         # its DDS threads
   cpu: -1

@@ -8,7 +8,7 @@ restart_after_crash_delay_ms: 3500  # previous run died: join DDS after its part
 event_log: ../trials/safety-events.jsonl   # JSON lines, fsync'd; relative to this file's folder
 
 realtime:                     # the verdict is on the reaction path (policy: bridge.yaml realtime)
-  sched_fifo: false           # auto | true | false, as bridge.yaml
+  sched_fifo: auto            # auto | true | false, as bridge.yaml
   priority: 70                # below the bridge's 80 and the controller's 75
   middleware_priority: 60     # its DDS threads: above every normal process, so a CPU hog cannot starve the verdict
   cpu: -1                     # -1: no pinning

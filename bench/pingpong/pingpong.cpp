@@ -24,8 +24,10 @@ namespace {
 const Topic<msg::SensorSample> kPing{"talus/bench/ping", QosClass::Sensor};
 const Topic<msg::ActuatorCommand> kPong{"talus/bench/pong", QosClass::Command};
 
-int run_pong(const SystemConfig& sys, double seconds) {
+int run_pong(const SystemConfig& sys, double seconds, const RealtimeSettings& rt) {
+  prepare_middleware_threads(rt);  // as the controller: DDS threads below the answering thread
   bus::Participant participant(sys, "talus-bench-pong");
+  apply_loop_realtime(rt);
   auto samples = participant.reader(kPing);
   auto commands = participant.writer(kPong);
   msg::SensorSample s;
@@ -122,19 +124,26 @@ int main(int argc, char** argv) {
   double seconds = 10, rate_hz = 1000, wait_ms = 0.5;
   RealtimeSettings rt;
   bool fifo = false;
+  std::string realtime = "off";
   app.add_option("role", role, "ping | pong")->required()->check(CLI::IsMember({"ping", "pong"}));
   app.add_option("--seconds", seconds, "how long to ping (pong: stop after, 0 = until signalled)");
   app.add_option("--rate", rate_hz, "pings per second")->check(CLI::Range(1.0, 10000.0));
   app.add_option("--wait-ms", wait_ms, "how long ping waits for each answer (bridge.yaml mode.command_wait_ms)");
-  app.add_flag("--sched-fifo", fifo,
-               "ping's loop thread at SCHED_FIFO, its DDS threads 10 below (as bridge.yaml realtime)");
+  app.add_flag("--sched-fifo", fifo, "as --realtime on");
+  app.add_option("--realtime", realtime,
+                 "off | auto | on: the loop thread at SCHED_FIFO (ping --priority, pong 5 below), its DDS threads 10 "
+                 "below it, as bridge.yaml and controller.yaml realtime (auto: where permitted)")
+      ->check(CLI::IsMember({"off", "auto", "on"}));
   app.add_option("--priority", rt.priority, "SCHED_FIFO priority")->check(CLI::Range(1, 99));
   app.add_option("--cpu", rt.cpu, "pin ping's loop thread to this CPU");
   app.add_option("--stats-json", stats_json, "ping: write the numbers to this file");
   return run_cli("talus-bench-pingpong", app, argc, argv, [&]() -> int {
     const SystemConfig sys = load_system(common, "talus-bench-pingpong");
-    rt.sched_fifo = fifo ? RealtimeSettings::Fifo::On : RealtimeSettings::Fifo::Off;
+    rt.sched_fifo = fifo || realtime == "on" ? RealtimeSettings::Fifo::On
+                    : realtime == "auto"     ? RealtimeSettings::Fifo::Auto
+                                             : RealtimeSettings::Fifo::Off;
+    if (role == "pong") rt.priority = std::max(2, rt.priority - 5);  // the controller's place below the bridge
     rt.middleware_priority = std::max(1, rt.priority - 10);
-    return role == "pong" ? run_pong(sys, seconds) : run_ping(sys, seconds, rate_hz, wait_ms, rt, stats_json);
+    return role == "pong" ? run_pong(sys, seconds, rt) : run_ping(sys, seconds, rate_hz, wait_ms, rt, stats_json);
   });
 }

@@ -317,13 +317,13 @@ int main(int argc, char** argv) {
     fs::copy(src, dir, fs::copy_options::recursive);
     std::string bridge = read_file(dir + "/bridge.yaml");
     replace_in(bridge, "  disturbance: true", "  disturbance: false", "bridge.yaml");
-    if (sched_fifo) replace_in(bridge, "sched_fifo: false", "sched_fifo: true", "bridge.yaml");
+    if (sched_fifo) replace_in(bridge, "sched_fifo: auto", "sched_fifo: true", "bridge.yaml");
     std::ofstream(dir + "/bridge.yaml") << bridge;
     std::string safety = read_file(dir + "/safety.yaml");
     replace_in(safety, "motor_current_peak_a: 6.0", "motor_current_peak_a: " + std::to_string(kPeakLimitA),
                "safety.yaml");
     replace_in(safety, "    initial_fraction: 1.0", "    initial_fraction: 0.0", "safety.yaml");
-    if (sched_fifo) replace_in(safety, "  sched_fifo: false", "  sched_fifo: true", "safety.yaml");
+    if (sched_fifo) replace_in(safety, "  sched_fifo: auto", "  sched_fifo: true", "safety.yaml");
     std::ofstream(dir + "/safety.yaml") << safety;
     setenv("TALUS_CONFIG_DIR", dir.c_str(), 1);
     common.config_dir = dir;

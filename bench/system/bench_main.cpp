@@ -68,6 +68,25 @@ void edit(const fs::path& p, const std::string& from, const std::string& to) {
   write_text(p, s);
 }
 
+// realtime.sched_fifo of a process config ("auto", "true" or "false"), as written.
+std::string realtime_word(const fs::path& p) {
+  const config::ConfigNode root = config::ConfigNode::load_file(p.string());
+  const auto rt = root.optional_child("realtime");
+  if (!rt) return "false";
+  return rt->optional<std::string>("sched_fifo", "false");
+}
+
+// Sets realtime.sched_fifo of a process config to `value`, whatever it was.
+void set_sched_fifo(const fs::path& p, const std::string& value) {
+  std::string s = read_text(p);
+  const std::string key = "sched_fifo: ";
+  const auto pos = s.find(key);
+  if (pos == std::string::npos) throw std::runtime_error(p.string() + ": no " + key);
+  const auto end = s.find_first_of(" \n#", pos + key.size());
+  s.replace(pos + key.size(), end - pos - key.size(), value);
+  write_text(p, s);
+}
+
 // A process's CPU time [s] and resident memory [KiB] from /proc.
 struct ProcSample {
   double cpu_s = 0;
@@ -118,7 +137,9 @@ class CpuHog {
 
 struct Variant {
   std::string name;
-  bool sched_fifo = false;
+  // SCHED_FIFO for bridge, controller and supervisor: "shipped" (the config files' own
+  // realtime.sched_fifo), "true" or "false".
+  std::string sched_fifo = "shipped";
   int cpu = -1;
   bool recorder = true;
   int hogs = 0;
@@ -176,12 +197,12 @@ class Bench {
       const int last_cpu = std::max(0, cores - 1);
       json vs = json::array();
       std::vector<Variant> variants = {
-          Variant{"SCHED_OTHER", false, -1, true, 0},
-          Variant{"SCHED_FIFO 80", true, -1, true, 0},
-          Variant{"SCHED_FIFO 80, pinned to CPU " + std::to_string(last_cpu), true, last_cpu, true, 0},
-          Variant{"SCHED_OTHER, no recorder", false, -1, false, 0},
-          Variant{"SCHED_OTHER, " + std::to_string(cores) + " CPU hogs", false, -1, true, cores},
-          Variant{"SCHED_FIFO 80, " + std::to_string(cores) + " CPU hogs", true, -1, true, cores}};
+          Variant{"SCHED_OTHER", "false", -1, true, 0},
+          Variant{"SCHED_FIFO 80", "true", -1, true, 0},
+          Variant{"SCHED_FIFO 80, pinned to CPU " + std::to_string(last_cpu), "true", last_cpu, true, 0},
+          Variant{"SCHED_OTHER, no recorder", "false", -1, false, 0},
+          Variant{"SCHED_OTHER, " + std::to_string(cores) + " CPU hogs", "false", -1, true, cores},
+          Variant{"SCHED_FIFO 80, " + std::to_string(cores) + " CPU hogs", "true", -1, true, cores}};
       if (o_.quick) variants = {variants[1], variants[5]};  // each kind of setting once, briefly
       for (const Variant& v : variants) {
         json r = closed_loop(v, o_.variant_seconds, false);
@@ -239,7 +260,7 @@ class Bench {
     edit(dir / "safety.yaml", "    initial_fraction: 1.0", "    initial_fraction: 0.0");
     // The variant decides the scheduling of all three processes.
     for (const char* f : {"bridge.yaml", "controller.yaml", "safety.yaml"}) {
-      if (v.sched_fifo) edit(dir / f, "sched_fifo: false", "sched_fifo: true");
+      if (v.sched_fifo != "shipped") set_sched_fifo(dir / f, v.sched_fifo);
     }
     if (v.cpu >= 0) edit(dir / "bridge.yaml", "  cpu: -1 ", "  cpu: " + std::to_string(v.cpu) + " ");
     std::ostringstream m;
@@ -286,10 +307,13 @@ class Bench {
     say("floor: talus-bench-pingpong for " + std::to_string(static_cast<int>(seconds)) + " s");
     const fs::path cfg = make_config("floor", v);
     const fs::path stats = work_ / "floor" / "ping.json";
-    ChildProcess pong({bin("talus-bench-pingpong"), "pong"}, env(cfg), (work_ / "floor" / "pong.log").string());
+    ChildProcess pong({bin("talus-bench-pingpong"), "pong", "--realtime", realtime_word(cfg / "bridge.yaml")}, env(cfg),
+                      (work_ / "floor" / "pong.log").string());
     std::vector<std::string> ping{bin("talus-bench-pingpong"), "ping",         "--seconds",
                                   std::to_string(seconds),     "--stats-json", stats.string()};
-    if (v.sched_fifo) ping.push_back("--sched-fifo");
+    // The floor runs with the scheduling the closed loop gets (bridge.yaml's policy).
+    const std::string rt = realtime_word(cfg / "bridge.yaml");
+    ping.insert(ping.end(), {"--realtime", rt});
     ChildProcess p(ping, env(cfg), (work_ / "floor" / "ping.log").string());
     if (p.wait(std::chrono::milliseconds(static_cast<int64_t>(seconds * 1000) + 60000)) != 0) {
       throw std::runtime_error("talus-bench-pingpong ping failed:\n" + p.output());
@@ -301,7 +325,7 @@ class Bench {
     r["deadline_misses"] = s.at("deadline_misses");
     r["answers_late"] = s.at("answers_late");
     r["tick_jitter"] = s.at("tick_jitter");
-    r["settings"] = {{"scheduling", v.sched_fifo ? "SCHED_FIFO" : "SCHED_OTHER"}, {"seconds", seconds}};
+    r["settings"] = {{"realtime", realtime_word(cfg / "bridge.yaml")}, {"seconds", seconds}};
     return r;
   }
 
@@ -353,7 +377,7 @@ class Bench {
     r["answers_late"] = s.at("answers_late");
     r["tick_jitter"] = s.at("tick_jitter");
     r["settings"] = {{"name", v.name},
-                     {"sched_fifo", v.sched_fifo},
+                     {"sched_fifo", v.sched_fifo == "shipped" ? realtime_word(cfg / "bridge.yaml") : v.sched_fifo},
                      {"cpu", v.cpu},
                      {"recorder", v.recorder},
                      {"cpu_hogs", v.hogs},
@@ -395,7 +419,7 @@ class Bench {
   json soak(double seconds) {
     say("soak: " + std::to_string(static_cast<int>(seconds)) + " s armed, RSS per process");
     Variant v{"soak"};
-    v.sched_fifo = o_.soak_realtime;
+    if (o_.soak_realtime) v.sched_fifo = "true";
     v.hogs = o_.soak_hogs;
     json r = closed_loop(v, seconds, true);
     return {{"seconds", seconds},

@@ -29,7 +29,7 @@ add_test(NAME record.independent_readers
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/js/run_check.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
                  ${CMAKE_CURRENT_BINARY_DIR}/js)
 set_tests_properties(record.independent_readers PROPERTIES LABELS integration TIMEOUT 300
-                     ENVIRONMENT "TALUS_CONFIG_DIR=${PROJECT_SOURCE_DIR}/config")
+                     ENVIRONMENT "TALUS_CONFIG_DIR=${PROJECT_SOURCE_DIR}/config;TALUS_REALTIME=off")
 add_custom_target(talus_record_js_deps DEPENDS talus-record talus-mcap talus-record-expected talus-contract-probe talus-sim)
 
 # libFuzzer on the reader, IDL parser and CDR decoder: a short bounded run (needs clang).

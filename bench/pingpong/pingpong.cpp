@@ -114,6 +114,33 @@ int run_ping(const SystemConfig& sys, double seconds, double rate_hz, double wai
   return 0;
 }
 
+// The platform's own deadline floor: the bridge's PeriodicLoop at its priority with nothing in
+// the tick (no DDS, no work). Its misses are what the machine and kernel give any 1 kHz loop.
+int run_idle(double seconds, double rate_hz, const RealtimeSettings& rt, const std::string& stats_json) {
+  apply_loop_realtime(rt);
+  const int64_t period = static_cast<int64_t>(1e9 / rate_hz);
+  const int64_t start = monotonic_ns(), end = start + static_cast<int64_t>(seconds * 1e9);
+  uint64_t ticks = 0;
+  PeriodicLoop loop(period, 50);
+  loop.run(
+      [&] {
+        ++ticks;
+        return monotonic_ns() < end;
+      },
+      [] { return !shutdown_requested(); });
+  const double elapsed = static_cast<double>(monotonic_ns() - start) * 1e-9;
+  const nlohmann::json j = {{"process", "talus-bench-pingpong idle"},
+                            {"period_ns", period},
+                            {"elapsed_s", elapsed},
+                            {"ticks", ticks},
+                            {"ticks_per_s", static_cast<double>(ticks) / elapsed},
+                            {"deadline_misses", loop.stats().overruns},
+                            {"tick_jitter", histogram_json(loop.stats().jitter)}};
+  if (!stats_json.empty()) write_json_file(stats_json, j);
+  spdlog::info("idle loop: {} ticks, {} deadline misses", ticks, loop.stats().overruns);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -125,7 +152,9 @@ int main(int argc, char** argv) {
   RealtimeSettings rt;
   bool fifo = false;
   std::string realtime = "off";
-  app.add_option("role", role, "ping | pong")->required()->check(CLI::IsMember({"ping", "pong"}));
+  app.add_option("role", role, "ping | pong | idle (the periodic loop alone, no DDS)")
+      ->required()
+      ->check(CLI::IsMember({"ping", "pong", "idle"}));
   app.add_option("--seconds", seconds, "how long to ping (pong: stop after, 0 = until signalled)");
   app.add_option("--rate", rate_hz, "pings per second")->check(CLI::Range(1.0, 10000.0));
   app.add_option("--wait-ms", wait_ms, "how long ping waits for each answer (bridge.yaml mode.command_wait_ms)");
@@ -144,6 +173,7 @@ int main(int argc, char** argv) {
                                              : RealtimeSettings::Fifo::Off;
     if (role == "pong") rt.priority = std::max(2, rt.priority - 5);  // the controller's place below the bridge
     rt.middleware_priority = std::max(1, rt.priority - 10);
+    if (role == "idle") return run_idle(seconds, rate_hz, rt, stats_json);
     return role == "pong" ? run_pong(sys, seconds, rt) : run_ping(sys, seconds, rate_hz, wait_ms, rt, stats_json);
   });
 }

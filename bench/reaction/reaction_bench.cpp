@@ -340,6 +340,11 @@ int main(int argc, char** argv) {
     bench.answer_delay_ms = answer_delay_ms;
     if (!bench.discover()) {
       std::fprintf(stderr, "bridge/supervisor not found; logs in %s\n", dir.c_str());
+      for (const char* log : {"/bridge.log", "/supervisor.log"}) {  // why (a refused config, a crash)
+        const std::string text = read_file(dir + log);
+        std::fprintf(stderr, "--- %s (end)\n%s\n", log + 1,
+                     text.substr(text.size() > 1500 ? text.size() - 1500 : 0).c_str());
+      }
       return 1;
     }
     Stats ticks, e2e, verdict, verdict_rx;

@@ -307,8 +307,12 @@ class Bench {
     say("floor: talus-bench-pingpong for " + std::to_string(static_cast<int>(seconds)) + " s");
     const fs::path cfg = make_config("floor", v);
     const fs::path stats = work_ / "floor" / "ping.json";
-    ChildProcess pong({bin("talus-bench-pingpong"), "pong", "--realtime", realtime_word(cfg / "bridge.yaml")}, env(cfg),
-                      (work_ / "floor" / "pong.log").string());
+    // --seconds 0: until stopped (its default, 10 s, left every ping after the 10th second
+    // unanswered and counted late in floors of 20 s and more; their percentiles were then the
+    // first 10 s only).
+    ChildProcess pong(
+        {bin("talus-bench-pingpong"), "pong", "--seconds", "0", "--realtime", realtime_word(cfg / "bridge.yaml")},
+        env(cfg), (work_ / "floor" / "pong.log").string());
     std::vector<std::string> ping{bin("talus-bench-pingpong"), "ping",         "--seconds",
                                   std::to_string(seconds),     "--stats-json", stats.string()};
     // The floor runs with the scheduling the closed loop gets (bridge.yaml's policy).
@@ -326,7 +330,26 @@ class Bench {
     r["answers_late"] = s.at("answers_late");
     r["tick_jitter"] = s.at("tick_jitter");
     r["settings"] = {{"realtime", realtime_word(cfg / "bridge.yaml")}, {"seconds", seconds}};
+    r["idle_loop"] = idle_loop(cfg, std::min(seconds, 20.0));
     return r;
+  }
+
+  // The same periodic loop at the bridge's priority with nothing in it: the deadline misses
+  // this machine gives any 1 kHz loop, against which the bridge's are read.
+  json idle_loop(const fs::path& cfg, double seconds) {
+    say("floor: the periodic loop alone for " + std::to_string(static_cast<int>(seconds)) + " s");
+    const fs::path stats = work_ / "floor" / "idle.json";
+    ChildProcess p({bin("talus-bench-pingpong"), "idle", "--seconds", std::to_string(seconds), "--realtime",
+                    realtime_word(cfg / "bridge.yaml"), "--stats-json", stats.string()},
+                   env(cfg), (work_ / "floor" / "idle.log").string());
+    if (p.wait(std::chrono::milliseconds(static_cast<int64_t>(seconds * 1000) + 30000)) != 0) {
+      throw std::runtime_error("talus-bench-pingpong idle failed:\n" + p.output());
+    }
+    const json s = json::parse(read_text(stats));
+    return {{"seconds", seconds},
+            {"ticks_per_s", s.at("ticks_per_s")},
+            {"deadline_misses", s.at("deadline_misses")},
+            {"tick_jitter", s.at("tick_jitter")}};
   }
 
   json closed_loop(const Variant& v, double seconds, bool per_process) {
@@ -490,6 +513,16 @@ void print_table(const json& r) {
           "  closed loop / floor:               p50 x%.2f, p90 x%.2f, p99 x%.2f (targets: p50 <= 1.3, p99 <= 2)\n",
           r["ratio_to_floor"]["p50"].get<double>(), r["ratio_to_floor"]["p90"].get<double>(),
           r["ratio_to_floor"]["p99"].get<double>());
+      o << b;
+    }
+    if (r.contains("floor") && r["floor"].contains("idle_loop")) {
+      const json& i = r["floor"]["idle_loop"];
+      char b[200];
+      std::snprintf(
+          b, sizeof b,
+          "  the periodic loop alone (no DDS), %.0f s: %llu missed deadlines, jitter p99 %.1f us, max %.1f us\n",
+          i["seconds"].get<double>(), static_cast<unsigned long long>(i["deadline_misses"].get<uint64_t>()),
+          i["tick_jitter"]["p99_us"].get<double>(), i["tick_jitter"]["max_us"].get<double>());
       o << b;
     }
   }

@@ -46,6 +46,11 @@ TEST(Bench, QuickJsonHasEverySection) {
   EXPECT_FALSE(r["host"]["kernel"].get<std::string>().empty());
   expect_latency(r["floor"], "floor");
   expect_latency(r["closed_loop"], "closed loop");
+  // The platform's own deadline floor: the periodic loop alone, with the bridge's scheduling.
+  const json& idle = r["floor"]["idle_loop"];
+  EXPECT_GT(idle["ticks_per_s"].get<double>(), 500.0) << idle.dump();
+  EXPECT_TRUE(idle["deadline_misses"].is_number_unsigned()) << idle.dump();
+  EXPECT_GT(idle["tick_jitter"]["max_us"].get<double>(), 0.0) << idle.dump();
   EXPECT_TRUE(r["closed_loop"]["settings"].contains("sched_fifo"));
   // Why a run ended non-zero: the launcher's trips and summary problems, as lists.
   EXPECT_TRUE(r["closed_loop"]["trips"].is_array());

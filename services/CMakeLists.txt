@@ -30,6 +30,11 @@ add_library(talus_runtime STATIC
 target_include_directories(talus_runtime PUBLIC include)
 target_link_libraries(talus_runtime PUBLIC talus_core talus_msgs fastrtps CLI11::CLI11)
 
+# Counting operator new per thread (talus/heap_count.hpp): an object library, because it
+# replaces the global allocator of the program that links it (talus-bridge, talus-controller).
+add_library(talus_heap_count OBJECT src/heap_count.cpp)
+target_include_directories(talus_heap_count PUBLIC include)
+
 # Programs built on the runtime.
 add_subdirectory(launch)
 add_subdirectory(security)

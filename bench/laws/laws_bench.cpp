@@ -98,7 +98,9 @@ void DeviceAnswer(benchmark::State& state) {
   state.SetLabel(label_of(state.range(0)));
   state.counters["faulted"] = rig.ctl->faulted();
 }
-BENCHMARK(DeviceAnswer)->DenseRange(0, 2)->UseManualTime()->Unit(benchmark::kMicrosecond);
+// A fixed count: only the answer is timed, so reaching --benchmark_min_time of it took ~40 times
+// as long in untimed plant steps (minutes for the six of them); 20 000 answers are 20 s of gait.
+BENCHMARK(DeviceAnswer)->DenseRange(0, 2)->UseManualTime()->Iterations(20000)->Unit(benchmark::kMicrosecond);
 
 // The adaptive law with q = 1, 2, 3 disturbance frequencies (dimension 2q+1 of eq. 4.9-4.22).
 void AdaptiveAnswer(benchmark::State& state) {
@@ -114,7 +116,7 @@ void AdaptiveAnswer(benchmark::State& state) {
   state.SetLabel("adaptive q=" + std::to_string(state.range(0)));
   state.counters["faulted"] = rig.ctl->faulted();
 }
-BENCHMARK(AdaptiveAnswer)->DenseRange(1, 3)->UseManualTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK(AdaptiveAnswer)->DenseRange(1, 3)->UseManualTime()->Iterations(20000)->Unit(benchmark::kMicrosecond);
 
 void RigTick(benchmark::State& state) {
   Rig rig(law_of(state.range(0)));

@@ -39,7 +39,7 @@ namespace {
 
 struct Options {
   bool quick = false, as_json = false;
-  double seconds = 60, variant_seconds = 15, soak_s = 0, warmup_s = 6;
+  double seconds = 60, variant_seconds = 10, soak_s = 0, warmup_s = 6;
   bool soak_realtime = false;  // the soak with SCHED_FIFO (bridge.yaml's realtime policy) on
   int soak_hogs = 0;           // CPU hogs beside the soak
   std::vector<std::string> sections = {"laws", "floor", "closed_loop", "variants"};
@@ -274,7 +274,10 @@ class Bench {
       << "  - name: bridge-left\n    program: talus-bridge\n    args: [\"--device\", \"left\", \"--stats-json\", "
          "\"${TRIAL_DIR}/bridge-stats.json\", \"--stats-after\", \""
       << o_.warmup_s << "\"]\n"
-      << "  - name: controller-left\n    program: talus-controller\n    args: [\"--device\", \"left\"]\n"
+      << "  - name: controller-left\n    program: talus-controller\n    args: [\"--device\", \"left\", "
+         "\"--stats-json\", "
+         "\"${TRIAL_DIR}/controller-stats.json\", \"--stats-after\", \""
+      << o_.warmup_s << "\"]\n"
       << "require_heartbeats: [supervisor, bridge, controller]\narm: true\n";
     write_text(dir / "launch" / "bench.yaml", m.str());
     return dir;
@@ -296,7 +299,14 @@ class Bench {
     for (const auto& b : j.at("benchmarks")) {
       const double unit = b.value("time_unit", "ns") == "us" ? 1.0 : b.value("time_unit", "ns") == "ms" ? 1e3 : 1e-3;
       const double us = b.at("real_time").get<double>() * unit;
-      json e = {{"name", b.at("name")}, {"label", b.value("label", "")}, {"us_per_step", us}};
+      // "DeviceAnswer/0/iterations:20000/manual_time" -> "DeviceAnswer/0/manual_time": the
+      // fixed iteration count is how it is run, not what it is.
+      std::string name = b.at("name").get<std::string>();
+      if (const auto at = name.find("/iterations:"); at != std::string::npos) {
+        const auto next = name.find('/', at + 1);
+        name.erase(at, next == std::string::npos ? std::string::npos : next - at);
+      }
+      json e = {{"name", name}, {"label", b.value("label", "")}, {"us_per_step", us}};
       if (b.at("name").get<std::string>().rfind("RigTick", 0) == 0) e["sim_s_per_wall_s"] = 1e3 / us;
       r.push_back(e);
     }
@@ -417,6 +427,23 @@ class Bench {
     }
     r["trips"] = trips;
     r["problems"] = problems;
+    // operator new calls on the 1 kHz threads of the real processes (talus/heap_count.hpp), the
+    // DDS write and take included, over the measured window.
+    json heap = {{"bridge_tick_allocations", s.at("tick_heap_allocations")},
+                 {"bridge_ticks", s.at("ticks")},
+                 {"bridge_per_tick", s.at("ticks").get<double>() > 0
+                                         ? s.at("tick_heap_allocations").get<double>() / s.at("ticks").get<double>()
+                                         : 0.0}};
+    if (const fs::path cs = find_file(trials, "controller-stats.json"); !cs.empty()) {
+      const json c = json::parse(read_text(cs));
+      heap["controller_answer_allocations"] = c.at("answer_heap_allocations");
+      heap["controller_answers"] = c.at("answers");
+      heap["controller_per_answer"] =
+          c.at("answers").get<double>() > 0
+              ? c.at("answer_heap_allocations").get<double>() / c.at("answers").get<double>()
+              : 0.0;
+    }
+    r["heap_allocations"] = heap;
     if (per_process) {
       const double ticks_per_s = s.at("ticks_per_s").get<double>();
       json ps = json::array();
@@ -551,6 +578,14 @@ void print_table(const json& r) {
       o << b;
     }
   }
+  if (r.contains("closed_loop") && r["closed_loop"].contains("heap_allocations")) {
+    const json& h = r["closed_loop"]["heap_allocations"];
+    o << "\n  operator new on the 1 kHz threads: bridge " << h["bridge_tick_allocations"] << " in " << h["bridge_ticks"]
+      << " ticks";
+    if (h.contains("controller_answers"))
+      o << ", controller " << h["controller_answer_allocations"] << " in " << h["controller_answers"] << " answers";
+    o << " (target 0)\n";
+  }
   if (r.contains("laws")) {
     o << "\n  step [us]                                 per step   sim s / wall s\n";
     for (const auto& l : r["laws"]) {
@@ -585,7 +620,7 @@ int main(int argc, char** argv) {
   app.add_flag("--json", o.as_json, "one JSON object on stdout instead of the table");
   app.add_option("--seconds", o.seconds, "closed loop and floor, each (default 60; --quick 5)");
   app.add_option("--variant-seconds", o.variant_seconds,
-                 "each scheduling variant (default 15; --quick 2, two variants)");
+                 "each scheduling variant (default 10; --quick 2, two variants)");
   app.add_option("--soak-s", o.soak_s, "also an armed soak this long for RSS growth (e.g. 600)");
   app.add_flag("--soak-realtime", o.soak_realtime, "the soak with SCHED_FIFO on (bridge.yaml's realtime policy)");
   app.add_option("--soak-hogs", o.soak_hogs, "CPU hogs beside the soak")->check(CLI::Range(0, 64));

@@ -7,4 +7,4 @@ target_link_libraries(talus_controller_core PUBLIC talus_core talus_contracts ta
                                                    talus_plant)
 
 add_executable(talus-controller main.cpp)
-target_link_libraries(talus-controller PRIVATE talus_controller_core talus_runtime)
+target_link_libraries(talus-controller PRIVATE talus_controller_core talus_runtime talus_heap_count)

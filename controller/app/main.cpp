@@ -12,10 +12,12 @@
 #include "law_requests.hpp"
 #include "talus/bus.hpp"
 #include "talus/clock.hpp"
+#include "talus/heap_count.hpp"
 #include "talus/heartbeat.hpp"
 #include "talus/histogram.hpp"
 #include "talus/limits.hpp"
 #include "talus/process.hpp"
+#include "talus/run_stats.hpp"
 
 using namespace talus;
 using namespace talus::controller;
@@ -42,6 +44,7 @@ class Controller {
   void run(double duration_s) {
     const int64_t end = duration_s > 0 ? monotonic_ns() + static_cast<int64_t>(duration_s * 1e9) : 0;
     while (!shutdown_requested() && (end == 0 || monotonic_ns() < end)) {
+      const uint64_t allocs_before = thread_heap_allocations();
       poll_status_and_requests();
       if (samples_->wait(std::chrono::milliseconds(100))) {
         // Answer only the newest sample; older ones queued behind it are already too late.
@@ -49,8 +52,25 @@ class Controller {
         while (samples_->take(sample_)) got = true;
         if (got) on_sample();
       }
+      answer_allocations_ += thread_heap_allocations() - allocs_before;  // the heartbeat (10 Hz) is not the answer
+      if (stats_from_ns_ > 0 && monotonic_ns() >= stats_from_ns_) {
+        stats_from_ns_ = 0;
+        stats_start_answers_ = commands_sent_;
+        stats_start_allocs_ = answer_allocations_;
+      }
       maybe_heartbeat();
     }
+  }
+
+  // --stats-after: --stats-json counts from this many seconds after the start (start-up,
+  // discovery and arming excluded).
+  void set_stats_after(double s) { stats_from_ns_ = s > 0 ? monotonic_ns() + static_cast<int64_t>(s * 1e9) : 0; }
+  nlohmann::json run_stats() const {
+    return {{"process", "talus-controller"},
+            {"answers", commands_sent_ - stats_start_answers_},
+            {"answer_heap_allocations", answer_allocations_ - stats_start_allocs_},  // operator new, loop thread
+            {"latency", histogram_json(latency_)},
+            {"compute", histogram_json(compute_)}};
   }
 
  private:
@@ -177,6 +197,8 @@ class Controller {
   bool armed_now_ = false, was_enabled_ = false;
   uint64_t commands_sent_ = 0;
   LatencyHistogram latency_, compute_;
+  int64_t stats_from_ns_ = 0;
+  uint64_t answer_allocations_ = 0, stats_start_answers_ = 0, stats_start_allocs_ = 0;
 };
 
 }  // namespace
@@ -186,12 +208,16 @@ int main(int argc, char** argv) {
   CommonOptions common;
   add_common_options(app, common);
   std::string config_file, device, law;
-  double duration_s = 0;
+  double duration_s = 0, stats_after_s = 0;
+  std::string stats_json;
   app.add_option("--config", config_file, "controller configuration (default: <config-dir>/controller.yaml)");
   app.add_option("--device", device, "device name from talus.yaml (default: controller.yaml's)");
   app.add_option("--law", law, "adaptive | pid | switched-cable (default: controller.yaml's)")
       ->check(CLI::IsMember({"adaptive", "pid", "switched-cable"}));
   app.add_option("--duration", duration_s, "stop after this many seconds");
+  app.add_option("--stats-json", stats_json,
+                 "write the run's answer numbers (allocations, latency) to this file at exit");
+  app.add_option("--stats-after", stats_after_s, "--stats-json counts from this many seconds after the start");
   return run_cli("talus-controller", app, argc, argv, [&]() -> int {
     const SystemConfig sys = load_system(common, "talus-controller");
     const ControllerConfig cfg =
@@ -204,7 +230,9 @@ int main(int argc, char** argv) {
     Controller controller(cfg, sys);
     apply_loop_realtime(cfg.realtime);  // the thread that answers every sample
     spdlog::info("device {} law {}", cfg.device.name, law_name(cfg.law));
+    controller.set_stats_after(stats_after_s);
     controller.run(duration_s);
+    if (!stats_json.empty()) write_json_file(stats_json, controller.run_stats());
     return 0;
   });
 }

@@ -5,4 +5,4 @@ target_include_directories(talus_bridge_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(talus_bridge_core PUBLIC talus_backend talus_runtime)
 
 add_executable(talus-bridge main.cpp)
-target_link_libraries(talus-bridge PRIVATE talus_bridge_core)
+target_link_libraries(talus-bridge PRIVATE talus_bridge_core talus_heap_count)

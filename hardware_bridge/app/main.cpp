@@ -10,6 +10,7 @@
 #include "bridge_tick.hpp"
 #include "talus/bus.hpp"
 #include "talus/clock.hpp"
+#include "talus/heap_count.hpp"
 #include "talus/heartbeat.hpp"
 #include "talus/limits.hpp"
 #include "talus/log_throttle.hpp"
@@ -89,6 +90,7 @@ class Bridge {
 
   // One tick; false when the backend ended.
   bool tick() {
+    const uint64_t allocs_before = thread_heap_allocations();
     if (!backend_->read(sample_)) {
       spdlog::error("backend {} stopped: {}", backend_->name(), backend_->error());
       return false;
@@ -140,6 +142,7 @@ class Bridge {
       }
     }
     last_ = d;
+    tick_allocations_ += thread_heap_allocations() - allocs_before;  // the heartbeat (10 Hz) is not the tick
     maybe_heartbeat();
     return true;
   }
@@ -210,6 +213,7 @@ class Bridge {
     stats_start_ns_ = monotonic_ns();
     stats_start_seq_ = seq_;
     stats_start_late_ = gate_.counters().answers_late();
+    stats_start_allocs_ = tick_allocations_;
   }
 
   // The run's numbers for ./talus bench: closed loop (publish of sample k -> receipt of the
@@ -237,6 +241,7 @@ class Bridge {
             {"deadline_misses", final_loop_.overruns},
             {"skipped_periods", final_loop_.skipped_periods},
             {"answers_late", c.answers_late() - stats_start_late_},
+            {"tick_heap_allocations", tick_allocations_ - stats_start_allocs_},  // operator new on the tick thread
             {"commands_applied", c.commands_applied()},
             {"closed_loop", histogram_json(latency_)},
             {"tick_jitter", histogram_json(final_loop_.jitter)}};
@@ -314,6 +319,7 @@ class Bridge {
   LoopStats final_loop_{};  // the periodic loop's statistics once it ended
   int64_t stats_from_ns_ = 0, stats_start_ns_ = 0;
   uint64_t stats_start_seq_ = 0, stats_start_late_ = 0;
+  uint64_t tick_allocations_ = 0, stats_start_allocs_ = 0;
 
  public:
   bool realtime_applied = false;

@@ -52,6 +52,12 @@ TEST(Bench, QuickJsonHasEverySection) {
   EXPECT_TRUE(idle["deadline_misses"].is_number_unsigned()) << idle.dump();
   EXPECT_GT(idle["tick_jitter"]["max_us"].get<double>(), 0.0) << idle.dump();
   EXPECT_TRUE(r["closed_loop"]["settings"].contains("sched_fifo"));
+  // operator new on the real processes' 1 kHz threads, counted (the number is reported, not judged).
+  const json& heap = r["closed_loop"]["heap_allocations"];
+  EXPECT_GT(heap["bridge_ticks"].get<uint64_t>(), 0u) << heap.dump();
+  EXPECT_TRUE(heap["bridge_tick_allocations"].is_number_unsigned()) << heap.dump();
+  EXPECT_GT(heap["controller_answers"].get<uint64_t>(), 0u) << heap.dump();
+  EXPECT_TRUE(heap["controller_answer_allocations"].is_number_unsigned()) << heap.dump();
   // Why a run ended non-zero: the launcher's trips and summary problems, as lists.
   EXPECT_TRUE(r["closed_loop"]["trips"].is_array());
   EXPECT_TRUE(r["closed_loop"]["problems"].is_array());

@@ -15,3 +15,9 @@ talus_add_gtest(talus_limits_process_test
   LIBS talus_test_support talus_runtime
   LABELS integration)
 add_dependencies(talus_limits_process_test talus-bridge talus-controller talus-supervisor)
+
+# Its own binary: talus_heap_count replaces the program's operator new.
+talus_add_gtest(talus_heap_count_test
+  SOURCES heap_count_test.cpp
+  LIBS talus_heap_count
+  LABELS unit)

@@ -51,6 +51,19 @@ int run_pong(const SystemConfig& sys, double seconds, const RealtimeSettings& rt
   return 0;
 }
 
+// What both loops report: how many ticks in how long, and how late they woke.
+nlohmann::json loop_json(const char* process, int64_t period_ns, int64_t start_ns, uint64_t ticks,
+                         const PeriodicLoop& loop) {
+  const double elapsed = static_cast<double>(monotonic_ns() - start_ns) * 1e-9;
+  return {{"process", process},
+          {"period_ns", period_ns},
+          {"elapsed_s", elapsed},
+          {"ticks", ticks},
+          {"ticks_per_s", static_cast<double>(ticks) / elapsed},
+          {"deadline_misses", loop.stats().overruns},
+          {"tick_jitter", histogram_json(loop.stats().jitter)}};
+}
+
 int run_ping(const SystemConfig& sys, double seconds, double rate_hz, double wait_ms, const RealtimeSettings& rt,
              const std::string& stats_json) {
   prepare_middleware_threads(rt);  // as the bridge: DDS threads below the loop thread
@@ -98,16 +111,9 @@ int run_ping(const SystemConfig& sys, double seconds, double rate_hz, double wai
         return monotonic_ns() < end;
       },
       [] { return !shutdown_requested(); });
-  const double elapsed = static_cast<double>(monotonic_ns() - start) * 1e-9;
-  const nlohmann::json j = {{"process", "talus-bench-pingpong"},
-                            {"period_ns", period},
-                            {"elapsed_s", elapsed},
-                            {"ticks", seq},
-                            {"ticks_per_s", static_cast<double>(seq) / elapsed},
-                            {"deadline_misses", loop.stats().overruns},
-                            {"answers_late", late},
-                            {"closed_loop", histogram_json(latency)},
-                            {"tick_jitter", histogram_json(loop.stats().jitter)}};
+  nlohmann::json j = loop_json("talus-bench-pingpong", period, start, seq, loop);
+  j["answers_late"] = late;
+  j["closed_loop"] = histogram_json(latency);
   if (!stats_json.empty()) write_json_file(stats_json, j);
   spdlog::info("ping: {} pings, {} unanswered within {} ms, p50 {:.1f} us, p99 {:.1f} us", seq, late, wait_ms,
                latency.percentile(50) * 1e-3, latency.percentile(99) * 1e-3);
@@ -128,14 +134,7 @@ int run_idle(double seconds, double rate_hz, const RealtimeSettings& rt, const s
         return monotonic_ns() < end;
       },
       [] { return !shutdown_requested(); });
-  const double elapsed = static_cast<double>(monotonic_ns() - start) * 1e-9;
-  const nlohmann::json j = {{"process", "talus-bench-pingpong idle"},
-                            {"period_ns", period},
-                            {"elapsed_s", elapsed},
-                            {"ticks", ticks},
-                            {"ticks_per_s", static_cast<double>(ticks) / elapsed},
-                            {"deadline_misses", loop.stats().overruns},
-                            {"tick_jitter", histogram_json(loop.stats().jitter)}};
+  const nlohmann::json j = loop_json("talus-bench-pingpong idle", period, start, ticks, loop);
   if (!stats_json.empty()) write_json_file(stats_json, j);
   spdlog::info("idle loop: {} ticks, {} deadline misses", ticks, loop.stats().overruns);
   return 0;
@@ -150,7 +149,6 @@ int main(int argc, char** argv) {
   std::string role, stats_json;
   double seconds = 10, rate_hz = 1000, wait_ms = 0.5;
   RealtimeSettings rt;
-  bool fifo = false;
   std::string realtime = "off";
   app.add_option("role", role, "ping | pong | idle (the periodic loop alone, no DDS)")
       ->required()
@@ -158,7 +156,6 @@ int main(int argc, char** argv) {
   app.add_option("--seconds", seconds, "how long to ping (pong: stop after, 0 = until signalled)");
   app.add_option("--rate", rate_hz, "pings per second")->check(CLI::Range(1.0, 10000.0));
   app.add_option("--wait-ms", wait_ms, "how long ping waits for each answer (bridge.yaml mode.command_wait_ms)");
-  app.add_flag("--sched-fifo", fifo, "as --realtime on");
   app.add_option("--realtime", realtime,
                  "off | auto | on: the loop thread at SCHED_FIFO (ping --priority, pong 5 below), its DDS threads 10 "
                  "below it, as bridge.yaml and controller.yaml realtime (auto: where permitted)")
@@ -168,9 +165,9 @@ int main(int argc, char** argv) {
   app.add_option("--stats-json", stats_json, "ping: write the numbers to this file");
   return run_cli("talus-bench-pingpong", app, argc, argv, [&]() -> int {
     const SystemConfig sys = load_system(common, "talus-bench-pingpong");
-    rt.sched_fifo = fifo || realtime == "on" ? RealtimeSettings::Fifo::On
-                    : realtime == "auto"     ? RealtimeSettings::Fifo::Auto
-                                             : RealtimeSettings::Fifo::Off;
+    rt.sched_fifo = realtime == "on"     ? RealtimeSettings::Fifo::On
+                    : realtime == "auto" ? RealtimeSettings::Fifo::Auto
+                                         : RealtimeSettings::Fifo::Off;
     if (role == "pong") rt.priority = std::max(2, rt.priority - 5);  // the controller's place below the bridge
     rt.middleware_priority = std::max(1, rt.priority - 10);
     if (role == "idle") return run_idle(seconds, rate_hz, rt, stats_json);

@@ -622,10 +622,7 @@ TEST(Supervisor, TripsOnTheSampleThatViolatesAndMarksItEvaluated) {
     now += kMs;
   };
   for (; seq < 20; ++seq) feed(sea_sample(seq));
-  OperatorInput in;
-  in.command = msg::OPERATOR_ARM;
-  in.operator_id = "alice";
-  in.publish_time_ns = kReal;
+  OperatorInput in = arm_request();
   const Decision d = sup.decide(in, now, kReal);
   ASSERT_TRUE(d.accepted) << d.reason.data();
   sup.commit(d, kReal);

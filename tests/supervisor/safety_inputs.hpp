@@ -7,6 +7,7 @@
 #include "talus/safety/ankle.hpp"
 #include "talus/safety/monitor.hpp"
 #include "talus/safety/params.hpp"
+#include "talus/safety/state_machine.hpp"
 
 namespace talus::safety::test_inputs {
 
@@ -66,6 +67,15 @@ inline msg::ActuatorCommand command(uint64_t answers, double current = 1.0) {
   c.mode(msg::MODE_TRACKING);
   c.motor_current_a(current);
   return c;
+}
+
+// An operator's ARM, as the request protocol hands it to Supervisor::decide.
+inline OperatorInput arm_request(const char* operator_id = "alice") {
+  OperatorInput in;
+  in.command = msg::OPERATOR_ARM;
+  in.operator_id = operator_id;
+  in.publish_time_ns = kReal;
+  return in;
 }
 
 inline HeartbeatInput hb(msg::ProcessRole role, const char* instance, bool healthy = true) {

@@ -37,11 +37,7 @@ struct Rig {
     return due;
   }
   void arm() {
-    OperatorInput in;
-    in.command = msg::OPERATOR_ARM;
-    in.operator_id = "alice";
-    in.publish_time_ns = kReal;
-    const Decision d = sup.decide(in, now, kReal);
+    const Decision d = sup.decide(arm_request(), now, kReal);
     ASSERT_TRUE(d.accepted) << d.reason.data();
     sup.commit(d, kReal);
     pacer.published(digest_of(sup));  // the process publishes every transition

@@ -1,7 +1,7 @@
 # Performance properties that are not timings: the 1 kHz paths allocate nothing.
 talus_add_gtest(talus_allocation_test
-  SOURCES allocation_test.cpp
-  LIBS talus_bridge_core talus_controller_core talus_alloc_counter
+  SOURCES allocation_test.cpp contract_take_test.cpp
+  LIBS talus_bridge_core talus_controller_core talus_msgs talus_alloc_counter
   LABELS unit)
 
 # ./talus bench --quick: every section on real processes (about a minute; run alone so that

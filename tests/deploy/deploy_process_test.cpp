@@ -82,6 +82,7 @@ class HostLaunch : public ::testing::Test {
   void TearDown() override {
     if (HasFailure() && launch_) std::cerr << "---- talus-launch\n" << tail_of(launch_->output()) << "\n";
     launch_.reset();
+    if (HasFailure()) print_process_logs();
     fs::remove_all(dir_);
   }
 
@@ -118,6 +119,17 @@ class HostLaunch : public ::testing::Test {
   // Arms, retrying while the pre-arm checks still wait for fresh data.
   bool arm_when_ready() {
     return wait_until([&] { return cli("arm") == 0; }, 60s);
+  }
+
+  // What the launched processes logged (their trial's logs/), to say why a rig did not drive.
+  void print_process_logs() const {
+    if (!fs::exists(dir_ + "/trials")) return;
+    for (const auto& e : fs::recursive_directory_iterator(dir_ + "/trials")) {
+      if (e.path().extension() != ".log" || e.path().parent_path().filename() != "logs") continue;
+      std::ifstream in(e.path());
+      const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      std::cerr << "---- " << e.path().string() << "\n" << tail_of(text, 2500) << "\n";
+    }
   }
 
   std::string dir_;

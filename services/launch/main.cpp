@@ -8,6 +8,7 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
@@ -24,6 +25,7 @@
 #include "talus/child_process.hpp"
 #include "talus/clock.hpp"
 #include "talus/enum_names.hpp"
+#include "talus/mcap/reader.hpp"
 #include "talus/process.hpp"
 #include "trial_text.hpp"
 
@@ -181,6 +183,41 @@ std::string interruption_text(const Interruption& i) {
   return s;
 }
 
+// What each continuous recording holds of every device's samples (its trial_end), beside the
+// launcher's own count: a recorder that joined late or never heard a device shows here.
+std::vector<RecordingCoverage> recording_coverage(const std::vector<std::string>& files,
+                                                  const std::vector<std::unique_ptr<DeviceView>>& devices,
+                                                  std::vector<std::string>& problems) {
+  std::vector<RecordingCoverage> out;
+  for (const auto& f : files) {
+    mcap::KeyValues end;
+    bool closed = false, continuous = true;
+    try {
+      mcap::McapReader r(f);
+      for (const auto& m : r.metadata()) {
+        if (m.name == "trial_end") closed = true, end = m.metadata;
+        const auto mode = m.metadata.find("mode");
+        if (m.name == "trial" && mode != m.metadata.end()) continuous = mode->second == "continuous";
+      }
+    } catch (const std::exception& e) {
+      problems.push_back("cannot read " + f + ": " + e.what());
+      continue;
+    }
+    if (!continuous) continue;  // a black box holds the windows around trips only
+    for (const auto& d : devices) {
+      RecordingCoverage c;
+      c.recording = fs::path(f).filename().string();
+      c.device = lower_name(d->id);
+      c.launcher_ticks = d->loop.ticks();
+      c.closed = closed;
+      const auto it = end.find(topics::sensor_sample(d->id).name + ".ticks");
+      if (it != end.end()) c.recorded_ticks = std::strtoull(it->second.c_str(), nullptr, 10);
+      out.push_back(c);
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -294,20 +331,26 @@ int main(int argc, char** argv) {
       return true;
     };
 
-    // Up: the required heartbeats and a safety status.
+    // Up: the required heartbeats and a safety status; and the recorder's, when one was
+    // started, so that nothing is armed before the recording it was asked for runs.
+    std::vector<std::string> required = m.require_heartbeats;
+    const bool recorder_started =
+        std::any_of(to_start.begin(), to_start.end(), [](const ProcessSpec& p) { return p.program == "talus-record"; });
+    if (recorder_started && std::find(required.begin(), required.end(), "recorder") == required.end()) {
+      required.push_back("recorder");
+    }
     const int64_t up_deadline = monotonic_ns() + 20'000'000'000LL;
     bool up = false;
     while (!shutdown_requested() && monotonic_ns() < up_deadline && check_children()) {
       view.poll(session, now_s());
-      up = session.have_status() || std::find(m.require_heartbeats.begin(), m.require_heartbeats.end(), "supervisor") ==
-                                        m.require_heartbeats.end();
-      for (const auto& r : m.require_heartbeats) up = up && view.alive(r);
+      up = session.have_status() || std::find(required.begin(), required.end(), "supervisor") == required.end();
+      for (const auto& r : required) up = up && view.alive(r);
       if (up) break;
       sleep_or_shutdown(std::chrono::milliseconds(20));
     }
     if (!up && process_problems.empty()) {
       std::string which;
-      for (const auto& r : m.require_heartbeats) {
+      for (const auto& r : required) {
         if (!view.alive(r)) which += " " + r;
       }
       problem("no heartbeat within 20 s from:" + which);
@@ -418,6 +461,7 @@ int main(int argc, char** argv) {
     in.session = &session;
     in.expect_tracking = m.arm;
     in.process_problems = process_problems;
+    in.recorded = recording_coverage(recordings, view.devices(), in.process_problems);
     for (auto& d : view.devices()) {
       in.loops.push_back(&d->loop);
       in.tracking.push_back(&d->tracking);
@@ -456,7 +500,15 @@ int main(int argc, char** argv) {
     int k = 0;
     for (const auto& i : session.interruptions()) std::cout << "    " << ++k << ". " << interruption_text(i) << "\n";
     std::cout << "  final state       " << short_name(session.state()) << "\n";
-    for (const auto& r : recordings) std::cout << "  recording         " << r << "\n";
+    for (const auto& r : recordings) {
+      std::string held;  // what the file holds of each device
+      for (const auto& c : in.recorded) {
+        if (c.closed && c.recording == fs::path(r).filename().string()) {
+          held += (held.empty() ? " (" : ", ") + c.device + " " + std::to_string(c.recorded_ticks) + " samples";
+        }
+      }
+      std::cout << "  recording         " << r << held << (held.empty() ? "" : ")") << "\n";
+    }
     for (const auto& u : view.dashboard_urls()) std::cout << "  dashboard         " << u << "\n";
     if (recordings.empty()) std::cout << "  recording         none" << (no_record ? " (--no-record)" : "") << "\n";
     for (const auto& p : verdict.problems) std::cout << "  problem           " << p << "\n";

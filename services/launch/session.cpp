@@ -285,6 +285,18 @@ Verdict judge(const HealthInputs& in) {
     for (const auto* t : in.tracking) n += t->tracking_samples();
     if (n == 0) problem("no tracking data while armed");
   }
+  for (const auto& r : in.recorded) {
+    if (!r.closed) {
+      problem(r.recording + " has no trial_end: the recorder did not close it (talus-mcap recover)");
+    } else if (r.recorded_ticks == 0 && r.launcher_ticks > 0) {
+      problem(r.recording + " holds no samples of " + r.device + " (the launcher saw " +
+              std::to_string(r.launcher_ticks) + "): the recorder never received them");
+    } else if (static_cast<double>(r.recorded_ticks) <
+               (1.0 - kRecordingTolerance) * static_cast<double>(r.launcher_ticks)) {
+      problem(r.recording + " holds " + std::to_string(r.recorded_ticks) + " samples of " + r.device +
+              ", the launcher saw " + std::to_string(r.launcher_ticks) + ": part of the trial is not recorded");
+    }
+  }
   return v;
 }
 

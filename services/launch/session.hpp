@@ -146,6 +146,17 @@ class TrialSession {
 };
 
 // What decides `result healthy`.
+// What a recording holds of one device's samples beside what the launcher saw of them
+// (trial_end's "<sensor_sample topic>.ticks", written when the recorder closes the file).
+struct RecordingCoverage {
+  std::string recording;        // file name, for the problem text
+  std::string device;           // e.g. "left"
+  uint64_t launcher_ticks = 0;  // the launcher's own count (LoopCounts::ticks)
+  bool closed = false;          // the file has a trial_end
+  uint64_t recorded_ticks = 0;  // 0: not one of the device's samples recorded
+};
+constexpr double kRecordingTolerance = 0.005;  // may hold 0.5 % fewer samples than the launcher saw
+
 struct HealthInputs {
   const TrialSession* session = nullptr;
   std::vector<const LoopCounts*> loops;        // one per device
@@ -153,6 +164,7 @@ struct HealthInputs {
   double configured_rate_hz = 0.0;             // 0: not periodic (lockstep), no rate check
   bool expect_tracking = false;                // the manifest arms
   std::vector<std::string> process_problems;   // exits, missing heartbeats, refused requests
+  std::vector<RecordingCoverage> recorded;     // per recording and device, when a recorder ran
 };
 struct Verdict {
   bool healthy = true;

@@ -122,6 +122,33 @@ TEST(TrialSession, TheTickRateMustBeWithinHalfAPercent) {
   EXPECT_NE(v.problems.at(0).find("973.0"), std::string::npos) << v.problems[0];
 }
 
+TEST(TrialSession, TheRecordingMustHoldTheSamplesTheLauncherSaw) {
+  TrialSession s;
+  HealthInputs in;
+  in.session = &s;
+  RecordingCoverage c{"demo.mcap", "left", 6000, true, 6120};  // recorded until the bridge stopped
+  in.recorded = {c};
+  EXPECT_TRUE(judge(in).healthy) << "more than the launcher saw";
+  in.recorded[0].recorded_ticks = 5980;
+  EXPECT_TRUE(judge(in).healthy) << "20 fewer: within 0.5 %";
+  in.recorded[0].recorded_ticks = 4000;
+  Verdict v = judge(in);
+  ASSERT_FALSE(v.healthy) << "the recorder joined two seconds late";
+  EXPECT_EQ(v.problems.at(0),
+            "demo.mcap holds 4000 samples of left, the launcher saw 6000: part of the trial is "
+            "not recorded");
+  in.recorded[0].recorded_ticks = 0;
+  v = judge(in);
+  ASSERT_FALSE(v.healthy);
+  EXPECT_EQ(v.problems.at(0),
+            "demo.mcap holds no samples of left (the launcher saw 6000): the recorder never "
+            "received them");
+  in.recorded[0].closed = false;
+  v = judge(in);
+  ASSERT_FALSE(v.healthy);
+  EXPECT_NE(v.problems.at(0).find("no trial_end"), std::string::npos) << v.problems[0];
+}
+
 TEST(TrackingStats, ErrorInTheDevicesOwnUnitsOnlyWhileArmedAndTracking) {
   TrackingStats t;
   msg::ControllerState cs;

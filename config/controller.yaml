@@ -68,6 +68,12 @@ adaptive:
   gamma: 1.0e-11                  # thesis 1.0e-11; safe here with the anti-windup below (without it >= 3e-11 drifts into a fault)
   theta_bound_relative: 1         # projection of theta_hat onto a box around theta_hat(0) (docs/controllers-adaptive.md). thesis: 0
   freeze_on_saturation: true      # theta_hat held while the actuator saturates: no learning of the saturation as a disturbance. thesis: false
+  # Phase-indexed disturbance model (docs/controllers-adaptive.md, "Phase-harmonic disturbance model"): the stride-periodic
+  # heel force as a Fourier series in the gait phase, learned stride by stride from the observer. thesis: harmonics 0 (off)
+  phase_model_harmonics: 8        # Fourier terms J (0 = off); 4: Table 7.3 worse than 8, 12 / 16 no better
+  phase_model_learning_rate: 0.1  # of the per-stride correction (0.3 and more drift over 14 strides without leakage)
+  phase_model_forgetting: 0.1     # leakage per stride: psi <- (1 - sigma) psi + rate * correction (0: slow drift measured)
+  phase_model_max_saturated_fraction: 0.35  # anti-windup: strides saturated longer than this are not learned from (the demo's 1 Hz world: 54 %)
   blend_time_s: 0.2               # start-up blend from the measured state (no force spike)
   # |F| the law may ask for before it is a fault. With ~168 kg reflected at the nut the law asks
   # for tens of kN whenever the plant is far from its reference (arming while the unpowered nut

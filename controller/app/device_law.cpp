@@ -52,7 +52,7 @@ class SeaDeviceLaw : public DeviceLaw {
     double force_cmd_n = 0.0;
     if (!enabled) runner_->observe(m);
     if (enabled) {
-      step = runner_->step(m, ref, cfg_.control_period_s, feedback_);
+      step = runner_->step(m, ref, cfg_.control_period_s, feedback_, phase, period);
       if (step.fault || !std::isfinite(step.force_n)) {
         out.fault = true;
         out.fault_reason = step.fault ? step.fault_reason : "non-finite force";

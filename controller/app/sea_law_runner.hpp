@@ -33,8 +33,10 @@ class SeaLawRunner {
   // Every sample while the law is not driving: estimators that need no force keep following the
   // plant (the adaptive law's disturbance observer); the PID has none, its integrators wait.
   virtual void observe(const laws::SeaMeasurement& m) = 0;
+  // `phase`, `period_s`: the stride phase the reference runs on and its period (0: unknown); the
+  // adaptive law's wearer model reads them.
   virtual LawStep step(const laws::SeaMeasurement& m, const laws::HeelReference& r, double dt_s,
-                       const laws::ActuatorFeedback& fb) = 0;
+                       const laws::ActuatorFeedback& fb, double phase = 0.0, double period_s = 0.0) = 0;
 };
 
 std::unique_ptr<SeaLawRunner> make_adaptive_runner(const adaptive::AdaptiveLawParams& p);

@@ -1,7 +1,7 @@
 # Adaptive backstepping law tests (thesis ch. 4 / 6.1 / App. C). The thesis plant, reference and
 # disturbance used here live in thesis_harness.hpp.
 talus_add_gtest(talus_adaptive_tests
-  SOURCES test_observer_design.cpp test_observer.cpp test_law.cpp test_closed_loop.cpp test_robust.cpp
+  SOURCES test_observer_design.cpp test_observer.cpp test_law.cpp test_closed_loop.cpp test_robust.cpp test_phase_model.cpp
   LIBS talus_adaptive
   LABELS unit)
 talus_add_gtest(talus_adaptive_noalloc_tests

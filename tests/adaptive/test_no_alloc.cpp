@@ -2,6 +2,7 @@
 // (tests/support/alloc_counter.hpp).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 
 #include "alloc_counter.hpp"
@@ -15,6 +16,11 @@ TEST(NoAlloc, StepDoesNotAllocateForQ123) {
     AdaptiveLawParams prm = recommended_params(q);
     prm.gains.theta_bound_relative = 0.5;  // the robust update's projection and anti-windup paths too
     prm.gains.freeze_on_saturation = true;
+    // The phase model with its per-stride learning (complex solve for H(j w_j)): strides of 5 ms here.
+    prm.phase_model.harmonics = kMaxPhaseHarmonics;
+    prm.phase_model.max_saturated_fraction = 1.0;
+    prm.blend_time_s = 0.0;
+    const double stride_s = 0.005;
     AdaptiveBacksteppingLaw law(prm);  // design may allocate
     PlantState x{};
     const PlantModel pm;
@@ -25,7 +31,9 @@ TEST(NoAlloc, StepDoesNotAllocateForQ123) {
     std::vector<double> forces(refs.size());
     talus::test::alloc_count_begin();
     for (std::size_t i = 0; i < refs.size(); ++i) {
-      const AdaptiveLawOutput o = law.step(SeaMeasurement{x.z1, x.v1, x.z2, x.v2}, refs[i], i % 3 == 0);
+      const double t = static_cast<double>(i) * dt;
+      const AdaptiveLawOutput o = law.step(SeaMeasurement{x.z1, x.v1, x.z2, x.v2}, refs[i], i % 3 == 0,
+                                           GaitPhase{t / stride_s - std::floor(t / stride_s), stride_s});
       forces[i] = o.force_n;
       // cheap Euler plant inside the window (no allocation there either)
       const double spring = pm.k_npm * (x.z1 - x.z2);
@@ -39,6 +47,7 @@ TEST(NoAlloc, StepDoesNotAllocateForQ123) {
     EXPECT_EQ(n.news, 0u) << "q=" << q;
     EXPECT_EQ(n.mallocs, 0u) << "q=" << q;
     EXPECT_TRUE(std::isfinite(forces.back()));
+    EXPECT_GE(law.phase_model_updates(), 2u) << "q=" << q;  // the learning ran inside the window
   }
   if (talus::test::counts_malloc()) {  // the counter itself works
     talus::test::alloc_count_begin();

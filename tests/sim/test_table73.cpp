@@ -133,10 +133,32 @@ TEST(Table73, RobustAdaptationOnBetterThanOff) {
   EXPECT_LT(b.rms_m, 0.8 * a.rms_m);
 }
 
+TEST(Table73, PhaseModelMakesTheAdaptiveLawBeatThePid) {
+  // Subject 2, 0.67 Hz, shipped controller.yaml (phase model J 8, rate 0.1, leakage 0.1): against
+  // the same law without the phase model and against the PID (shipped gains). Not the thesis's
+  // "<= PID / 2" (docs/controllers-adaptive.md, "Phase-harmonic disturbance model"): the ordering.
+  Table73Options o = short_options();
+  ASSERT_EQ(o.base.controller.adaptive.phase_model.harmonics, 8);
+  const RunConfig on = table73_config(o, 58.0, 0.67, talus::msg::LAW_ADAPTIVE_BACKSTEPPING);
+  RunConfig off = on;
+  off.controller.adaptive.phase_model.harmonics = 0;
+  const RunConfig pid = table73_config(o, 58.0, 0.67, talus::msg::LAW_PID);
+  const RunResult a = run(on), b = run(off), c = run(pid);
+  ASSERT_TRUE(a.ok) << a.failure;
+  ASSERT_TRUE(b.ok) << b.failure;
+  ASSERT_TRUE(c.ok) << c.failure;
+  std::printf("adaptive with the phase model %.2f mm, without %.2f mm, PID %.2f mm\n", a.rms_m * 1e3, b.rms_m * 1e3,
+              c.rms_m * 1e3);
+  EXPECT_LT(a.rms_m, 0.95 * b.rms_m);
+  EXPECT_LT(a.rms_m, 0.95 * c.rms_m);
+}
+
 TEST(DemoWorld, ShippedRigTracksNoWorseThanBeforeTheWearerBranch) {
   // ./talus demo's world offline (bridge.yaml + controller.yaml, as talus-sim --rig): the bridge's
   // sim_sea world keeps the wearer off (layers.wearer: false), the controller ships gamma 1e-11
-  // with projection + anti-windup. Before this branch: 5.55 mm RMS (gamma 0, no wearer layer).
+  // with projection + anti-windup. Before this branch: 5.55 mm RMS (gamma 0, no wearer layer). The
+  // phase model learns nothing there (its strides are 54 % saturated, above
+  // phase_model_max_saturated_fraction): 5.27 mm with and without it.
   const auto [status, out] = talus::testing::run_talus_sim(std::string("--rig --config-dir ") + TALUS_SOURCE_DIR +
                                                            "/config --duration 20 --json --quiet");
   ASSERT_EQ(status, 0) << out;

@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <limits>
 #include <stdexcept>
 
@@ -89,9 +90,38 @@ AdaptiveLawParams recommended_params(int q) {
   return p;
 }
 
+PhaseSeriesValue phase_series(const double* c, int harmonics, double phase) {
+  PhaseSeriesValue o;
+  o.v = c[0];
+  const double w = 2.0 * M_PI;
+  const double c1 = std::cos(w * phase), s1 = std::sin(w * phase);
+  double cj = 1.0, sj = 0.0;  // cos / sin of 2 pi j phi by the angle-sum recurrence
+  for (int j = 1; j <= harmonics; ++j) {
+    const double cn = cj * c1 - sj * s1, sn = sj * c1 + cj * s1;
+    cj = cn;
+    sj = sn;
+    const double a = c[2 * j - 1], b = c[2 * j], wj = w * j;
+    o.v += a * cj + b * sj;
+    o.dv += wj * (-a * sj + b * cj);
+    o.d2v -= wj * wj * (a * cj + b * sj);
+  }
+  return o;
+}
+
 AdaptiveBacksteppingLaw::AdaptiveBacksteppingLaw(const AdaptiveLawParams& p)
     : p_(p), pair_(design_observer(p.observer)), obs_(pair_, p.plant, p.dt_s) {
   const int n = pair_.n;
+  const PhaseDisturbanceModel& pm = p.phase_model;
+  if (pm.harmonics < 0 || pm.harmonics > kMaxPhaseHarmonics)
+    throw std::invalid_argument("phase model: harmonics must be in 0..16");
+  if (pm.harmonics > 0 && !(pm.learning_rate > 0.0 && pm.learning_rate <= 1.0 && pm.bound_mps2 > 0.0 &&
+                            pm.min_stride_phase > 0.0 && pm.min_stride_phase <= 1.0))
+    throw std::invalid_argument("phase model: learning_rate and min_stride_phase must be in (0, 1], bound_mps2 > 0");
+  if (pm.harmonics > 0 && !(pm.forgetting >= 0.0 && pm.forgetting <= 1.0 && pm.max_saturated_fraction >= 0.0 &&
+                            pm.max_saturated_fraction <= 1.0))
+    throw std::invalid_argument("phase model: forgetting and max_saturated_fraction must be in [0, 1]");
+  if (!pm.psi0.empty() && static_cast<int>(pm.psi0.size()) != 2 * pm.harmonics + 1)
+    throw std::invalid_argument("phase model: psi0 needs 2 harmonics + 1 entries");
   const double a3 = p.plant.a3();
   A_ << 0.0, 1.0, -a3, 0.0;
   if (p.gains.x_damping_ratio > 0.0) {
@@ -161,6 +191,14 @@ AdaptiveBacksteppingLaw::AdaptiveBacksteppingLaw(const AdaptiveLawParams& p)
 
 void AdaptiveBacksteppingLaw::reset(double applied_force_n) {
   start_force_n_ = applied_force_n;
+  psi_.fill(0.0);
+  for (std::size_t i = 0; i < p_.phase_model.psi0.size(); ++i) psi_[i] = p_.phase_model.psi0[i];
+  acc_.fill(0.0);
+  acc_dphi_ = 0.0;
+  acc_ticks_ = 0;
+  acc_saturated_ = 0;
+  last_phase_ = -1.0;
+  acc_valid_ = false;
   th_ = th0_;
   th_next_ = th0_;
   tick_ = 0;
@@ -205,8 +243,47 @@ bool project_update(const VecN& th, const VecN& thdot, double dt, const VecN& lo
   return clipped;
 }
 
+void AdaptiveBacksteppingLaw::learn_phase_model(double period_s) {
+  // The stride's Fourier coefficients of y = theta_hat^T zeta (acc_ / acc_dphi_: a_0 = mean, a_j, b_j
+  // = 2 mean of y cos, y sin), each harmonic divided by the observer's H(j w_j) = theta_hat^T (j w_j I -
+  // G)^-1 l: y_j = H d_j for the rest d of a_4 d the observer is driven by (zeta = (sI - G)^-1 l d).
+  const PhaseDisturbanceModel& pm = p_.phase_model;
+  const int J = pm.harmonics;
+  const int n = pair_.n;
+  using CMat = Eigen::Matrix<std::complex<double>, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxDim, kMaxDim>;
+  using CVec = Eigen::Matrix<std::complex<double>, Eigen::Dynamic, 1, 0, kMaxDim, 1>;
+  CMat M(n, n);
+  CVec lc(n), xs(n);
+  for (int i = 0; i < n; ++i) lc(i) = pair_.l(i);
+  for (int i = 0; i <= 2 * J; ++i) psi_[static_cast<std::size_t>(i)] *= 1.0 - pm.forgetting;
+  for (int j = 0; j <= J; ++j) {
+    const double w = 2.0 * M_PI * j / period_s;
+    for (int r = 0; r < n; ++r)
+      for (int c = 0; c < n; ++c) M(r, c) = std::complex<double>(0.0, r == c ? w : 0.0) - pair_.G(r, c);
+    xs = M.partialPivLu().solve(lc);
+    std::complex<double> H = 0.0;
+    for (int i = 0; i < n; ++i) H += th_(i) * xs(i);
+    if (!(std::abs(H) > 1e-3)) continue;  // the observer does not see this harmonic: nothing to learn
+    if (j == 0) {
+      const double d0 = (acc_[0] / acc_dphi_) / H.real();
+      psi_[0] += pm.learning_rate * d0;
+      continue;
+    }
+    const double a = 2.0 * acc_[static_cast<std::size_t>(2 * j - 1)] / acc_dphi_;
+    const double b = 2.0 * acc_[static_cast<std::size_t>(2 * j)] / acc_dphi_;
+    const std::complex<double> D = std::complex<double>(a, -b) / H;  // y = Re(Y e^{j w t}), Y = a - j b
+    psi_[static_cast<std::size_t>(2 * j - 1)] += pm.learning_rate * D.real();
+    psi_[static_cast<std::size_t>(2 * j)] += pm.learning_rate * -D.imag();
+  }
+  for (int i = 0; i <= 2 * J; ++i) {
+    auto& v = psi_[static_cast<std::size_t>(i)];
+    v = std::min(std::max(v, -pm.bound_mps2), pm.bound_mps2);
+  }
+  ++phase_model_updates_;
+}
+
 AdaptiveLawOutput AdaptiveBacksteppingLaw::step(const SeaMeasurement& m, const HeelReference& ref_in,
-                                                bool actuator_saturated) {
+                                                bool actuator_saturated, const GaitPhase& phase) {
   if (fault_ != AdaptiveFault::None) return faulted_output(fault_);
   const double z1 = m.x1_m, v1 = m.v1_mps, z2 = m.x2_m, v2 = m.v2_mps;
   if (!std::isfinite(z1) || !std::isfinite(v1) || !std::isfinite(z2) || !std::isfinite(v2) ||
@@ -256,28 +333,76 @@ AdaptiveLawOutput AdaptiveBacksteppingLaw::step(const SeaMeasurement& m, const H
   Gz_.noalias() = G * zeta_;
   Xi_ = Gz_ + l * s;  // Xi = G zeta + l theta_hat^T zeta (below 4.18)
   const double thl = th_.dot(l);
+
+  // --- phase-indexed disturbance model f = psi_hat^T h(phi) (a known force in eq. 4.2 within the
+  // stride; PhaseDisturbanceModel): f, df/dt, d^2f/dt^2. A new stride (phase wrapped) first
+  // updates psi_hat from the stride before.
+  double f = 0.0, fd = 0.0, fdd = 0.0;
+  const int Jp = p_.phase_model.harmonics;
+  const bool phase_ok = phase.period_s > 0.0 && std::isfinite(phase.phase) && std::isfinite(phase.period_s);
+  if (Jp > 0 && phase_ok) {
+    const double ph = phase.phase - std::floor(phase.phase);
+    if (last_phase_ >= 0.0 && ph < last_phase_ - 0.5) {  // new stride
+      const bool saturated_stride =
+          static_cast<double>(acc_saturated_) > p_.phase_model.max_saturated_fraction * static_cast<double>(acc_ticks_);
+      if (acc_valid_ && acc_dphi_ >= p_.phase_model.min_stride_phase && !saturated_stride)
+        learn_phase_model(phase.period_s);
+      acc_.fill(0.0);
+      acc_dphi_ = 0.0;
+      acc_ticks_ = 0;
+      acc_saturated_ = 0;
+      acc_valid_ = true;  // the first (partial) stride after a reset is not learned from
+    }
+    const PhaseSeriesValue fv = phase_series(psi_.data(), Jp, ph);
+    const double w1 = 1.0 / phase.period_s;
+    f = fv.v;
+    fd = fv.dv * w1;
+    fdd = fv.d2v * w1 * w1;
+    // accumulate theta_hat^T zeta h(phi) dphi for the stride (rectangle rule on the phase advance)
+    const double dphi = last_phase_ >= 0.0 && ph >= last_phase_ ? ph - last_phase_ : 0.0;
+    if (dphi > 0.0 && blend_.weight(static_cast<double>(tick_) * p_.dt_s) >= 1.0) {
+      const double y = s * dphi;
+      acc_[0] += y;
+      const double c1 = std::cos(2.0 * M_PI * ph), s1 = std::sin(2.0 * M_PI * ph);
+      double cj = 1.0, sj = 0.0;
+      for (int j = 1; j <= Jp; ++j) {
+        const double cn = cj * c1 - sj * s1, sn = sj * c1 + cj * s1;
+        cj = cn;
+        sj = sn;
+        acc_[static_cast<std::size_t>(2 * j - 1)] += y * cj;
+        acc_[static_cast<std::size_t>(2 * j)] += y * sj;
+      }
+      acc_dphi_ += dphi;
+    } else if (dphi > 0.0) {
+      acc_valid_ = false;  // blending: the stride is not learned from
+    }
+    ++acc_ticks_;
+    if (actuator_saturated) ++acc_saturated_;
+    last_phase_ = ph;
+  }
+
   const double K1 = K_(0), K2 = K_(1);
   const double beta = thl - K2;  // theta_hat^T l - K B: gain of varpi in de_2/dt
 
   // --- step 1: x and virtual control alpha_1 = (a_3 z_t)_desired, eq. 4.13-4.16 -------------
   const Eigen::Vector2d x(z2 - r.z_m, v2 - r.dz_mps);
-  const double alpha1 = g + a3 * r.z_m + r.d2z_mps2 - s + K1 * x(0) + K2 * x(1);
-  const double e2 = a3 * z1 - alpha1;                              // eq. 4.17
-  const Eigen::Vector2d Gam = Ac_ * x + Eigen::Vector2d(0.0, e2);  // Gamma = (A+BK)x + B e_2
-  const double p = P_(1, 0) * x(0) + P_(1, 1) * x(1);              // x^T P B
+  const double alpha1 = g + a3 * r.z_m + r.d2z_mps2 - s - f + K1 * x(0) + K2 * x(1);  // eq. 4.16 (+ f)
+  const double e2 = a3 * z1 - alpha1;                                                 // eq. 4.17
+  const Eigen::Vector2d Gam = Ac_ * x + Eigen::Vector2d(0.0, e2);                     // Gamma = (A+BK)x + B e_2
+  const double p = P_(1, 0) * x(0) + P_(1, 1) * x(1);                                 // x^T P B
 
   // --- step 2: alpha_2 (eq. 4.20 re-derived), tuning function tau_2 (= Lambda) -----------------
   const double h = th_.dot(Xi_);  // theta_hat^T Xi
   const double zGz = zeta_.dot(gamma_.cwiseProduct(zeta_));
   const double c = p + e2 * beta;  // tau_2 = c zeta
   const double KGam = K_.dot(Gam.transpose());
-  const double alpha2 = a3 * r.dz_mps + r.d3z_mps3 + KGam - h - c * zGz - p - ke2 * e2 - k2 * beta * beta * e2;
+  const double alpha2 = a3 * r.dz_mps + r.d3z_mps3 + KGam - h - fd - c * zGz - p - ke2 * e2 - k2 * beta * beta * e2;
   const double e3 = a3 * v1 - alpha2;
 
   // --- time derivative of alpha_2 = D (known) + mu varpi + (d alpha_2/d theta_hat) dtheta_hat --
   // varpi = a_4 d - theta_hat^T zeta = theta~^T zeta + theta^T delta: dx/dt = Gam + B varpi,
   // dzeta/dt = Xi + l varpi.
-  const double Dalpha1 = a3 * r.dz_mps + r.d3z_mps3 - h + KGam;
+  const double Dalpha1 = a3 * r.dz_mps + r.d3z_mps3 - h - fd + KGam;
   const double De2 = a3 * v1 - Dalpha1;  // We2 = beta
   const Eigen::Vector2d DGam = Ac_ * Gam + Eigen::Vector2d(0.0, De2);
   const Eigen::Vector2d WGam = Ac_.col(1) + Eigen::Vector2d(0.0, beta);
@@ -292,8 +417,8 @@ AdaptiveLawOutput AdaptiveBacksteppingLaw::step(const SeaMeasurement& m, const H
   const double zGl = zeta_.dot(gamma_.cwiseProduct(l));
   const double Dtz = Dc * zGz + 2.0 * c * zGXi;
   const double Wtz = Wc * zGz + 2.0 * c * zGl;
-  const double Dalpha2 =
-      a3 * r.d2z_mps2 + r.d4z_mps4 + K_.dot(DGam.transpose()) - Dh - Dtz - Dp - ke2 * De2 - k2 * beta * beta * De2;
+  const double Dalpha2 = a3 * r.d2z_mps2 + r.d4z_mps4 + K_.dot(DGam.transpose()) - Dh - fdd - Dtz - Dp - ke2 * De2 -
+                         k2 * beta * beta * De2;
   const double mu = K_.dot(WGam.transpose()) - Wh - Wtz - Wp - ke2 * beta - k2 * beta * beta * beta;
   // d alpha_2 / d theta_hat (as a column)
   dA2_ = (K2 - thl - zGz * beta - ke2 - k2 * beta * beta) * zeta_ - Gz_ - (s + zGz * e2 + 2.0 * k2 * beta * e2) * l;
@@ -316,7 +441,7 @@ AdaptiveLawOutput AdaptiveBacksteppingLaw::step(const SeaMeasurement& m, const H
   const double u = Dalpha2 + dA2_.dot(thdot_) - e2 + mu * e2 * zGz - (ke3 + k3 * mu * mu) * e3;
   // u = a_3 d^2 z_t/dt^2 = a_3 (-g - a_1 (z_t - z_h) + a_2 F), eq. 4.1
   const double F = pl.m1_kg * (u / a3 + g) + pl.k_npm * (z1 - z2);
-  const double d_hat = s / pl.a4();
+  const double d_hat = (s + f) / pl.a4();  // observer + phase model
 
   if (!std::isfinite(F) || !std::isfinite(d_hat) || !thdot_.allFinite() || !zeta_.allFinite())
     return faulted_output(AdaptiveFault::NonFiniteState);
@@ -324,7 +449,9 @@ AdaptiveLawOutput AdaptiveBacksteppingLaw::step(const SeaMeasurement& m, const H
   if (std::abs(F) > p_.force_fault_n) return faulted_output(AdaptiveFault::ForceOutOfRange);
 
   // --- advance estimator states to the next tick ---------------------------------------------
-  obs_.advance(v2, z1 - z2);
+  // The observer is given the phase model's f as a known force (eq. 4.10 with a_3 (z_t - z_h) + f in
+  // place of a_3 (z_t - z_h)): theta_hat^T zeta estimates the rest of a_4 d.
+  obs_.advance(v2, z1 - z2 + f / a3);
   th_ = th_next_;
   ++tick_;
   if (!th_.allFinite()) return faulted_output(AdaptiveFault::NonFiniteState);

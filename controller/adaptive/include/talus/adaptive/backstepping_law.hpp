@@ -64,8 +64,46 @@ struct BacksteppingGains {
   bool freeze_on_saturation = false;
 };
 
+// Phase-indexed disturbance model (issue 18; not in the thesis; docs/controllers-adaptive.md,
+// "Phase-harmonic disturbance model"). On a walking subject the exogenous heel force (the ground
+// reaction while the heel is loaded and the wearer's pull towards their own gait, K(phi)(z_u - r))
+// repeats with the stride phase phi, with more harmonics and faster transients (heel strike,
+// push-off) than the q <= 3 sinusoids of Assumption 2 that the observer's ~20 rad/s poles follow.
+// It is linear in parameters with the regressor h(phi) = [1, cos 2 pi j phi, sin 2 pi j phi]:
+// a_4 d = psi^T h(phi) + a_4 d_rest. The law takes f = psi_hat^T h(phi) as a known force in
+// eq. 4.2 (alpha_1 cancels it, its phase derivatives df/dt = psi_hat^T h' / T, d^2f/dt^2 =
+// psi_hat^T h'' / T^2 enter alpha_2 and u), and the observer (eq. 4.10) is given it as known, so
+// theta_hat^T zeta estimates only the rest. psi_hat is held through a stride (within it the
+// law is the nominal one with a known input: V of eq. 4.19 decreases as in the proof) and updated
+// at each new stride by what the observer saw: its estimate's Fourier coefficients over the
+// stride, each divided by the observer's own transfer function H(j w_j) = theta_hat^T (j w_j I -
+// G)^-1 l at w_j = 2 pi j / T (which undoes its lag), times learning_rate; then projected onto
+// |psi_hat_i| <= bound_mps2.
+inline constexpr int kMaxPhaseHarmonics = 16;
+struct PhaseDisturbanceModel {
+  int harmonics = 0;              // J (0 = off: the thesis law)
+  double learning_rate = 0.5;     // of the per-stride correction, (0, 1]
+  double bound_mps2 = 2.0e4;      // projection box of each coefficient [m/s^2] (a_4 d units)
+  double min_stride_phase = 0.8;  // a stride whose phase advanced less than this is not learned from
+  // Anti-windup: a stride on which the actuator saturated on more than this fraction of its ticks is
+  // not learned from (the feed-forward learned there could not be applied; 1 = learn from every stride).
+  double max_saturated_fraction = 1.0;
+  // psi_hat(0) = psi_hat after reset() ([c0, cos_1, sin_1, ...], 2J + 1 entries; empty = 0): a prior, e.g. the
+  // model of a previous session (tests use it to check the law with a known f against eq. 4.19).
+  std::vector<double> psi0;
+  double forgetting = 0.0;  // sigma: psi_hat <- (1 - sigma) psi_hat + learning_rate D per stride (leakage)
+};
+
+// The stride phase the reference runs on (the phase model's phi): phase in [0, 1), period > 0.
+// period_s = 0: unknown (the phase model is not applied on that tick).
+struct GaitPhase {
+  double phase = 0.0;
+  double period_s = 0.0;
+};
+
 struct AdaptiveLawParams {
   PlantModel plant;
+  PhaseDisturbanceModel phase_model;
   ObserverDesignParams observer;
   BacksteppingGains gains;
   double dt_s = 1.0e-5;  // control period (Appendix C line 87 uses 1e-5)
@@ -127,7 +165,9 @@ class AdaptiveBacksteppingLaw {
   void observe(const SeaMeasurement& m);
   // One control period. Allocation-free. `ref` is the raw heel reference at this tick.
   // `actuator_saturated`: the actuator clipped the previous command (anti-windup of theta_hat).
-  AdaptiveLawOutput step(const SeaMeasurement& m, const HeelReference& ref, bool actuator_saturated = false);
+  // `phase`: the stride phase of `ref` (the phase model's phi; ignored without one).
+  AdaptiveLawOutput step(const SeaMeasurement& m, const HeelReference& ref, bool actuator_saturated = false,
+                         const GaitPhase& phase = {});
 
   // Design results (for tests, logs and docs).
   const Eigen::RowVector2d& K() const { return K_; }
@@ -143,6 +183,9 @@ class AdaptiveBacksteppingLaw {
   // Ticks on which the update was held (saturation) or clipped by the projection.
   std::uint64_t adaptation_frozen_ticks() const { return frozen_ticks_; }
   std::uint64_t adaptation_projected_ticks() const { return projected_ticks_; }
+  // Phase-indexed disturbance model: coefficients psi_hat [c0, cos_1, sin_1, ...] (2J + 1), strides learned.
+  const double* phase_model() const { return psi_.data(); }
+  std::uint64_t phase_model_updates() const { return phase_model_updates_; }
   double kappa2() const { return kappa2_; }
   double kappa3() const { return kappa3_; }
   const AdaptiveLawParams& params() const { return p_; }
@@ -159,6 +202,14 @@ class AdaptiveBacksteppingLaw {
   ReferenceBlend blend_;
   Eigen::RowVector2d K_;
   Eigen::Matrix2d A_, Ac_, P_;
+  // Phase-indexed disturbance model: psi_hat, the stride's accumulated sum of
+  // theta_hat^T zeta h(phi) dphi, the phase advanced, the previous phase.
+  void learn_phase_model(double period_s);
+  std::array<double, 2 * kMaxPhaseHarmonics + 1> psi_{}, acc_{};
+  double acc_dphi_ = 0.0, last_phase_ = -1.0;
+  std::uint64_t acc_ticks_ = 0, acc_saturated_ = 0;
+  bool acc_valid_ = false;
+  std::uint64_t phase_model_updates_ = 0;
   VecN gamma_, th0_, zeta0_, th_, th_nom_, zeta_, Gz_, Xi_, tau3_, thdot_, dA2_, th_lo_, th_hi_, th_next_;
   std::uint64_t frozen_ticks_ = 0, projected_ticks_ = 0;
   double kappa2_ = 0.0, kappa3_ = 0.0, theta_fault_abs_ = 0.0;
@@ -188,6 +239,13 @@ AdaptiveLawParams recommended_params(int q);
 // theta_hat + dt * thdot clipped to [lo, hi] componentwise (the projection of the update law). Writes
 // the result to `out` and returns true when a component was clipped. Allocation-free.
 bool project_update(const VecN& theta_hat, const VecN& thdot, double dt_s, const VecN& lo, const VecN& hi, VecN& out);
+
+// A Fourier series v(phi) = c0 + sum_j (c_{2j-1} cos 2 pi j phi + c_{2j} sin 2 pi j phi) and its first and
+// second derivatives in phi, j = 1..harmonics. Allocation-free (cos/sin by recurrence).
+struct PhaseSeriesValue {
+  double v = 0.0, dv = 0.0, d2v = 0.0;
+};
+PhaseSeriesValue phase_series(const double* c, int harmonics, double phase);
 
 // Two-by-two helpers used at design time (exposed for tests).
 // K with eig(A + B K) = poles for A = [0 1; -a3 0], B = [0 1]^T.

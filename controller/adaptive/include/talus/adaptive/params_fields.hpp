@@ -37,7 +37,13 @@ std::enable_if_t<std::is_same_v<std::remove_const_t<P>, AdaptiveLawParams>> for_
   v("theta_bound_relative", p.gains.theta_bound_relative, 0.0,
     1e6);                                                   // projection box half-width / |theta_nominal| (0 = none)
   v("freeze_on_saturation", p.gains.freeze_on_saturation);  // anti-windup: hold theta_hat while saturated
-  v("blend_time_s", p.blend_time_s, 0.0, 10.0);             // start-up blend (0 = thesis start)
+  // Phase-indexed disturbance model (PhaseDisturbanceModel): Fourier terms J (0 = off), per-stride rate, box.
+  v("phase_model_harmonics", p.phase_model.harmonics, 0, kMaxPhaseHarmonics);
+  v("phase_model_learning_rate", p.phase_model.learning_rate, 1e-6, 1.0);
+  v("phase_model_bound_mps2", p.phase_model.bound_mps2, 1e-6, 1e9);
+  v("phase_model_forgetting", p.phase_model.forgetting, 0.0, 1.0);
+  v("phase_model_max_saturated_fraction", p.phase_model.max_saturated_fraction, 0.0, 1.0);  // anti-windup
+  v("blend_time_s", p.blend_time_s, 0.0, 10.0);                  // start-up blend (0 = thesis start)
   v("theta_prior_period_s", p.theta_prior_period_s, 0.0, 10.0);  // theta_hat(0) for this stride (0 = none)
   v("force_fault_n", p.force_fault_n, 1.0, 1e15);                // |F| fault limit
 }

@@ -1,0 +1,243 @@
+// Phase-indexed disturbance model (issue 18, not in the thesis; docs/controllers-adaptive.md,
+// "Phase-harmonic disturbance model"): f = psi_hat^T h(phi) as a known force in eq. 4.2, learned
+// stride by stride from the observer.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "talus/adaptive/backstepping_law.hpp"
+#include "thesis_harness.hpp"
+
+using namespace talus::adaptive;
+using namespace talus::adaptive::harness;
+
+namespace {
+
+double wrap(double t, double T) { return t / T - std::floor(t / T); }
+
+}  // namespace
+
+TEST(PhaseSeries, IsTheFourierSeriesWithItsPhaseDerivatives) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const int J = 5;
+  double c[2 * J + 1];
+  for (double& v : c) v = u(rng);
+  for (double ph : {0.0, 0.13, 0.5, 0.77, 0.999}) {
+    double v = c[0];
+    for (int j = 1; j <= J; ++j)
+      v += c[2 * j - 1] * std::cos(2 * M_PI * j * ph) + c[2 * j] * std::sin(2 * M_PI * j * ph);
+    const PhaseSeriesValue o = phase_series(c, J, ph);
+    EXPECT_NEAR(o.v, v, 1e-12);
+    const double h = 1e-5;
+    const PhaseSeriesValue a = phase_series(c, J, ph - h), b = phase_series(c, J, ph + h);
+    EXPECT_NEAR(o.dv, (b.v - a.v) / (2 * h), 1e-5 * (1 + std::abs(o.dv)));
+    EXPECT_NEAR(o.d2v, (b.dv - a.dv) / (2 * h), 1e-4 * (1 + std::abs(o.d2v)));
+  }
+}
+
+TEST(PhaseModel, OffLeavesTheLawAsItWas) {
+  // harmonics = 0 (the default): the phase input changes nothing, to the bit.
+  const AdaptiveLawParams p = recommended_params(1);
+  AdaptiveBacksteppingLaw a(p), b(p);
+  PlantState x{0.002, 0.0, 0.0, 0.0};
+  auto d = [](double t) { return thesis_disturbance_n(t, 1.0, 80.0); };
+  for (long i = 0; i < 20000; ++i) {
+    const double t = i * p.dt_s;
+    const auto oa = a.step(SeaMeasurement{x.z1, x.v1, x.z2, x.v2}, thesis_reference(t, 1.0));
+    const auto ob =
+        b.step(SeaMeasurement{x.z1, x.v1, x.z2, x.v2}, thesis_reference(t, 1.0), false, GaitPhase{wrap(t, 1.0), 1.0});
+    ASSERT_EQ(oa.force_n, ob.force_n) << i;
+    x = rk4_step(p.plant, x, oa.force_n, t, p.dt_s, d);
+  }
+  EXPECT_EQ(b.phase_model_updates(), 0u);
+}
+
+namespace {
+
+struct LyapunovRun {
+  double worst_rise = 0, sum_rise = 0, fall = 0, Verr0 = 0, Verr_end = 0, e23_tail = 0;
+  std::uint64_t updates = 0;
+};
+
+// As Law.LyapunovFunctionDecreasesForInClassDisturbance, with the heel force d = d_in_class +
+// scale * f(phi)/a_4 and the law given f = scale * psi^T h(phi) exactly (psi0; no stride ends inside).
+LyapunovRun lyapunov_run(double scale) {
+  AdaptiveLawParams p = recommended_params(1);
+  p.blend_time_s = 0.0;
+  p.gains.gamma = 1e-11;
+  const PlantModel& pm = p.plant;
+  const ObserverPair pr = design_observer(p.observer);
+  const std::vector<double> w{2 * M_PI};
+  const auto din = start_observer_on_disturbance(p, pr, w);
+  const VecN theta = theta_for_frequencies(pr, w);
+  const double T = 1.0;
+  // A stride-periodic force with fast harmonics (up to 6 per stride), in a_4 d units [m/s^2].
+  p.phase_model.harmonics = 6;
+  p.phase_model.psi0 = {0.0, 300.0, -200.0, 150.0, 100.0, -120.0, 80.0, 60.0, -50.0, 40.0, 30.0, -20.0, 25.0};
+  for (double& v : p.phase_model.psi0) v *= scale;
+  const std::vector<double> psi = p.phase_model.psi0;
+  p.force_fault_n = 1e9;  // the nut starts where the in-class force alone wants it: a large first correction
+  AdaptiveBacksteppingLaw law(p);
+  const double t0 = 0.1;  // phase 0.1 .. 0.5: no stride end, psi_hat stays psi
+  // in-class part from t = 0 (zeta(0) is on it), the phase part at phi = t / T + t0
+  auto d = [&](double t) { return din(t) + phase_series(psi.data(), 6, wrap(t + t0, T)).v / pm.a4(); };
+  PlantState x{0.004, 0.0, 0.0, 0.0};
+  LyapunovRun r;
+  double V0 = -1, Vprev = -1;
+  const long n = 40000;
+  for (long i = 0; i < n; ++i) {
+    const double t = i * p.dt_s;
+    const VecN th_before = law.theta_hat();
+    const AdaptiveLawOutput o = law.step(SeaMeasurement{x.z1, x.v1, x.z2, x.v2}, thesis_reference(t, 1.0), false,
+                                         GaitPhase{wrap(t + t0, T), T});
+    EXPECT_FALSE(o.fault) << to_string(o.reason) << " at tick " << i;
+    if (o.fault) break;
+    const Eigen::Vector2d xe(o.e1_m, o.e1dot_mps);
+    const VecN tt = theta - th_before;
+    const double Verr = 0.5 * xe.dot(law.P() * xe) + 0.5 * o.e2 * o.e2 + 0.5 * o.e3 * o.e3;
+    const double V = Verr + 0.5 * tt.squaredNorm() / p.gains.gamma;
+    if (V0 < 0) V0 = V, r.Verr0 = Verr;
+    if (Vprev >= 0) {
+      r.worst_rise = std::max(r.worst_rise, V - Vprev);
+      r.sum_rise += std::max(0.0, V - Vprev);
+    }
+    Vprev = V;
+    r.Verr_end = Verr;
+    if (i >= n - 10000) r.e23_tail = std::max(r.e23_tail, std::abs(o.e2) + std::abs(o.e3) / 1e3);
+    x = rk4_step(pm, x, o.force_n, t, p.dt_s, d);
+  }
+  r.fall = V0 - Vprev;
+  r.updates = law.phase_model_updates();
+  return r;
+}
+
+}  // namespace
+
+TEST(PhaseModel, LyapunovFunctionDecreasesWithAKnownPhaseForce) {
+  // The f, df/dt, d^2f/dt^2 terms of alpha_1, alpha_2 and u must keep V (eq. 4.19) non-increasing
+  // and the error coordinates as small as without the force: a wrong derivative leaves a
+  // persistent forcing of e_2 / e_3.
+  const LyapunovRun none = lyapunov_run(0.0), with = lyapunov_run(1.0);
+  std::printf(
+      "V: worst one-tick rise %g, summed rises %g, fall %g, error energy %g -> %g; tail |e2|+|e3|/1e3 %g "
+      "(without the force %g)\n",
+      with.worst_rise, with.sum_rise, with.fall, with.Verr0, with.Verr_end, with.e23_tail, none.e23_tail);
+  EXPECT_EQ(with.updates, 0u);
+  EXPECT_LT(with.worst_rise, 1e-3 * with.Verr0);
+  EXPECT_LT(with.sum_rise, 0.01 * with.fall);
+  EXPECT_LT(with.Verr_end, 1e-3 * with.Verr0);
+  EXPECT_LT(with.e23_tail, 2.0 * none.e23_tail + 1e-9);
+}
+
+namespace {
+
+struct StrideRun {
+  double e_rms_last = 0.0;     // heel error over the last stride [m]
+  double dhat_err_last = 0.0;  // RMS of d_hat - d over the last stride [N]
+  std::uint64_t updates = 0;
+  std::vector<double> psi;
+};
+
+// The thesis plant and reference, the Appendix C ground reaction (stance series + 10 N swing: a jump
+// at 60 % of the stride, all harmonics), the observer slow (poles ~20 rad/s, as shipped for the
+// realistic plant) and gamma = 0: what the observer lags, only the phase model can take.
+StrideRun run_strides(int harmonics, int strides, double rate, bool saturated = false, double bound = 2e4) {
+  AdaptiveLawParams p = recommended_params(1);
+  p.dt_s = 1e-4;
+  p.gains.gamma = 0.0;
+  p.theta_prior_period_s = 1.0;  // theta_hat = theta of the stride harmonic (as shipped): d_hat = theta^T zeta
+  p.observer.poles_radps = {-22.0, -19.0, -20.0};
+  p.phase_model.harmonics = harmonics;
+  p.phase_model.learning_rate = rate;
+  p.phase_model.bound_mps2 = bound;
+  p.phase_model.max_saturated_fraction = 0.35;
+  AdaptiveBacksteppingLaw law(p);
+  const double T = 1.0;
+  auto d = [](double t) { return thesis_disturbance_n(t, 1.0, 80.0); };
+  PlantState x{};
+  StrideRun r;
+  const long n = static_cast<long>(strides * T / p.dt_s);
+  const long last = static_cast<long>((strides - 1) * T / p.dt_s);
+  double se = 0.0, sd = 0.0;
+  for (long i = 0; i < n; ++i) {
+    const double t = i * p.dt_s;
+    const auto o =
+        law.step(SeaMeasurement{x.z1, x.v1, x.z2, x.v2}, thesis_reference(t, T), saturated, GaitPhase{wrap(t, T), T});
+    EXPECT_FALSE(o.fault);
+    if (o.fault) break;
+    if (i >= last) {
+      se += o.e1_m * o.e1_m;
+      sd += (o.d_hat_n - d(t)) * (o.d_hat_n - d(t));
+    }
+    if (harmonics > 0) {
+      for (int k = 0; k <= 2 * harmonics; ++k) {
+        EXPECT_LE(std::abs(law.phase_model()[k]), bound);
+      }
+    }
+    x = rk4_step(p.plant, x, o.force_n, t, p.dt_s, d);
+  }
+  r.e_rms_last = std::sqrt(se / static_cast<double>(n - last));
+  r.dhat_err_last = std::sqrt(sd / static_cast<double>(n - last));
+  r.updates = law.phase_model_updates();
+  r.psi.assign(law.phase_model(), law.phase_model() + 2 * harmonics + 1);
+  return r;
+}
+
+}  // namespace
+
+TEST(PhaseModel, LearnsTheStridePeriodicDisturbanceTheObserverLags) {
+  const StrideRun off = run_strides(0, 6, 0.5);
+  const StrideRun on = run_strides(8, 6, 0.5);
+  std::printf(
+      "observer alone: e_rms %.3f mm, d_hat err %.1f N; with the phase model (J 8, %llu strides learned): "
+      "%.3f mm, %.1f N\n",
+      off.e_rms_last * 1e3, off.dhat_err_last, static_cast<unsigned long long>(on.updates), on.e_rms_last * 1e3,
+      on.dhat_err_last);
+  EXPECT_EQ(on.updates, 4u);  // strides 2..5 end (the first, partial one is not learned from)
+  EXPECT_LT(on.dhat_err_last, 0.5 * off.dhat_err_last);
+  EXPECT_LT(on.e_rms_last, 0.5 * off.e_rms_last);
+  // psi_hat approaches the Fourier coefficients of a_4 d (the regressor's true parameters).
+  const double a4 = recommended_params(1).plant.a4();
+  const int N = 4000;
+  double c0 = 0.0, c1 = 0.0, s1 = 0.0;
+  for (int i = 0; i < N; ++i) {
+    const double ph = (i + 0.5) / N, v = a4 * thesis_disturbance_n(ph, 1.0, 80.0);
+    c0 += v / N;
+    c1 += 2.0 * v * std::cos(2 * M_PI * ph) / N;
+    s1 += 2.0 * v * std::sin(2 * M_PI * ph) / N;
+  }
+  std::printf("psi_hat c0 %.0f (true %.0f), cos1 %.0f (%.0f), sin1 %.0f (%.0f) [m/s^2]\n", on.psi[0], c0, on.psi[1], c1,
+              on.psi[2], s1);
+  EXPECT_NEAR(on.psi[1], c1, 0.1 * std::abs(c1));
+  EXPECT_NEAR(on.psi[2], s1, 0.1 * std::abs(s1));
+}
+
+TEST(PhaseModel, StaysInTheBoxAndLearnsNothingFromSaturatedStrides) {
+  // Anti-windup: every tick saturated (more than max_saturated_fraction of every stride): no update.
+  const StrideRun sat = run_strides(8, 4, 0.5, /*saturated=*/true);
+  EXPECT_EQ(sat.updates, 0u);
+  for (double v : sat.psi) EXPECT_EQ(v, 0.0);
+  // Projection: a box far smaller than the coefficients (every tick checked in run_strides).
+  const StrideRun boxed = run_strides(8, 4, 1.0, false, 50.0);
+  EXPECT_GT(boxed.updates, 0u);
+  int at_face = 0;
+  for (double v : boxed.psi) at_face += std::abs(std::abs(v) - 50.0) < 1e-9 ? 1 : 0;
+  EXPECT_GT(at_face, 0);
+}
+
+TEST(PhaseModel, InvalidConfigurationsThrow) {
+  AdaptiveLawParams p = recommended_params(1);
+  p.phase_model.harmonics = kMaxPhaseHarmonics + 1;
+  EXPECT_THROW(AdaptiveBacksteppingLaw{p}, std::invalid_argument);
+  p.phase_model.harmonics = 4;
+  p.phase_model.learning_rate = 0.0;
+  EXPECT_THROW(AdaptiveBacksteppingLaw{p}, std::invalid_argument);
+  p.phase_model.learning_rate = 0.5;
+  p.phase_model.psi0 = {1.0, 2.0};
+  EXPECT_THROW(AdaptiveBacksteppingLaw{p}, std::invalid_argument);
+  p.phase_model.psi0.clear();
+  p.phase_model.forgetting = 1.5;
+  EXPECT_THROW(AdaptiveBacksteppingLaw{p}, std::invalid_argument);
+}

@@ -128,7 +128,9 @@ class HostLaunch : public ::testing::Test {
       if (e.path().extension() != ".log" || e.path().parent_path().filename() != "logs") continue;
       std::ifstream in(e.path());
       const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-      std::cerr << "---- " << e.path().string() << "\n" << tail_of(text, 2500) << "\n";
+      // Start-up and the end: a process that repeats one line (refused arms) hides its start otherwise.
+      const std::string shown = text.size() <= 5000 ? text : text.substr(0, 2500) + "\n[...]\n" + tail_of(text, 2500);
+      std::cerr << "---- " << e.path().string() << "\n" << shown << "\n";
     }
   }
 

@@ -195,7 +195,10 @@ std::vector<RecordingCoverage> recording_coverage(const std::vector<std::string>
     try {
       mcap::McapReader r(f);
       for (const auto& m : r.metadata()) {
-        if (m.name == "trial_end") closed = true, end = m.metadata;
+        if (m.name == "trial_end") {
+          closed = true;
+          end = m.metadata;
+        }
         const auto mode = m.metadata.find("mode");
         if (m.name == "trial" && mode != m.metadata.end()) continuous = mode->second == "continuous";
       }

@@ -90,21 +90,31 @@ AdaptiveLawParams recommended_params(int q) {
   return p;
 }
 
-PhaseSeriesValue phase_series(const double* c, int harmonics, double phase) {
-  PhaseSeriesValue o;
-  o.v = c[0];
-  const double w = 2.0 * M_PI;
-  const double c1 = std::cos(w * phase), s1 = std::sin(w * phase);
-  double cj = 1.0, sj = 0.0;  // cos / sin of 2 pi j phi by the angle-sum recurrence
+namespace {
+// visit(j, cos 2 pi j phi, sin 2 pi j phi) for j = 1..harmonics, by the angle-sum recurrence
+// (one cos and one sin per call, nothing allocated).
+template <class Visit>
+void for_each_harmonic(double phase, int harmonics, Visit&& visit) {
+  const double c1 = std::cos(2.0 * M_PI * phase), s1 = std::sin(2.0 * M_PI * phase);
+  double cj = 1.0, sj = 0.0;
   for (int j = 1; j <= harmonics; ++j) {
     const double cn = cj * c1 - sj * s1, sn = sj * c1 + cj * s1;
     cj = cn;
     sj = sn;
-    const double a = c[2 * j - 1], b = c[2 * j], wj = w * j;
+    visit(j, cj, sj);
+  }
+}
+}  // namespace
+
+PhaseSeriesValue phase_series(const double* c, int harmonics, double phase) {
+  PhaseSeriesValue o;
+  o.v = c[0];
+  for_each_harmonic(phase, harmonics, [&](int j, double cj, double sj) {
+    const double a = c[2 * j - 1], b = c[2 * j], wj = 2.0 * M_PI * j;
     o.v += a * cj + b * sj;
     o.dv += wj * (-a * sj + b * cj);
     o.d2v -= wj * wj * (a * cj + b * sj);
-  }
+  });
   return o;
 }
 
@@ -363,15 +373,10 @@ AdaptiveLawOutput AdaptiveBacksteppingLaw::step(const SeaMeasurement& m, const H
     if (dphi > 0.0 && blend_.weight(static_cast<double>(tick_) * p_.dt_s) >= 1.0) {
       const double y = s * dphi;
       acc_[0] += y;
-      const double c1 = std::cos(2.0 * M_PI * ph), s1 = std::sin(2.0 * M_PI * ph);
-      double cj = 1.0, sj = 0.0;
-      for (int j = 1; j <= Jp; ++j) {
-        const double cn = cj * c1 - sj * s1, sn = sj * c1 + cj * s1;
-        cj = cn;
-        sj = sn;
+      for_each_harmonic(ph, Jp, [&](int j, double cj, double sj) {
         acc_[static_cast<std::size_t>(2 * j - 1)] += y * cj;
         acc_[static_cast<std::size_t>(2 * j)] += y * sj;
-      }
+      });
       acc_dphi_ += dphi;
     } else if (dphi > 0.0) {
       acc_valid_ = false;  // blending: the stride is not learned from

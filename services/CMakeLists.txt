@@ -12,7 +12,8 @@ add_library(talus_core STATIC
   src/realtime.cpp
   src/origin.cpp
   src/limits.cpp
-  src/run_stats.cpp)
+  src/run_stats.cpp
+  src/participant_id.cpp)
 target_include_directories(talus_core PUBLIC include)
 target_link_libraries(talus_core PUBLIC talus_contracts yaml-cpp spdlog::spdlog nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_definitions(talus_core PRIVATE TALUS_DEFAULT_CONFIG_DIR="${TALUS_DEFAULT_CONFIG_DIR}")

@@ -19,6 +19,7 @@
 
 #include "talus/clock.hpp"
 #include "talus/dds_security.hpp"
+#include "talus/participant_id.hpp"
 
 namespace talus::bus {
 namespace {
@@ -126,6 +127,15 @@ Participant::Participant(const SystemConfig& sys, const std::string& name) : dom
       udp_receive_buffer_shortfall(sys.dds_profiles, requested_udp_receive_buffer(qos), kernel_receive_buffer_max());
   // The listener only hears participant discovery (StatusMask none: no data or status events
   // are routed to it).
+  // Never the id of a crashed participant whose shared-memory ports peers may still push into
+  // (talus/participant_id.hpp). Two processes starting together may pick the same id: Fast DDS
+  // then moves the second to the next free ports itself (its port mutation).
+  if (qos.wire_protocol().participant_id < 0) {
+    const auto& pp = qos.wire_protocol().port;
+    const RtpsPortMapping ports{pp.portBase, pp.domainIDGain, pp.participantIDGain, pp.offsetd1, pp.offsetd3};
+    qos.wire_protocol().participant_id =
+        unclaimed_participant_id(sys.domain_id, ports, [](uint32_t port) { return shm_port_claimed(port); });
+  }
   participant_ = factory->create_participant(sys.domain_id, qos, &peers_, fdds::StatusMask::none());
   if (!participant_) {
     throw DdsError("cannot create a DDS participant on domain " + std::to_string(sys.domain_id) +

@@ -13,6 +13,13 @@ talus_add_gtest(talus_late_joiner_test
   LIBS talus_test_support talus_runtime
   LABELS integration)
 
+# A process restarted after a crash takes new shared-memory ports and hears its peers.
+talus_add_gtest(talus_crash_restart_test
+  SOURCES crash_restart_test.cpp
+  LIBS talus_test_support talus_runtime
+  LABELS integration)
+add_dependencies(talus_crash_restart_test talus-status)
+
 # A KEEP_LAST-1 consumer reader fed by two writers keeps working (Fast DDS 2.9.1 counter assert).
 talus_add_gtest(talus_two_writers_test
   SOURCES two_writers_test.cpp

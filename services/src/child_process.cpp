@@ -40,6 +40,9 @@ ChildProcess::ChildProcess(std::vector<std::string> argv, const std::map<std::st
     if (getppid() != parent) _exit(0);
     dup2(fd, STDOUT_FILENO);
     dup2(fd, STDERR_FILENO);
+    // Nothing else of the parent's: without this a started process held the launcher's DDS
+    // sockets and its shared-memory port locks (Fast DDS opens them without O_CLOEXEC).
+    ::close_range(3, ~0U, 0);
     setpgid(0, 0);
     for (const auto& [k, v] : env) setenv(k.c_str(), v.c_str(), 1);
     std::vector<char*> args;

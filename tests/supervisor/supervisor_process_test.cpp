@@ -1023,26 +1023,43 @@ TEST_F(RepeatedArming, TwentyArmingsAtRandomMomentsOverDds) {
   run_for(8s, 4.0, 8.0);
   const double steady = rms();
   ASSERT_TRUE(std::isfinite(steady)) << states_seen << " states seen; mode " << st.mode();
+  // Ticks the bridge zeroed because the newest command was too old (its own counters): a loaded
+  // host, not the law. An arming whose first 2.2 s lost more than 10 of them (0.5 %) is reported,
+  // not judged; at least 10 of the 20 must be judged.
+  auto stale_zeroed = [&] {
+    std::lock_guard<std::mutex> lock(m_);
+    return uint64_t{last_sample_.counters().watchdog_zeroed_ticks()} + last_sample_.counters().commands_late();
+  };
+  constexpr uint64_t kHostDisturbedTicks = 10;
   std::mt19937 rng(12);
   std::uniform_int_distribution<int> idle_ms(300, 1500);
   std::vector<double> second;
+  std::vector<uint64_t> zeroed;
   for (int k = 0; k < 20; ++k) {
     ASSERT_EQ(cli("disarm").rc, 0);
     run_for(std::chrono::milliseconds(idle_ms(rng)), 1e9, 1e9);
     ASSERT_NO_FATAL_FAILURE(arm());
+    const uint64_t zeroed_before = stale_zeroed();
     run_for(2200ms, 1.0, 2.0);
     second.push_back(rms());
+    zeroed.push_back(stale_zeroed() - zeroed_before);
   }
   std::string list;
-  int worse = 0;
-  for (double r : second) {
-    list += " " + std::to_string(r * 1e3).substr(0, 5);
-    worse += !(r <= 1.5 * steady);
+  int worse = 0, judged = 0;
+  for (size_t k = 0; k < second.size(); ++k) {
+    const bool disturbed = zeroed[k] > kHostDisturbedTicks;
+    list += " " + std::to_string(second[k] * 1e3).substr(0, 5) +
+            (disturbed ? "(host: " + std::to_string(zeroed[k]) + " stale ticks)" : "");
+    if (disturbed) continue;
+    ++judged;
+    worse += !(second[k] <= 1.5 * steady);
   }
   std::cout << "steady heel error RMS " << steady * 1e3 << " mm; second stride after each of 20 armings [mm]:" << list
-            << "; " << states_seen << " controller states, " << gaps << " gaps in this reader\n";
+            << "; " << judged << " judged; " << states_seen << " controller states, " << gaps
+            << " gaps in this reader\n";
   EXPECT_EQ(faults, 0u);
   EXPECT_EQ(steps_over, 0u) << "current steps beyond the slew:" << over_text;
   EXPECT_EQ(ramp_over, 0u) << "current outside the arming ramp";
-  EXPECT_EQ(worse, 0) << "tracking had not converged one stride after arming";
+  EXPECT_GE(judged, 10) << "too many armings disturbed by stale commands:" << list;
+  EXPECT_EQ(worse, 0) << "tracking had not converged one stride after arming:" << list;
 }

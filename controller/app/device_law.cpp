@@ -39,7 +39,8 @@ class SeaDeviceLaw : public DeviceLaw {
   double current_limit_a() const override { return cfg_.actuator.current_limit_a; }
   LawOutput step(const msg::SensorSample& s, bool enabled, const CurrentWindow& w, msg::ControllerState& st) override {
     double phase = 0, period = 0;
-    const laws::HeelReference target = reference(s, phase, period);
+    std::int64_t strikes = -1;
+    const laws::HeelReference target = reference(s, phase, period, strikes);
     // The reference the law tracks: the target reshaped to what the actuator can follow.
     const laws::HeelReference ref =
         shaping_.enabled
@@ -52,7 +53,7 @@ class SeaDeviceLaw : public DeviceLaw {
     double force_cmd_n = 0.0;
     if (!enabled) runner_->observe(m);
     if (enabled) {
-      step = runner_->step(m, ref, cfg_.control_period_s, feedback_, phase, period);
+      step = runner_->step(m, ref, cfg_.control_period_s, feedback_, phase, period, strikes);
       if (step.fault || !std::isfinite(step.force_n)) {
         out.fault = true;
         out.fault_reason = step.fault ? step.fault_reason : "non-finite force";
@@ -92,7 +93,7 @@ class SeaDeviceLaw : public DeviceLaw {
   }
 
  private:
-  laws::HeelReference reference(const msg::SensorSample& s, double& phase, double& period) {
+  laws::HeelReference reference(const msg::SensorSample& s, double& phase, double& period, std::int64_t& strikes) {
     const auto& r = cfg_.reference;
     const double t_s = static_cast<double>(s.hw_time_ns()) * 1e-9;
     if (r.source == ReferenceSource::SimTruth) {
@@ -106,6 +107,7 @@ class SeaDeviceLaw : public DeviceLaw {
     const auto o = laws::gait_reference_step(r.gait, gait_, t_s, std::min(1.0, load));
     phase = o.phase;
     period = o.period_s;
+    strikes = o.strikes;
     strides_ = static_cast<uint32_t>(o.strikes);
     return o.ref;
   }

@@ -240,4 +240,135 @@ TEST(PhaseModel, InvalidConfigurationsThrow) {
   p.phase_model.psi0.clear();
   p.phase_model.forgetting = 1.5;
   EXPECT_THROW(AdaptiveBacksteppingLaw{p}, std::invalid_argument);
+  p.phase_model.forgetting = 0.1;
+  EXPECT_NO_THROW(AdaptiveBacksteppingLaw{p});
+  for (double smoothing : {0.0, -0.1, 1.5, std::nan("")}) {
+    p.phase_model.period_smoothing = smoothing;
+    EXPECT_THROW(AdaptiveBacksteppingLaw{p}, std::invalid_argument) << smoothing;
+  }
+}
+
+namespace {
+
+// Strides of varying length: the App. C ground reaction runs in each stride's own phase (time since
+// its strike / its length), and the law gets what the FSR reference gives it: the phase on the last
+// stride's length, wrapping at 1 (before the strike of a longer stride), and the strikes counted.
+struct JitterRun {
+  double e_rms = 0.0;  // heel error over the last `scored` strides [m]
+  double d_err = 0.0;  // RMS of d_hat - d there [N]
+  std::uint64_t updates = 0;
+};
+JitterRun run_jittered(const std::vector<double>& periods_s, int scored, bool strike_phase, double smoothing) {
+  AdaptiveLawParams p = recommended_params(1);
+  p.dt_s = 1e-4;
+  p.gains.gamma = 0.0;
+  p.theta_prior_period_s = 1.0;
+  p.observer.poles_radps = {-22.0, -19.0, -20.0};
+  p.phase_model.harmonics = 8;
+  p.phase_model.learning_rate = 0.1;
+  p.phase_model.forgetting = 0.1;
+  p.phase_model.strike_phase = strike_phase;
+  p.phase_model.period_smoothing = smoothing;
+  AdaptiveBacksteppingLaw law(p);
+  std::vector<double> start{0.0};  // strike times
+  for (double T : periods_s) start.push_back(start.back() + T);
+  const auto stride_at = [&](double t) {
+    std::size_t k = 0;
+    while (k + 1 < periods_s.size() && t >= start[k + 1]) ++k;
+    return k;
+  };
+  auto d = [&](double t) {
+    const std::size_t k = stride_at(t);
+    return thesis_disturbance_n(t - start[k], periods_s[k], 80.0);
+  };
+  const std::size_t first_scored = periods_s.size() - static_cast<std::size_t>(scored);
+  PlantState x{};
+  JitterRun r;
+  double se = 0.0, sd = 0.0;
+  long n_scored = 0;
+  const long n = static_cast<long>(start.back() / p.dt_s);
+  for (long i = 0; i < n; ++i) {
+    const double t = i * p.dt_s;
+    const std::size_t k = stride_at(t);
+    const double T_est = k == 0 ? 1.0 : periods_s[k - 1];  // the reference's period: the last stride
+    const double ph = wrap(t - start[k], T_est);
+    const auto o = law.step(SeaMeasurement{x.z1, x.v1, x.z2, x.v2}, thesis_reference(t, 1.0), false,
+                            GaitPhase{ph, T_est, static_cast<std::int64_t>(k) + 1});
+    EXPECT_FALSE(o.fault) << to_string(o.reason);
+    if (o.fault) break;
+    if (k >= first_scored) {
+      se += o.e1_m * o.e1_m;
+      sd += (o.d_hat_n - d(t)) * (o.d_hat_n - d(t));
+      ++n_scored;
+    }
+    x = rk4_step(p.plant, x, o.force_n, t, p.dt_s, d);
+  }
+  r.e_rms = std::sqrt(se / static_cast<double>(n_scored));
+  r.d_err = std::sqrt(sd / static_cast<double>(n_scored));
+  r.updates = law.phase_model_updates();
+  return r;
+}
+
+std::vector<double> jittered_periods(int n, double spread, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-spread, spread);
+  std::vector<double> T;
+  for (int i = 0; i < n; ++i) T.push_back(1.0 + u(rng));
+  return T;
+}
+
+}  // namespace
+
+TEST(PhaseModel, StrikeLockedPhaseKeepsTheGainUnderStrideVariability) {
+  // +-10 % stride lengths: on the wrapped reference phase the model's heel-strike part lands in late
+  // swing of every longer stride; locked to the strike it does not, and over the law's mean period the
+  // push-off lands nearer its place (the mean predicts an independent stride better than the last one).
+  const std::vector<double> T = jittered_periods(24, 0.10, 5);
+  const JitterRun wrapped = run_jittered(T, 12, false, 1.0);
+  const JitterRun locked = run_jittered(T, 12, true, 1.0);
+  const JitterRun smoothed = run_jittered(T, 12, true, 0.3);
+  std::printf(
+      "+-10 %% strides, last 12: wrapped phase %.3f mm / %.1f N, strike-locked %.3f mm / %.1f N, with mean period "
+      "%.3f mm / %.1f N\n",
+      wrapped.e_rms * 1e3, wrapped.d_err, locked.e_rms * 1e3, locked.d_err, smoothed.e_rms * 1e3, smoothed.d_err);
+  // Measured: 1.619 mm / 50.4 N wrapped, 1.578 / 49.1 locked, 1.449 / 45.0 with the mean period.
+  EXPECT_GE(locked.updates, 20u);
+  EXPECT_LT(locked.e_rms, wrapped.e_rms);
+  EXPECT_LT(locked.d_err, wrapped.d_err);
+  EXPECT_LT(smoothed.e_rms, 0.93 * wrapped.e_rms);
+  EXPECT_LT(smoothed.d_err, 0.93 * wrapped.d_err);
+}
+
+TEST(PhaseModel, StrikeLockedPhaseOnConstantStridesLearnsAsTheWrappedOne) {
+  // Identical strides: the phase since the strike is the reference's phase, the strike its wrap.
+  const std::vector<double> T(12, 1.0);
+  const JitterRun wrapped = run_jittered(T, 4, false, 1.0);
+  const JitterRun locked = run_jittered(T, 4, true, 0.3);
+  std::printf("constant strides, last 4: wrapped phase %.3f mm / %.1f N, strike-locked %.3f mm / %.1f N\n",
+              wrapped.e_rms * 1e3, wrapped.d_err, locked.e_rms * 1e3, locked.d_err);
+  EXPECT_EQ(locked.updates, wrapped.updates);
+  EXPECT_NEAR(locked.e_rms, wrapped.e_rms, 0.03 * wrapped.e_rms);
+  EXPECT_NEAR(locked.d_err, wrapped.d_err, 0.03 * wrapped.d_err);
+}
+
+TEST(PhaseModel, StrikeLockedPhaseWithoutStrikesIsTheWrappedPhase) {
+  // strike_phase needs the strikes (GaitPhase::strikes); without them (-1) the law runs as before, to the bit.
+  AdaptiveLawParams p = recommended_params(1);
+  p.phase_model.harmonics = 4;
+  p.phase_model.max_saturated_fraction = 1.0;
+  AdaptiveLawParams q = p;
+  q.phase_model.strike_phase = true;
+  q.phase_model.period_smoothing = 0.3;
+  AdaptiveBacksteppingLaw a(p), b(q);
+  PlantState x{0.002, 0.0, 0.0, 0.0};
+  auto d = [](double t) { return thesis_disturbance_n(t, 1.0, 80.0); };
+  for (long i = 0; i < 300000; ++i) {
+    const double t = i * p.dt_s;
+    const GaitPhase g{wrap(t, 1.0), 1.0};
+    const auto oa = a.step(SeaMeasurement{x.z1, x.v1, x.z2, x.v2}, thesis_reference(t, 1.0), false, g);
+    const auto ob = b.step(SeaMeasurement{x.z1, x.v1, x.z2, x.v2}, thesis_reference(t, 1.0), false, g);
+    ASSERT_EQ(oa.force_n, ob.force_n) << i;
+    x = rk4_step(p.plant, x, oa.force_n, t, p.dt_s, d);
+  }
+  EXPECT_GE(b.phase_model_updates(), 1u);
 }

@@ -130,6 +130,8 @@ AdaptiveBacksteppingLaw::AdaptiveBacksteppingLaw(const AdaptiveLawParams& p)
   if (pm.harmonics > 0 && !(pm.forgetting >= 0.0 && pm.forgetting <= 1.0 && pm.max_saturated_fraction >= 0.0 &&
                             pm.max_saturated_fraction <= 1.0))
     throw std::invalid_argument("phase model: forgetting and max_saturated_fraction must be in [0, 1]");
+  if (pm.harmonics > 0 && !(pm.period_smoothing > 0.0 && pm.period_smoothing <= 1.0))
+    throw std::invalid_argument("phase model: period_smoothing must be in (0, 1]");
   if (!pm.psi0.empty() && static_cast<int>(pm.psi0.size()) != 2 * pm.harmonics + 1)
     throw std::invalid_argument("phase model: psi0 needs 2 harmonics + 1 entries");
   const double a3 = p.plant.a3();
@@ -203,6 +205,10 @@ void AdaptiveBacksteppingLaw::reset(double applied_force_n) {
   start_force_n_ = applied_force_n;
   psi_.fill(0.0);
   for (std::size_t i = 0; i < p_.phase_model.psi0.size(); ++i) psi_[i] = p_.phase_model.psi0[i];
+  last_strikes_ = -1;
+  strikes_seen_ = 0;
+  since_strike_s_ = 0.0;
+  stride_period_s_ = 0.0;
   acc_.fill(0.0);
   acc_dphi_ = 0.0;
   acc_ticks_ = 0;
@@ -350,30 +356,59 @@ AdaptiveLawOutput AdaptiveBacksteppingLaw::step(const SeaMeasurement& m, const H
   double f = 0.0, fd = 0.0, fdd = 0.0;
   const int Jp = p_.phase_model.harmonics;
   const bool phase_ok = phase.period_s > 0.0 && std::isfinite(phase.phase) && std::isfinite(phase.period_s);
-  if (Jp > 0 && phase_ok) {
+  const PhaseDisturbanceModel& pm = p_.phase_model;
+  // Strike-locked phase: nothing before the reference's first strike (it holds, its period is a guess).
+  const bool by_strike = pm.strike_phase && phase.strikes >= 0;
+  if (Jp > 0 && phase_ok && !(by_strike && phase.strikes == 0)) {
     const double ph = phase.phase - std::floor(phase.phase);
-    if (last_phase_ >= 0.0 && ph < last_phase_ - 0.5) {  // new stride
+    // The model's phase phi and its rate; by default the phase passed in (a wrap = a new stride).
+    double phi = ph, rate = 1.0 / phase.period_s, learn_period_s = phase.period_s;
+    bool new_stride = last_phase_ >= 0.0 && ph < last_phase_ - 0.5, hold = false;
+    double dphi = last_phase_ >= 0.0 && ph >= last_phase_ ? ph - last_phase_ : 0.0;
+    if (by_strike) {
+      const bool first = last_strikes_ < 0;
+      new_stride = !first && phase.strikes != last_strikes_;
+      learn_period_s = stride_period_s_;  // the rate the ending stride's phase ran at
+      if (first || new_stride) {
+        // The first two strikes seen take the reference's period outright (at the first it may be the
+        // reference's initial guess, at the second it is a measured interval), later ones are smoothed.
+        stride_period_s_ = strikes_seen_ >= 2
+                               ? stride_period_s_ + pm.period_smoothing * (phase.period_s - stride_period_s_)
+                               : phase.period_s;
+        ++strikes_seen_;
+        since_strike_s_ = ph * phase.period_s;  // the reference's phase counts from the (back-dated) strike
+      } else {
+        since_strike_s_ += p_.dt_s;
+      }
+      last_strikes_ = phase.strikes;
+      rate = 1.0 / stride_period_s_;
+      phi = since_strike_s_ * rate;
+      dphi = first || new_stride ? 0.0 : p_.dt_s * rate;
+      if (phi >= 1.0) {  // past the expected end of the stride: held (phase 1 = phase 0) until the strike
+        hold = true;
+        phi = 0.0;
+        dphi = 0.0;
+      }
+    }
+    if (new_stride) {
       const bool saturated_stride =
-          static_cast<double>(acc_saturated_) > p_.phase_model.max_saturated_fraction * static_cast<double>(acc_ticks_);
-      if (acc_valid_ && acc_dphi_ >= p_.phase_model.min_stride_phase && !saturated_stride)
-        learn_phase_model(phase.period_s);
+          static_cast<double>(acc_saturated_) > pm.max_saturated_fraction * static_cast<double>(acc_ticks_);
+      if (acc_valid_ && acc_dphi_ >= pm.min_stride_phase && !saturated_stride) learn_phase_model(learn_period_s);
       acc_.fill(0.0);
       acc_dphi_ = 0.0;
       acc_ticks_ = 0;
       acc_saturated_ = 0;
       acc_valid_ = true;  // the first (partial) stride after a reset is not learned from
     }
-    const PhaseSeriesValue fv = phase_series(psi_.data(), Jp, ph);
-    const double w1 = 1.0 / phase.period_s;
+    const PhaseSeriesValue fv = phase_series(psi_.data(), Jp, phi);
     f = fv.v;
-    fd = fv.dv * w1;
-    fdd = fv.d2v * w1 * w1;
+    fd = hold ? 0.0 : fv.dv * rate;
+    fdd = hold ? 0.0 : fv.d2v * rate * rate;
     // accumulate theta_hat^T zeta h(phi) dphi for the stride (rectangle rule on the phase advance)
-    const double dphi = last_phase_ >= 0.0 && ph >= last_phase_ ? ph - last_phase_ : 0.0;
     if (dphi > 0.0 && blend_.weight(static_cast<double>(tick_) * p_.dt_s) >= 1.0) {
       const double y = s * dphi;
       acc_[0] += y;
-      for_each_harmonic(ph, Jp, [&](int j, double cj, double sj) {
+      for_each_harmonic(phi, Jp, [&](int j, double cj, double sj) {
         acc_[static_cast<std::size_t>(2 * j - 1)] += y * cj;
         acc_[static_cast<std::size_t>(2 * j)] += y * sj;
       });

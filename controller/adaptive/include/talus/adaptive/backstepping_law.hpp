@@ -92,6 +92,17 @@ struct PhaseDisturbanceModel {
   // model of a previous session (tests use it to check the law with a known f against eq. 4.19).
   std::vector<double> psi0;
   double forgetting = 0.0;  // sigma: psi_hat <- (1 - sigma) psi_hat + learning_rate D per stride (leakage)
+  // Strike-locked phase (false: the phase passed in, a wrap = a new stride). The reference's phase
+  // runs on the last stride's period and wraps at 1 before the strike of a longer stride, so there
+  // the loading-response part of the model is applied in late swing, before the heel is down, and
+  // learned from there. With strike_phase (and GaitPhase::strikes given) the model's phase is the
+  // time since the detected strike over the law's own stride period T_bar (T_bar <- T_bar +
+  // period_smoothing (T - T_bar) at each strike, T the reference's new period: with independent
+  // strides the mean predicts the next one better than the last one does); past phase 1 the model
+  // is held at its phase-1 value (df/dt = 0) until the strike, and a stride is learned from strike
+  // to strike.
+  bool strike_phase = false;
+  double period_smoothing = 1.0;  // (0, 1]; 1 = the reference's period (the last stride)
 };
 
 // The stride phase the reference runs on (the phase model's phi): phase in [0, 1), period > 0.
@@ -99,6 +110,7 @@ struct PhaseDisturbanceModel {
 struct GaitPhase {
   double phase = 0.0;
   double period_s = 0.0;
+  std::int64_t strikes = -1;  // heel strikes the reference has counted (-1 = not given)
 };
 
 struct AdaptiveLawParams {
@@ -206,6 +218,10 @@ class AdaptiveBacksteppingLaw {
   // theta_hat^T zeta h(phi) dphi, the phase advanced, the previous phase.
   void learn_phase_model(double period_s);
   std::array<double, 2 * kMaxPhaseHarmonics + 1> psi_{}, acc_{};
+  // Strike-locked phase: strikes counted at the last step, strikes seen since reset(), time since the
+  // strike, the law's stride period T_bar.
+  std::int64_t last_strikes_ = -1, strikes_seen_ = 0;
+  double since_strike_s_ = 0.0, stride_period_s_ = 0.0;
   double acc_dphi_ = 0.0, last_phase_ = -1.0;
   std::uint64_t acc_ticks_ = 0, acc_saturated_ = 0;
   bool acc_valid_ = false;

@@ -74,6 +74,11 @@ adaptive:
   phase_model_learning_rate: 0.1  # of the per-stride correction (0.3 and more drift over 14 strides without leakage)
   phase_model_forgetting: 0.1     # leakage per stride: psi <- (1 - sigma) psi + rate * correction (0: slow drift measured)
   phase_model_max_saturated_fraction: 0.35  # anti-windup: strides saturated longer than this are not learned from (the demo's 1 Hz world: 54 %)
+  # phase = time since the detected strike / the law's own mean stride period, held past 1 until the strike (false: the
+  # reference's phase, which wraps before a longer stride's strike). Table 7.3 --stride-cv 0.05: 4.47/4.26/4.21 mm against
+  # 5.14/4.55/4.45 with false; constant stride 3.67/3.49/3.46 against 3.64/3.46/3.43
+  phase_model_strike_phase: true
+  phase_model_period_smoothing: 0.3  # of that mean period per strike (1 = the last stride: cv 0.05 4.62/4.33/4.27 mm)
   blend_time_s: 0.2               # start-up blend from the measured state (no force spike)
   # |F| the law may ask for before it is a fault. With ~168 kg reflected at the nut the law asks
   # for tens of kN whenever the plant is far from its reference (arming while the unpowered nut

@@ -153,6 +153,24 @@ TEST(Table73, PhaseModelMakesTheAdaptiveLawBeatThePid) {
   EXPECT_LT(a.rms_m, 0.95 * c.rms_m);
 }
 
+TEST(Table73, StrikeLockedPhaseModelGainsUnderStrideVariability) {
+  // Subject 1, cv 0.05 (+-10 %), 30 strides after 2: the shipped strike-locked phase against the
+  // reference's wrapped phase (docs/controllers-adaptive.md, "Stride variability"). Measured 4.47 mm
+  // against 5.14 mm (talus-sim --table 7.3 --stride-cv 0.05).
+  Table73Options o = short_options();
+  o.strides = 30;
+  o.stride_cv = 0.05;
+  ASSERT_TRUE(o.base.controller.adaptive.phase_model.strike_phase);
+  const RunConfig locked = table73_config(o, 68.0, 0.67, talus::msg::LAW_ADAPTIVE_BACKSTEPPING);
+  RunConfig wrapped = locked;
+  wrapped.controller.adaptive.phase_model.strike_phase = false;
+  const RunResult a = run(locked), b = run(wrapped);
+  ASSERT_TRUE(a.ok) << a.failure;
+  ASSERT_TRUE(b.ok) << b.failure;
+  std::printf("cv 0.05, subject 1: strike-locked phase %.2f mm, wrapped phase %.2f mm\n", a.rms_m * 1e3, b.rms_m * 1e3);
+  EXPECT_LT(a.rms_m, 0.93 * b.rms_m);
+}
+
 TEST(DemoWorld, ShippedRigTracksNoWorseThanBeforeTheWearerBranch) {
   // ./talus demo's world offline (bridge.yaml + controller.yaml, as talus-sim --rig): the bridge's
   // sim_sea world keeps the wearer off (layers.wearer: false), the controller ships gamma 1e-11

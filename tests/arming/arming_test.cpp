@@ -5,9 +5,11 @@
 // inside the arming ramp; tracking converges within one stride.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <vector>
 
 #include "bridge_config.hpp"
 #include "bridge_tick.hpp"
@@ -20,10 +22,12 @@ namespace {
 
 struct Setup {
   const char* name;
-  const char* law;   // controller.yaml law override
-  bool cable;        // sim-cable backend, cable device
-  bool disturbance;  // sim-sea ground reaction on
-  int arms;          // random arming moments
+  const char* law;                          // controller.yaml law override
+  bool cable;                               // sim-cable backend, cable device
+  bool disturbance;                         // sim-sea ground reaction on
+  int arms;                                 // random arming moments
+  int phase_model_harmonics = -1;           // adaptive phase model override (-1: controller.yaml's)
+  double phase_model_max_saturated = -1.0;  // and its anti-windup fraction (-1: controller.yaml's)
 };
 
 struct Stats {
@@ -50,6 +54,9 @@ class Rig {
     bc_.sim_cable.seed = seed;
     if (!s.disturbance) bc_.sim_sea.world.disturbance_on = false;
     cc_ = controller::load_controller_config(dir + "/controller.yaml", sys, "", s.law);
+    if (s.phase_model_harmonics >= 0) cc_.adaptive.phase_model.harmonics = s.phase_model_harmonics;
+    if (s.phase_model_max_saturated >= 0.0)
+      cc_.adaptive.phase_model.max_saturated_fraction = s.phase_model_max_saturated;
     backend_ = bridge::make_backend(bc_);
     bridge::GateParams gp = bc_.gate;
     gp.assume_armed_for_tests = true;  // the supervisor's verdict is the test's `enabled`
@@ -181,4 +188,47 @@ TEST(ArmingAtAnyMoment, PidWithTheGroundReaction) {
 TEST(ArmingAtAnyMoment, PidWithoutIt) { arm_at_random_moments({"pid, no disturbance", "pid", false, false, 20}); }
 TEST(ArmingAtAnyMoment, SwitchedCableLaw) {
   arm_at_random_moments({"switched-cable, sim-cable", "switched-cable", true, true, 50});
+}
+
+// Study (not run by default; --gtest_also_run_disabled_tests): does the adaptive law's phase model make
+// the second stride after an arming worse? 200 random armings with the ground reaction, phase model as
+// shipped against harmonics 0; the second stride's RMS per arming (mean, worst).
+TEST(ArmingAtAnyMoment, DISABLED_StudyPhaseModelSecondStride) {
+  // Third run: learning from every stride (the demo world saturates more than the anti-windup allows).
+  for (int run = 0; run < 3; ++run) {
+    const int harmonics = run == 1 ? 0 : -1;
+    const ::Setup s{"adaptive, disturbance", "adaptive", false, true, 200, harmonics, run == 2 ? 1.0 : -1.0};
+    Rig rig(s, 7);
+    std::mt19937 rng(42);
+    std::uniform_real_distribution<double> pause(0.3, 1.7);
+    const double dt = rig.period_s();
+    double sum = 0.0, worst = 0.0, worst_phase = 0.0;
+    std::vector<double> all;
+    for (int arm = 0; arm < s.arms; ++arm) {
+      const auto idle = static_cast<uint64_t>(pause(rng) / dt);
+      for (uint64_t k = 0; k < idle; ++k) rig.tick(false);
+      const double phase = rig.sample().truth().gait_phase();
+      const double stride = rig.stride_s();
+      const auto after = static_cast<uint64_t>(2.0 * stride / dt);
+      Stats second;
+      for (uint64_t k = 1; k <= after; ++k) {
+        rig.tick(true);
+        ASSERT_EQ(rig.fault(), "");
+        if (static_cast<double>(k) * dt > stride) second.add(rig.state());
+      }
+      const double r = second.rms(0);
+      all.push_back(r);
+      sum += r;
+      if (r > worst) worst = r, worst_phase = phase;
+    }
+    std::sort(all.begin(), all.end());
+    std::printf(
+        "phase model %s: %d arms, second-stride RMS mean %.3f mm, median %.3f, p95 %.3f, worst %.3f mm (armed at phase "
+        "%.2f)\n",
+        run == 0   ? "as shipped"
+        : run == 1 ? "off (harmonics 0)"
+                   : "learning every stride",
+        s.arms, 1e3 * sum / s.arms, 1e3 * all[all.size() / 2], 1e3 * all[all.size() * 95 / 100], 1e3 * worst,
+        worst_phase);
+  }
 }

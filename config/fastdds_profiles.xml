@@ -4,8 +4,10 @@
   runtime (services/, talus::dds) picks the profile by class, so no process sets QoS in code.
 
   class      writer / reader              used by
-  sensor     best-effort, keep-last 1,    SensorSample          1 kHz, newest wins
-             deadline 2 ms / 5 ms
+  sensor     best-effort, keep-last 1     SensorSample          1 kHz, newest wins
+             (no DDS deadline: the supervisor counts the 5 ms deadline from arrival gaps,
+             safety.yaml timing.dds_deadline_ms; Fast DDS re-arms its deadline timer on
+             every sample, 60-70 us of CPU per tick in bridge and controller)
   command    as sensor                    ActuatorCommand       1 kHz, newest wins
   state      reliable, transient-local    ControllerState       1 kHz
              writer / volatile reader
@@ -75,7 +77,6 @@
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
-        <deadline><period><sec>0</sec><nanosec>2000000</nanosec></period></deadline>
         <data_sharing><kind>AUTOMATIC</kind></data_sharing>
       </qos>
     </data_writer>
@@ -84,7 +85,6 @@
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
-        <deadline><period><sec>0</sec><nanosec>5000000</nanosec></period></deadline>
         <data_sharing><kind>AUTOMATIC</kind></data_sharing>
       </qos>
     </data_reader>
@@ -105,7 +105,6 @@
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
-        <deadline><period><sec>0</sec><nanosec>2000000</nanosec></period></deadline>
         <data_sharing><kind>AUTOMATIC</kind></data_sharing>
       </qos>
     </data_writer>
@@ -114,7 +113,6 @@
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
-        <deadline><period><sec>0</sec><nanosec>5000000</nanosec></period></deadline>
         <data_sharing><kind>AUTOMATIC</kind></data_sharing>
       </qos>
     </data_reader>
@@ -275,7 +273,6 @@
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
-        <deadline><period><sec>0</sec><nanosec>2000000</nanosec></period></deadline>
         <data_sharing><kind>AUTOMATIC</kind></data_sharing>
       </qos>
       <times><heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod></times>
@@ -285,7 +282,6 @@
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
-        <deadline><period><sec>0</sec><nanosec>2000000</nanosec></period></deadline>
         <data_sharing><kind>AUTOMATIC</kind></data_sharing>
       </qos>
       <times><heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod></times>

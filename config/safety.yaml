@@ -28,8 +28,10 @@ timing:
   sample_stale_ms: 100        # newest SensorSample older than this (100 bridge ticks)
   command_stale_ms: 100       # newest ActuatorCommand older than this
   command_max_age_samples: 100  # newest command answers a sample more than this far behind (100 ms at 1 kHz)
+  dds_deadline_ms: 5           # deadline of sensor_sample and actuator_command: a gap of g between two arrivals
+                              # is floor(g / 5 ms) misses (counted here, not by the DDS deadline QoS: docs/performance.md)
   dds_deadline_window_ms: 1000
-  dds_deadline_misses_max: 100  # more misses of the 5 ms DDS deadline (sensor_sample, actuator_command) in the
+  dds_deadline_misses_max: 100  # more misses of that deadline (sensor_sample, actuator_command) in the
                               # window trip: over half the periods empty. Not for a lockstep bridge (loop period 0).
   liveliness_hold_ms: 2000    # a lost DDS liveliness (heartbeat writers, 1 s lease) blocks arm/reset this long
   operator_request_max_age_ms: 2000  # ARM / RESET requests older than this are refused (never ESTOP / DISARM)

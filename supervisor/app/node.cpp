@@ -323,14 +323,8 @@ struct SupervisorNode::Impl {
     c.heartbeat_liveliness_lost = heartbeats->status().liveliness_lost.load();
     c.foreign_status_writers = status_watch->matched_writers().others_than(status_writer->id());
     for (int i = 0; i < 2; ++i) {
-      if (samples[i]) {
-        c.sample_deadline_missed[i] = samples[i]->status().deadline_missed.load();
-        c.sample_writers[i] = samples[i]->status().matched.load();
-      }
-      if (commands[i]) {
-        c.command_deadline_missed[i] = commands[i]->status().deadline_missed.load();
-        c.command_writers[i] = commands[i]->status().matched.load();
-      }
+      if (samples[i]) c.sample_writers[i] = samples[i]->status().matched.load();
+      if (commands[i]) c.command_writers[i] = commands[i]->status().matched.load();
     }
     sup.on_dds(c, now);
   }

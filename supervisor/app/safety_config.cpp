@@ -100,6 +100,7 @@ void read_timing(const ConfigNode& n, safety::TimingLimits& t) {
   t.sample_stale_ns = ms_to_ns(n.required<double>("sample_stale_ms", Range<double>{1.0, 10000.0}));
   t.command_stale_ns = ms_to_ns(n.required<double>("command_stale_ms", Range<double>{1.0, 10000.0}));
   t.command_max_age_samples = n.required<unsigned long>("command_max_age_samples", Range<unsigned long>{1, 100000});
+  t.deadline_ns = ms_to_ns(n.required<double>("dds_deadline_ms", Range<double>{1.0, 1000.0}));
   t.deadline_window_ns = ms_to_ns(n.required<double>("dds_deadline_window_ms", Range<double>{10.0, 60000.0}));
   t.deadline_misses_max = n.required<unsigned>("dds_deadline_misses_max", Range<unsigned>{0, 255});
   t.liveliness_hold_ns = ms_to_ns(n.required<double>("liveliness_hold_ms", Range<double>{0.0, 60000.0}));

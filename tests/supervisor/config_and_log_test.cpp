@@ -99,6 +99,7 @@ TEST(SafetyConfig, ShippedFileLoadsAndMatchesTheDocumentedDefaults) {
   EXPECT_EQ(c.params.timing.command_stale_ns, t.command_stale_ns);
   EXPECT_EQ(c.params.timing.command_max_age_samples, t.command_max_age_samples);
   EXPECT_EQ(c.params.timing.heartbeat_timeout_ns, t.heartbeat_timeout_ns);
+  EXPECT_EQ(c.params.timing.deadline_ns, t.deadline_ns);
   EXPECT_EQ(c.params.timing.deadline_window_ns, t.deadline_window_ns);
   EXPECT_EQ(c.params.timing.deadline_misses_max, t.deadline_misses_max);
   EXPECT_EQ(c.params.timing.liveliness_hold_ns, t.liveliness_hold_ns);

@@ -379,19 +379,25 @@ TEST(Monitor, DdsLivelinessHoldAndDeadlineWindow) {
   f.healthy_run(1);
   EXPECT_FALSE(f.eval().find(msg::TRIP_LIVELINESS_LOST)) << "held for liveliness_hold only";
 
-  // Deadline misses: up to the maximum in the window is tolerated, one more trips.
+  // Deadline misses, counted from arrival gaps: a gap of g is floor(g / deadline) misses, up to
+  // the maximum in the window is tolerated, one more trips. Gaps of 2.5 periods count 2 each;
+  // arrivals within the deadline count none.
   Fixture g;
   g.healthy_run(5);
-  DdsCounters d;
-  g.mon.on_dds(d, g.now);
-  d.sample_deadline_missed[0] = T.deadline_misses_max;
-  g.mon.on_dds(d, g.now);
+  const int64_t gap = T.deadline_ns * 5 / 2;
+  for (uint32_t i = 0; i < T.deadline_misses_max / 2; ++i) {
+    g.now += gap - kMs;  // healthy_run advanced it by 1 ms already
+    g.healthy_run(1);
+    g.now += T.deadline_ns - kMs - 1;  // just inside the deadline: no miss
+    g.healthy_run(1);
+  }
   EXPECT_FALSE(g.eval().find(msg::TRIP_DEADLINE_MISSED)) << g.describe();
-  d.sample_deadline_missed[0] += 1;
-  g.mon.on_dds(d, g.now);
+  g.now += T.deadline_ns - kMs;  // exactly one period: one more miss
+  g.healthy_run(1);
   const Trip* t = g.eval().find(msg::TRIP_DEADLINE_MISSED);
   ASSERT_TRUE(t) << g.describe();
   EXPECT_DOUBLE_EQ(t->value, T.deadline_misses_max + 1.0);
+  EXPECT_NE(std::string(t->detail.data()).find("sensor_sample"), std::string::npos) << t->detail.data();
   // A lockstep bridge (loop period 0) ticks when answered: its deadline misses are not counted.
   HeartbeatInput lockstep = hb(msg::ROLE_BRIDGE, "left");
   lockstep.loop_period_ns = 0;
@@ -399,10 +405,22 @@ TEST(Monitor, DdsLivelinessHoldAndDeadlineWindow) {
   EXPECT_FALSE(g.eval().find(msg::TRIP_DEADLINE_MISSED)) << g.describe();
   g.mon.on_heartbeat(hb(msg::ROLE_BRIDGE, "left"), g.now);
   EXPECT_TRUE(g.eval().find(msg::TRIP_DEADLINE_MISSED));
-  // They age out of the window.
-  g.now += T.deadline_window_ns + kMs;
-  g.healthy_step(sea_sample(g.seq++));
+  // They age out of the window while samples keep their deadline.
+  for (int i = 0; i < 1100; ++i) g.healthy_run(1);
   EXPECT_FALSE(g.eval().find(msg::TRIP_DEADLINE_MISSED)) << g.describe();
+
+  // Commands are counted on their own: a controller answering late trips with the samples on time.
+  Fixture h;
+  h.healthy_run(5);
+  for (uint32_t i = 0; i <= T.deadline_misses_max; ++i) {
+    for (int k = 0; k < 6; ++k, ++h.seq, h.now += kMs) h.mon.on_sample(msg::DEVICE_LEFT, sea_sample(h.seq), h.now);
+    h.mon.on_command(msg::DEVICE_LEFT, command(h.seq - 1), h.now);  // one per 6 ms: one miss each
+    h.mon.on_heartbeat(hb(msg::ROLE_BRIDGE, "left"), h.now);
+    h.mon.on_heartbeat(hb(msg::ROLE_CONTROLLER, "left"), h.now);
+  }
+  const Trip* u = h.eval().find(msg::TRIP_DEADLINE_MISSED);
+  ASSERT_TRUE(u) << h.describe();
+  EXPECT_NE(std::string(u->detail.data()).find("actuator_command"), std::string::npos) << u->detail.data();
 }
 
 TEST(Monitor, ThermalTripOnMeasuredCurrent) {

@@ -108,6 +108,11 @@ Monitor::Monitor(const SupervisorParams& p) : p_(p) {
   }
 }
 
+uint64_t Monitor::deadline_misses(int64_t gap_ns) const {
+  const int64_t period = p_.timing.deadline_ns;
+  return period > 0 && gap_ns >= period ? static_cast<uint64_t>(gap_ns / period) : 0;
+}
+
 void Monitor::on_sample(msg::DeviceId device, const msg::SensorSample& s, int64_t now_ns) {
   auto& t = dev_[device_index(device)];
   if (!t.configured) return;
@@ -122,6 +127,8 @@ void Monitor::on_sample(msg::DeviceId device, const msg::SensorSample& s, int64_
   } else {
     t.stuck.update(s.cable_tension_n(), s.motor_angle_rad(), s.hw_time_ns(), t.lim->stuck);
   }
+  if (t.have_sample) t.sample_deadline_misses += deadline_misses(now_ns - t.sample_rx_ns);
+  t.sample_deadlines.update(t.sample_deadline_misses, now_ns);
   t.sample = s;
   t.sample_rx_ns = now_ns;
   t.have_sample = true;
@@ -130,6 +137,8 @@ void Monitor::on_sample(msg::DeviceId device, const msg::SensorSample& s, int64_
 void Monitor::on_command(msg::DeviceId device, const msg::ActuatorCommand& c, int64_t now_ns) {
   auto& t = dev_[device_index(device)];
   if (!t.configured) return;
+  if (t.have_command) t.command_deadline_misses += deadline_misses(now_ns - t.command_rx_ns);
+  t.command_deadlines.update(t.command_deadline_misses, now_ns);
   t.command = c;
   t.command_rx_ns = now_ns;
   t.have_command = true;
@@ -165,8 +174,6 @@ void Monitor::on_heartbeat(const HeartbeatInput& hb, int64_t now_ns) {
 void Monitor::on_dds(const DdsCounters& c, int64_t now_ns) {
   liveliness_.update(c.heartbeat_liveliness_lost, now_ns);
   for (int i = 0; i < 2; ++i) {
-    dev_[i].sample_deadlines.update(c.sample_deadline_missed[i], now_ns);
-    dev_[i].command_deadlines.update(c.command_deadline_missed[i], now_ns);
     dev_[i].sample_writers = c.sample_writers[i];
     dev_[i].command_writers = c.command_writers[i];
   }

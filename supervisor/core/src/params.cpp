@@ -59,6 +59,7 @@ void validate(const SupervisorParams& p) {
   require(t.sample_stale_ns > 0 && t.command_stale_ns > 0, "timing", "staleness limits must be positive");
   require(t.command_max_age_samples >= 1, "timing", "command_max_age_samples must be >= 1");
   require(t.heartbeat_timeout_ns > 0, "timing", "heartbeat timeout must be positive");
+  require(t.deadline_ns > 0, "timing", "deadline must be positive");
   require(t.deadline_window_ns > 0, "timing", "deadline window must be positive");
   require(t.deadline_misses_max < 256, "timing", "deadline_misses_max must be < 256");
   require(t.liveliness_hold_ns >= 0 && t.max_request_age_ns > 0, "timing", "hold and request age must be positive");

@@ -33,8 +33,6 @@ struct HeartbeatInput {
 // Cumulative DDS status counters (bus::EndpointStatus), read each loop.
 struct DdsCounters {
   uint64_t heartbeat_liveliness_lost = 0;
-  std::array<uint64_t, 2> sample_deadline_missed{};  // per DeviceId
-  std::array<uint64_t, 2> command_deadline_missed{};
   // Writers currently matched to the supervisor's reader of each device's samples and commands
   // (bus::EndpointStatus::matched). One bridge and one controller per device; -1: not known.
   std::array<int32_t, 2> sample_writers{-1, -1};
@@ -136,7 +134,8 @@ class Monitor {
     WindingThermalModel thermal;
     StuckDetector stuck;
     EventWindow sample_deadlines, command_deadlines;
-    int32_t sample_writers = -1, command_writers = -1;  // DdsCounters; -1 not known
+    uint64_t sample_deadline_misses = 0, command_deadline_misses = 0;  // from arrival gaps (TimingLimits)
+    int32_t sample_writers = -1, command_writers = -1;                 // DdsCounters; -1 not known
     // A lockstep bridge ticks when answered, not by the clock: DDS deadlines say nothing then.
     bool bridge_lockstep = false;
     bool bridge_periodic = false;  // its heartbeat said loop period > 0 (not yet known: false)
@@ -152,6 +151,8 @@ class Monitor {
 
   void evaluate_device(const DeviceTrack& t, int64_t now_ns, int64_t real_ns, ConditionList& out,
                        ConditionList& warnings) const;
+  // Deadline periods elapsed in an arrival gap (TimingLimits::deadline_ns).
+  uint64_t deadline_misses(int64_t gap_ns) const;
   bool sample_fresh(const DeviceTrack& t, int64_t now_ns) const;
 
   SupervisorParams p_;

@@ -71,7 +71,12 @@ struct TimingLimits {
   int64_t command_stale_ns = 100'000'000;      // newest ActuatorCommand older than this
   uint64_t command_max_age_samples = 100;      // newest command answers a sample this far behind
   int64_t heartbeat_timeout_ns = 500'000'000;  // 10 Hz heartbeats: 5 missed
-  int64_t deadline_window_ns = 1'000'000'000;  // DDS deadline misses counted over this window
+  // The deadline of the 1 kHz topics (sensor samples, commands), counted here from arrival
+  // gaps: a gap of g is floor(g / deadline_ns) misses, as a DDS deadline QoS would count them.
+  // Not the DDS deadline QoS: re-arming Fast DDS's deadline timer on every sample cost the
+  // bridge and the controller 60-70 us of CPU per tick (docs/performance.md).
+  int64_t deadline_ns = 5'000'000;
+  int64_t deadline_window_ns = 1'000'000'000;  // deadline misses counted over this window
   uint32_t deadline_misses_max = 100;          // more than this many in the window trips
   int64_t liveliness_hold_ns = 2'000'000'000;  // a liveliness-lost event blocks arm/reset this long
   int64_t max_request_age_ns = 2'000'000'000;  // ARM / RESET requests older than this are refused

@@ -8,8 +8,9 @@
 // (<name>_el) is still there but nobody holds it. Fast DDS's automatic id takes the lowest id
 // that is free again, i.e. the crashed process's; the new process then removes the zombie port
 // and creates a new one under the same name, while the peers may go on pushing into the old
-// one. Measured on a restarted controller: the supervisor never heard it (refused every arm for
-// 65 s, "no heartbeat from controller"), or it never heard the supervisor (armed, not driving).
+// one until it notices (a race). Seen after a controller was restarted, and the suspected cause:
+// the supervisor never heard it (refused every arm for 65 s, "no heartbeat from controller"),
+// or it never heard the supervisor (armed, not driving).
 // So a Talus participant takes the lowest id whose ports carry no lock file at all: neither a
 // live participant's (locked) nor a crashed one's (zombie). Ports closed cleanly lose their
 // lock file, so their id is taken again, and a restart after a crash gets new port names.

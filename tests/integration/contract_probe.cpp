@@ -107,8 +107,11 @@ int main(int argc, char** argv) {
       }
       sleep_or_shutdown(std::chrono::milliseconds(5));
     }
+    // The work is done: a hanging DDS teardown (Fast DDS 2.9, seen in a fresh-clone run: the
+    // publisher stuck for 57 s after its last round) must not keep the probe.
     if (pub) {
       spdlog::info("published {} rounds of every contract", n - 1);
+      exit_if_teardown_hangs("talus-contract-probe", 0, std::chrono::seconds(10));
       return 0;
     }
     bool ok = true;
@@ -118,6 +121,7 @@ int main(int argc, char** argv) {
       std::cout << (good ? "ok   " : "FAIL ") << c->name << ": " << c->received << " received, " << c->mismatched
                 << " differing\n";
     }
+    exit_if_teardown_hangs("talus-contract-probe", ok ? 0 : 1, std::chrono::seconds(10));
     return ok ? 0 : 1;
   });
 }

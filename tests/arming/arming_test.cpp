@@ -117,6 +117,24 @@ Stats steady(const Setup& s) {
   return st;
 }
 
+// One random arming: disarmed for a random while (the unpowered plant moves, falls, rests on a
+// stop), then armed for two strides; on_tick(k, current_a, t_s, stride_s, phase) after every armed
+// tick (it stops at a fatal failure), phase the true gait phase at the arming, also returned.
+template <typename OnTick>
+double idle_then_arm(Rig& rig, std::mt19937& rng, std::uniform_real_distribution<double>& pause, OnTick on_tick) {
+  const double dt = rig.period_s();
+  const auto idle = static_cast<uint64_t>(pause(rng) / dt);
+  for (uint64_t k = 0; k < idle; ++k) rig.tick(false);
+  const double phase = rig.sample().truth().gait_phase();
+  const double stride = rig.stride_s();
+  const auto after = static_cast<uint64_t>(2.0 * stride / dt);
+  for (uint64_t k = 1; k <= after && !::testing::Test::HasFatalFailure(); ++k) {
+    const double i = rig.tick(true);
+    on_tick(k, i, static_cast<double>(k) * dt, stride, phase);
+  }
+  return phase;
+}
+
 void arm_at_random_moments(const Setup& s) {
   const Stats ref = steady(s);
   Rig rig(s, 7);
@@ -128,32 +146,26 @@ void arm_at_random_moments(const Setup& s) {
   int worse = 0;
   double worst_ratio = 0.0, max_step = 0.0, max_abs = 0.0, max_force = 0.0, max_tension = 0.0;
   for (int arm = 0; arm < s.arms; ++arm) {
-    // Disarmed for a random while: the unpowered plant moves, falls, rests on a stop.
-    const auto idle = static_cast<uint64_t>(pause(rng) / dt);
-    for (uint64_t k = 0; k < idle; ++k) rig.tick(false);
-    const double phase = rig.sample().truth().gait_phase();
-    const double stride = rig.stride_s();
-    const auto after = static_cast<uint64_t>(2.0 * stride / dt);
     double prev = 0.0;
     Stats second;
-    for (uint64_t k = 1; k <= after; ++k) {
-      const double i = rig.tick(true);
-      const double t = static_cast<double>(k) * dt;
-      ASSERT_EQ(rig.fault(), "") << s.name << " arm " << arm << " at phase " << phase << ": fault " << k
-                                 << " ticks after arming";
-      ASSERT_LE(std::fabs(i - prev), step_max + 1e-9) << s.name << " arm " << arm << ": current step at +" << k;
-      if (t <= ramp) {
-        ASSERT_LE(std::fabs(i), rig.limit_a() * t / ramp + 1e-9)
-            << s.name << " arm " << arm << ": outside the ramp at +" << k;
-      }
-      ASSERT_LE(std::fabs(i), rig.limit_a() + 1e-9);
-      max_step = std::max(max_step, std::fabs(i - prev));
-      max_abs = std::max(max_abs, std::fabs(i));
-      max_force = std::max(max_force, std::fabs(rig.state().force_command_n()));
-      max_tension = std::max(max_tension, rig.sample().cable_tension_n());
-      prev = i;
-      if (t > stride) second.add(rig.state());
-    }
+    const double phase =
+        idle_then_arm(rig, rng, pause, [&](uint64_t k, double i, double t, double stride, double at_phase) {
+          ASSERT_EQ(rig.fault(), "") << s.name << " arm " << arm << " at phase " << at_phase << ": fault " << k
+                                     << " ticks after arming";
+          ASSERT_LE(std::fabs(i - prev), step_max + 1e-9) << s.name << " arm " << arm << ": current step at +" << k;
+          if (t <= ramp) {
+            ASSERT_LE(std::fabs(i), rig.limit_a() * t / ramp + 1e-9)
+                << s.name << " arm " << arm << ": outside the ramp at +" << k;
+          }
+          ASSERT_LE(std::fabs(i), rig.limit_a() + 1e-9);
+          max_step = std::max(max_step, std::fabs(i - prev));
+          max_abs = std::max(max_abs, std::fabs(i));
+          max_force = std::max(max_force, std::fabs(rig.state().force_command_n()));
+          max_tension = std::max(max_tension, rig.sample().cable_tension_n());
+          prev = i;
+          if (t > stride) second.add(rig.state());
+        });
+    if (::testing::Test::HasFatalFailure()) return;
     // Converged within one stride: the second stride after arming tracks as well as steady
     // state does (30 % margin, per tracked quantity; the cable law tracks angle and tension).
     for (int q = 0; q < 3; ++q) {
@@ -201,21 +213,15 @@ TEST(ArmingAtAnyMoment, DISABLED_StudyPhaseModelSecondStride) {
     Rig rig(s, 7);
     std::mt19937 rng(42);
     std::uniform_real_distribution<double> pause(0.3, 1.7);
-    const double dt = rig.period_s();
     double sum = 0.0, worst = 0.0, worst_phase = 0.0;
     std::vector<double> all;
     for (int arm = 0; arm < s.arms; ++arm) {
-      const auto idle = static_cast<uint64_t>(pause(rng) / dt);
-      for (uint64_t k = 0; k < idle; ++k) rig.tick(false);
-      const double phase = rig.sample().truth().gait_phase();
-      const double stride = rig.stride_s();
-      const auto after = static_cast<uint64_t>(2.0 * stride / dt);
       Stats second;
-      for (uint64_t k = 1; k <= after; ++k) {
-        rig.tick(true);
+      const double phase = idle_then_arm(rig, rng, pause, [&](uint64_t, double, double t, double stride, double) {
         ASSERT_EQ(rig.fault(), "");
-        if (static_cast<double>(k) * dt > stride) second.add(rig.state());
-      }
+        if (t > stride) second.add(rig.state());
+      });
+      if (::testing::Test::HasFatalFailure()) return;
       const double r = second.rms(0);
       all.push_back(r);
       sum += r;

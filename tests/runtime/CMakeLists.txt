@@ -1,6 +1,6 @@
 talus_add_gtest(talus_runtime_test
   SOURCES config_test.cpp loop_test.cpp origin_test.cpp receive_buffer_test.cpp realtime_test.cpp limits_test.cpp
-          teardown_test.cpp heartbeat_test.cpp
+          teardown_test.cpp heartbeat_test.cpp child_process_test.cpp
   LIBS talus_runtime
   LABELS unit)
 

@@ -330,14 +330,6 @@ class Bench {
     const std::string rt = realtime_word(cfg / "bridge.yaml");
     ping.insert(ping.end(), {"--realtime", rt});
     ChildProcess p(ping, env(cfg), (work_ / "floor" / "ping.log").string());
-    // CPU of each side over the middle of the run: what one write and one take per tick cost,
-    // the yardstick of the per-process CPU target.
-    const auto start = std::chrono::steady_clock::now();
-    const double from_s = std::min(2.0, seconds / 4), to_s = std::max(from_s, seconds - 0.5);
-    std::this_thread::sleep_until(start + std::chrono::milliseconds(static_cast<int64_t>(from_s * 1000)));
-    const ProcSample ping0 = sample_proc(p.pid()), pong0 = sample_proc(pong.pid());
-    std::this_thread::sleep_until(start + std::chrono::milliseconds(static_cast<int64_t>(to_s * 1000)));
-    const ProcSample ping1 = sample_proc(p.pid()), pong1 = sample_proc(pong.pid());
     if (p.wait(std::chrono::milliseconds(static_cast<int64_t>(seconds * 1000) + 60000)) != 0) {
       throw std::runtime_error("talus-bench-pingpong ping failed:\n" + p.output());
     }
@@ -349,13 +341,6 @@ class Bench {
     r["answers_late"] = s.at("answers_late");
     r["tick_jitter"] = s.at("tick_jitter");
     r["settings"] = {{"realtime", realtime_word(cfg / "bridge.yaml")}, {"seconds", seconds}};
-    const double window = to_s - from_s, rate = s.at("ticks_per_s").get<double>();
-    auto per_tick = [&](const ProcSample& a, const ProcSample& b) -> json {
-      if (!a.ok || !b.ok || window <= 0 || rate <= 0) return nullptr;
-      return (b.cpu_s - a.cpu_s) / window / rate * 1e6;
-    };
-    r["ping_cpu_us_per_tick"] = per_tick(ping0, ping1);  // one write (sample) and one take (answer)
-    r["pong_cpu_us_per_tick"] = per_tick(pong0, pong1);
     r["idle_loop"] = idle_loop(cfg, std::min(seconds, 20.0));
     return r;
   }
@@ -566,15 +551,6 @@ void print_table(const json& r) {
           "  the periodic loop alone (no DDS), %.0f s: %llu missed deadlines, jitter p99 %.1f us, max %.1f us\n",
           i["seconds"].get<double>(), static_cast<unsigned long long>(i["deadline_misses"].get<uint64_t>()),
           i["tick_jitter"]["p99_us"].get<double>(), i["tick_jitter"]["max_us"].get<double>());
-      o << b;
-    }
-    if (r.contains("floor") && r["floor"].value("ping_cpu_us_per_tick", json()).is_number()) {
-      char b[200];
-      std::snprintf(b, sizeof b, "  one write and take per tick (the floor's ping / pong): %.1f / %.1f us of CPU\n",
-                    r["floor"]["ping_cpu_us_per_tick"].get<double>(),
-                    r["floor"].value("pong_cpu_us_per_tick", json(0.0)).is_number()
-                        ? r["floor"]["pong_cpu_us_per_tick"].get<double>()
-                        : 0.0);
       o << b;
     }
   }

@@ -1,13 +1,11 @@
 #pragma once
 // Contracts Fast DDS must be told are bounded. fastddsgen 2.3 reports every struct with an enum
-// member as unbounded (is_bounded() false), and Fast DDS 2.9 then silently turns data-sharing off.
-// SensorSample and ActuatorCommand, the two 1 kHz best-effort contracts whose profiles ask for
-// data-sharing, hold fixed-size fields only (numbers, booleans, enums, nested fixed structs:
-// idl/SensorSample.idl, idl/ActuatorCommand.idl), so they are bounded by their generated maximum
-// serialized size. bus::Participant registers them so, and so does the recorder's raw type, so
-// that its readers share the writers' pools too. The reliable contracts stay on the transports:
-// ControllerState by data-sharing lost 131-2 441 samples over four 800 ms recorder stops against
-// 0-18 without (docs/recording.md).
+// member as unbounded (is_bounded() false), and Fast DDS 2.9 then silently turns a profile's
+// data_sharing AUTOMATIC off. SensorSample and ActuatorCommand, the two 1 kHz contracts whose
+// profiles ask for data-sharing, hold fixed-size fields only (numbers, booleans, enums, nested
+// fixed structs: idl/SensorSample.idl, idl/ActuatorCommand.idl), so they are bounded by their
+// generated maximum serialized size. bus::Participant registers them so, and so does the
+// recorder's raw type, so that its readers share the writers' pools too.
 #include <string>
 
 namespace talus {

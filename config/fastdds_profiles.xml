@@ -4,10 +4,7 @@
   runtime (services/, talus::dds) picks the profile by class, so no process sets QoS in code.
 
   class      writer / reader              used by
-  sensor     best-effort, writer keeps    SensorSample          1 kHz, newest wins
-             1000, reader 1; data-sharing
-             on one host (every reader, the recorder's too: the writer's history is the
-             pool; talus/bounded_contracts.hpp says why the types must be marked bounded)
+  sensor     best-effort, keep-last 1     SensorSample          1 kHz, newest wins
              (no DDS deadline: the supervisor counts the 5 ms deadline from arrival gaps,
              safety.yaml timing.dds_deadline_ms; Fast DDS re-arms its deadline timer on
              every sample, 60-70 us of CPU per tick in bridge and controller)
@@ -47,11 +44,9 @@
       <transport_descriptor>
         <transport_id>talus_udp</transport_id>
         <type>UDPv4</type>
-        <!-- Fast DDS 2.9 sends a best-effort sample to a same-host reader without data-sharing
-             over both SHM and UDP (measured: one SHM push and one loopback datagram per reader
-             and sample); the 1 kHz topics now use data-sharing on one host (~50 datagrams/s
-             left in a bench, against 7 100 before). Before that, the recorder's 4 best-effort
-             topics arrived on its UDP socket, and the kernel default (212 992 B, ~50 ms) overflowed
+        <!-- Fast DDS 2.9 sends best-effort samples to a subscriber on the same host over UDP
+             (measured: the recorder's 4 best-effort topics arrive on its UDP user socket,
+             ~4 000 datagrams/s). The kernel default (212 992 B, ~50 ms of them) overflowed
              during recorder stalls: four 150 ms SIGSTOPs lost 1 838 samples, exactly the
              socket's drop counter. 4 MiB holds > 400 ms. Linux caps it at net.core.rmem_max;
              talus-record warns when that is lower (docs/recording.md). -->
@@ -78,9 +73,7 @@
 
     <!-- sensor: SensorSample -->
     <data_writer profile_name="sensor.writer">
-      <!-- 1000 deep: with data-sharing this history is the pool the same-host readers take from,
-           so a recorder held up for up to ~1 s loses nothing; a consumer keeps only the newest. -->
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>1000</depth></historyQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
@@ -100,17 +93,15 @@
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
-        <!-- From the writer's 1000-deep pool on one host (docs/recording.md: no loss over
-             four 800 ms recorder stops), over the transports from another host. -->
-        <data_sharing><kind>AUTOMATIC</kind></data_sharing>
+        <!-- The recorder reads through the SHM transport's queue, not the writer's depth-1
+             data-sharing pool (see the SHM transport above). -->
+        <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
     </data_reader>
 
     <!-- command: ActuatorCommand -->
     <data_writer profile_name="command.writer">
-      <!-- 1000 deep: with data-sharing this history is the pool the same-host readers take from,
-           so a recorder held up for up to ~1 s loses nothing; a consumer keeps only the newest. -->
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>1000</depth></historyQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
@@ -130,9 +121,9 @@
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
-        <!-- From the writer's 1000-deep pool on one host (docs/recording.md: no loss over
-             four 800 ms recorder stops), over the transports from another host. -->
-        <data_sharing><kind>AUTOMATIC</kind></data_sharing>
+        <!-- The recorder reads through the SHM transport's queue, not the writer's depth-1
+             data-sharing pool (see the SHM transport above). -->
+        <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
     </data_reader>
 
@@ -278,7 +269,7 @@
          (KEEP_ALL: a fast replay must not overwrite reliable samples not yet acknowledged) and
          with a 20 ms reliable-writer heartbeat period. -->
     <data_writer profile_name="sensor.replay">
-      <topic><historyQos><kind>KEEP_ALL</kind><depth>1000</depth></historyQos></topic>
+      <topic><historyQos><kind>KEEP_ALL</kind><depth>1</depth></historyQos></topic>
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
@@ -287,7 +278,7 @@
       <times><heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod></times>
     </data_writer>
     <data_writer profile_name="command.replay">
-      <topic><historyQos><kind>KEEP_ALL</kind><depth>1000</depth></historyQos></topic>
+      <topic><historyQos><kind>KEEP_ALL</kind><depth>1</depth></historyQos></topic>
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>

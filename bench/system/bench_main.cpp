@@ -163,16 +163,15 @@ class Bench {
   json run() {
     json out;
     out["host"] = host();
-    out["settings"] = {{"seconds", o_.seconds},
-                       {"variant_seconds", o_.variant_seconds},
-                       {"warmup_s", o_.warmup_s},
-                       {"quick", o_.quick},
-                       {"rate_hz", 1000},
-                       {"transports",
-                        "config/fastdds_profiles.xml: SHM + UDPv4, data-sharing AUTOMATIC on sensor/command (writers "
-                        "keep 1000, every same-host reader shares)"},
-                       {"wait", "WaitSet on the reader (bus::ReaderBase::wait), as bridge and controller"},
-                       {"domain_id", domain_}};
+    out["settings"] = {
+        {"seconds", o_.seconds},
+        {"variant_seconds", o_.variant_seconds},
+        {"warmup_s", o_.warmup_s},
+        {"quick", o_.quick},
+        {"rate_hz", 1000},
+        {"transports", "config/fastdds_profiles.xml: SHM + UDPv4, data-sharing AUTOMATIC on sensor/command"},
+        {"wait", "WaitSet on the reader (bus::ReaderBase::wait), as bridge and controller"},
+        {"domain_id", domain_}};
     auto has = [&](const char* s) { return std::find(o_.sections.begin(), o_.sections.end(), s) != o_.sections.end(); };
     if (has("laws")) out["laws"] = laws();
     if (has("floor")) out["floor"] = floor(o_.seconds, Variant{"floor"});

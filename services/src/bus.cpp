@@ -18,7 +18,6 @@
 #include <spdlog/spdlog.h>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
-#include "talus/bounded_contracts.hpp"
 #include "talus/clock.hpp"
 #include "talus/dds_security.hpp"
 #include "talus/participant_id.hpp"
@@ -225,14 +224,19 @@ bool Participant::peer_of(const WriterId& writer, PeerInfo& out) const {
 }
 
 namespace {
+// fastddsgen 2.3 reports every struct with an enum member as unbounded (is_bounded() false), and
+// Fast DDS 2.9 then silently turns a profile's data_sharing AUTOMATIC off. The two 1 kHz
+// contracts whose profiles ask for data-sharing hold fixed-size fields only (idl/SensorSample.idl,
+// idl/ActuatorCommand.idl: numbers, booleans, enums, nested fixed structs), so they are bounded;
+// their maximum serialized size is the generated one.
 template <typename Generated>
 class BoundedType : public Generated {
  public:
   bool is_bounded() const override { return true; }
 };
 
-// Only the generated type supports (talus/bounded_contracts.hpp); the recorder registers its
-// own raw-bytes type under the same names, bounded the same way.
+// Only the generated type supports: the recorder registers its own raw-bytes type under the
+// same names.
 fdds::TypeSupport with_true_bound(fdds::TypeSupport ts) {
   const auto& t = typeid(*ts.get());
   if (t == typeid(msg::SensorSamplePubSubType))
@@ -386,9 +390,3 @@ void ReaderBase::on_requested_incompatible_qos(fdds::DataReader*, const fdds::Re
 }
 
 }  // namespace talus::bus
-
-namespace talus {
-bool bounded_contract(const std::string& type_name) {
-  return type_name == "talus::msg::SensorSample" || type_name == "talus::msg::ActuatorCommand";
-}
-}  // namespace talus

@@ -4,7 +4,6 @@
 #include <memory>
 #include <stdexcept>
 
-#include "talus/bounded_contracts.hpp"
 #include "talus/msg.hpp"
 
 namespace talus::record {
@@ -15,7 +14,6 @@ RawType::RawType(const std::string& type_name, uint32_t max_size) {
   // The contracts are unkeyed (devices are told apart by topic); a keyed raw type would not
   // match them (topic kind NO_KEY vs WITH_KEY).
   m_isGetKeyDefined = false;
-  bounded_ = bounded_contract(type_name);
 }
 
 bool RawType::serialize(void* data, eprosima::fastrtps::rtps::SerializedPayload_t* payload) {

@@ -27,12 +27,6 @@ class RawType : public eprosima::fastdds::dds::TopicDataType {
   void* createData() override;
   void deleteData(void* data) override;
   bool getKey(void* data, eprosima::fastrtps::rtps::InstanceHandle_t* handle, bool force_md5) override;
-  // As the typed endpoints (talus/bounded_contracts.hpp), so the recorder's readers can take
-  // from the writers' data-sharing pools.
-  bool is_bounded() const override { return bounded_; }
-
- private:
-  bool bounded_ = false;
 };
 
 // The generated type support's m_typeSize for a contract type name (throws if unknown).

@@ -11,7 +11,6 @@
 #include <algorithm>
 #include <cstring>
 #include <fstream>
-#include <typeinfo>
 
 #include <fastdds/rtps/transport/UDPTransportDescriptor.h>
 #include <fastrtps/xmlparser/XMLProfileManager.h>
@@ -223,35 +222,10 @@ bool Participant::peer_of(const WriterId& writer, PeerInfo& out) const {
   return peers_.find(writer, out);
 }
 
-namespace {
-// fastddsgen 2.3 reports every struct with an enum member as unbounded (is_bounded() false), and
-// Fast DDS 2.9 then silently turns a profile's data_sharing AUTOMATIC off. The two 1 kHz
-// contracts whose profiles ask for data-sharing hold fixed-size fields only (idl/SensorSample.idl,
-// idl/ActuatorCommand.idl: numbers, booleans, enums, nested fixed structs), so they are bounded;
-// their maximum serialized size is the generated one.
-template <typename Generated>
-class BoundedType : public Generated {
- public:
-  bool is_bounded() const override { return true; }
-};
-
-// Only the generated type supports: the recorder registers its own raw-bytes type under the
-// same names.
-fdds::TypeSupport with_true_bound(fdds::TypeSupport ts) {
-  const auto& t = typeid(*ts.get());
-  if (t == typeid(msg::SensorSamplePubSubType))
-    return fdds::TypeSupport(new BoundedType<msg::SensorSamplePubSubType>());
-  if (t == typeid(msg::ActuatorCommandPubSubType))
-    return fdds::TypeSupport(new BoundedType<msg::ActuatorCommandPubSubType>());
-  return ts;
-}
-}  // namespace
-
-void Participant::register_type_support(fdds::TypeSupport generated) {
+void Participant::register_type_support(fdds::TypeSupport ts) {
   std::lock_guard<std::mutex> lock(mutex_);
-  const std::string name = generated.get_type_name();
+  const std::string& name = ts.get_type_name();
   if (types_.count(name)) return;
-  fdds::TypeSupport ts = with_true_bound(generated);
   // No XTypes TypeInformation (PID 0x75) in discovery: Fast DDS 2.9 serializes it in a form
   // other vendors reject (Cyclone DDS 0.10 drops every Talus endpoint as "invalid qos/parameters"
   // and never matches). No legacy TypeObject either: a Fast DDS 2.9 participant with a listener

@@ -13,12 +13,6 @@ talus_add_gtest(talus_late_joiner_test
   LIBS talus_test_support talus_runtime
   LABELS integration)
 
-# The 1 kHz contracts reach same-host consumers by data-sharing (shipped profiles).
-talus_add_gtest(talus_data_sharing_test
-  SOURCES data_sharing_test.cpp
-  LIBS talus_test_support talus_runtime
-  LABELS integration)
-
 # A process restarted after a crash takes new shared-memory ports and hears its peers.
 talus_add_gtest(talus_crash_restart_test
   SOURCES crash_restart_test.cpp

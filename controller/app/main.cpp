@@ -12,6 +12,7 @@
 #include "law_requests.hpp"
 #include "talus/bus.hpp"
 #include "talus/clock.hpp"
+#include "talus/deferred_writer.hpp"
 #include "talus/heap_count.hpp"
 #include "talus/heartbeat.hpp"
 #include "talus/histogram.hpp"
@@ -24,6 +25,13 @@ using namespace talus::controller;
 
 namespace {
 
+// A ControllerState with every bounded sequence at its bound (the ring's slots start as it).
+msg::ControllerState widest_state() {
+  msg::ControllerState s;
+  s.adaptive_estimates().resize(16);  // sequence<double, 16> (ControllerState.idl)
+  return s;
+}
+
 class Controller {
  public:
   Controller(const ControllerConfig& cfg, const SystemConfig& sys)
@@ -35,7 +43,10 @@ class Controller {
         requests_(participant_.reader(topics::operator_request())),
         responses_(participant_.reader(topics::operator_response())),
         commands_(participant_.writer(topics::actuator_command(cfg.device.id))),
-        states_(participant_.writer(topics::controller_state(cfg.device.id))),
+        // ControllerState is reliable telemetry: written from its own thread, never from the
+        // answer (talus/deferred_writer.hpp). 1 s of samples may queue; one write per 5 ms.
+        states_(participant_.writer(topics::controller_state(cfg.device.id)), 1000, widest_state(),
+                std::chrono::milliseconds(5)),
         heartbeat_(participant_, msg::ROLE_CONTROLLER, cfg.device.name) {
     if (!cfg.follow_supervisor)
       spdlog::warn("follow_supervisor is OFF: the law runs without an ARMED status. TEST ONLY.");
@@ -69,6 +80,7 @@ class Controller {
     return {{"process", "talus-controller"},
             {"answers", commands_sent_ - stats_start_answers_},
             {"answer_heap_allocations", answer_allocations_ - stats_start_allocs_},  // operator new, loop thread
+            {"states_not_published", states_.refused()},  // the ControllerState ring was full
             {"latency", histogram_json(latency_)},
             {"compute", histogram_json(compute_)}};
   }
@@ -164,7 +176,7 @@ class Controller {
     commands_->write(c);
     latency_.record(c.publish_time_ns() - sample_.publish_time_ns());
     compute_.record(compute);
-    states_->write(st);
+    states_.write(st);
   }
 
   void maybe_heartbeat() {
@@ -184,7 +196,7 @@ class Controller {
   std::unique_ptr<bus::Reader<msg::OperatorResponse>> responses_;
   LawRequests law_requests_;
   std::unique_ptr<bus::Writer<msg::ActuatorCommand>> commands_;
-  std::unique_ptr<bus::Writer<msg::ControllerState>> states_;
+  bus::DeferredWriter<msg::ControllerState> states_;
   HeartbeatPublisher heartbeat_;
   msg::SensorSample sample_;
   // Reused every sample: a default-constructed contract type registers its TypeObjects (lock,

@@ -442,6 +442,9 @@ class Bench {
           c.at("answers").get<double>() > 0
               ? c.at("answer_heap_allocations").get<double>() / c.at("answers").get<double>()
               : 0.0;
+      // ControllerStates the controller's writer thread could not take in time (a full ring,
+      // talus/deferred_writer.hpp): telemetry lost, never a command.
+      r["controller_states_not_published"] = c.value("states_not_published", uint64_t{0});
     }
     r["heap_allocations"] = heap;
     if (per_process) {
@@ -585,6 +588,9 @@ void print_table(const json& r) {
     if (h.contains("controller_answers"))
       o << ", controller " << h["controller_answer_allocations"] << " in " << h["controller_answers"] << " answers";
     o << " (target 0)\n";
+    if (r["closed_loop"].contains("controller_states_not_published"))
+      o << "  ControllerState not published (the controller's writer thread behind by 1 s): "
+        << r["closed_loop"]["controller_states_not_published"] << "\n";
   }
   if (r.contains("laws")) {
     o << "\n  step [us]                                 per step   sim s / wall s\n";

@@ -58,6 +58,8 @@ TEST(Bench, QuickJsonHasEverySection) {
   EXPECT_TRUE(heap["bridge_tick_allocations"].is_number_unsigned()) << heap.dump();
   EXPECT_GT(heap["controller_answers"].get<uint64_t>(), 0u) << heap.dump();
   EXPECT_TRUE(heap["controller_answer_allocations"].is_number_unsigned()) << heap.dump();
+  // ControllerStates lost to a full hand-over ring, counted (reported, not judged).
+  EXPECT_TRUE(r["closed_loop"]["controller_states_not_published"].is_number_unsigned()) << r["closed_loop"].dump();
   // Why a run ended non-zero: the launcher's trips and summary problems, as lists.
   EXPECT_TRUE(r["closed_loop"]["trips"].is_array());
   EXPECT_TRUE(r["closed_loop"]["problems"].is_array());

@@ -71,7 +71,12 @@
       </rtps>
     </participant>
 
-    <!-- sensor: SensorSample -->
+    <!-- sensor: SensorSample
+         The data_sharing AUTOMATIC of the sensor and command profiles is inert in Fast DDS 2.9:
+         fastddsgen 2.3 calls every struct with an enum member unbounded, and Fast DDS then
+         falls back to the transports without a word. Making it real was measured and reverted
+         (docs/performance.md, "Data-sharing on the 1 kHz topics"): a writer killed while it
+         holds the pool's interprocess mutex terminates its readers' processes. -->
     <data_writer profile_name="sensor.writer">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
       <qos>
@@ -93,8 +98,8 @@
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
-        <!-- The recorder reads through the SHM transport's queue, not the writer's depth-1
-             data-sharing pool (see the SHM transport above). -->
+        <!-- The recorder reads through the SHM transport's queue (see the SHM transport above),
+             never a writer's data-sharing pool. -->
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
     </data_reader>
@@ -121,8 +126,8 @@
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
-        <!-- The recorder reads through the SHM transport's queue, not the writer's depth-1
-             data-sharing pool (see the SHM transport above). -->
+        <!-- The recorder reads through the SHM transport's queue (see the SHM transport above),
+             never a writer's data-sharing pool. -->
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
     </data_reader>

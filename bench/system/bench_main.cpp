@@ -163,15 +163,14 @@ class Bench {
   json run() {
     json out;
     out["host"] = host();
-    out["settings"] = {
-        {"seconds", o_.seconds},
-        {"variant_seconds", o_.variant_seconds},
-        {"warmup_s", o_.warmup_s},
-        {"quick", o_.quick},
-        {"rate_hz", 1000},
-        {"transports", "config/fastdds_profiles.xml: SHM + UDPv4, data-sharing AUTOMATIC on sensor/command"},
-        {"wait", "WaitSet on the reader (bus::ReaderBase::wait), as bridge and controller"},
-        {"domain_id", domain_}};
+    out["settings"] = {{"seconds", o_.seconds},
+                       {"variant_seconds", o_.variant_seconds},
+                       {"warmup_s", o_.warmup_s},
+                       {"quick", o_.quick},
+                       {"rate_hz", 1000},
+                       {"transports", "config/fastdds_profiles.xml: SHM + UDPv4 (data-sharing inert in Fast DDS 2.9)"},
+                       {"wait", "WaitSet on the reader (bus::ReaderBase::wait), as bridge and controller"},
+                       {"domain_id", domain_}};
     auto has = [&](const char* s) { return std::find(o_.sections.begin(), o_.sections.end(), s) != o_.sections.end(); };
     if (has("laws")) out["laws"] = laws();
     if (has("floor")) out["floor"] = floor(o_.seconds, Variant{"floor"});
@@ -589,7 +588,7 @@ void print_table(const json& r) {
       o << ", controller " << h["controller_answer_allocations"] << " in " << h["controller_answers"] << " answers";
     o << " (target 0)\n";
     if (r["closed_loop"].contains("controller_states_not_published"))
-      o << "  ControllerState not published (the controller's writer thread behind by 1 s): "
+      o << "  ControllerState not published (the controller's hand-over ring was full): "
         << r["closed_loop"]["controller_states_not_published"] << "\n";
   }
   if (r.contains("laws")) {

@@ -56,7 +56,6 @@ class DeferredWriter {
   uint64_t refused() const { return ring_.refused(); }
   uint64_t written() const { return written_.load(std::memory_order_relaxed); }
   const EndpointStatus& status() const { return writer_->status(); }
-  WriterBase& native() { return *writer_; }
 
  private:
   void run() {

@@ -21,6 +21,14 @@ reference:
   arch_fsr_full_load_n: 40.0      # FSR force counted as full arch load
   strike_on_load: 0.30            # normalised load for contact, with hysteresis
   strike_off_load: 0.15
+  stride_smoothing: 0.3           # period estimate <- + 0.3 (last interval - estimate); thesis Fig. B.7: 1 (the last interval).
+                                  # With +-10 % strides the mean predicts the next better (Table 7.3 cv 0.05: -18 % both laws, docs)
+  phase_at_detection: 0.0         # where in the wearer's stride the arch FSR fires; with calibrate_phase, where learning starts
+  calibrate_phase: true           # learn it per subject from the heel and the spring (docs/controllers-adaptive.md,
+                                  # "Learned phase at detection"): Table 7.3 -35 % adaptive, -30 % PID; the demo's world learns nothing
+  calibration_rate: 0.5           # of one stride's measured lead, applied at its end (0.2 / 0.3 / 1: measured in the doc)
+  calibration_min_phase: 0.0      # the arch loads after the heel strike
+  calibration_max_phase: 0.15     # and by foot flat
   shaping:                        # the reference reshaped to what the actuator can follow (docs/controllers-adaptive.md, "Reference shaping")
     enabled: false                # true: both laws track the shaped reference (ControllerState still reports the error against the
                                   # original). Off: it meets <= 5 % saturation (PID) but the heel then tracks the original reference

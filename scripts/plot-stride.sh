@@ -19,10 +19,10 @@ CFG="$ROOT/config/controller.yaml"
 sed -e 's|^\(    enabled:\) false|\1 true|' -e "s|motor_file: plant/|motor_file: $ROOT/config/plant/|" \
     -e "s|params_file: controller/|params_file: $ROOT/config/controller/|" "$CFG" > "$TMP/shaped.yaml"
 grep -q '^    enabled: true' "$TMP/shaped.yaml" || { echo "plot-stride.sh: reference.shaping.enabled not found in $CFG" >&2; exit 2; }
-STRIDE=4  # the 5th stride (0-based), after the start and the FSR's first two heel strikes
+STRIDE=12  # the 13th stride (0-based): the phase model and the learned phase at detection have converged
 run() {  # law config out.csv
   "$SIM" --controller-config "$2" --law "$1" --plant realistic --layer wearer=1 --weight 58 --stride 1.4925 \
-    --cycles 6 --start-at-rest --grf-scale 1 --reference fsr --dt 0.001 --warmup-strides 2 --quiet --out "$TMP/full.csv" >/dev/null
+    --cycles 14 --start-at-rest --grf-scale 1 --reference fsr --dt 0.001 --warmup-strides 2 --quiet --out "$TMP/full.csv" >/dev/null
   # One stride: phase [%], target, shaped, heel, current [A], limit [A]
   awk -F, -v s="$STRIDE" 'NR==1{for(i=1;i<=NF;i++)c[$i]=i; next}
        $c["stride"]==s {printf "%.3f %.6f %.6f %.6f %.4f %.4f\n", 100*$c["phase"], 1e3*$c["target_z_m"], 1e3*$c["ref_z_m"],
@@ -43,7 +43,7 @@ plot "$TMP/$law-plain.dat" u 1:2 w l lw 2 lc rgb "black" t "reference", \
      "$TMP/$law-shaped.dat" u 1:3 w l lw 2 dt 2 lc rgb "gray40" t "shaped reference", \
      "$TMP/$law-plain.dat" u 1:4 w l lw 1.5 lc rgb "#1f77b4" t "heel (shipped)", \
      "$TMP/$law-shaped.dat" u 1:4 w l lw 1.5 lc rgb "#d62728" t "heel (shaped ref.)"
-set xlabel "gait phase [% of the stride, from the FSR's heel strike]"
+set xlabel "the reference's gait phase [% of the stride]"
 set ylabel "motor current [A]"
 set yrange [-6:6]
 plot "$TMP/$law-plain.dat" u 1:5 w l lw 1.5 lc rgb "#1f77b4" t "shipped", \

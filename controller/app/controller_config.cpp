@@ -177,6 +177,15 @@ void read_law_sections(const ConfigNode& root, ControllerConfig& c) {
     }
     const auto& s = c.reference.gait.strike;
     if (s.off_threshold >= s.on_threshold) ref->fail("strike_off_load", "must be below strike_on_load (hysteresis)");
+    const auto& g = c.reference.gait;
+    if (g.calibration.enabled) {
+      if (g.calibration.min_phase > g.calibration.max_phase)
+        ref->fail("calibration_min_phase", "must not be above calibration_max_phase");
+      if (g.phase_at_detection < g.calibration.min_phase || g.phase_at_detection > g.calibration.max_phase)
+        ref->fail("phase_at_detection",
+                  "is where the learned phase starts: it must lie in [calibration_min_phase, "
+                  "calibration_max_phase] when calibrate_phase is on");
+    }
   }
   if (auto ad = root.optional_child("adaptive")) {
     const auto& o = c.adaptive.observer;

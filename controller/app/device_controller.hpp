@@ -26,6 +26,7 @@ class DeviceController {
   // A different law (only while disabled: the caller checks), starting fresh.
   void select(msg::ControlLaw law);
   msg::ControlLaw law() const { return law_->id(); }
+  double phase_at_detection() const { return law_->phase_at_detection(); }
   bool faulted() const { return faulted_; }
   const std::string& fault_reason() const { return fault_reason_; }
   // The window the next enabled step may command in [A] (tests, logs).

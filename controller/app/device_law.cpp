@@ -37,10 +37,10 @@ class SeaDeviceLaw : public DeviceLaw {
   }
 
   double current_limit_a() const override { return cfg_.actuator.current_limit_a; }
+  double phase_at_detection() const override { return gait_.phase_offset; }
   LawOutput step(const msg::SensorSample& s, bool enabled, const CurrentWindow& w, msg::ControllerState& st) override {
-    double phase = 0, period = 0;
-    std::int64_t strikes = -1;
-    const laws::HeelReference target = reference(s, phase, period, strikes);
+    adaptive::GaitPhase phase;
+    const laws::HeelReference target = reference(s, phase);
     // The reference the law tracks: the target reshaped to what the actuator can follow.
     const laws::HeelReference ref =
         shaping_.enabled
@@ -53,7 +53,7 @@ class SeaDeviceLaw : public DeviceLaw {
     double force_cmd_n = 0.0;
     if (!enabled) runner_->observe(m);
     if (enabled) {
-      step = runner_->step(m, ref, cfg_.control_period_s, feedback_, phase, period, strikes);
+      step = runner_->step(m, ref, cfg_.control_period_s, feedback_, phase);
       if (step.fault || !std::isfinite(step.force_n)) {
         out.fault = true;
         out.fault_reason = step.fault ? step.fault_reason : "non-finite force";
@@ -69,6 +69,10 @@ class SeaDeviceLaw : public DeviceLaw {
         out.saturated = cur.saturated;
       }
     }
+    // Every tick counts towards the stride's share of usable ticks: one armed only in part is not learned from.
+    if (cfg_.reference.source == ReferenceSource::Fsr)
+      laws::gait_phase_calibration_observe(cfg_.reference.gait, gait_, m.x2_m - target.z_m, m.x1_m - m.x2_m,
+                                           target.dz_mps, enabled && !out.saturated && !out.fault);
     out.reference = ref;
     out.target = target;
     // The state reports the target (the gait the wearer should get), and the error against it.
@@ -76,8 +80,8 @@ class SeaDeviceLaw : public DeviceLaw {
     st.reference(target.z_m);
     st.measured(m.x2_m);
     st.error(target.z_m - m.x2_m);
-    st.gait_phase(phase);
-    st.stride_period_s(period);
+    st.gait_phase(phase.phase);
+    st.stride_period_s(phase.period_s);
     st.stride_count(strides_);
     st.active_sublaw(msg::SUBLAW_NONE);
     st.healthy_reference(0.0);
@@ -93,21 +97,22 @@ class SeaDeviceLaw : public DeviceLaw {
   }
 
  private:
-  laws::HeelReference reference(const msg::SensorSample& s, double& phase, double& period, std::int64_t& strikes) {
+  laws::HeelReference reference(const msg::SensorSample& s, adaptive::GaitPhase& phase) {
     const auto& r = cfg_.reference;
     const double t_s = static_cast<double>(s.hw_time_ns()) * 1e-9;
     if (r.source == ReferenceSource::SimTruth) {
-      phase = s.truth().gait_phase();
-      period = s.truth().stride_period_s();
-      return r.printed_derivatives ? gait::heel_reference_thesis_printed(phase)
-                                   : gait::heel_reference(phase, period, r.gait.lever_arm_m);
+      phase.phase = s.truth().gait_phase();
+      phase.period_s = s.truth().stride_period_s();
+      return r.printed_derivatives ? gait::heel_reference_thesis_printed(phase.phase)
+                                   : gait::heel_reference(phase.phase, phase.period_s, r.gait.lever_arm_m);
     }
     if (r.source == ReferenceSource::Step) return laws::step_reference(r.step, t_s);
     const double load = fsr_.force_from_voltage(s.arch_fsr_v()) / r.arch_fsr_full_load_n;
     const auto o = laws::gait_reference_step(r.gait, gait_, t_s, std::min(1.0, load));
-    phase = o.phase;
-    period = o.period_s;
-    strikes = o.strikes;
+    phase.phase = o.phase;
+    phase.period_s = o.period_s;
+    phase.strikes = o.strikes;
+    phase.phase_at_strike = o.phase_at_strike;
     strides_ = static_cast<uint32_t>(o.strikes);
     return o.ref;
   }

@@ -2,6 +2,7 @@
 // One orthosis's control law as the process sees it: SensorSample in, current command and
 // ControllerState out. Two implementations: the series-elastic laws (adaptive backstepping or
 // PID with gait reference and force->current) and the switched cable-driven law.
+#include <limits>
 #include <memory>
 #include <string>
 
@@ -41,6 +42,9 @@ class DeviceLaw {
                          msg::ControllerState& state) = 0;
   // The law's own current limit [A] (the arming ramp grows to it).
   virtual double current_limit_a() const = 0;
+  // The stride phase the reference gives a detected strike: reference.phase_at_detection, or what
+  // reference.calibrate_phase learned (NaN: the law's reference has no strikes).
+  virtual double phase_at_detection() const { return std::numeric_limits<double>::quiet_NaN(); }
 };
 
 std::unique_ptr<DeviceLaw> make_device_law(const ControllerConfig& cfg, msg::ControlLaw law);

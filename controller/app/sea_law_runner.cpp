@@ -12,10 +12,10 @@ class AdaptiveRunner : public SeaLawRunner {
   void reset(double applied_force_n) override { law_.reset(applied_force_n); }
   void observe(const laws::SeaMeasurement& m) override { law_.observe({m.x1_m, m.v1_mps, m.x2_m, m.v2_mps}); }
   LawStep step(const laws::SeaMeasurement& m, const laws::HeelReference& r, double, const laws::ActuatorFeedback& fb,
-               double phase, double period_s, std::int64_t strikes) override {
+               const adaptive::GaitPhase& phase) override {
     const adaptive::SeaMeasurement am{m.x1_m, m.v1_mps, m.x2_m, m.v2_mps};
     const adaptive::HeelReference ar{r.z_m, r.dz_mps, r.d2z_mps2, r.d3z_mps3, r.d4z_mps4};
-    const auto o = law_.step(am, ar, fb.saturated, adaptive::GaitPhase{phase, period_s, strikes});
+    const auto o = law_.step(am, ar, fb.saturated, phase);
     LawStep s;
     s.force_n = o.force_n;
     s.heel_error_m = o.e1_m;
@@ -40,7 +40,7 @@ class PidRunner : public SeaLawRunner {
   void reset(double) override { pid_.reset(); }
   void observe(const laws::SeaMeasurement&) override {}
   LawStep step(const laws::SeaMeasurement& m, const laws::HeelReference& r, double dt_s,
-               const laws::ActuatorFeedback& fb, double, double, std::int64_t) override {
+               const laws::ActuatorFeedback& fb, const adaptive::GaitPhase&) override {
     laws::SeaLawInput in;
     in.meas = m;
     in.ref = r;

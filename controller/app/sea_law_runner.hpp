@@ -34,11 +34,10 @@ class SeaLawRunner {
   // Every sample while the law is not driving: estimators that need no force keep following the
   // plant (the adaptive law's disturbance observer); the PID has none, its integrators wait.
   virtual void observe(const laws::SeaMeasurement& m) = 0;
-  // `phase`, `period_s`: the stride phase the reference runs on and its period (0: unknown); `strikes`:
-  // the heel strikes the reference has counted (-1: not known). The adaptive law's phase model reads them.
+  // `phase`: the stride phase the reference runs on, its period (0: unknown), the heel strikes it has
+  // counted (-1: not known) and its phase at the strike. The adaptive law's phase model reads them.
   virtual LawStep step(const laws::SeaMeasurement& m, const laws::HeelReference& r, double dt_s,
-                       const laws::ActuatorFeedback& fb, double phase = 0.0, double period_s = 0.0,
-                       std::int64_t strikes = -1) = 0;
+                       const laws::ActuatorFeedback& fb, const adaptive::GaitPhase& phase = {}) = 0;
 };
 
 std::unique_ptr<SeaLawRunner> make_adaptive_runner(const adaptive::AdaptiveLawParams& p);

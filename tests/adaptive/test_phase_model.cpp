@@ -258,7 +258,9 @@ struct JitterRun {
   double d_err = 0.0;  // RMS of d_hat - d there [N]
   std::uint64_t updates = 0;
 };
-JitterRun run_jittered(const std::vector<double>& periods_s, int scored, bool strike_phase, double smoothing) {
+// phase0: the reference's phase at each strike (its phase at detection, GaitPhase::phase_at_strike).
+JitterRun run_jittered(const std::vector<double>& periods_s, int scored, bool strike_phase, double smoothing,
+                       double phase0 = 0.0) {
   AdaptiveLawParams p = recommended_params(1);
   p.dt_s = 1e-4;
   p.gains.gamma = 0.0;
@@ -291,9 +293,9 @@ JitterRun run_jittered(const std::vector<double>& periods_s, int scored, bool st
     const double t = i * p.dt_s;
     const std::size_t k = stride_at(t);
     const double T_est = k == 0 ? 1.0 : periods_s[k - 1];  // the reference's period: the last stride
-    const double ph = wrap(t - start[k], T_est);
+    const double ph = wrap(t - start[k] + phase0 * T_est, T_est);
     const auto o = law.step(SeaMeasurement{x.z1, x.v1, x.z2, x.v2}, thesis_reference(t, 1.0), false,
-                            GaitPhase{ph, T_est, static_cast<std::int64_t>(k) + 1});
+                            GaitPhase{ph, T_est, static_cast<std::int64_t>(k) + 1, phase0});
     EXPECT_FALSE(o.fault) << to_string(o.reason);
     if (o.fault) break;
     if (k >= first_scored) {
@@ -347,6 +349,25 @@ TEST(PhaseModel, StrikeLockedPhaseOnConstantStridesLearnsAsTheWrappedOne) {
   std::printf("constant strides, last 4: wrapped phase %.3f mm / %.1f N, strike-locked %.3f mm / %.1f N\n",
               wrapped.e_rms * 1e3, wrapped.d_err, locked.e_rms * 1e3, locked.d_err);
   EXPECT_EQ(locked.updates, wrapped.updates);
+  EXPECT_NEAR(locked.e_rms, wrapped.e_rms, 0.03 * wrapped.e_rms);
+  EXPECT_NEAR(locked.d_err, wrapped.d_err, 0.03 * wrapped.d_err);
+}
+
+TEST(PhaseModel, StrikeLockedPhaseWithAPhaseAtDetectionLearnsAsTheWrappedOne) {
+  // The reference gives each strike the phase 0.1 (the sensor fires 10 % into the stride): the stride
+  // runs from 0.1 to 1.1, so on constant strides the strike-locked model is the wrapped one and must
+  // not hold over the stride's last tenth. Holding past phase 1 instead gave 0.994 mm / 31.0 N here
+  // (not the wrapped model), and on the realistic plant with the learned phase 2.91 mm against 2.35
+  // (docs/controllers-adaptive.md, "Learned phase at detection").
+  const std::vector<double> T(12, 1.0);
+  const JitterRun wrapped = run_jittered(T, 4, false, 1.0, 0.1);
+  const JitterRun locked = run_jittered(T, 4, true, 0.3, 0.1);
+  std::printf(
+      "constant strides, phase 0.1 at the strike, last 4: wrapped phase %.3f mm / %.1f N, strike-locked %.3f mm / "
+      "%.1f N\n",
+      wrapped.e_rms * 1e3, wrapped.d_err, locked.e_rms * 1e3, locked.d_err);
+  // The wrapped phase also counts its first wrap, 0.9 into the first stride, as a stride.
+  EXPECT_NEAR(static_cast<double>(locked.updates), static_cast<double>(wrapped.updates), 1.0);
   EXPECT_NEAR(locked.e_rms, wrapped.e_rms, 0.03 * wrapped.e_rms);
   EXPECT_NEAR(locked.d_err, wrapped.d_err, 0.03 * wrapped.d_err);
 }

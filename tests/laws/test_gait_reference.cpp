@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstdio>
 
 #include "talus/gait/foot_load.hpp"
 #include "talus/gait/gait_clock.hpp"
@@ -189,4 +190,100 @@ TEST(GaitReference, SwitchDuringBlendStaysContinuous) {
     prev = out.ref;
   }
   EXPECT_LT(max_dz, 1e-3);  // m/s per 10 us tick
+}
+
+namespace {
+// A wearer walking their own gait z_u at a constant period; the arch sensor fires `fires_at` into
+// each stride. `held` of the way from z_u to the reference is where the orthosis keeps the heel,
+// and the series spring carries the wearer's pull as a deflection (K_w = k: z_t - z_h = -(z_u - z_h)).
+struct CalibrationRun {
+  double offset = 0.0;
+  std::int64_t updates = 0;
+  double last_rms_m = 0.0;  // z_u - r over the last stride
+};
+
+CalibrationRun walk(const GaitReferenceParams& p, double fires_at, double held, int strides, bool usable = true,
+                    double wearer_lead = 0.0) {
+  GaitReferenceState s;
+  gait_reference_reset(p, s);
+  const double T = 1.2, dt = 1e-3;
+  const long n = static_cast<long>(strides * T / dt);
+  double se = 0.0;
+  long ne = 0;
+  for (long i = 0; i < n; ++i) {
+    const double t = static_cast<double>(i) * dt;
+    const double wearer_phase = std::fmod(t / T, 1.0);
+    const double since_fire = std::fmod(wearer_phase - fires_at + 1.0, 1.0);
+    const auto out = gait_reference_step(p, s, t, since_fire < 0.4 ? 1.0 : 0.0);
+    const double z_u = tg::heel_reference(std::fmod(wearer_phase + wearer_lead, 1.0), T).z_m;
+    const double z_h = z_u + held * (out.ref.z_m - z_u);
+    gait_phase_calibration_observe(p, s, z_h - out.ref.z_m, -(z_u - z_h), out.ref.dz_mps, usable);
+    if (t >= (strides - 1) * T) {
+      se += (z_u - out.ref.z_m) * (z_u - out.ref.z_m);
+      ++ne;
+    }
+  }
+  return {s.phase_offset, s.calibration_updates, std::sqrt(se / static_cast<double>(ne))};
+}
+
+GaitReferenceParams calibrating() {
+  GaitReferenceParams p;
+  p.stride.initial_period_s = 1.2;
+  p.calibration.enabled = true;
+  p.calibration.rate = 0.5;
+  return p;
+}
+}  // namespace
+
+TEST(PhaseCalibration, LearnsWhereTheSensorFiresWhateverTheOrthosisDoes) {
+  // The sensor fires 6 % into the wearer's stride. Whether the orthosis lets the heel go with the
+  // wearer (held 0) or keeps it 80 % of the way on the late reference (the spring then carries the
+  // pull), the learned phase lands on 0.06 and the reference on the wearer's gait.
+  const GaitReferenceParams p = calibrating();
+  for (double held : {0.0, 0.8}) {
+    const CalibrationRun r = walk(p, 0.06, held, 20);
+    std::printf("held %.1f: learned %.4f after %lld updates, |z_u - r| %.3f mm RMS\n", held, r.offset,
+                static_cast<long long>(r.updates), r.last_rms_m * 1e3);
+    EXPECT_NEAR(r.offset, 0.06, 0.003) << held;
+    EXPECT_GE(r.updates, 15);
+    EXPECT_LT(r.last_rms_m, 0.4e-3) << held;
+  }
+  GaitReferenceParams off = p;
+  off.calibration.enabled = false;
+  const CalibrationRun r = walk(off, 0.06, 0.0, 20);
+  EXPECT_EQ(r.offset, 0.0);
+  EXPECT_GT(r.last_rms_m, 3e-3);  // uncalibrated, the reference runs 6 % behind the wearer
+}
+
+TEST(PhaseCalibration, StaysInItsBoundsAndLearnsNothingFromSaturatedTicks) {
+  GaitReferenceParams p = calibrating();
+  // The sensor fires 6 % into the stride, the bound is 3 %: the learned phase stops there.
+  p.calibration.max_phase = 0.03;
+  EXPECT_EQ(walk(p, 0.06, 0.0, 20).offset, 0.03);
+  // A wearer 4 % behind the sensor's timing: at min_phase (the sensor cannot fire before the strike).
+  EXPECT_EQ(walk(p, 0.0, 0.0, 20, true, -0.04).offset, p.calibration.min_phase);
+  // Every tick saturated: nothing learned, the configured phase at detection stays.
+  p.phase_at_detection = 0.02;
+  const CalibrationRun r = walk(p, 0.06, 0.0, 20, false);
+  EXPECT_EQ(r.offset, 0.02);
+  EXPECT_EQ(r.updates, 0);
+}
+
+TEST(PhaseCalibration, OffLeavesTheReferenceAsItWas) {
+  // Disabled, observing changes nothing: the reference is the same, to the bit, with or without it.
+  GaitReferenceParams p;
+  p.phase_at_detection = 0.04;
+  GaitReferenceState a, b;
+  gait_reference_reset(p, a);
+  gait_reference_reset(p, b);
+  for (int i = 0; i < 6000; ++i) {
+    const double t = i * 1e-3, load = std::fmod(t, 1.1) < 0.4 ? 1.0 : 0.0;
+    const auto oa = gait_reference_step(p, a, t, load);
+    const auto ob = gait_reference_step(p, b, t, load);
+    gait_phase_calibration_observe(p, b, 0.01, 0.002, oa.ref.dz_mps, true);
+    ASSERT_EQ(oa.ref.z_m, ob.ref.z_m) << i;
+    ASSERT_EQ(oa.ref.d4z_mps4, ob.ref.d4z_mps4) << i;
+    ASSERT_EQ(oa.phase, ob.phase) << i;
+  }
+  EXPECT_EQ(b.phase_offset, 0.04);
 }

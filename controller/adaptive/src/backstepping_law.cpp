@@ -384,7 +384,7 @@ AdaptiveLawOutput AdaptiveBacksteppingLaw::step(const SeaMeasurement& m, const H
       rate = 1.0 / stride_period_s_;
       phi = since_strike_s_ * rate;
       dphi = first || new_stride ? 0.0 : p_.dt_s * rate;
-      if (phi >= 1.0) {  // past the expected end of the stride: held (phase 1 = phase 0) until the strike
+      if (phi >= 1.0 + phase.phase_at_strike) {  // past the expected end of the stride: held until the strike
         hold = true;
         phi = 0.0;
         dphi = 0.0;

@@ -1,5 +1,6 @@
 #include "talus/laws/gait_reference.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace talus::laws {
@@ -85,13 +86,23 @@ HeelReference blend_references(const HeelReference& a, const HeelReference& b, d
 }
 
 namespace {
-double segment_phase(const GaitReferenceParams& p, const ReferenceSegment& g, double t_s) {
-  return p.phase_at_detection + (t_s - g.start_s) / g.period_s;
+double segment_phase(const ReferenceSegment& g, double t_s) { return g.phase0 + (t_s - g.start_s) / g.period_s; }
+
+// End of a stride: move the phase offset by `rate` of the stride's measured lead.
+void calibrate_at_strike(const PhaseCalibrationParams& c, GaitReferenceState& s, double period_s) {
+  const bool enough = s.ticks_seen > 0 && s.ticks_used >= c.min_usable_fraction * static_cast<double>(s.ticks_seen);
+  if (c.enabled && enough && s.sum_dr_dr > 0.0 && period_s > 0.0) {
+    const double lead = s.sum_e_dr / s.sum_dr_dr / period_s;
+    s.phase_offset = std::clamp(s.phase_offset + c.rate * lead, c.min_phase, c.max_phase);
+    ++s.calibration_updates;
+  }
+  s.sum_e_dr = s.sum_dr_dr = 0.0;
+  s.ticks_used = s.ticks_seen = 0;
 }
 
 HeelReference eval_segment(const GaitReferenceParams& p, const ReferenceSegment& g, double t_s) {
   if (g.hold) return HeelReference{g.hold_z_m, 0.0, 0.0, 0.0, 0.0};
-  double phase = segment_phase(p, g, t_s);
+  double phase = segment_phase(g, t_s);
   phase -= std::floor(phase);
   return gait::heel_reference(phase, g.period_s, p.lever_arm_m);
 }
@@ -123,6 +134,18 @@ void gait_reference_reset(const GaitReferenceParams& p, GaitReferenceState& s) n
   s.seg[0].hold = true;
   s.seg[0].hold_z_m = gait::heel_reference(p.phase_at_detection, s.stride.period_s, p.lever_arm_m).z_m;
   s.switch_s[0] = -1e300;
+  s.phase_offset = p.phase_at_detection;  // learning keeps it in [min_phase, max_phase] (config checks the start)
+}
+
+void gait_phase_calibration_observe(const GaitReferenceParams& p, GaitReferenceState& s, double error_m,
+                                    double deflection_m, double dz_ref_mps, bool usable) noexcept {
+  if (!p.calibration.enabled || !s.started || s.current().hold) return;
+  ++s.ticks_seen;
+  const double wearer_lead_m = error_m - p.calibration.spring_to_wearer_stiffness * deflection_m;  // z_u - r
+  if (!usable || s.blending || !std::isfinite(wearer_lead_m) || !std::isfinite(dz_ref_mps)) return;
+  ++s.ticks_used;
+  s.sum_e_dr += wearer_lead_m * dz_ref_mps;
+  s.sum_dr_dr += dz_ref_mps * dz_ref_mps;
 }
 
 HeelReference gait_reference_at(const GaitReferenceParams& p, const GaitReferenceState& s, double t_s) noexcept {
@@ -138,27 +161,35 @@ GaitReferenceOutput gait_reference_step(const GaitReferenceParams& p, GaitRefere
   GaitReferenceOutput out;
   const auto ev = heel_strike_step(p.strike, s.strike, t_s, load);
   if (ev.detected) {
+    const bool was_periodic = s.started && !s.current().hold;
+    const double ended_period_s = s.current().period_s;
     stride_estimator_on_strike(p.stride, s.stride, ev.time_s);
+    if (was_periodic) calibrate_at_strike(p.calibration, s, ended_period_s);
     s.started = true;
     out.heel_strike = true;
     // Phase counts from the (back-dated) crossing; the blend starts now.
-    switch_to(p, s, ReferenceSegment{false, ev.time_s, s.stride.period_s, 0.0}, t_s);
+    switch_to(p, s, ReferenceSegment{false, ev.time_s, s.stride.period_s, 0.0, s.phase_offset}, t_s);
   } else if (s.started && !s.current().hold && p.late == LateStrikePolicy::kHold &&
-             segment_phase(p, s.current(), t_s) > 1.0 + p.late_tolerance) {
+             segment_phase(s.current(), t_s) > 1.0 + p.late_tolerance) {
     const double period = s.current().period_s;
-    switch_to(p, s, ReferenceSegment{true, t_s, period, gait::heel_reference(0.0, period, p.lever_arm_m).z_m}, t_s);
+    switch_to(p, s, ReferenceSegment{true, t_s, period, gait::heel_reference(0.0, period, p.lever_arm_m).z_m, 0.0},
+              t_s);
+    s.sum_e_dr = s.sum_dr_dr = 0.0;  // a held stride teaches nothing about the timing
+    s.ticks_used = s.ticks_seen = 0;
   }
   out.started = s.started;
   out.strikes = s.stride.strikes;
   out.period_s = s.stride.period_s;
   const ReferenceSegment& cur = s.current();
-  out.phase = cur.hold ? (s.started ? 1.0 : p.phase_at_detection) : std::fmod(segment_phase(p, cur, t_s), 1.0);
+  out.phase = cur.hold ? (s.started ? 1.0 : s.phase_offset) : std::fmod(segment_phase(cur, t_s), 1.0);
+  out.phase_at_strike = cur.hold ? 0.0 : cur.phase0;
   out.ref = gait_reference_at(p, s, t_s);
   if (s.n_seg > 1 && p.blend_s > 0.0) {
     double w[5];
     smoothstep9((t_s - s.switch_s[s.n_seg - 1]) / p.blend_s, w);
     out.blend = w[0];
   }
+  s.blending = out.blend < 1.0;
   return out;
 }
 

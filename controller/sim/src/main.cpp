@@ -184,7 +184,9 @@ json law_rms_json(const LawRms& l) {
          {"saturated_fraction", l.saturated_fraction},
          {"saturated_fraction_after_warmup", l.saturated_fraction_after_warmup},
          {"rms_shaped_m", l.rms_tracked_m},
-         {"rms_bound_m", l.rms_bound_m}};
+         {"rms_bound_m", l.rms_bound_m},
+         {"rms_vs_gait_m", l.rms_vs_gait_m},
+         {"phase_at_detection", l.phase_at_detection}};
   if (!l.ok) j["failure"] = l.failure;
   return j;
 }
@@ -239,6 +241,9 @@ int print_table73(const Table73Options& o, bool as_json) {
                {"rms_m", "z_h - the original (target) reference"},
                {"rms_shaped_m", "z_h - the shaped reference the law tracked"},
                {"rms_bound_m", "shaped - original reference: no law on this actuator does better"},
+               {"rms_vs_gait_m", "z_h - the healthy trajectory at the true gait phase (the wearer's own gait)"},
+               {"phase_at_detection", "the stride phase the reference gave each strike at the end of the run"},
+               {"calibrate_phase", o.base.controller.reference.gait.calibration.enabled},
                {"shaping", shaping_json(o.base.controller)}}}};
     std::cout << out.dump(2) << "\n";
     return 0;
@@ -281,6 +286,13 @@ int print_table73(const Table73Options& o, bool as_json) {
   for (const auto& r : t.sweep) {
     std::printf("%5.2f Hz      | %s | %s | %6.2f | %7.2f\n", r.stride_hz, cell(r.adaptive).c_str(), cell(r.pid).c_str(),
                 r.pid.rms_bound_m * 1e3, ratio(r.pid.rms_m, r.adaptive.rms_m));
+  }
+  std::printf("\nagainst the wearer's own gait (true phase) [mm], and the phase at detection the reference %s:\n",
+              o.base.controller.reference.gait.calibration.enabled ? "learned" : "was given");
+  for (const auto& r : t.subjects) {
+    std::printf("%7d %5.0f | adaptive %6.2f  phase %.3f | PID %6.2f  phase %.3f\n", r.subject.number,
+                r.subject.weight_kg, r.adaptive.rms_vs_gait_m * 1e3, r.adaptive.phase_at_detection,
+                r.pid.rms_vs_gait_m * 1e3, r.pid.phase_at_detection);
   }
   for (const auto& r : t.subjects) {
     if (!r.adaptive.ok) std::printf("subject %d adaptive: %s\n", r.subject.number, r.adaptive.failure.c_str());

@@ -11,6 +11,7 @@
 #include "device_controller.hpp"
 #include "talus/adaptive/backstepping_law.hpp"
 #include "talus/bridge/sim_sea_backend.hpp"
+#include "talus/gait/ankle_reference.hpp"
 #include "talus/laws/force_to_current.hpp"
 #include "talus/laws/step_reference.hpp"
 
@@ -171,7 +172,7 @@ RunResult run(const RunConfig& cfg) {
   const std::size_t delay_n = static_cast<std::size_t>(std::max(0, cfg.actuator_delay_ticks));
   std::vector<double> delayed(std::max<std::size_t>(1, delay_n), 0.0);
   double sum_e2 = 0.0, sum_e2_cycle = 0.0, last_cycle_e2 = 0.0;
-  double sum_e2_rms = 0.0, sum_f2 = 0.0, sum_tracked2 = 0.0, sum_bound2 = 0.0;
+  double sum_e2_rms = 0.0, sum_f2 = 0.0, sum_tracked2 = 0.0, sum_bound2 = 0.0, sum_gait2 = 0.0;
   std::int64_t n_rms = 0, n_sat = 0, n_sat_rms = 0;
   uint32_t strikes = 0;
   res.strides.reserve(static_cast<std::size_t>(duration / 0.4) + 8);
@@ -238,6 +239,8 @@ RunResult run(const RunConfig& cfg) {
       const double et = tr.x2_m - ref.z_m, eb = ref.z_m - st.reference();
       sum_tracked2 += et * et;
       sum_bound2 += eb * eb;
+      const double eg = tr.x2_m - gait::heel_reference(g.phase, g.period_s).z_m;
+      sum_gait2 += eg * eg;
       n_sat_rms += a.out.saturated;
       ++n_rms;
     }
@@ -281,6 +284,8 @@ RunResult run(const RunConfig& cfg) {
   res.rms_m = n_rms > 0 ? std::sqrt(sum_e2_rms / static_cast<double>(n_rms)) : 0.0;
   res.rms_tracked_m = n_rms > 0 ? std::sqrt(sum_tracked2 / static_cast<double>(n_rms)) : 0.0;
   res.rms_bound_m = n_rms > 0 ? std::sqrt(sum_bound2 / static_cast<double>(n_rms)) : 0.0;
+  res.rms_vs_gait_m = n_rms > 0 ? std::sqrt(sum_gait2 / static_cast<double>(n_rms)) : 0.0;
+  res.phase_at_detection = fsr ? law.phase_at_detection() : std::numeric_limits<double>::quiet_NaN();
   res.saturated_fraction_after_warmup = n_rms > 0 ? static_cast<double>(n_sat_rms) / static_cast<double>(n_rms) : 0.0;
   res.rms_force_n = res.ticks > 0 ? std::sqrt(sum_f2 / static_cast<double>(res.ticks)) : 0.0;
   res.saturated_fraction = res.ticks > 0 ? static_cast<double>(n_sat) / static_cast<double>(res.ticks) : 0.0;

@@ -142,6 +142,8 @@ LawRms law_rms(const RunResult& r, int warmup) {
   l.saturated_fraction = r.saturated_fraction;
   l.rms_tracked_m = r.rms_tracked_m;
   l.rms_bound_m = r.rms_bound_m;
+  l.rms_vs_gait_m = r.rms_vs_gait_m;
+  l.phase_at_detection = r.phase_at_detection;
   l.saturated_fraction_after_warmup = r.saturated_fraction_after_warmup;
   return l;
 }

@@ -100,7 +100,8 @@ struct PhaseDisturbanceModel {
   // period_smoothing (T - T_bar) at each strike, T the reference's new period: with independent
   // strides the mean predicts the next one better than the last one does); past phase 1 the model
   // is held at its phase-1 value (df/dt = 0) until the strike, and a stride is learned from strike
-  // to strike.
+  // to strike. The phase starts at the reference's phase of the strike (GaitPhase::phase_at_strike) and
+  // holds past 1 + that.
   bool strike_phase = false;
   double period_smoothing = 1.0;  // (0, 1]; 1 = the reference's period (the last stride)
 };
@@ -111,6 +112,9 @@ struct GaitPhase {
   double phase = 0.0;
   double period_s = 0.0;
   std::int64_t strikes = -1;  // heel strikes the reference has counted (-1 = not given)
+  // The phase the reference gives the detected strike (its phase at detection, learned or
+  // configured): a stride runs from it to 1 + it, so the strike-locked phase holds only past that.
+  double phase_at_strike = 0.0;
 };
 
 struct AdaptiveLawParams {

@@ -57,6 +57,27 @@ enum class LateStrikePolicy {
   kWrap,  // keep going periodically with the estimated period
 };
 
+// Where in the wearer's own stride the arch sensor fires, learned from the heel and the spring
+// (docs/controllers-adaptive.md, "Learned phase at detection"). The arch FSR loads after the heel
+// strike, at a point of stance that differs per subject, so a reference timed from it runs behind
+// the wearer's own gait z_u by that phase: z_u - r ~ T dphi dr/dt. The wearer's pull on the heel
+// is what the spring does not carry, F_w ~ -k (z_t - z_h) (the heel's 0.5 kg and the ground
+// reaction neglected), and with a wearer of stiffness K_w, z_u - z_h ~ F_w / K_w. So
+//     z_u - r ~ (z_h - r) - (k / K_w)(z_t - z_h)
+// is known from the sensors whatever the law does, and once per stride its least-squares lead
+// along dr/dt, (sum (z_u - r) dr/dt / sum (dr/dt)^2) / T, moves the offset by `rate` of itself,
+// within [min_phase, max_phase]. Ticks with the actuator saturated, the reference blending or
+// holding are not used; nor is a stride with fewer than min_usable_fraction of its ticks usable
+// (the orthosis then drives the heel, the wearer does not).
+struct PhaseCalibrationParams {
+  bool enabled = false;
+  double rate = 0.5;                        // fraction of one stride's measured lead applied at its end
+  double min_phase = 0.0;                   // the arch sensor cannot fire before the heel strike
+  double max_phase = 0.15;                  // foot flat is reached by ~15 % of the stride in walking
+  double min_usable_fraction = 0.5;         // of a stride's ticks; fewer and the stride is not learned from
+  double spring_to_wearer_stiffness = 1.0;  // k / K_w: the wearer's ankle as stiff as the series spring
+};
+
 struct GaitReferenceParams {
   HeelStrikeParams strike{};
   StrideEstimatorParams stride{};
@@ -68,6 +89,7 @@ struct GaitReferenceParams {
   // hold) is blended over blend_s with a C4 smoothstep, so z_href stays 4 times continuously
   // differentiable (the backstepping law differentiates it 4 times). 0 = switch abruptly (thesis).
   double blend_s = 0.05;
+  PhaseCalibrationParams calibration{};
 };
 
 // One piece of reference: periodic from a heel strike with a period, or a hold.
@@ -76,6 +98,7 @@ struct ReferenceSegment {
   double start_s = 0.0;
   double period_s = 1.0;
   double hold_z_m = 0.0;
+  double phase0 = 0.0;  // gait phase at start_s (the phase at detection when the segment began)
 };
 
 // Switches that arrive while an earlier blend is still running are nested:
@@ -89,6 +112,13 @@ struct GaitReferenceState {
   ReferenceSegment seg[kMaxReferenceSegments]{};
   double switch_s[kMaxReferenceSegments]{};  // switch_s[j]: blend into seg[j] began (j >= 1)
   int n_seg = 1;
+  bool blending = false;  // the last step's output was still blending into the current segment
+  // Learned phase at detection (PhaseCalibrationParams) and this stride's sums for it.
+  double phase_offset = 0.0;
+  double sum_e_dr = 0.0;   // sum of (z_u - r) dr/dt [m^2/s], z_u the wearer's own heel (estimated)
+  double sum_dr_dr = 0.0;  // sum of (dr/dt)^2 [m^2/s^2]
+  std::int64_t ticks_used = 0, ticks_seen = 0;
+  std::int64_t calibration_updates = 0;
   const ReferenceSegment& current() const { return seg[n_seg - 1]; }
 };
 
@@ -100,11 +130,18 @@ struct GaitReferenceOutput {
   bool heel_strike = false;  // a strike was confirmed in this tick
   bool started = false;
   std::int64_t strikes = 0;
+  double phase_at_strike = 0.0;  // the current segment's phase at its strike (its phase at detection)
 };
 
 void gait_reference_reset(const GaitReferenceParams& p, GaitReferenceState& s) noexcept;
 GaitReferenceOutput gait_reference_step(const GaitReferenceParams& p, GaitReferenceState& s, double t_s,
                                         double load) noexcept;
+
+// One control tick for the learned phase at detection: error_m = z_h - r, deflection_m = z_t - z_h
+// (the series spring), dr/dt of the reference gait_reference_step returned, usable = the actuator
+// was not saturated. Does nothing unless p.calibration.enabled.
+void gait_phase_calibration_observe(const GaitReferenceParams& p, GaitReferenceState& s, double error_m,
+                                    double deflection_m, double dz_ref_mps, bool usable) noexcept;
 
 // The reference the current state gives at time t_s (>= the last step's time): no new strike
 // assumed, blends continue. For a preview r(t + tau) (reference_shaper.hpp); the state is not changed.

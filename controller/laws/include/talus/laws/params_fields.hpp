@@ -74,6 +74,13 @@ std::enable_if_t<std::is_same_v<std::remove_const_t<P>, GaitReferenceParams>> fo
   v("late_strike", p.late);                    // hold | wrap
   v("late_tolerance", p.late_tolerance, 0.0, 10.0);
   v("blend_s", p.blend_s, 0.0, 1.0);  // C4 blend of each switch (0 = thesis)
+  // Learned phase at detection (gait_reference.hpp PhaseCalibrationParams); starts at phase_at_detection.
+  v("calibrate_phase", p.calibration.enabled);
+  v("calibration_rate", p.calibration.rate, 0.0, 1.0);
+  v("calibration_min_phase", p.calibration.min_phase, 0.0, 0.5);
+  v("calibration_max_phase", p.calibration.max_phase, 0.0, 0.5);
+  v("calibration_min_usable_fraction", p.calibration.min_usable_fraction, 0.0, 1.0);
+  v("calibration_spring_to_wearer_stiffness", p.calibration.spring_to_wearer_stiffness, 0.0, 10.0);
 }
 
 // The position step of Table 7.2, keys of `reference.step`.

@@ -98,7 +98,11 @@ struct RunResult {
   double rms_tracked_m = 0.0;                    // RMS of z_h - the shaped reference the law tracked         [m]
   double rms_bound_m = 0.0;                      // RMS of shaped - target: what the nut cannot follow         [m]
   double saturated_fraction_after_warmup = 0.0;  // of ticks in strides >= warmup_strides
-  double max_force_n = 0.0, rms_force_n = 0.0;   // the law's force F (eq. 4.21 / 4.26)
+  // RMS of z_h - the healthy heel trajectory at the true gait phase (the wearer's own gait), same
+  // samples: what the heel did for the wearer, whatever the reference's timing   [m]
+  double rms_vs_gait_m = 0.0;
+  double phase_at_detection = 0.0;  // the FSR reference's at the end (learned with calibrate_phase; NaN: none)
+  double max_force_n = 0.0, rms_force_n = 0.0;  // the law's force F (eq. 4.21 / 4.26)
   double max_current_a = 0.0;
   double saturated_fraction = 0.0;  // of ticks
   // Envelope of the true plant state (supervisor limits, end stops; docs/controllers.md sec. 7).

@@ -114,6 +114,8 @@ struct LawRms {
   double rms_tracked_m = 0.0;  // against the shaped reference the law tracked (= rms_m without shaping)
   double rms_bound_m = 0.0;    // shaped - original: what the nut cannot follow within the limits
   double saturated_fraction_after_warmup = 0.0;
+  double rms_vs_gait_m = 0.0;       // against the wearer's own gait (true phase)
+  double phase_at_detection = 0.0;  // the reference's, learned by the end of the run
 };
 struct Table73Row {
   Table73Subject subject;

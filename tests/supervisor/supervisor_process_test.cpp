@@ -246,15 +246,19 @@ class SupervisorSystem : public ::testing::Test {
   }
 
   // After the supervisor left ARMED: the bridge's output goes to zero and stays there. Returns
-  // the first sequence number with zero output.
+  // the sequence number the check starts from. The test and the bridge get the supervisor's status
+  // independently, so the bridge may still publish a sample or two it computed before the status
+  // reached it after the test saw it: the first kInFlight samples are not judged here. How soon the
+  // output is zero after a violating sample is its own check (first_zero_after: within 50 samples).
   uint64_t expect_zero_output(const char* what) {
+    constexpr uint64_t kInFlight = 5;
     const uint64_t from = latest_seq();
     const bool enough = wait_until([&] { return last_sample_.sequence_number() > from + 300; }, 10s);
     EXPECT_TRUE(enough) << what << ": the bridge stopped publishing";
     std::lock_guard<std::mutex> lock(m_);
     uint64_t open = 0, seen = 0;
     for (const auto& r : recent_) {
-      if (r.seq <= from || r.seq > from + 300) continue;
+      if (r.seq <= from + kInFlight || r.seq > from + 300) continue;
       ++seen;
       if (r.applied_a != 0.0 || r.gate == msg::GATE_OPEN) ++open;
     }

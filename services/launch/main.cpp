@@ -300,6 +300,8 @@ int main(int argc, char** argv) {
     std::map<std::string, std::string> env = {{"TALUS_DOMAIN_ID", std::to_string(sys.domain_id)},
                                               {"TALUS_TRIAL_DIR", fs::absolute(trial).string()}};
     if (const char* d = getenv("TALUS_CONFIG_DIR")) env["TALUS_CONFIG_DIR"] = d;
+    // --config-dir reaches the children too: every process reads the same folder as the launcher.
+    if (!common.config_dir.empty()) env["TALUS_CONFIG_DIR"] = fs::absolute(common.config_dir).string();
     if (!sys.rig.empty()) env["TALUS_RIG"] = sys.rig_file;  // --rig: every process runs this rig's devices
     env["TALUS_SECURITY"] = sys.security.enabled ? "on" : "off";
     env["TALUS_SECURITY_DIR"] = sys.security.dir;

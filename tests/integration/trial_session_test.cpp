@@ -250,3 +250,27 @@ TEST_F(OperatorSession, AKilledLauncherLeavesNoProcessBehind) {
   std::this_thread::sleep_for(500ms);
   EXPECT_FALSE(samples_->take(sample_)) << "a bridge still publishes";
 }
+
+TEST_F(OperatorSession, ConfigDirReachesEveryProcess) {
+  // `talus-launch --config-dir D` without TALUS_CONFIG_DIR: the processes it starts read D too. The
+  // bridge's simulated stride period is changed in D only (1.0 s in the source tree's bridge.yaml), and
+  // every SensorSample carries the period the bridge's world walks.
+  const std::string cfg = dir_ + "/config/bridge.yaml";
+  std::ifstream in(cfg);
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string s = text.str();
+  const std::string from = "    period_s: 1.0 ";
+  const auto at = s.find(from);
+  ASSERT_NE(at, std::string::npos) << "sim_sea.strides.period_s not found in " << cfg;
+  s.replace(at, from.size(), "    period_s: 1.25 ");
+  std::ofstream(cfg) << s;
+  env_.erase("TALUS_CONFIG_DIR");
+  unsetenv("TALUS_CONFIG_DIR");
+  launch_ = std::make_unique<ChildProcess>(
+      std::vector<std::string>{bin("talus-launch"), "demo", "--config-dir", dir_ + "/config", "--duration", "8",
+                               "--no-record", "--trials-dir", dir_ + "/trials"},
+      env_);
+  ASSERT_TRUE(wait_for([&] { return sample_.truth().stride_period_s() > 0.0; }, 60s)) << "no SensorSample";
+  EXPECT_DOUBLE_EQ(sample_.truth().stride_period_s(), 1.25) << "the bridge did not read " << cfg;
+}

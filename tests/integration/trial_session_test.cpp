@@ -260,10 +260,13 @@ TEST_F(OperatorSession, ConfigDirReachesEveryProcess) {
   std::stringstream text;
   text << in.rdbuf();
   std::string s = text.str();
-  const std::string from = "    period_s: 1.0 ";
-  const auto at = s.find(from);
+  const std::string key = "\n    period_s: ";  // sim_sea.strides.period_s
+  const auto at = s.find(key);
   ASSERT_NE(at, std::string::npos) << "sim_sea.strides.period_s not found in " << cfg;
-  s.replace(at, from.size(), "    period_s: 1.25 ");
+  const auto end = s.find(' ', at + key.size());
+  ASSERT_NE(end, std::string::npos);
+  ASSERT_NE(s.substr(at + key.size(), end - at - key.size()), "1.25") << "pick another period for this test";
+  s.replace(at + key.size(), end - at - key.size(), "1.25");
   std::ofstream(cfg) << s;
   env_.erase("TALUS_CONFIG_DIR");
   unsetenv("TALUS_CONFIG_DIR");

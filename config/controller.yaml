@@ -25,7 +25,8 @@ reference:
                                   # With +-10 % strides the mean predicts the next better (Table 7.3 cv 0.05: -18 % both laws, docs)
   phase_at_detection: 0.0         # where in the wearer's stride the arch FSR fires; with calibrate_phase, where learning starts
   calibrate_phase: true           # learn it per subject from the heel and the spring (docs/controllers-adaptive.md,
-                                  # "Learned phase at detection"): Table 7.3 -35 % adaptive, -30 % PID; the demo's world learns nothing
+                                  # "Learned phase at detection"): Table 7.3 -35 % adaptive, -30 % PID; the demo's world learns nothing.
+                                  # It assumes a wearer: on a bench without one (the orthosis alone), set false
   calibration_rate: 0.5           # of one stride's measured lead, applied at its end (0.2 / 0.3 / 1: measured in the doc)
   calibration_min_phase: 0.0      # the arch loads after the heel strike
   calibration_max_phase: 0.15     # and by foot flat

@@ -88,16 +88,20 @@ HeelReference blend_references(const HeelReference& a, const HeelReference& b, d
 namespace {
 double segment_phase(const ReferenceSegment& g, double t_s) { return g.phase0 + (t_s - g.start_s) / g.period_s; }
 
+void clear_stride_sums(GaitReferenceState& s) {
+  s.sum_lead_dr = s.sum_dr_dr = 0.0;
+  s.ticks_used = s.ticks_seen = 0;
+}
+
 // End of a stride: move the phase offset by `rate` of the stride's measured lead.
 void calibrate_at_strike(const PhaseCalibrationParams& c, GaitReferenceState& s, double period_s) {
   const bool enough = s.ticks_seen > 0 && s.ticks_used >= c.min_usable_fraction * static_cast<double>(s.ticks_seen);
   if (c.enabled && enough && s.sum_dr_dr > 0.0 && period_s > 0.0) {
-    const double lead = s.sum_e_dr / s.sum_dr_dr / period_s;
+    const double lead = s.sum_lead_dr / s.sum_dr_dr / period_s;
     s.phase_offset = std::clamp(s.phase_offset + c.rate * lead, c.min_phase, c.max_phase);
     ++s.calibration_updates;
   }
-  s.sum_e_dr = s.sum_dr_dr = 0.0;
-  s.ticks_used = s.ticks_seen = 0;
+  clear_stride_sums(s);
 }
 
 HeelReference eval_segment(const GaitReferenceParams& p, const ReferenceSegment& g, double t_s) {
@@ -144,7 +148,7 @@ void gait_phase_calibration_observe(const GaitReferenceParams& p, GaitReferenceS
   const double wearer_lead_m = error_m - p.calibration.spring_to_wearer_stiffness * deflection_m;  // z_u - r
   if (!usable || s.blending || !std::isfinite(wearer_lead_m) || !std::isfinite(dz_ref_mps)) return;
   ++s.ticks_used;
-  s.sum_e_dr += wearer_lead_m * dz_ref_mps;
+  s.sum_lead_dr += wearer_lead_m * dz_ref_mps;
   s.sum_dr_dr += dz_ref_mps * dz_ref_mps;
 }
 
@@ -174,8 +178,7 @@ GaitReferenceOutput gait_reference_step(const GaitReferenceParams& p, GaitRefere
     const double period = s.current().period_s;
     switch_to(p, s, ReferenceSegment{true, t_s, period, gait::heel_reference(0.0, period, p.lever_arm_m).z_m, 0.0},
               t_s);
-    s.sum_e_dr = s.sum_dr_dr = 0.0;  // a held stride teaches nothing about the timing
-    s.ticks_used = s.ticks_seen = 0;
+    clear_stride_sums(s);  // a held stride teaches nothing about the timing
   }
   out.started = s.started;
   out.strikes = s.stride.strikes;

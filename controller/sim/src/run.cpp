@@ -11,7 +11,6 @@
 #include "device_controller.hpp"
 #include "talus/adaptive/backstepping_law.hpp"
 #include "talus/bridge/sim_sea_backend.hpp"
-#include "talus/gait/ankle_reference.hpp"
 #include "talus/laws/force_to_current.hpp"
 #include "talus/laws/step_reference.hpp"
 
@@ -239,7 +238,7 @@ RunResult run(const RunConfig& cfg) {
       const double et = tr.x2_m - ref.z_m, eb = ref.z_m - st.reference();
       sum_tracked2 += et * et;
       sum_bound2 += eb * eb;
-      const double eg = tr.x2_m - gait::heel_reference(g.phase, g.period_s).z_m;
+      const double eg = tr.x2_m - world.wearer_gait_z_m();
       sum_gait2 += eg * eg;
       n_sat_rms += a.out.saturated;
       ++n_rms;

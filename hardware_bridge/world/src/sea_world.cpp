@@ -50,7 +50,7 @@ double SeaWorld::wearer_force_n(double phase) const {
     b += a.damping_nms_per_rad_per_kg * per_kg_to_heel;
   }
   if (k == 0.0 && b == 0.0) return 0.0;
-  const auto user = gait::heel_reference(phase, clock_.period_s());
+  const auto user = wearer_gait(phase);
   const auto& t = plant_.truth();
   return k * (user.z_m - t.x2_m) + b * (user.dz_mps - t.v2_mps);
 }
@@ -73,6 +73,10 @@ void SeaWorld::step(double u, double dt_s) {
     clock_.advance(h);
   }
 }
+
+gait::HeelReference SeaWorld::wearer_gait(double phase) const { return gait::heel_reference(phase, clock_.period_s()); }
+
+double SeaWorld::wearer_gait_z_m() const { return wearer_gait(clock_.phase()).z_m; }
 
 double SeaWorld::arch_load_n() const {
   return gait::foot_loads(clock_.phase(), p_.foot_loads).arch * p_.arch_fsr_peak_n;

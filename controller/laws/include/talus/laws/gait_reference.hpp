@@ -115,8 +115,8 @@ struct GaitReferenceState {
   bool blending = false;  // the last step's output was still blending into the current segment
   // Learned phase at detection (PhaseCalibrationParams) and this stride's sums for it.
   double phase_offset = 0.0;
-  double sum_e_dr = 0.0;   // sum of (z_u - r) dr/dt [m^2/s], z_u the wearer's own heel (estimated)
-  double sum_dr_dr = 0.0;  // sum of (dr/dt)^2 [m^2/s^2]
+  double sum_lead_dr = 0.0;  // sum of (z_u - r) dr/dt [m^2/s], z_u the wearer's own heel (estimated)
+  double sum_dr_dr = 0.0;    // sum of (dr/dt)^2 [m^2/s^2]
   std::int64_t ticks_used = 0, ticks_seen = 0;
   std::int64_t calibration_updates = 0;
   const ReferenceSegment& current() const { return seg[n_seg - 1]; }

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <limits>
 
+#include "talus/gait/ankle_reference.hpp"
 #include "talus/gait/disturbance.hpp"
 #include "talus/gait/foot_load.hpp"
 #include "talus/gait/gait_clock.hpp"
@@ -57,6 +58,9 @@ class SeaWorld {
   double heel_load_now_n() const { return ground_load_n(clock_.phase()) + wearer_force_n(clock_.phase()); }
   // The wearer's ankle force on the heel now (0 without the wearer layer).
   double wearer_force_now_n() const { return wearer_force_n(clock_.phase()); }
+  // Where the wearer's own gait puts the heel now: the healthy trajectory at the true phase (what the
+  // wearer's impedance pulls towards, layer on or off).
+  double wearer_gait_z_m() const;
   bool wearer_on() const { return p_.sim.plant.layers.wearer; }
   double arch_load_n() const;
   const sim::SeaPlant& plant() const { return plant_; }
@@ -64,8 +68,9 @@ class SeaWorld {
   bool force_input() const { return p_.sim.plant.input_mode == sim::SeaInputMode::Force; }
 
  private:
-  double ground_load_n(double phase) const;   // d(t) (gated by the heel load with the wearer)
-  double wearer_force_n(double phase) const;  // the wearer's impedance (state-dependent)
+  double ground_load_n(double phase) const;             // d(t) (gated by the heel load with the wearer)
+  double wearer_force_n(double phase) const;            // the wearer's impedance (state-dependent)
+  gait::HeelReference wearer_gait(double phase) const;  // the wearer's own heel trajectory at a true phase
 
   SeaWorldParams p_;
   gait::GaitClock clock_;

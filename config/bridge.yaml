@@ -44,19 +44,18 @@ safety:
 sim_sea:                            # the thesis's series-elastic orthosis (docs/backends/sim-sea.md)
   preset: realistic                 # thesis (eq. 4.1-4.2 only) | realistic (all fidelity layers)
   plant_file: plant/sim-sea.yaml    # every plant and sensor parameter, per preset, with sources
-  subject_weight_kg: 80
+  subject_weight_kg: 58             # the default subject: Table 7.3's subject 2 (58 kg, treadmill at 1.7 km/h)
   strides:
-    period_s: 1.0                   # [s], 0.5-2.0 (thesis Table 6.1: 0.7 and 1.0; treadmill 0.6-1.0 Hz)
+    period_s: 1.4925                # [s], 0.5-2.0: 0.67 Hz, Table 7.3's stride (thesis Table 6.1: 0.7 and 1.0; treadmill 0.6-1.0 Hz)
     variability_cv: 0.0             # > 0: stride-to-stride variation (coefficient of variation)
   seed: 1
   start_at_rest: true
   disturbance: true                 # ground-reaction disturbance d(t) of thesis eq. 4.2 (Appendix C `cog` fit)
-  disturbance_scale: 0.2            # fraction of d(t) the orthosis carries (App. C grfconst = 1): 0.2 = 200 N peak at 80 kg, within the 427 N the RE 40 gives at 5 A (docs/controllers.md "Realistic plant at 1 kHz")
+  disturbance_scale: 1.0            # fraction of d(t) at the heel (App. C grfconst = 1); with the wearer the spring carries only what their ankle does not
   disturbance_sampling: substep     # substep (physical) | tick (held per tick, as talus-sim and Appendix C)
   hardware_estop_file: ""           # simulated e-stop input: active while this file exists
   layers:                           # override the preset's layers
-    wearer: false                   # the demo's world: the orthosis alone (the realistic preset has the wearer on; with it the shipped
-                                    # laws track worse: 7.2 mm RMS against 5.3 without, docs/backends/sim-sea.md "Fidelity layers")
+    wearer: true                    # the subject walks in the orthosis (the realistic preset's default; false: the orthosis alone, a bench)
 
 sim_cable:                          # the IFAC 2024 cable orthosis on a virtual human (docs/backends/sim-cable.md)
   plant_file: plant/sim-cable.yaml  # every plant and sensor parameter, with sources

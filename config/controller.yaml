@@ -25,7 +25,7 @@ reference:
                                   # With +-10 % strides the mean predicts the next better (Table 7.3 cv 0.05: -18 % both laws, docs)
   phase_at_detection: 0.0         # where in the wearer's stride the arch FSR fires; with calibrate_phase, where learning starts
   calibrate_phase: true           # learn it per subject from the heel and the spring (docs/controllers-adaptive.md,
-                                  # "Learned phase at detection"): Table 7.3 -35 % adaptive, -30 % PID; the demo's world learns nothing.
+                                  # "Learned phase at detection"): Table 7.3 -35 % adaptive, -30 % PID (the demo walks that subject).
                                   # It assumes a wearer: on a bench without one (the orthosis alone), set false
   calibration_rate: 0.5           # of one stride's measured lead, applied at its end (0.2 / 0.3 / 1: measured in the doc)
   calibration_min_phase: 0.0      # the arch loads after the heel strike
@@ -102,6 +102,7 @@ pid:                              # thesis 4.4 / Appendix C
   inner_poles_radps: [-20.0, -21.0]  # thesis [-1200.2, -1200.1]
   k_i_outer: 3.0e5                # [1/s^3] on the integral of e1. thesis 284800 (one-step-ahead e1, a P term)
   k_i_inner: 0                    # thesis 282400
+  integrator_start_hold_s: 0.3    # integrators held this long after arming (the start transient is not a steady error). thesis: 0
 
 switched_cable:                   # IFAC 2024 law for cable devices; gains checked against Theorems 1-2 at start
   params_file: controller/switched-cable.yaml

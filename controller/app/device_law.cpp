@@ -69,10 +69,11 @@ class SeaDeviceLaw : public DeviceLaw {
         out.saturated = cur.saturated;
       }
     }
-    // Every tick counts towards the stride's share of usable ticks: one armed only in part is not learned from.
+    // Every tick is seen: a stride armed, disarmed or faulted part-way, or with the law blending in
+    // from the measured state, is not learned from.
     if (cfg_.reference.source == ReferenceSource::Fsr)
       laws::gait_phase_calibration_observe(cfg_.reference.gait, gait_, m.x2_m - target.z_m, m.x1_m - m.x2_m,
-                                           target.dz_mps, enabled && !out.saturated && !out.fault);
+                                           target.dz_mps, enabled && !out.fault && !step.blending, out.saturated);
     out.reference = ref;
     out.target = target;
     // The state reports the target (the gait the wearer should get), and the error against it.

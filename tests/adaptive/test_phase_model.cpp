@@ -227,6 +227,57 @@ TEST(PhaseModel, StaysInTheBoxAndLearnsNothingFromSaturatedStrides) {
   EXPECT_GT(at_face, 0);
 }
 
+TEST(PhaseModel, OutlivesADisarmButNotAFault) {
+  // What was learned over strides is the wearer's: an arming (reset) keeps psi_hat and theta_hat, so
+  // the strides after a re-arm do not learn them again; a fault starts from psi0 and theta_hat(0),
+  // forget_phase_model() from psi0.
+  AdaptiveLawParams p = recommended_params(1);
+  p.dt_s = 1e-4;
+  p.theta_prior_period_s = 1.0;
+  p.observer.poles_radps = {-22.0, -19.0, -20.0};
+  p.phase_model.harmonics = 8;
+  AdaptiveBacksteppingLaw law(p);
+  auto d = [](double t) { return thesis_disturbance_n(t, 1.0, 80.0); };
+  PlantState x{};
+  for (long i = 0; i < static_cast<long>(4.0 / p.dt_s); ++i) {
+    const double t = i * p.dt_s;
+    const auto o =
+        law.step(SeaMeasurement{x.z1, x.v1, x.z2, x.v2}, thesis_reference(t, 1.0), false, GaitPhase{wrap(t, 1.0), 1.0});
+    ASSERT_FALSE(o.fault);
+    x = rk4_step(p.plant, x, o.force_n, t, p.dt_s, d);
+  }
+  ASSERT_GT(law.phase_model_updates(), 0u);
+  const std::vector<double> learned(law.phase_model(), law.phase_model() + 17);
+  EXPECT_GT(std::abs(learned[1]), 100.0);
+  const VecN theta_learned = law.theta_hat();
+  const VecN theta0 = AdaptiveBacksteppingLaw(p).theta_hat();
+  ASSERT_GT((theta_learned - theta0).cwiseAbs().maxCoeff(), 0.0) << "gamma > 0 adapts";
+  law.reset();
+  EXPECT_EQ(std::vector<double>(law.phase_model(), law.phase_model() + 17), learned) << "kept across a disarm";
+  EXPECT_EQ(law.theta_hat(), theta_learned) << "kept across a disarm";
+  // Carried over, theta_hat is held through the arming transient (the start-up blend, 0.1 s here).
+  ASSERT_GT(p.blend_time_s, 0.05);
+  for (long i = 0; i < static_cast<long>(0.05 / p.dt_s); ++i) {
+    const double t = 4.0 + i * p.dt_s;
+    const auto o =
+        law.step(SeaMeasurement{x.z1, x.v1, x.z2, x.v2}, thesis_reference(t, 1.0), false, GaitPhase{wrap(t, 1.0), 1.0});
+    ASSERT_FALSE(o.fault);
+    x = rk4_step(p.plant, x, o.force_n, t, p.dt_s, d);
+  }
+  EXPECT_EQ(law.theta_hat(), theta_learned) << "held while blending in";
+  law.reset();
+  law.step(SeaMeasurement{std::nan(""), 0.0, 0.0, 0.0}, thesis_reference(0.0, 1.0), false, GaitPhase{0.0, 1.0});
+  ASSERT_TRUE(law.faulted());
+  law.reset();
+  for (int k = 0; k < 17; ++k) EXPECT_EQ(law.phase_model()[k], 0.0) << "after a fault, psi0 (empty = 0)";
+  EXPECT_EQ(law.theta_hat(), theta0) << "after a fault, theta_hat(0)";
+  p.phase_model.psi0 = std::vector<double>(17, 1.0);
+  AdaptiveBacksteppingLaw primed(p);
+  EXPECT_EQ(primed.phase_model()[3], 1.0);
+  primed.forget_phase_model();
+  EXPECT_EQ(primed.phase_model()[3], 1.0) << "forgetting is back to the prior";
+}
+
 TEST(PhaseModel, InvalidConfigurationsThrow) {
   AdaptiveLawParams p = recommended_params(1);
   p.phase_model.harmonics = kMaxPhaseHarmonics + 1;

@@ -104,40 +104,38 @@ class Rig {
   std::string fault_;
 };
 
-// Tracking error of a run armed at the start, strides 3..6: what "converged" means here.
-Stats steady(const Setup& s) {
-  Rig rig(s, 1);
-  Stats st;
-  const auto n = static_cast<uint64_t>(6.0 * 1.2 / rig.period_s());
-  for (uint64_t k = 0; k < n; ++k) {
-    rig.tick(true);
-    if (static_cast<double>(k) * rig.period_s() > 2.5) st.add(rig.state());
-  }
-  EXPECT_EQ(rig.fault(), "") << s.name << ": armed from the start";
-  return st;
-}
-
 // One random arming: disarmed for a random while (the unpowered plant moves, falls, rests on a
 // stop), then armed for two strides; on_tick(k, current_a, t_s, stride_s, phase) after every armed
 // tick (it stops at a fatal failure), phase the true gait phase at the arming, also returned.
+// `twin` (optional): the same world and sensors, ticked in step, armed all along since the rig's
+// first arming (*twin_armed).
 template <typename OnTick>
-double idle_then_arm(Rig& rig, std::mt19937& rng, std::uniform_real_distribution<double>& pause, OnTick on_tick) {
+double idle_then_arm(Rig& rig, Rig* twin, bool* twin_armed, std::mt19937& rng,
+                     std::uniform_real_distribution<double>& pause, OnTick on_tick) {
   const double dt = rig.period_s();
   const auto idle = static_cast<uint64_t>(pause(rng) / dt);
-  for (uint64_t k = 0; k < idle; ++k) rig.tick(false);
+  for (uint64_t k = 0; k < idle; ++k) {
+    rig.tick(false);
+    if (twin) twin->tick(*twin_armed);
+  }
+  if (twin) *twin_armed = true;
   const double phase = rig.sample().truth().gait_phase();
   const double stride = rig.stride_s();
   const auto after = static_cast<uint64_t>(2.0 * stride / dt);
   for (uint64_t k = 1; k <= after && !::testing::Test::HasFatalFailure(); ++k) {
     const double i = rig.tick(true);
+    if (twin) twin->tick(true);
     on_tick(k, i, static_cast<double>(k) * dt, stride, phase);
   }
   return phase;
 }
 
+constexpr double kWarmupStrides = 10.0;
+
 void arm_at_random_moments(const Setup& s) {
-  const Stats ref = steady(s);
   Rig rig(s, 7);
+  Rig twin(s, 7);  // "converged": the same strides, tracked by the same law armed since the first arming
+  bool twin_armed = false;
   std::mt19937 rng(42);
   std::uniform_real_distribution<double> pause(0.3, 1.7);
   const double dt = rig.period_s();
@@ -147,9 +145,9 @@ void arm_at_random_moments(const Setup& s) {
   double worst_ratio = 0.0, max_step = 0.0, max_abs = 0.0, max_force = 0.0, max_tension = 0.0;
   for (int arm = 0; arm < s.arms; ++arm) {
     double prev = 0.0;
-    Stats second;
-    const double phase =
-        idle_then_arm(rig, rng, pause, [&](uint64_t k, double i, double t, double stride, double at_phase) {
+    Stats second, ref;
+    const double phase = idle_then_arm(
+        rig, &twin, &twin_armed, rng, pause, [&](uint64_t k, double i, double t, double stride, double at_phase) {
           ASSERT_EQ(rig.fault(), "") << s.name << " arm " << arm << " at phase " << at_phase << ": fault " << k
                                      << " ticks after arming";
           ASSERT_LE(std::fabs(i - prev), step_max + 1e-9) << s.name << " arm " << arm << ": current step at +" << k;
@@ -163,11 +161,18 @@ void arm_at_random_moments(const Setup& s) {
           max_force = std::max(max_force, std::fabs(rig.state().force_command_n()));
           max_tension = std::max(max_tension, rig.sample().cable_tension_n());
           prev = i;
-          if (t > stride) second.add(rig.state());
+          if (t > stride) {
+            second.add(rig.state());
+            ref.add(twin.state());
+          }
         });
     if (::testing::Test::HasFatalFailure()) return;
-    // Converged within one stride: the second stride after arming tracks as well as steady
-    // state does (30 % margin, per tracked quantity; the cable law tracks angle and tension).
+    // Converged within one stride: the second stride after arming tracks as well as the same
+    // stride does under the law armed all along since the first arming (30 % margin, per tracked
+    // quantity; the cable law tracks angle and tension). Like with like: the wearer's strides
+    // differ (variability, sensor noise, the first strides from rest), and what the laws learn over
+    // strides (the phase at detection, the adaptive law's theta_hat and phase model) outlives a
+    // disarm, so an arming must cost no more than the stride it happens in.
     for (int q = 0; q < 3; ++q) {
       if (!second.n[q] || !ref.n[q]) continue;
       const double ratio = second.rms(q) / ref.rms(q);
@@ -175,13 +180,22 @@ void arm_at_random_moments(const Setup& s) {
       if (ratio > 1.3) {
         ++worse;
         ADD_FAILURE() << s.name << " arm " << arm << " at phase " << phase << ": second-stride RMS " << second.rms(q)
-                      << " vs steady " << ref.rms(q) << " (quantity " << q << ")";
+                      << " vs armed all along " << ref.rms(q) << " (quantity " << q << ")";
+      }
+    }
+    // After the first arming (a fresh system, nothing learned yet) the session walks armed for a
+    // while before the re-arms: what is learned over strides converges armed, as in a trial, not
+    // in two-stride pieces the twin would be ahead of.
+    if (arm == 0) {
+      for (uint64_t k = 0; k < static_cast<uint64_t>(kWarmupStrides * rig.stride_s() / dt); ++k) {
+        prev = rig.tick(true);
+        twin.tick(true);
       }
     }
   }
   std::printf(
       "%-28s %3d arms: no fault, max |dI| %.3f A per tick (limit %.3f), max |I| %.2f A, "
-      "max |F| asked %.0f N, max cable tension %.0f N, second stride / steady RMS <= %.2f\n",
+      "max |F| asked %.0f N, max cable tension %.0f N, second stride / armed all along RMS <= %.2f\n",
       s.name, s.arms, max_step, step_max, max_abs, max_force, max_tension, worst_ratio);
   EXPECT_EQ(worse, 0);
 }
@@ -217,10 +231,11 @@ TEST(ArmingAtAnyMoment, DISABLED_StudyPhaseModelSecondStride) {
     std::vector<double> all;
     for (int arm = 0; arm < s.arms; ++arm) {
       Stats second;
-      const double phase = idle_then_arm(rig, rng, pause, [&](uint64_t, double, double t, double stride, double) {
-        ASSERT_EQ(rig.fault(), "");
-        if (t > stride) second.add(rig.state());
-      });
+      const double phase =
+          idle_then_arm(rig, nullptr, nullptr, rng, pause, [&](uint64_t, double, double t, double stride, double) {
+            ASSERT_EQ(rig.fault(), "");
+            if (t > stride) second.add(rig.state());
+          });
       if (::testing::Test::HasFatalFailure()) return;
       const double r = second.rms(0);
       all.push_back(r);

@@ -203,7 +203,7 @@ struct CalibrationRun {
 };
 
 CalibrationRun walk(const GaitReferenceParams& p, double fires_at, double held, int strides, bool usable = true,
-                    double wearer_lead = 0.0) {
+                    double wearer_lead = 0.0, double undriven_after_fire = 0.0) {
   GaitReferenceState s;
   gait_reference_reset(p, s);
   const double T = 1.2, dt = 1e-3;
@@ -217,7 +217,8 @@ CalibrationRun walk(const GaitReferenceParams& p, double fires_at, double held, 
     const auto out = gait_reference_step(p, s, t, since_fire < 0.4 ? 1.0 : 0.0);
     const double z_u = tg::heel_reference(std::fmod(wearer_phase + wearer_lead, 1.0), T).z_m;
     const double z_h = z_u + held * (out.ref.z_m - z_u);
-    gait_phase_calibration_observe(p, s, z_h - out.ref.z_m, -(z_u - z_h), out.ref.dz_mps, usable);
+    const bool driving = since_fire >= undriven_after_fire;
+    gait_phase_calibration_observe(p, s, z_h - out.ref.z_m, -(z_u - z_h), out.ref.dz_mps, driving, !usable);
     if (t >= (strides - 1) * T) {
       se += (z_u - out.ref.z_m) * (z_u - out.ref.z_m);
       ++ne;
@@ -269,6 +270,17 @@ TEST(PhaseCalibration, StaysInItsBoundsAndLearnsNothingFromSaturatedTicks) {
   EXPECT_EQ(r.updates, 0);
 }
 
+TEST(PhaseCalibration, LearnsNothingFromAStrideNotDrivenThroughout) {
+  // Armed (or past the law's start-up blend) 5 % into every stride: 95 % of the ticks would be
+  // usable, but the heel did not follow the reference for the whole stride, so nothing is learned.
+  GaitReferenceParams p = calibrating();
+  p.phase_at_detection = 0.02;
+  const CalibrationRun r = walk(p, 0.06, 0.0, 20, true, 0.0, 0.05);
+  EXPECT_EQ(r.updates, 0);
+  EXPECT_EQ(r.offset, 0.02);
+  EXPECT_NEAR(walk(p, 0.06, 0.0, 20).offset, 0.06, 0.003);  // driven throughout, the same walk learns
+}
+
 TEST(PhaseCalibration, OffLeavesTheReferenceAsItWas) {
   // Disabled, observing changes nothing: the reference is the same, to the bit, with or without it.
   GaitReferenceParams p;
@@ -280,7 +292,7 @@ TEST(PhaseCalibration, OffLeavesTheReferenceAsItWas) {
     const double t = i * 1e-3, load = std::fmod(t, 1.1) < 0.4 ? 1.0 : 0.0;
     const auto oa = gait_reference_step(p, a, t, load);
     const auto ob = gait_reference_step(p, b, t, load);
-    gait_phase_calibration_observe(p, b, 0.01, 0.002, oa.ref.dz_mps, true);
+    gait_phase_calibration_observe(p, b, 0.01, 0.002, oa.ref.dz_mps, true, false);
     ASSERT_EQ(oa.ref.z_m, ob.ref.z_m) << i;
     ASSERT_EQ(oa.ref.d4z_mps4, ob.ref.d4z_mps4) << i;
     ASSERT_EQ(oa.phase, ob.phase) << i;

@@ -107,6 +107,34 @@ TEST(TwoLoopPid, AntiWindupHoldsIntegratorUnderSaturation) {
   EXPECT_FALSE(pid.state().frozen);
 }
 
+TEST(TwoLoopPid, IntegratorsHeldForTheStartHoldAfterEveryReset) {
+  // Bumpless start: the arming transient is not integrated (integrator_start_hold_s), after every
+  // reset(); 0 (the thesis) integrates from the first tick.
+  TwoLoopPidParams p;
+  p.integral = IntegralSource::kIntegrator;
+  p.integrator_start_hold_s = 0.3;
+  TwoLoopPid pid(p);
+  SeaLawInput in;
+  in.ref = HeelReference{0.0, 0, 0, 0, 0};
+  in.meas = on_reference(p.model, in.ref);
+  in.meas.x2_m = 0.005;
+  in.meas.x1_m = 0.005 + p.model.m2_kg * p.model.g_mps2 / p.model.k_npm;
+  in.dt_s = 1e-3;
+  for (int round = 0; round < 2; ++round) {
+    for (int i = 0; i < 299; ++i) pid.step(in);
+    EXPECT_EQ(pid.state().int_e1_ms, 0.0) << "held for 0.3 s, round " << round;
+    EXPECT_TRUE(pid.state().frozen);
+    for (int i = 0; i < 11; ++i) pid.step(in);
+    EXPECT_GT(pid.state().int_e1_ms, 0.0) << "integrating after 0.3 s, round " << round;
+    EXPECT_FALSE(pid.state().frozen);
+    pid.reset();  // an arming
+  }
+  p.integrator_start_hold_s = 0.0;
+  TwoLoopPid thesis(p);
+  thesis.step(in);
+  EXPECT_NEAR(thesis.state().int_e1_ms, 0.005 * 1e-3, 1e-15);
+}
+
 TEST(TwoLoopPid, AppendixCFormIsStateless) {
   // The printed "integral" is the one-step-ahead error: no state accumulates.
   TwoLoopPid pid{TwoLoopPidParams{}};

@@ -2,8 +2,9 @@
 // period (docs/controllers.md sec. 7, "Realistic plant at 1 kHz"): RE 40 behind the drive's PI
 // current loop with 24 V / 5 A, 2 mm screw (~168 kg reflected at the nut), friction, end stops,
 // quantised noisy sensors with the ch. 5 velocity filters; FSR-synchronised reference; the
-// recommended demo world without the wearer layer (80 kg, orthosis carries grf_scale = 0.2 of the ankle-moment
-// disturbance); 2 warm-up + 10 strides at 0.6 / 0.8 / 1.0 Hz, both laws.
+// bench world without the wearer layer (80 kg, orthosis carries grf_scale = 0.2 of the ankle-moment
+// disturbance; the demo's world until issue 18 walked the subject); 2 warm-up + 10 strides at 0.6 / 0.8 / 1.0 Hz,
+// both laws.
 //
 // Checked: no law fault / divergence; the heel stays inside the end stops (touching the lower one,
 // which the reference itself comes within 0.4 mm of, is allowed up to 0.5 mm = 500 N of stop force,

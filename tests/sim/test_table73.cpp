@@ -224,19 +224,21 @@ TEST(Table73, LearnedPhaseAtDetectionPutsTheHeelOnTheWearersGait) {
   EXPECT_NEAR(learned[0], learned[1], 0.01);
 }
 
-TEST(DemoWorld, ShippedRigTracksNoWorseThanBeforeTheWearerBranch) {
-  // ./talus demo's world offline (bridge.yaml + controller.yaml, as talus-sim --rig): the bridge's
-  // sim_sea world keeps the wearer off (layers.wearer: false), the controller ships gamma 1e-11
-  // with projection + anti-windup. Before this branch: 5.55 mm RMS (gamma 0, no wearer layer). The
-  // phase model learns nothing there (its strides are 54 % saturated, above
-  // phase_model_max_saturated_fraction): 5.27 mm with and without it.
+TEST(DemoWorld, ShippedRigWalksTheDefaultSubjectAsTable73Does) {
+  // ./talus demo's world offline (bridge.yaml + controller.yaml, as talus-sim --rig): Table 7.3's
+  // subject 2 (58 kg, 0.67 Hz, the wearer layer on, grf 1 in the heel window) with the shipped
+  // adaptive law. 60 s from rest: 3.15 mm RMS (the first stride, before the first strike, reaches
+  // 41 mm; over DDS `./talus demo --duration 60` gives the same 3.15 mm). The orthosis-alone world
+  // the demo ran before gave 5.27 mm over 20 s.
   const auto [status, out] = talus::testing::run_talus_sim(std::string("--rig --config-dir ") + TALUS_SOURCE_DIR +
-                                                           "/config --duration 20 --json --quiet");
+                                                           "/config --duration 60 --json --quiet");
   ASSERT_EQ(status, 0) << out;
   const auto j = nlohmann::json::parse(out);
   const auto& t = j.contains("tracking") ? j["tracking"] : j;
   ASSERT_TRUE(t["ok"].get<bool>()) << out;
   const double rms_mm = t["heel_error_mm"]["rms"].get<double>();
-  std::printf("demo world: heel error %.2f mm RMS, max %.1f mm\n", rms_mm, t["heel_error_mm"]["max"].get<double>());
-  EXPECT_LE(rms_mm, 5.55);
+  std::printf("demo world: heel error %.2f mm RMS, max %.1f mm, %d strides\n", rms_mm,
+              t["heel_error_mm"]["max"].get<double>(), t["strides"].get<int>());
+  EXPECT_EQ(t["strides"].get<int>(), 41) << "60 s of 1.4925 s strides: the bridge walks the default subject";
+  EXPECT_LE(rms_mm, 3.5);
 }

@@ -1022,13 +1022,17 @@ TEST_F(RepeatedArming, TwentyArmingsAtRandomMomentsOverDds) {
       drain(from_s, to_s);
     }
   };
-  // A long armed stretch: what "converged" looks like on this plant over DDS.
+  // A long armed stretch: what "converged" looks like on this plant over DDS (the wearer's strides
+  // from rest, and what the law learns over them, settle over ~10 strides; the last 4 s are judged).
   ASSERT_NO_FATAL_FAILURE(arm());
-  run_for(8s, 4.0, 8.0);
+  run_for(16s, 12.0, 16.0);
   const double steady = rms();
   ASSERT_TRUE(std::isfinite(steady)) << states_seen << " states seen; mode " << st.mode();
+  const double stride_s = st.stride_period_s();  // the reference's estimate of the wearer's stride
+  ASSERT_GT(stride_s, 0.5);
+  ASSERT_LT(stride_s, 2.0);
   // Ticks the bridge zeroed because the newest command was too old (its own counters): a loaded
-  // host, not the law. An arming whose first 2.2 s lost more than 10 of them (0.5 %) is reported,
+  // host, not the law. An arming whose first two strides lost more than 10 of them (0.3 %) is reported,
   // not judged; at least 10 of the 20 must be judged.
   auto stale_zeroed = [&] {
     std::lock_guard<std::mutex> lock(m_);
@@ -1044,7 +1048,7 @@ TEST_F(RepeatedArming, TwentyArmingsAtRandomMomentsOverDds) {
     run_for(std::chrono::milliseconds(idle_ms(rng)), 1e9, 1e9);
     ASSERT_NO_FATAL_FAILURE(arm());
     const uint64_t zeroed_before = stale_zeroed();
-    run_for(2200ms, 1.0, 2.0);
+    run_for(std::chrono::milliseconds(static_cast<int>(1e3 * (2.0 * stride_s + 0.2))), stride_s, 2.0 * stride_s);
     second.push_back(rms());
     zeroed.push_back(stale_zeroed() - zeroed_before);
   }

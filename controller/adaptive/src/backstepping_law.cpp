@@ -198,13 +198,26 @@ AdaptiveBacksteppingLaw::AdaptiveBacksteppingLaw(const AdaptiveLawParams& p)
   tau3_ = VecN::Zero(n);
   thdot_ = VecN::Zero(n);
   dA2_ = VecN::Zero(n);
+  th_ = th0_;
+  forget_phase_model();
   reset();
+}
+
+void AdaptiveBacksteppingLaw::forget_phase_model() {
+  psi_.fill(0.0);
+  for (std::size_t i = 0; i < p_.phase_model.psi0.size(); ++i) psi_[i] = p_.phase_model.psi0[i];
 }
 
 void AdaptiveBacksteppingLaw::reset(double applied_force_n) {
   start_force_n_ = applied_force_n;
-  psi_.fill(0.0);
-  for (std::size_t i = 0; i < p_.phase_model.psi0.size(); ++i) psi_[i] = p_.phase_model.psi0[i];
+  // What is learned over strides (theta_hat, the phase model) is the wearer's: it outlives a disarm,
+  // as the learned phase at detection does. Not what was learned up to a fault, or a non-finite one.
+  bool psi_finite = true;
+  for (double v : psi_) psi_finite = psi_finite && std::isfinite(v);
+  const bool keep = fault_ == AdaptiveFault::None;
+  if (!keep || !psi_finite) forget_phase_model();
+  if (!keep || !th_.allFinite()) th_ = th0_;
+  hold_transient_ = started_ && th_ != th0_;  // theta_hat carried over from an earlier arming
   last_strikes_ = -1;
   strikes_seen_ = 0;
   since_strike_s_ = 0.0;
@@ -215,8 +228,7 @@ void AdaptiveBacksteppingLaw::reset(double applied_force_n) {
   acc_saturated_ = 0;
   last_phase_ = -1.0;
   acc_valid_ = false;
-  th_ = th0_;
-  th_next_ = th0_;
+  th_next_ = th_;
   tick_ = 0;
   started_ = false;
   fault_ = AdaptiveFault::None;
@@ -466,9 +478,14 @@ AdaptiveLawOutput AdaptiveBacksteppingLaw::step(const SeaMeasurement& m, const H
   // --- update law, eq. 4.22: dtheta_hat/dt = Gamma tau_3, tau_3 = tau_2 - mu e_3 zeta ----------
   tau3_ = (c - mu * e3) * zeta_;
   thdot_ = gamma_.cwiseProduct(tau3_);
-  // Robust modifications: hold while saturated (anti-windup), project onto the box. The rate used
-  // below (tuning-function term of u) is the one actually applied.
-  if (actuator_saturated && p_.gains.freeze_on_saturation && (thdot_.array() != 0.0).any()) {
+  // Robust modifications: hold while saturated (anti-windup) and, when theta_hat was carried over
+  // from an earlier arming, through the arming transient (the start-up blend and, with a phase
+  // model, the rest of the stride armed in; kept across armings, theta_hat would otherwise collect
+  // one transient per arming), project onto the box. The rate used below (tuning-function term of
+  // u) is the one actually applied.
+  const bool starting = hold_transient_ && (blend_.weight(static_cast<double>(tick_) * p_.dt_s) < 1.0 ||
+                                            (Jp > 0 && phase_ok && !acc_valid_));
+  if ((starting || (actuator_saturated && p_.gains.freeze_on_saturation)) && (thdot_.array() != 0.0).any()) {
     thdot_.setZero();
     ++frozen_ticks_;
   }

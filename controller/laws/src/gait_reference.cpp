@@ -91,11 +91,13 @@ double segment_phase(const ReferenceSegment& g, double t_s) { return g.phase0 + 
 void clear_stride_sums(GaitReferenceState& s) {
   s.sum_lead_dr = s.sum_dr_dr = 0.0;
   s.ticks_used = s.ticks_seen = 0;
+  s.stride_undriven = false;
 }
 
 // End of a stride: move the phase offset by `rate` of the stride's measured lead.
 void calibrate_at_strike(const PhaseCalibrationParams& c, GaitReferenceState& s, double period_s) {
-  const bool enough = s.ticks_seen > 0 && s.ticks_used >= c.min_usable_fraction * static_cast<double>(s.ticks_seen);
+  const bool enough = !s.stride_undriven && s.ticks_seen > 0 &&
+                      s.ticks_used >= c.min_usable_fraction * static_cast<double>(s.ticks_seen);
   if (c.enabled && enough && s.sum_dr_dr > 0.0 && period_s > 0.0) {
     const double lead = s.sum_lead_dr / s.sum_dr_dr / period_s;
     s.phase_offset = std::clamp(s.phase_offset + c.rate * lead, c.min_phase, c.max_phase);
@@ -142,11 +144,12 @@ void gait_reference_reset(const GaitReferenceParams& p, GaitReferenceState& s) n
 }
 
 void gait_phase_calibration_observe(const GaitReferenceParams& p, GaitReferenceState& s, double error_m,
-                                    double deflection_m, double dz_ref_mps, bool usable) noexcept {
+                                    double deflection_m, double dz_ref_mps, bool driving, bool saturated) noexcept {
   if (!p.calibration.enabled || !s.started || s.current().hold) return;
   ++s.ticks_seen;
+  if (!driving) s.stride_undriven = true;
   const double wearer_lead_m = error_m - p.calibration.spring_to_wearer_stiffness * deflection_m;  // z_u - r
-  if (!usable || s.blending || !std::isfinite(wearer_lead_m) || !std::isfinite(dz_ref_mps)) return;
+  if (!driving || saturated || s.blending || !std::isfinite(wearer_lead_m) || !std::isfinite(dz_ref_mps)) return;
   ++s.ticks_used;
   s.sum_lead_dr += wearer_lead_m * dz_ref_mps;
   s.sum_dr_dr += dz_ref_mps * dz_ref_mps;

@@ -100,15 +100,17 @@ SeaLawOutput two_loop_pid_step(const TwoLoopPidParams& p, const TwoLoopPidGains&
            (in.actuator.applied_force_n > 0.0 && integrand < 0.0);
   };
   s.frozen = false;
+  s.since_reset_s += dt;
+  const bool starting = s.since_reset_s <= p.integrator_start_hold_s;
   if (ki1_int != 0.0) {
-    if (pushes_deeper(e)) {
+    if (starting || pushes_deeper(e)) {
       s.frozen = true;
     } else {
       s.int_e1_ms = std::clamp(s.int_e1_ms + e * dt, -p.int_e1_limit_ms, p.int_e1_limit_ms);
     }
   }
   if (ki2_int != 0.0) {
-    if (pushes_deeper(e2)) {
+    if (starting || pushes_deeper(e2)) {
       s.frozen = true;
     } else {
       s.int_e2 = std::clamp(s.int_e2 + e2 * dt, -p.int_e2_limit, p.int_e2_limit);

@@ -170,10 +170,15 @@ class AdaptiveBacksteppingLaw {
 
   // Clear estimates and faults; the next step() captures the start state and blends in again.
   // A disturbance observer that has been following the plant (observe()) keeps its state: the
-  // start then uses the disturbance as it is, not "no disturbance". `applied_force_n`: the force
+  // start then uses the disturbance as it is, not "no disturbance". What is learned over strides is
+  // kept too, as the learned phase at detection is: theta_hat and the phase model psi_hat, unless the
+  // law faulted since or they are not finite (then theta_hat(0) and psi0). A theta_hat carried over
+  // is held through the arming transient (see step()). `applied_force_n`: the force
   // F of eq. 4.1 the actuator applies now (0 for an unpowered one, in the law's own terms); the
   // start trajectory continues the motion that force gives, so the first command is that force.
   void reset(double applied_force_n = 0.0);
+  // psi_hat = psi0 (a new wearer or a new gait: what was learned no longer applies).
+  void forget_phase_model();
   // While the law is not driving (disarmed): only the disturbance observer (eq. 4.9-4.10, which
   // needs no force) follows the measurements, so that at arming d_hat already balances the
   // loads on the heel and the start-up blend begins from the heel's true acceleration and jerk
@@ -196,7 +201,7 @@ class AdaptiveBacksteppingLaw {
   // The projection box (lo = hi = +-inf without projection).
   const VecN& theta_lower() const { return th_lo_; }
   const VecN& theta_upper() const { return th_hi_; }
-  // Ticks on which the update was held (saturation) or clipped by the projection.
+  // Ticks on which the update was held (saturation, the arming transient) or clipped by the projection.
   std::uint64_t adaptation_frozen_ticks() const { return frozen_ticks_; }
   std::uint64_t adaptation_projected_ticks() const { return projected_ticks_; }
   // Phase-indexed disturbance model: coefficients psi_hat [c0, cos_1, sin_1, ...] (2J + 1), strides learned.
@@ -235,7 +240,8 @@ class AdaptiveBacksteppingLaw {
   double kappa2_ = 0.0, kappa3_ = 0.0, theta_fault_abs_ = 0.0;
   std::uint64_t tick_ = 0;
   bool started_ = false;
-  bool observing_ = false;  // obs_ follows the plant (observe() since the last fault)
+  bool observing_ = false;       // obs_ follows the plant (observe() since the last fault)
+  bool hold_transient_ = false;  // theta_hat carried over at the last reset(): held through the arming transient
   double start_force_n_ = 0.0;
   AdaptiveFault fault_ = AdaptiveFault::None;
 };

@@ -68,7 +68,9 @@ enum class LateStrikePolicy {
 // along dr/dt, (sum (z_u - r) dr/dt / sum (dr/dt)^2) / T, moves the offset by `rate` of itself,
 // within [min_phase, max_phase]. Ticks with the actuator saturated, the reference blending or
 // holding are not used; nor is a stride with fewer than min_usable_fraction of its ticks usable
-// (the orthosis then drives the heel, the wearer does not).
+// (the orthosis then drives the heel, the wearer does not), nor one the law did not drive
+// throughout (armed in it, disarmed, faulted or blending in from the measured state: the heel
+// then follows something other than the reference, and its lead says nothing about the timing).
 struct PhaseCalibrationParams {
   bool enabled = false;
   double rate = 0.5;                        // fraction of one stride's measured lead applied at its end
@@ -118,6 +120,7 @@ struct GaitReferenceState {
   double sum_lead_dr = 0.0;  // sum of (z_u - r) dr/dt [m^2/s], z_u the wearer's own heel (estimated)
   double sum_dr_dr = 0.0;    // sum of (dr/dt)^2 [m^2/s^2]
   std::int64_t ticks_used = 0, ticks_seen = 0;
+  bool stride_undriven = false;  // a tick of this stride was not driven: it is not learned from
   std::int64_t calibration_updates = 0;
   const ReferenceSegment& current() const { return seg[n_seg - 1]; }
 };
@@ -138,10 +141,11 @@ GaitReferenceOutput gait_reference_step(const GaitReferenceParams& p, GaitRefere
                                         double load) noexcept;
 
 // One control tick for the learned phase at detection: error_m = z_h - r, deflection_m = z_t - z_h
-// (the series spring), dr/dt of the reference gait_reference_step returned, usable = the actuator
-// was not saturated. Does nothing unless p.calibration.enabled.
+// (the series spring), dr/dt of the reference gait_reference_step returned; driving = the law
+// tracked this reference on this tick (armed, not faulted, past its start-up blend), saturated =
+// the actuator clipped. Does nothing unless p.calibration.enabled.
 void gait_phase_calibration_observe(const GaitReferenceParams& p, GaitReferenceState& s, double error_m,
-                                    double deflection_m, double dz_ref_mps, bool usable) noexcept;
+                                    double deflection_m, double dz_ref_mps, bool driving, bool saturated) noexcept;
 
 // The reference the current state gives at time t_s (>= the last step's time): no new strike
 // assumed, blends continue. For a preview r(t + tau) (reference_shaper.hpp); the state is not changed.

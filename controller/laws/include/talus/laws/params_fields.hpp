@@ -45,6 +45,7 @@ std::enable_if_t<std::is_same_v<std::remove_const_t<P>, TwoLoopPidParams>> for_e
   v("k_i_inner", p.k_i_inner, 0.0, 1e9);                                          // K_I2
   v("ki_extra_outer", p.ki_extra_outer, 0.0, 1e9);                                // genuine integrator on e1 [1/s^3]
   v("ki_extra_inner", p.ki_extra_inner, 0.0, 1e9);                                // genuine integrator on e2 [1/s]
+  v("integrator_start_hold_s", p.integrator_start_hold_s, 0.0, 10.0);             // integrators held after arming
 }
 
 // `actuator:` (force -> current, thesis eq. 3.1).

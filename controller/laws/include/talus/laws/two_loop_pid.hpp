@@ -53,6 +53,10 @@ struct TwoLoopPidParams {
   // Integrator clamps (anti-windup backstop), in the integrators' own units.
   double int_e1_limit_ms = 0.05;  // |int e1 dt| <= 50 mm*s
   double int_e2_limit = 500.0;    // |int e2 dt| [m/s]
+  // Bumpless start: the integrators are held for this long after reset() (an arming). The start
+  // transient (the current ramping in, the heel caught wherever it was) is not the steady error
+  // the integrators are for; integrated, it leaves a slow mode that outlasts the stride armed in.
+  double integrator_start_hold_s = 0.0;  // 0 = integrate from the first tick (thesis)
 };
 
 // Gains from the poles (pole placement of the 2x2 companion forms, as MATLAB place()).
@@ -71,6 +75,7 @@ struct TwoLoopPidState {
   double int_e1_ms = 0.0;  // integral of e1 [m s]
   double int_e2 = 0.0;     // integral of e2 [m/s]
   bool frozen = false;     // last step held the integrators (anti-windup active)
+  double since_reset_s = 0.0;
 };
 
 // One control tick. noexcept, allocation-free.

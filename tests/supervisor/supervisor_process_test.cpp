@@ -40,7 +40,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Test plant: sim-sea "realistic" with the gait disturbance off. With it on, the stance load
+// Test plant: sim-sea "realistic" with the gait disturbance off and no wearer (the orthosis alone:
+// the wearer's own gait reaches the -20 deg test limit below in push-off). With the disturbance on, the stance load
 // (about -1 kN, thesis Fig. 4.2) back-drives the 186 kg reflected inertia past the back-EMF
 // speed, producing generator currents above the 6 A peak limit within the first stance: every
 // trial would trip before a fault is injected (docs/safety.md, "Simulation and the limits").
@@ -84,6 +85,7 @@ class SupervisorSystem : public ::testing::Test {
     ASSERT_NO_FATAL_FAILURE(replace_in_file(cfg_dir_ + "/bridge.yaml", "hardware_estop_file: \"\"",
                                             "hardware_estop_file: \"" + estop_file_ + "\""));
     ASSERT_NO_FATAL_FAILURE(no_gait_disturbance(cfg_dir_));
+    if (!wearer_) ASSERT_NO_FATAL_FAILURE(orthosis_alone(cfg_dir_));
     ASSERT_NO_FATAL_FAILURE(replace_in_file(cfg_dir_ + "/safety.yaml", "ankle_angle_min_deg: -25.0  #",
                                             "ankle_angle_min_deg: " + std::to_string(ankle_min_deg_) + "  #"));
     ASSERT_NO_FATAL_FAILURE(cold_winding(cfg_dir_));
@@ -242,7 +244,8 @@ class SupervisorSystem : public ::testing::Test {
     ASSERT_EQ(r.rc, 0) << r.out;
     ASSERT_TRUE(wait_until(
         [&] { return last_sample_.output_gate() == msg::GATE_OPEN && last_sample_.applied_current_a() != 0.0; }, 10s))
-        << "armed but the bridge does not apply the command: gate " << last_sample_.output_gate();
+        << "armed but the bridge does not apply the command: gate " << last_sample_.output_gate() << "; supervisor now "
+        << describe(status());
   }
 
   // After the supervisor left ARMED: the bridge's output goes to zero and stays there. Returns
@@ -359,6 +362,7 @@ class SupervisorSystem : public ::testing::Test {
   }
 
   double ankle_min_deg_ = kTestAnkleMinDeg;  // set before SetUp()
+  bool wearer_ = false;                      // set before SetUp(): the subject walks in the orthosis (the demo's world)
   std::string allowed_origins_;              // safety.yaml operator_requests (set before SetUp; empty: shipped)
   int domain_ = 0;
   std::string tag_, estop_file_, cfg_dir_, event_log_;
@@ -957,6 +961,7 @@ class RepeatedArming : public SupervisorSystem {
  protected:
   void SetUp() override {
     ankle_min_deg_ = kShippedAnkleMinDeg;  // the unpowered ankle must not rest past the limit between arms
+    wearer_ = true;                        // the demo's world: what the laws learn over strides is at stake
     SupervisorSystem::SetUp();
   }
 };

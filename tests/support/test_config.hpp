@@ -94,6 +94,12 @@ inline void no_gait_disturbance(const std::string& config_dir) {
   replace_in_file(config_dir + "/bridge.yaml", "  disturbance: true", "  disturbance: false");
 }
 
+// The orthosis alone (the bench world): no wearer walking in it. The wearer's own gait reaches
+// -20 deg in push-off, the tighter test ankle limits of the supervisor tests.
+inline void orthosis_alone(const std::string& config_dir) {
+  replace_in_file(config_dir + "/bridge.yaml", "    wearer: true ", "    wearer: false ");
+}
+
 inline void free_dashboard_port(const std::string& config_dir) {
   replace_in_file(config_dir + "/dashboard.yaml", "    port: 8080 ", "    port: 0 ");
 }

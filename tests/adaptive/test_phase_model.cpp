@@ -229,8 +229,7 @@ TEST(PhaseModel, StaysInTheBoxAndLearnsNothingFromSaturatedStrides) {
 
 TEST(PhaseModel, OutlivesADisarmButNotAFault) {
   // What was learned over strides is the wearer's: an arming (reset) keeps psi_hat and theta_hat, so
-  // the strides after a re-arm do not learn them again; a fault starts from psi0 and theta_hat(0),
-  // forget_phase_model() from psi0.
+  // the strides after a re-arm do not learn them again; a fault starts from psi0 and theta_hat(0).
   AdaptiveLawParams p = recommended_params(1);
   p.dt_s = 1e-4;
   p.theta_prior_period_s = 1.0;
@@ -271,11 +270,6 @@ TEST(PhaseModel, OutlivesADisarmButNotAFault) {
   law.reset();
   for (int k = 0; k < 17; ++k) EXPECT_EQ(law.phase_model()[k], 0.0) << "after a fault, psi0 (empty = 0)";
   EXPECT_EQ(law.theta_hat(), theta0) << "after a fault, theta_hat(0)";
-  p.phase_model.psi0 = std::vector<double>(17, 1.0);
-  AdaptiveBacksteppingLaw primed(p);
-  EXPECT_EQ(primed.phase_model()[3], 1.0);
-  primed.forget_phase_model();
-  EXPECT_EQ(primed.phase_model()[3], 1.0) << "forgetting is back to the prior";
 }
 
 TEST(PhaseModel, InvalidConfigurationsThrow) {

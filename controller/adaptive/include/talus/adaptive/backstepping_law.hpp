@@ -177,8 +177,6 @@ class AdaptiveBacksteppingLaw {
   // F of eq. 4.1 the actuator applies now (0 for an unpowered one, in the law's own terms); the
   // start trajectory continues the motion that force gives, so the first command is that force.
   void reset(double applied_force_n = 0.0);
-  // psi_hat = psi0 (a new wearer or a new gait: what was learned no longer applies).
-  void forget_phase_model();
   // While the law is not driving (disarmed): only the disturbance observer (eq. 4.9-4.10, which
   // needs no force) follows the measurements, so that at arming d_hat already balances the
   // loads on the heel and the start-up blend begins from the heel's true acceleration and jerk
@@ -216,6 +214,7 @@ class AdaptiveBacksteppingLaw {
 
  private:
   AdaptiveLawOutput faulted_output(AdaptiveFault why);
+  void forget_phase_model();  // psi_hat = psi0
 
   AdaptiveLawParams p_;
   ObserverPair pair_;

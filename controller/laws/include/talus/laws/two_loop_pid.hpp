@@ -72,10 +72,10 @@ struct TwoLoopPidGains {
 TwoLoopPidGains design_two_loop_pid(const TwoLoopPidParams& p);
 
 struct TwoLoopPidState {
-  double int_e1_ms = 0.0;  // integral of e1 [m s]
-  double int_e2 = 0.0;     // integral of e2 [m/s]
-  bool frozen = false;     // last step held the integrators (anti-windup active)
-  double since_reset_s = 0.0;
+  double int_e1_ms = 0.0;      // integral of e1 [m s]
+  double int_e2 = 0.0;         // integral of e2 [m/s]
+  bool frozen = false;         // last step held the integrators (anti-windup active)
+  double since_reset_s = 0.0;  // [s] since reset(): integrator_start_hold_s counts from here
 };
 
 // One control tick. noexcept, allocation-free.

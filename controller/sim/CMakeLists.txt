@@ -3,11 +3,14 @@
 # simulated orthosis of talus_world (through the sim-sea backend's sample filling) and
 # talus-controller's law (talus_controller_core).
 add_library(talus_sim_core STATIC
+  src/dense_qp.cpp
   src/run.cpp
   src/run_config.cpp
-  src/tables.cpp)
+  src/tables.cpp
+  src/tracking_floor.cpp)
 target_include_directories(talus_sim_core PUBLIC include)
-target_link_libraries(talus_sim_core PUBLIC talus_controller_core talus_world talus_backend PRIVATE Threads::Threads)
+target_link_libraries(talus_sim_core PUBLIC talus_controller_core talus_world talus_backend Eigen3::Eigen
+                      PRIVATE Threads::Threads)
 
 # --rig links the bridge's own library too (its process's code minus the DDS entities).
 add_executable(talus-sim src/main.cpp src/rig.cpp)

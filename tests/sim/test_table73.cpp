@@ -74,11 +74,19 @@ TEST(Table73, CliJsonHasThePromisedShape) {
       EXPECT_TRUE(s[law]["rms_vs_gait_m"].is_number());
       EXPECT_TRUE(s[law]["phase_at_detection"].is_number());
     }
+    // The tracking floor: the best any controller could do, so below both laws.
+    ASSERT_TRUE(s["floor"].is_object()) << s.dump();
+    EXPECT_TRUE(s["floor"]["converged"].get<bool>());
+    for (const char* k : {"rms_m", "max_abs_m", "shift_s", "rms_vs_gait_m", "rms_unsaturated_m", "limit_fraction"})
+      EXPECT_TRUE(s["floor"][k].is_number()) << k;
+    EXPECT_LT(s["floor"]["rms_m"].get<double>(), s["adaptive"]["rms_m"].get<double>());
+    EXPECT_LT(s["floor"]["rms_m"].get<double>(), s["pid"]["rms_m"].get<double>());
   }
   EXPECT_EQ(j["subjects"][1]["thesis"]["adaptive_rms_m"], 0.89e-3);
   ASSERT_EQ(j["sweep"].size(), 3u);
   EXPECT_EQ(j["sweep"][0]["stride_hz"], 0.6);
   EXPECT_TRUE(j["sweep"][2]["adaptive"]["rms_m"].is_number());
+  EXPECT_TRUE(j["sweep"][2]["floor"]["rms_m"].is_number());
   EXPECT_TRUE(j["settings"]["shaping"]["enabled"].is_boolean());
   EXPECT_TRUE(j["settings"]["calibrate_phase"].is_boolean());
 }

@@ -85,7 +85,9 @@ class SupervisorSystem : public ::testing::Test {
     ASSERT_NO_FATAL_FAILURE(replace_in_file(cfg_dir_ + "/bridge.yaml", "hardware_estop_file: \"\"",
                                             "hardware_estop_file: \"" + estop_file_ + "\""));
     ASSERT_NO_FATAL_FAILURE(no_gait_disturbance(cfg_dir_));
-    if (!wearer_) ASSERT_NO_FATAL_FAILURE(orthosis_alone(cfg_dir_));
+    if (!wearer_) {
+      ASSERT_NO_FATAL_FAILURE(orthosis_alone(cfg_dir_));
+    }
     ASSERT_NO_FATAL_FAILURE(replace_in_file(cfg_dir_ + "/safety.yaml", "ankle_angle_min_deg: -25.0  #",
                                             "ankle_angle_min_deg: " + std::to_string(ankle_min_deg_) + "  #"));
     ASSERT_NO_FATAL_FAILURE(cold_winding(cfg_dir_));

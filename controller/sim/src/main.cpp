@@ -191,6 +191,21 @@ json law_rms_json(const LawRms& l) {
   return j;
 }
 
+json floor_json(const FloorResult& f) {
+  if (f.period_s <= 0.0) return nullptr;  // not computed (--no-floor)
+  return json{{"converged", f.converged},
+              {"rms_m", f.rms_m},
+              {"max_abs_m", f.max_abs_m},
+              {"shift_s", f.shift_s},
+              {"rms_vs_gait_m", f.rms_vs_gait_m},
+              {"rms_unsaturated_m", f.rms_unsaturated_m},
+              {"limit_fraction", f.limit_fraction},
+              {"current_limit_fraction", f.force_limit_fraction},
+              {"voltage_limit_fraction", f.voltage_limit_fraction},
+              {"force_limit_n", f.force_limit_n},
+              {"stall_force_n", f.stall_force_n}};
+}
+
 json shaping_json(const talus::controller::ControllerConfig& c) {
   const auto p = talus::controller::shaping_params(c);
   if (!p.enabled) return json{{"enabled", false}};
@@ -216,6 +231,7 @@ int print_table73(const Table73Options& o, bool as_json) {
            {"weight_kg", r.subject.weight_kg},
            {"adaptive", law_rms_json(r.adaptive)},
            {"pid", law_rms_json(r.pid)},
+           {"floor", floor_json(r.floor)},
            {"thesis",
             {{"adaptive_rms_m", r.subject.thesis_adaptive_rms_m}, {"pid_rms_m", r.subject.thesis_pid_rms_m}}}});
     }
@@ -223,7 +239,8 @@ int print_table73(const Table73Options& o, bool as_json) {
       sweep.push_back({{"stride_hz", r.stride_hz},
                        {"subject", o.sweep_subject},
                        {"adaptive", law_rms_json(r.adaptive)},
-                       {"pid", law_rms_json(r.pid)}});
+                       {"pid", law_rms_json(r.pid)},
+                       {"floor", floor_json(r.floor)}});
     }
     json out{{"subjects", subjects},
              {"sweep", sweep},
@@ -243,6 +260,10 @@ int print_table73(const Table73Options& o, bool as_json) {
                {"rms_bound_m", "shaped - original reference: no law on this actuator does better"},
                {"rms_vs_gait_m", "z_h - the healthy trajectory at the true gait phase (the wearer's own gait)"},
                {"phase_at_detection", "the stride phase the reference gave each strike at the end of the run"},
+               {"floor",
+                "the best periodic tracking any controller could reach on this actuator knowing the stride in "
+                "advance, over reference timings (shift_s); limit_fraction: share of the stride at the current or "
+                "back-EMF limit; rms_unsaturated_m: the same held 5 % inside both limits (never saturated)"},
                {"calibrate_phase", o.base.controller.reference.gait.calibration.enabled},
                {"shaping", shaping_json(o.base.controller)}}}};
     std::cout << out.dump(2) << "\n";
@@ -294,6 +315,30 @@ int print_table73(const Table73Options& o, bool as_json) {
                 r.subject.weight_kg, r.adaptive.rms_vs_gait_m * 1e3, r.adaptive.phase_at_detection,
                 r.pid.rms_vs_gait_m * 1e3, r.pid.phase_at_detection);
   }
+  if (o.floor) {
+    std::printf(
+        "\ntracking floor: the best any controller could do on this actuator (|F| <= %.0f N, back-EMF at the bus "
+        "voltage), knowing the stride in advance and timing the reference at will; unsaturated: the same held 5 %% "
+        "inside both limits [mm]:\n",
+        t.subjects.empty() ? 0.0 : t.subjects[0].floor.force_limit_n);
+    auto floor_row = [](const char* label, const FloorResult& f, const LawRms& adaptive, const LawRms& pid) {
+      std::printf(
+          "%-13s | floor %5.2f  max %5.2f  at limits %4.1f%% (current %4.1f%%, voltage %4.1f%%)  shift %+4.0f ms"
+          "  unsaturated %5.2f | adaptive %4.1fx  PID %4.1fx%s\n",
+          label, f.rms_m * 1e3, f.max_abs_m * 1e3, 100 * f.limit_fraction, 100 * f.force_limit_fraction,
+          100 * f.voltage_limit_fraction, f.shift_s * 1e3, f.rms_unsaturated_m * 1e3, ratio(adaptive.rms_m, f.rms_m),
+          ratio(pid.rms_m, f.rms_m), f.converged ? "" : "  (not converged)");
+    };
+    char label[32];
+    for (const auto& r : t.subjects) {
+      std::snprintf(label, sizeof label, "%7d %5.0f", r.subject.number, r.subject.weight_kg);
+      floor_row(label, r.floor, r.adaptive, r.pid);
+    }
+    for (const auto& r : t.sweep) {
+      std::snprintf(label, sizeof label, "%5.2f Hz", r.stride_hz);
+      floor_row(label, r.floor, r.adaptive, r.pid);
+    }
+  }
   for (const auto& r : t.subjects) {
     if (!r.adaptive.ok) std::printf("subject %d adaptive: %s\n", r.subject.number, r.adaptive.failure.c_str());
     if (!r.pid.ok) std::printf("subject %d pid: %s\n", r.subject.number, r.pid.failure.c_str());
@@ -312,12 +357,13 @@ int main(int argc, char** argv) {
   double weight = 0, stride = 0, duration = 0, dt = 0, stride_cv = -1, step_amplitude = 0;
   int q = 0, cycles = 0, csv_every = 0, threads = 2, stride_count = 50, warmup = -1;
   std::uint64_t seed = 0;
-  bool as_json = false, quiet = false, printed_derivs = false, exact_derivs = false;
+  bool as_json = false, quiet = false, printed_derivs = false, exact_derivs = false, no_floor = false;
 
   app.add_option("--table", table,
                  "Reproduce a thesis table: 6.1 (= 7.1 norms), 7.2 (step responses) or 7.3 (treadmill subjects + Fig. "
                  "7.6 sweep)")
       ->check(CLI::IsMember({"6.1", "7.1", "7.2", "7.3"}));
+  app.add_flag("--no-floor", no_floor, "--table 7.3: skip the tracking floor (the best any controller could do)");
   app.add_option("--config", config_path, "YAML file with a single-run configuration (see config/sim/)")
       ->check(CLI::ExistingFile);
   app.add_option("--law", law, "pid | adaptive (--rig: also switched-cable)")
@@ -543,6 +589,7 @@ int main(int argc, char** argv) {
       if (app.count("--cycles")) o.strides = cfg.cycles;
       if (warmup >= 0) o.warmup_strides = warmup;
       if (app.count("--stride")) o.stride_hz = 1.0 / stride;
+      o.floor = !no_floor;
       o.threads = threads;
       o.progress = !quiet;
       return print_table73(o, as_json);

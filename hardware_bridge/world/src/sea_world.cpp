@@ -39,20 +39,25 @@ double SeaWorld::ground_load_n(double phase) const {
   return gait::ground_disturbance_n(phase, p_.disturbance);
 }
 
-double SeaWorld::wearer_force_n(double phase) const {
-  double k = p_.wearer_stiffness_npm, b = p_.wearer_damping_nspm;
+SeaWorld::Impedance SeaWorld::wearer_impedance(double phase) const {
+  Impedance z{p_.wearer_stiffness_npm, p_.wearer_damping_nspm};
   if (p_.sim.plant.layers.wearer) {
     // Joint impedance k_theta, b_theta [per kg] -> heel: z = -L sin(theta), dz = -L dtheta, so a
     // torque k_theta (theta_u - theta) is the heel force (k_theta / L^2)(z_u - z_h).
     const auto a = gait::ankle_impedance(phase, p_.sim.wearer.ankle);
     const double per_kg_to_heel = p_.disturbance.weight_kg / (p_.sim.wearer.lever_m * p_.sim.wearer.lever_m);
-    k += a.stiffness_nm_per_rad_per_kg * per_kg_to_heel;
-    b += a.damping_nms_per_rad_per_kg * per_kg_to_heel;
+    z.stiffness_npm += a.stiffness_nm_per_rad_per_kg * per_kg_to_heel;
+    z.damping_nspm += a.damping_nms_per_rad_per_kg * per_kg_to_heel;
   }
-  if (k == 0.0 && b == 0.0) return 0.0;
+  return z;
+}
+
+double SeaWorld::wearer_force_n(double phase) const {
+  const Impedance z = wearer_impedance(phase);
+  if (z.stiffness_npm == 0.0 && z.damping_nspm == 0.0) return 0.0;
   const auto user = wearer_gait(phase);
   const auto& t = plant_.truth();
-  return k * (user.z_m - t.x2_m) + b * (user.dz_mps - t.v2_mps);
+  return z.stiffness_npm * (user.z_m - t.x2_m) + z.damping_nspm * (user.dz_mps - t.v2_mps);
 }
 
 void SeaWorld::step(double u, double dt_s) {

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "talus/simrun/run.hpp"
+#include "talus/simrun/tracking_floor.hpp"
 
 namespace talus::simrun {
 
@@ -103,6 +104,7 @@ struct Table73Options {
   std::vector<double> sweep_hz{0.6, 0.8, 1.0};  // Fig. 7.6
   int sweep_subject = 2;
   std::vector<int> subjects{1, 2, 3};
+  bool floor = true;  // the tracking floor of each row (issue 18 item 3), at the mean stride period
   int threads = 2;
   bool progress = false;
 };
@@ -120,10 +122,12 @@ struct LawRms {
 struct Table73Row {
   Table73Subject subject;
   LawRms adaptive, pid;
+  FloorResult floor{};  // empty (period 0) unless Table73Options::floor
 };
 struct SweepRow {
   double stride_hz;
   LawRms adaptive, pid;
+  FloorResult floor{};
 };
 struct Table73Result {
   std::vector<Table73Row> subjects;
@@ -132,6 +136,8 @@ struct Table73Result {
 
 // The run for one subject weight, stride frequency and law (exposed for tests and the CLI).
 RunConfig table73_config(const Table73Options& o, double weight_kg, double stride_hz, msg::ControlLaw law);
+// The world of a row at the mean stride period (constant strides): what its tracking floor solves.
+world::SeaWorldParams table73_floor_world(const Table73Options& o, double weight_kg, double stride_hz);
 Table73Result run_table73(const Table73Options& o);
 
 }  // namespace talus::simrun

@@ -63,14 +63,21 @@ class SeaWorld {
   double wearer_gait_z_m() const;
   bool wearer_on() const { return p_.sim.plant.layers.wearer; }
   double arch_load_n() const;
+  // The stride-phase-dependent terms the plant's heel sees, without its state, for models built
+  // on this world (talus-sim's tracking floor): the ground load d(phase) as the heel carries it,
+  // the wearer's impedance, and their own heel trajectory (at the current stride's period).
+  struct Impedance {
+    double stiffness_npm = 0.0, damping_nspm = 0.0;
+  };
+  double ground_load_n(double phase) const;             // d(t) (gated by the heel load with the wearer)
+  Impedance wearer_impedance(double phase) const;       // K, B of the wearer's force on the heel (0 without)
+  gait::HeelReference wearer_gait(double phase) const;  // the wearer's own heel trajectory at a true phase
   const sim::SeaPlant& plant() const { return plant_; }
   const SeaWorldParams& params() const { return p_; }
   bool force_input() const { return p_.sim.plant.input_mode == sim::SeaInputMode::Force; }
 
  private:
-  double ground_load_n(double phase) const;             // d(t) (gated by the heel load with the wearer)
-  double wearer_force_n(double phase) const;            // the wearer's impedance (state-dependent)
-  gait::HeelReference wearer_gait(double phase) const;  // the wearer's own heel trajectory at a true phase
+  double wearer_force_n(double phase) const;  // the wearer's impedance (state-dependent)
 
   SeaWorldParams p_;
   gait::GaitClock clock_;

@@ -1,0 +1,53 @@
+#pragma once
+// The tracking floor (issue 18 item 3): the best periodic heel tracking any controller could
+// reach on one stride of a world, with the actuator's limits and knowing the whole stride in
+// advance. A bound to judge the laws against, not a controller.
+//
+// Model (linear, time-varying over the stride; the plant of talus_plant with its nonlinear
+// parts bounded conservatively, docs/controllers.md "The tracking floor"):
+//   (m1 + eta J n^2) dv1/dt = F - k (x1 - x2) - m1 g - c1 v1                       (eq. 4.1 + screw)
+//   m2 dv2/dt = k (x1 - x2) - m2 g - c2 v2 + d(phi) + K(phi)(z_u - x2) + B(phi)(dz_u - v2)  (eq. 4.2 + wearer)
+// F is the net force the screw puts on the nut: |F| <= eta n kt I_max - Coulomb (current limit)
+// and |F + eta n^2 kt^2 v1 / R| <= eta n kt U_bus / R - Coulomb (back-EMF at the bus voltage).
+// The input is held over each grid step; the state is periodic over the stride. The heel
+// reference is the wearer's own gait shifted in time, z_ref(t) = z_u(t + shift), the shift
+// searched over: a reference timed from a sensor is the gait shifted, so the floor is the
+// best over every timing a detector could give.
+#include <vector>
+
+#include "talus/world/sea_world.hpp"
+
+namespace talus::simrun {
+
+struct FloorOptions {
+  double step_s = 0.002;  // input grid (zero-order hold)
+  int substeps = 20;      // RK4 substeps per grid step for the time-varying terms
+  // Reference shifts searched [s]: + leads the wearer's gait, - lags it.
+  double shift_min_s = -0.06, shift_max_s = 0.04, shift_step_s = 0.01;
+  int max_iterations = 20000;  // ADMM
+  // The unsaturated floor holds every command this far inside both limits (a law that never
+  // saturates).
+  double unsaturated_margin = 0.05;
+};
+
+struct FloorResult {
+  bool converged = false;  // every solve met its tolerance
+  double period_s = 0.0;
+  double rms_m = 0.0, max_abs_m = 0.0;  // at the best shift
+  double shift_s = 0.0;                 // the best shift
+  double rms_vs_gait_m = 0.0;           // at shift 0: tracking the wearer's own gait
+  double force_limit_fraction = 0.0;    // share of the stride at the current limit (best shift)
+  double voltage_limit_fraction = 0.0;  // share on the back-EMF line
+  double limit_fraction = 0.0;          // at either
+  double rms_unsaturated_m = 0.0;       // the best at the best shift that never reaches a limit
+  double force_limit_n = 0.0, stall_force_n = 0.0, emf_n_s_per_m = 0.0;  // the bounds used
+  int iterations = 0;                                                    // ADMM, all solves
+  // One stride at the best shift, on the grid: time, reference, heel, nut force, nut speed.
+  std::vector<double> t_s, reference_m, heel_m, force_n, nut_speed_mps;
+};
+
+// The world's strides must be constant (one period); its plant needs the motor and screw
+// layers (the limits come from them). Throws std::invalid_argument otherwise.
+FloorResult tracking_floor(const world::SeaWorldParams& w, const FloorOptions& o = {});
+
+}  // namespace talus::simrun

@@ -42,8 +42,12 @@ class RigView {
 
   void poll() {
     msg::Heartbeat hb;
-    while (heartbeats_->take(hb)) {
-      const int64_t rx_real = realtime_ns();
+    bus::SampleMeta meta;
+    while (heartbeats_->take(hb, &meta)) {
+      // When it arrived, not when this poll took it: the poll runs every 20 ms, which a
+      // heartbeat every 100 ms can sit in phase with for a whole listen, and the offset below
+      // would then count the wait (a bridge read +13.8 ms for a minute, stop 28).
+      const int64_t rx_real = meta.reception_time_ns > 0 ? meta.reception_time_ns : realtime_ns();
       const std::string key = std::string(hb.host().c_str()) + "/" + std::to_string(hb.pid());
       Seen& s = seen_[key];
       s.last = hb;

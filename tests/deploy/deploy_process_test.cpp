@@ -163,6 +163,7 @@ TEST_F(HostLaunch, RestartsACrashedControllerOnlyIntoADisarmedSystemAndNeverRear
         },
         60s);
     ASSERT_TRUE(all_up) << out;
+    std::cout << "note (timing, not asserted): " << out.substr(0, 1500) << "\n";
     EXPECT_THAT(out, HasSubstr("bridge-left: up on " + hostname()));
     EXPECT_THAT(out, HasSubstr("all processes up"));
   }

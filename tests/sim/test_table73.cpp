@@ -56,8 +56,10 @@ TEST(Table73, BothLawsStableWithTenPercentStrideVariability) {
 TEST(Table73, CliJsonHasThePromisedShape) {
   // One stride after one warm-up stride: the shape, not the numbers.
   const auto [status, out] = talus::testing::run_talus_sim(
-      std::string("--table 7.3 --json --quiet --cycles 1 --warmup-strides 1 --controller-config ") + TALUS_SOURCE_DIR +
-      "/config/controller.yaml");
+      // One thread and a coarse floor: it runs beside tests that need the CPU on time.
+      std::string("--table 7.3 --json --quiet --cycles 1 --warmup-strides 1 --threads 1 --floor-step 0.01 "
+                  "--controller-config ") +
+      TALUS_SOURCE_DIR + "/config/controller.yaml");
   ASSERT_EQ(status, 0) << out;
   const auto j = nlohmann::json::parse(out);
   ASSERT_EQ(j["subjects"].size(), 3u);

@@ -138,3 +138,67 @@ TEST(TrackingFloor, ItsForcePlayedIntoThePlantWalksItsHeel) {
   // the floor's own force, open loop, is within 2x the thesis's 0.89 mm (measured 0.93 mm).
   EXPECT_LT(err, 2 * 0.89e-3);
 }
+
+TEST(TrackingFloor, FollowingThePlanReachesTheFloor) {
+  // The plan followed by a causal loop on the measured nut (noise, quantisation, the ch. 5
+  // velocity estimate), timed by the true phase: within 1.5x the floor and inside 2x the
+  // thesis's treadmill result. What planning the stride could buy the laws (an oracle: the plan
+  // knows the wearer model the world runs).
+  const auto wp = subject2_world();
+  const FloorResult f = tracking_floor(wp, two_shifts());
+  PlanFollowerOptions o;
+  o.strides = 8;
+  const PlanFollowerResult r = follow_plan(f, wp, o);
+  std::printf("floor %.3f mm; plan follower %.3f mm, %.1f %% saturated\n", f.rms_m * 1e3, r.rms_m * 1e3,
+              100 * r.saturated_fraction);
+  EXPECT_LT(r.rms_m, 1.5 * f.rms_m);
+  EXPECT_LT(r.rms_m, 2 * 0.89e-3);
+}
+
+TEST(TrackingFloor, APlanForAnotherWearerStillTracksWithinTwiceTheThesis) {
+  // The plan for subject 2 (58 kg, the literature's impedance per kg) on wearers it does not
+  // know: Table 7.3's subject 1 (68 kg) and a 48 kg subject (the wearer's impedance and the
+  // ground load 17 % off), and joints 30 % softer and stiffer than the literature's.
+  const auto plan_world = subject2_world();
+  const FloorResult f = tracking_floor(plan_world, two_shifts());
+  PlanFollowerOptions o;
+  o.strides = 8;
+  struct Wearer {
+    double kg, impedance_scale;
+  };
+  for (const Wearer v : {Wearer{68.0, 1.0}, Wearer{48.0, 1.0}, Wearer{58.0, 0.7}, Wearer{58.0, 1.3}}) {
+    auto wp = plan_world;
+    wp.disturbance.weight_kg = v.kg;
+    auto& a = wp.sim.wearer.ankle;
+    for (double* x : {&a.heel_strike_stiffness_nm_per_rad_per_kg, &a.stance_stiffness_nm_per_rad_per_kg,
+                      &a.swing_stiffness_nm_per_rad_per_kg, &a.heel_strike_damping_nms_per_rad_per_kg,
+                      &a.stance_damping_nms_per_rad_per_kg, &a.swing_damping_nms_per_rad_per_kg})
+      *x *= v.impedance_scale;
+    const PlanFollowerResult r = follow_plan(f, wp, o);
+    std::printf("plan for 58 kg on %.0f kg, impedance x%.1f: %.3f mm, %.1f %% saturated\n", v.kg, v.impedance_scale,
+                r.rms_m * 1e3, 100 * r.saturated_fraction);
+    EXPECT_LT(r.rms_m, 2 * 0.89e-3) << v.kg << " kg, impedance x" << v.impedance_scale;
+  }
+}
+
+TEST(TrackingFloor, APlanWithHeadroomTracksWithinTwiceTheThesisAndBarelySaturates) {
+  // Planned on 75 % of both limits, the follower has room to correct: the two Table 7.3 targets
+  // the laws miss (within 2x the thesis, under 5 % saturation) are met together on this
+  // actuator, with the right weight and 17 % off. Measured (fill 0.8): 1.02 / 0.99 mm, 4.6 / 4.4 %.
+  const auto plan_world = subject2_world();
+  FloorOptions fo = two_shifts();
+  fo.limit_fill = 0.75;
+  const FloorResult f = tracking_floor(plan_world, fo);
+  ASSERT_TRUE(f.converged);
+  PlanFollowerOptions o;
+  o.strides = 8;
+  for (double kg : {58.0, 68.0}) {
+    auto wp = plan_world;
+    wp.disturbance.weight_kg = kg;
+    const PlanFollowerResult r = follow_plan(f, wp, o);
+    std::printf("plan on 75 %% of the limits, %.0f kg: %.3f mm, %.1f %% saturated\n", kg, r.rms_m * 1e3,
+                100 * r.saturated_fraction);
+    EXPECT_LT(r.rms_m, 2 * 0.89e-3) << kg << " kg";
+    EXPECT_LT(r.saturated_fraction, 0.05) << kg << " kg";
+  }
+}

@@ -202,8 +202,14 @@ json floor_json(const FloorResult& f) {
               {"limit_fraction", f.limit_fraction},
               {"current_limit_fraction", f.force_limit_fraction},
               {"voltage_limit_fraction", f.voltage_limit_fraction},
+              {"limit_fill", f.limit_fill},
               {"force_limit_n", f.force_limit_n},
               {"stall_force_n", f.stall_force_n}};
+}
+
+json follower_json(const FloorResult& f, const PlanFollowerResult& r) {
+  if (f.period_s <= 0.0) return nullptr;
+  return json{{"rms_m", r.rms_m}, {"max_abs_m", r.max_abs_m}, {"saturated_fraction", r.saturated_fraction}};
 }
 
 json shaping_json(const talus::controller::ControllerConfig& c) {
@@ -232,6 +238,7 @@ int print_table73(const Table73Options& o, bool as_json) {
            {"adaptive", law_rms_json(r.adaptive)},
            {"pid", law_rms_json(r.pid)},
            {"floor", floor_json(r.floor)},
+           {"plan_follower", follower_json(r.floor, r.follower)},
            {"thesis",
             {{"adaptive_rms_m", r.subject.thesis_adaptive_rms_m}, {"pid_rms_m", r.subject.thesis_pid_rms_m}}}});
     }
@@ -240,7 +247,8 @@ int print_table73(const Table73Options& o, bool as_json) {
                        {"subject", o.sweep_subject},
                        {"adaptive", law_rms_json(r.adaptive)},
                        {"pid", law_rms_json(r.pid)},
-                       {"floor", floor_json(r.floor)}});
+                       {"floor", floor_json(r.floor)},
+                       {"plan_follower", follower_json(r.floor, r.follower)}});
     }
     json out{{"subjects", subjects},
              {"sweep", sweep},
@@ -264,6 +272,9 @@ int print_table73(const Table73Options& o, bool as_json) {
                 "the best periodic tracking any controller could reach on this actuator knowing the stride in "
                 "advance, over reference timings (shift_s); limit_fraction: share of the stride at the current or "
                 "back-EMF limit; rms_unsaturated_m: the same held 5 % inside both limits (never saturated)"},
+               {"plan_follower",
+                "the floor's force as feed-forward + a PD on the nut towards the floor's plan, timed by the true gait "
+                "phase, in the row's world: an oracle that knows the wearer model, not a shipped law"},
                {"calibrate_phase", o.base.controller.reference.gait.calibration.enabled},
                {"shaping", shaping_json(o.base.controller)}}}};
     std::cout << out.dump(2) << "\n";
@@ -317,26 +328,30 @@ int print_table73(const Table73Options& o, bool as_json) {
   }
   if (o.floor) {
     std::printf(
-        "\ntracking floor: the best any controller could do on this actuator (|F| <= %.0f N, back-EMF at the bus "
-        "voltage), knowing the stride in advance and timing the reference at will; unsaturated: the same held 5 %% "
-        "inside both limits [mm]:\n",
-        t.subjects.empty() ? 0.0 : t.subjects[0].floor.force_limit_n);
-    auto floor_row = [](const char* label, const FloorResult& f, const LawRms& adaptive, const LawRms& pid) {
-      std::printf(
-          "%-13s | floor %5.2f  max %5.2f  at limits %4.1f%% (current %4.1f%%, voltage %4.1f%%)  shift %+4.0f ms"
-          "  unsaturated %5.2f | adaptive %4.1fx  PID %4.1fx%s\n",
-          label, f.rms_m * 1e3, f.max_abs_m * 1e3, 100 * f.limit_fraction, 100 * f.force_limit_fraction,
-          100 * f.voltage_limit_fraction, f.shift_s * 1e3, f.rms_unsaturated_m * 1e3, ratio(adaptive.rms_m, f.rms_m),
-          ratio(pid.rms_m, f.rms_m), f.converged ? "" : "  (not converged)");
+        "\ntracking floor [mm]: the best any controller could do on %.0f %% of this actuator's limits (|F| <= %.0f N, "
+        "back-EMF at the bus voltage), knowing the stride in advance and timing the reference at will (shift: + leads "
+        "the wearer's "
+        "gait); unsaturated: the same held 5 %% inside both limits; plan follower: the floor's force + a PD on the "
+        "nut towards its plan, timed by the true phase (an oracle: it knows the wearer model)\n",
+        100 * o.floor_options.limit_fill, t.subjects.empty() ? 0.0 : t.subjects[0].floor.force_limit_n);
+    std::printf("%-13s | %6s %6s %9s %9s %9s %7s | %11s | %13s %6s | %8s %8s\n", "", "floor", "max", "at limits",
+                "(current", "voltage)", "shift", "unsaturated", "plan follower", "sat", "ad./fl.", "PID/fl.");
+    auto floor_row = [](const char* label, const auto& row) {
+      const FloorResult& f = row.floor;
+      std::printf("%-13s | %6.2f %6.2f %8.1f%% %8.1f%% %8.1f%% %+4.0f ms | %11.2f | %13.2f %5.1f%% | %8.1f %8.1f%s\n",
+                  label, f.rms_m * 1e3, f.max_abs_m * 1e3, 100 * f.limit_fraction, 100 * f.force_limit_fraction,
+                  100 * f.voltage_limit_fraction, f.shift_s * 1e3, f.rms_unsaturated_m * 1e3, row.follower.rms_m * 1e3,
+                  100 * row.follower.saturated_fraction, ratio(row.adaptive.rms_m, f.rms_m),
+                  ratio(row.pid.rms_m, f.rms_m), f.converged ? "" : "  (not converged)");
     };
     char label[32];
     for (const auto& r : t.subjects) {
       std::snprintf(label, sizeof label, "%7d %5.0f", r.subject.number, r.subject.weight_kg);
-      floor_row(label, r.floor, r.adaptive, r.pid);
+      floor_row(label, r);
     }
     for (const auto& r : t.sweep) {
       std::snprintf(label, sizeof label, "%5.2f Hz", r.stride_hz);
-      floor_row(label, r.floor, r.adaptive, r.pid);
+      floor_row(label, r);
     }
   }
   for (const auto& r : t.subjects) {
@@ -358,12 +373,18 @@ int main(int argc, char** argv) {
   int q = 0, cycles = 0, csv_every = 0, threads = 2, stride_count = 50, warmup = -1;
   std::uint64_t seed = 0;
   bool as_json = false, quiet = false, printed_derivs = false, exact_derivs = false, no_floor = false;
+  double floor_fill = 1.0, floor_step = 0.002;
 
   app.add_option("--table", table,
                  "Reproduce a thesis table: 6.1 (= 7.1 norms), 7.2 (step responses) or 7.3 (treadmill subjects + Fig. "
                  "7.6 sweep)")
       ->check(CLI::IsMember({"6.1", "7.1", "7.2", "7.3"}));
   app.add_flag("--no-floor", no_floor, "--table 7.3: skip the tracking floor (the best any controller could do)");
+  app.add_option("--floor-fill", floor_fill,
+                 "--table 7.3: share of the actuator's limits the tracking floor's plan may use (1 = all)")
+      ->check(CLI::Range(0.05, 1.0));
+  app.add_option("--floor-step", floor_step, "--table 7.3: the tracking floor's input grid [s] (default 0.002)")
+      ->check(CLI::Range(0.0005, 0.05));
   app.add_option("--config", config_path, "YAML file with a single-run configuration (see config/sim/)")
       ->check(CLI::ExistingFile);
   app.add_option("--law", law, "pid | adaptive (--rig: also switched-cable)")
@@ -590,6 +611,8 @@ int main(int argc, char** argv) {
       if (warmup >= 0) o.warmup_strides = warmup;
       if (app.count("--stride")) o.stride_hz = 1.0 / stride;
       o.floor = !no_floor;
+      o.floor_options.limit_fill = floor_fill;
+      o.floor_options.step_s = floor_step;
       o.threads = threads;
       o.progress = !quiet;
       return print_table73(o, as_json);

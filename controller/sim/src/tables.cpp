@@ -160,28 +160,35 @@ Table73Result run_table73(const Table73Options& o) {
     double weight_kg, hz;
     msg::ControlLaw law;
     LawRms* out;
-    FloorResult* floor;  // a floor job instead of a law run
+    FloorResult* floor;  // a floor job (and the plan follower's run) instead of a law run
+    PlanFollowerResult* follower;
   };
   Table73Result t;
   for (int s : o.subjects) {
     if (s < 1 || s > 3) throw std::invalid_argument("Table 7.3 has subjects 1-3");
-    t.subjects.push_back({kTable73[static_cast<std::size_t>(s - 1)], {}, {}, {}});
+    t.subjects.push_back({kTable73[static_cast<std::size_t>(s - 1)], {}, {}, {}, {}});
   }
-  for (double hz : o.sweep_hz) t.sweep.push_back({hz, {}, {}, {}});
+  for (double hz : o.sweep_hz) t.sweep.push_back({hz, {}, {}, {}, {}});
   std::vector<Job> jobs;
-  auto add = [&](double kg, double hz, LawRms& adaptive, LawRms& pid, FloorResult& floor) {
-    jobs.push_back({kg, hz, msg::LAW_ADAPTIVE_BACKSTEPPING, &adaptive, nullptr});
-    jobs.push_back({kg, hz, msg::LAW_PID, &pid, nullptr});
-    if (o.floor) jobs.push_back({kg, hz, msg::LAW_PID, nullptr, &floor});
+  auto add = [&](double kg, double hz, auto& row) {
+    jobs.push_back({kg, hz, msg::LAW_ADAPTIVE_BACKSTEPPING, &row.adaptive, nullptr, nullptr});
+    jobs.push_back({kg, hz, msg::LAW_PID, &row.pid, nullptr, nullptr});
+    if (o.floor) jobs.push_back({kg, hz, msg::LAW_PID, nullptr, &row.floor, &row.follower});
   };
-  for (auto& r : t.subjects) add(r.subject.weight_kg, o.stride_hz, r.adaptive, r.pid, r.floor);
+  for (auto& r : t.subjects) add(r.subject.weight_kg, o.stride_hz, r);
   const double w_sweep = kTable73[static_cast<std::size_t>(std::clamp(o.sweep_subject, 1, 3) - 1)].weight_kg;
-  for (auto& r : t.sweep) add(w_sweep, r.stride_hz, r.adaptive, r.pid, r.floor);
+  for (auto& r : t.sweep) add(w_sweep, r.stride_hz, r);
   std::atomic<int> done{0};
   parallel_for(static_cast<int>(jobs.size()), o.threads, [&](int i) {
     const Job& j = jobs[static_cast<std::size_t>(i)];
-    if (j.floor) *j.floor = tracking_floor(table73_floor_world(o, j.weight_kg, j.hz));
-    else *j.out = law_rms(run(table73_config(o, j.weight_kg, j.hz, j.law)), o.warmup_strides);
+    if (j.floor) {
+      *j.floor = tracking_floor(table73_floor_world(o, j.weight_kg, j.hz), o.floor_options);
+      // The plan (made at the mean period) followed in the row's own world, strides varying or not.
+      PlanFollowerOptions f;
+      f.warmup_strides = o.warmup_strides;
+      f.strides = o.strides;
+      *j.follower = follow_plan(*j.floor, world_params(table73_config(o, j.weight_kg, j.hz, j.law)), f);
+    } else *j.out = law_rms(run(table73_config(o, j.weight_kg, j.hz, j.law)), o.warmup_strides);
     const int d = ++done;
     if (o.progress) {
       std::fprintf(stderr, "table 7.3: %d/%zu runs (%.0f kg, %.2f Hz, %s)\n", d, jobs.size(), j.weight_kg, j.hz,

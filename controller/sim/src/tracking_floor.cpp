@@ -1,5 +1,6 @@
 #include "talus/simrun/tracking_floor.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -108,7 +109,8 @@ FloorResult tracking_floor(const world::SeaWorldParams& wp, const FloorOptions& 
   if (wp.strides.periods_s.size() != 1 || !wp.strides.repeat)
     throw std::invalid_argument("tracking floor: the strides must be constant (one period)");
   const double T = wp.strides.periods_s[0];
-  if (!(T > 0.0) || !(o.step_s > 0.0) || o.substeps < 1 || o.shift_step_s <= 0.0 || o.shift_max_s < o.shift_min_s)
+  if (!(T > 0.0) || !(o.step_s > 0.0) || o.substeps < 1 || o.shift_step_s <= 0.0 || o.shift_max_s < o.shift_min_s ||
+      !(o.limit_fill > 0.0 && o.limit_fill <= 1.0) || !(o.unsaturated_margin >= 0.0 && o.unsaturated_margin < 1.0))
     throw std::invalid_argument("tracking floor: bad period, grid or shift range");
   const world::SeaWorld w(wp);
   const auto& p = wp.sim.plant;
@@ -135,13 +137,15 @@ FloorResult tracking_floor(const world::SeaWorldParams& wp, const FloorOptions& 
   Vec4 s = periodic.solve(r);
 
   // Pass 2: every grid state as an affine function of the forces; keep heel and nut speed.
-  Eigen::MatrixXd G(N, N), V(N + 1, N);
-  Eigen::VectorXd heel0(N), v0(N + 1);
+  Eigen::MatrixXd G(N, N), V(N + 1, N), X(N, N);
+  Eigen::VectorXd heel0(N), v0(N + 1), x0(N);
   for (int k = 0; k < N; ++k) {
     G.row(k) = M.row(2);
     heel0(k) = s(2);
     V.row(k) = M.row(1);
     v0(k) = s(1);
+    X.row(k) = M.row(0);
+    x0(k) = s(0);
     const Aug& m = maps[static_cast<std::size_t>(k)];
     const Mat4 Ak = m.leftCols<4>();
     M = Ak * M;
@@ -174,7 +178,7 @@ FloorResult tracking_floor(const world::SeaWorldParams& wp, const FloorOptions& 
   };
   DenseQpSettings qs;
   qs.max_iterations = o.max_iterations;
-  auto [lo, hi] = bounds(1.0);
+  auto [lo, hi] = bounds(o.limit_fill);
   DenseQp qp(Pq, A, lo, hi, qs);
 
   auto reference = [&](double shift_s) {
@@ -188,6 +192,7 @@ FloorResult tracking_floor(const world::SeaWorldParams& wp, const FloorOptions& 
   };
   FloorResult res;
   res.period_s = T;
+  res.limit_fill = o.limit_fill;
   res.force_limit_n = l.force_limit_n;
   res.stall_force_n = l.stall_force_n;
   res.emf_n_s_per_m = l.emf_n_s_per_m;
@@ -216,7 +221,7 @@ FloorResult tracking_floor(const world::SeaWorldParams& wp, const FloorOptions& 
   {
     // The best that never reaches either limit, at the best shift: what tracking costs a law
     // that keeps out of saturation.
-    auto [lo_in, hi_in] = bounds(1.0 - o.unsaturated_margin);
+    auto [lo_in, hi_in] = bounds(o.limit_fill * (1.0 - o.unsaturated_margin));
     qp.set_bounds(lo_in, hi_in);
     const Eigen::VectorXd hs = scale * (heel0 - best_ref);
     const DenseQpResult inside = qp.solve(2.0 * Gs.transpose() * hs, &best);
@@ -224,15 +229,15 @@ FloorResult tracking_floor(const world::SeaWorldParams& wp, const FloorOptions& 
     res.converged = res.converged && inside.converged;
     res.rms_unsaturated_m = (Gs * inside.x + hs).norm() / kMmPerM;
   }
-  const Eigen::VectorXd F = l.force_limit_n * best.x.cwiseMax(-1.0).cwiseMin(1.0);
+  const Eigen::VectorXd F = l.force_limit_n * best.x.cwiseMax(-o.limit_fill).cwiseMin(o.limit_fill);
   const Eigen::VectorXd heel = G * F + heel0, vmid = Vmid * F + vmid0;
   const Eigen::VectorXd e = heel - best_ref;
   res.rms_m = std::sqrt(e.squaredNorm() / N);
   res.max_abs_m = e.lpNorm<Eigen::Infinity>();
   int at_force = 0, at_voltage = 0, at_either = 0;
   for (int k = 0; k < N; ++k) {
-    const bool f = std::abs(F(k)) >= 0.995 * l.force_limit_n;
-    const bool v = std::abs(F(k) + l.emf_n_s_per_m * vmid(k)) >= 0.995 * l.stall_force_n;
+    const bool f = std::abs(F(k)) >= 0.995 * o.limit_fill * l.force_limit_n;
+    const bool v = std::abs(F(k) + l.emf_n_s_per_m * vmid(k)) >= 0.995 * o.limit_fill * l.stall_force_n;
     at_force += f;
     at_voltage += v;
     at_either += f || v;
@@ -246,8 +251,56 @@ FloorResult tracking_floor(const world::SeaWorldParams& wp, const FloorOptions& 
     res.heel_m.push_back(heel(k));
     res.force_n.push_back(F(k));
     res.nut_speed_mps.push_back(V.row(k).dot(F) + v0(k));
+    res.nut_m.push_back(X.row(k).dot(F) + x0(k));
   }
   return res;
+}
+
+PlanFollowerResult follow_plan(const FloorResult& plan, const world::SeaWorldParams& wp, const PlanFollowerOptions& o) {
+  const std::size_t N = plan.force_n.size();
+  if (N < 2 || plan.nut_m.size() != N || plan.nut_speed_mps.size() != N)
+    throw std::invalid_argument("plan follower: the plan is empty");
+  world::SeaWorld w(wp);
+  const auto& p = wp.sim.plant;
+  const NutLimits l = nut_limits(p);
+  const double n = kTwoPi / p.screw.lead_m, per_amp = p.screw.efficiency * n * p.motor.torque_constant_nm_per_a;
+  const double coulomb = p.layers.friction
+                             ? p.friction.transmission_coulomb_n + p.screw.efficiency * n * p.friction.motor_coulomb_nm
+                             : 0.0;
+  const double M = p.transmission_mass_kg + l.reflected_mass_kg;
+  const double kp = M * o.bandwidth_radps * o.bandwidth_radps, kd = 2.0 * o.damping * o.bandwidth_radps * M;
+  const double i_max = p.drive.current_limit_a, dt = o.control_period_s;
+  PlanFollowerResult r;
+  double sum2 = 0.0;
+  long counted = 0, saturated = 0;
+  while (w.gait().stride_index < o.warmup_strides + o.strides) {
+    const auto g = w.gait();
+    // The plan at this phase (linear between grid points; the grid wraps with the stride).
+    const double x = g.phase * static_cast<double>(N);
+    const std::size_t k0 = static_cast<std::size_t>(x) % N, k1 = (k0 + 1) % N;
+    const double a = x - std::floor(x);
+    auto at = [&](const std::vector<double>& v) { return (1.0 - a) * v[k0] + a * v[k1]; };
+    const sim::SeaSensorFrame& f = w.sample(dt);
+    const double v1 = f.transmission_velocity_mps;
+    const double force =
+        at(plan.force_n) + kp * (at(plan.nut_m) - f.transmission_position_m) + kd * (at(plan.nut_speed_mps) - v1);
+    // Give back the Coulomb friction the plan took from its force budget, along the nut's speed.
+    const double i_cmd = (force + coulomb * (v1 > 0.0 ? 1.0 : v1 < 0.0 ? -1.0 : 0.0)) / per_amp;
+    const double i = std::clamp(i_cmd, -i_max, i_max);
+    if (g.stride_index >= o.warmup_strides) {
+      double ph = std::fmod(g.phase + plan.shift_s / g.period_s, 1.0);
+      if (ph < 0.0) ph += 1.0;
+      const double e = w.truth().x2_m - w.wearer_gait(ph).z_m;
+      sum2 += e * e;
+      r.max_abs_m = std::max(r.max_abs_m, std::abs(e));
+      saturated += std::abs(i_cmd) >= i_max;
+      ++counted;
+    }
+    w.step(i, dt);
+  }
+  r.rms_m = counted > 0 ? std::sqrt(sum2 / static_cast<double>(counted)) : 0.0;
+  r.saturated_fraction = counted > 0 ? static_cast<double>(saturated) / static_cast<double>(counted) : 0.0;
+  return r;
 }
 
 }  // namespace talus::simrun

@@ -105,6 +105,7 @@ struct Table73Options {
   int sweep_subject = 2;
   std::vector<int> subjects{1, 2, 3};
   bool floor = true;  // the tracking floor of each row (issue 18 item 3), at the mean stride period
+  FloorOptions floor_options{};
   int threads = 2;
   bool progress = false;
 };
@@ -122,12 +123,14 @@ struct LawRms {
 struct Table73Row {
   Table73Subject subject;
   LawRms adaptive, pid;
-  FloorResult floor{};  // empty (period 0) unless Table73Options::floor
+  FloorResult floor{};            // empty (period 0) unless Table73Options::floor
+  PlanFollowerResult follower{};  // following the floor's plan in the row's world (an oracle)
 };
 struct SweepRow {
   double stride_hz;
   LawRms adaptive, pid;
   FloorResult floor{};
+  PlanFollowerResult follower{};
 };
 struct Table73Result {
   std::vector<Table73Row> subjects;

@@ -25,14 +25,17 @@ struct FloorOptions {
   // Reference shifts searched [s]: + leads the wearer's gait, - lags it.
   double shift_min_s = -0.06, shift_max_s = 0.04, shift_step_s = 0.01;
   int max_iterations = 20000;  // ADMM
-  // The unsaturated floor holds every command this far inside both limits (a law that never
-  // saturates).
+  // The share of both limits the floor may use (1: all of it; less leaves a follower room to
+  // correct without saturating). The unsaturated floor holds every command a further
+  // unsaturated_margin inside (a law that never saturates).
+  double limit_fill = 1.0;
   double unsaturated_margin = 0.05;
 };
 
 struct FloorResult {
   bool converged = false;  // every solve met its tolerance
   double period_s = 0.0;
+  double limit_fill = 1.0;              // FloorOptions::limit_fill it was solved with
   double rms_m = 0.0, max_abs_m = 0.0;  // at the best shift
   double shift_s = 0.0;                 // the best shift
   double rms_vs_gait_m = 0.0;           // at shift 0: tracking the wearer's own gait
@@ -42,12 +45,31 @@ struct FloorResult {
   double rms_unsaturated_m = 0.0;       // the best at the best shift that never reaches a limit
   double force_limit_n = 0.0, stall_force_n = 0.0, emf_n_s_per_m = 0.0;  // the bounds used
   int iterations = 0;                                                    // ADMM, all solves
-  // One stride at the best shift, on the grid: time, reference, heel, nut force, nut speed.
-  std::vector<double> t_s, reference_m, heel_m, force_n, nut_speed_mps;
+  // One stride at the best shift, on the grid: time, reference, heel, nut force, nut position
+  // and speed (the plan a controller could follow).
+  std::vector<double> t_s, reference_m, heel_m, force_n, nut_m, nut_speed_mps;
 };
 
 // The world's strides must be constant (one period); its plant needs the motor and screw
 // layers (the limits come from them). Throws std::invalid_argument otherwise.
 FloorResult tracking_floor(const world::SeaWorldParams& w, const FloorOptions& o = {});
+
+// What following the floor's plan is worth to a causal controller: the plan's force as
+// feed-forward plus a PD on the nut towards the plan's nut trajectory (measured nut position
+// and speed, the current clipped at the drive's limit), timed by the world's true gait phase.
+// It knows the wearer model the plan was made with and the true phase, so it is an oracle: it
+// shows what planning the stride could buy, not a shipped law. `world` may differ from the
+// plan's (another weight, varying strides): the plan is then wrong by that much.
+struct PlanFollowerOptions {
+  double bandwidth_radps = 60.0, damping = 0.7;  // the nut's closed loop about the plan
+  double control_period_s = 0.001;
+  int warmup_strides = 2, strides = 30;
+};
+struct PlanFollowerResult {
+  double rms_m = 0.0, max_abs_m = 0.0;  // heel - the plan's reference (the wearer's gait at the plan's shift)
+  double saturated_fraction = 0.0;      // of the ticks after warm-up with the current command at the limit
+};
+PlanFollowerResult follow_plan(const FloorResult& plan, const world::SeaWorldParams& world,
+                               const PlanFollowerOptions& o = {});
 
 }  // namespace talus::simrun

@@ -228,7 +228,9 @@ class DdsSide {
               if (responses_.size() < 256) responses_.push_back(rs);
             } else if (type == t_hb) {
               wire::deserialize(d, n, hb);
-              model_.on_heartbeat(hb, monotonic_ns(), realtime_ns());
+              // The clock offset is reception - stamp: DDS's reception time, not this batch's.
+              const int64_t rx_real = to_ns(info.reception_timestamp);
+              model_.on_heartbeat(hb, monotonic_ns(), rx_real > 0 ? rx_real : realtime_ns());
             }
           } catch (const std::exception& e) {
             if (decode_errors_++ < 10) spdlog::warn("{}: undecodable sample ({})", t.info.name, e.what());

@@ -78,6 +78,21 @@ FloorOptions two_shifts() {
   return o;
 }
 
+TEST(TrackingFloor, RefusesAWorldWithoutAPeriodicState) {
+  // The orthosis alone (no wearer) drifts as one body: no periodic solution to be the floor of.
+  auto w = subject2_world();
+  w.sim.plant.layers.wearer = false;
+  try {
+    tracking_floor(w, two_shifts());
+    ADD_FAILURE() << "a floor without a periodic state";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("no periodic state"), std::string::npos) << e.what();
+  }
+  auto varying = subject2_world();
+  varying.strides = talus::gait::varying_strides(1.5, 0.05, 10, 1);
+  EXPECT_THROW(tracking_floor(varying), std::invalid_argument);
+}
+
 TEST(TrackingFloor, StaysInsideTheLimitsItReports) {
   const auto w = subject2_world();
   const FloorResult f = tracking_floor(w, two_shifts());

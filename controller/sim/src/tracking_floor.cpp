@@ -132,7 +132,13 @@ FloorResult tracking_floor(const world::SeaWorldParams& wp, const FloorOptions& 
     S.col(k) += m.col(4);
     r = Ak * r + m.col(5);
   }
-  const Eigen::PartialPivLU<Mat4> periodic(Mat4::Identity() - Phi);  // the wearer anchors the heel: stable
+  // A periodic state exists when something anchors the heel to the ground (the wearer, or an
+  // extra heel impedance); the orthosis alone drifts as one body and has none.
+  const Eigen::PartialPivLU<Mat4> periodic(Mat4::Identity() - Phi);
+  if (!(periodic.rcond() > 1e-12))
+    throw std::invalid_argument(
+        "tracking floor: no periodic state (nothing holds the heel: the world needs its wearer layer or a heel "
+        "impedance)");
   Eigen::MatrixXd M = periodic.solve(S);
   Vec4 s = periodic.solve(r);
 
@@ -197,6 +203,7 @@ FloorResult tracking_floor(const world::SeaWorldParams& wp, const FloorOptions& 
   res.stall_force_n = l.stall_force_n;
   res.emf_n_s_per_m = l.emf_n_s_per_m;
   res.converged = true;
+  res.rms_vs_gait_m = std::numeric_limits<double>::quiet_NaN();  // unless shift 0 is searched
   DenseQpResult best, warm;
   double best_cost = std::numeric_limits<double>::infinity();
   Eigen::VectorXd best_ref;

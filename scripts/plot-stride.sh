@@ -2,7 +2,9 @@
 # One stride of Table 7.3's subject 2 (58 kg, 0.67 Hz, realistic plant + wearer, FSR reference) per
 # law, from talus-sim CSV traces: the original reference, the shaped reference, the heel with the
 # shipped configuration (shaping off) and with reference.shaping on, and the motor current against
-# its limit. Needs gnuplot (Debian: gnuplot-nox); the tests do not.
+# its limit; and the tracking floor's stride (talus-sim --table 7.3 --floor-csv): the best any
+# controller could do on the actuator, with its force against both limits. Needs gnuplot
+# (Debian: gnuplot-nox); the tests do not.
 #   scripts/plot-stride.sh [BUILD_DIR] [OUT_DIR]     (defaults build/release, docs/img)
 set -euo pipefail
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
@@ -54,3 +56,31 @@ unset multiplot
 GP
   echo "wrote $OUT/stride-$law.png"
 done
+
+# The tracking floor of subject 2: the reference it chose (the wearer's gait at the best timing),
+# its heel, and its force against the current limit and the back-EMF line.
+"$SIM" --table 7.3 --quiet --cycles 1 --warmup-strides 1 --controller-config "$CFG" --floor-csv "$TMP/floor.csv" >/dev/null
+awk -F, 'NR>1 {printf "%.3f %.6f %.6f %.3f %.3f %.3f %.3f\n", 100*$1, 1e3*$2, 1e3*$3, $4, $7, $8, $9}' \
+  "$TMP/floor.csv" > "$TMP/floor.dat"
+gnuplot <<GP
+set terminal pngcairo size 1000,900 font ",11"
+set output "$OUT/stride-floor.png"
+set multiplot layout 3,1 title "Table 7.3 subject 2 (58 kg, 0.67 Hz, wearer): the tracking floor, one stride"
+set grid
+set key outside right
+set xrange [0:100]
+set ylabel "heel z [mm]"
+plot "$TMP/floor.dat" u 1:2 w l lw 2 lc rgb "black" t "reference", \
+     "$TMP/floor.dat" u 1:3 w l lw 1.5 lc rgb "#2ca02c" t "heel (floor)"
+set ylabel "nut force [N]"
+plot "$TMP/floor.dat" u 1:4 w l lw 1.5 lc rgb "#2ca02c" t "F", \
+     "$TMP/floor.dat" u 1:5 w l lw 1 dt 3 lc rgb "black" t "+-current limit", \
+     "$TMP/floor.dat" u 1:(-\$5) w l lw 1 dt 3 lc rgb "black" notitle
+set xlabel "the wearer's gait phase [% of the stride]"
+set ylabel "F + emf v [N]"
+plot "$TMP/floor.dat" u 1:6 w l lw 1.5 lc rgb "#2ca02c" t "back-EMF line", \
+     "$TMP/floor.dat" u 1:7 w l lw 1 dt 3 lc rgb "black" t "+-bus voltage", \
+     "$TMP/floor.dat" u 1:(-\$7) w l lw 1 dt 3 lc rgb "black" notitle
+unset multiplot
+GP
+echo "wrote $OUT/stride-floor.png"

@@ -7,9 +7,12 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <sstream>
 
@@ -17,6 +20,8 @@
 #include "talus/laws/params_fields.hpp"
 #include "talus/simrun/run_config.hpp"
 #include "talus/simrun/tables.hpp"
+
+namespace fs = std::filesystem;
 
 using namespace talus::simrun;
 using nlohmann::json;
@@ -227,8 +232,35 @@ json shaping_json(const talus::controller::ControllerConfig& c) {
               {"preview_s", p.preview()}};
 }
 
-int print_table73(const Table73Options& o, bool as_json) {
+// One stride of a row's tracking floor as CSV (scripts/plot-stride.sh), written whole or not at all.
+void write_floor_csv(const FloorResult& f, const std::string& path) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp);
+    out << "phase,reference_m,heel_m,force_n,nut_m,nut_speed_mps,force_limit_n,emf_force_n,stall_force_n\n";
+    char line[256];
+    const std::size_t n = f.force_n.size();
+    for (std::size_t k = 0; k < n; ++k) {
+      const double v = 0.5 * (f.nut_speed_mps[k] + f.nut_speed_mps[(k + 1) % n]);
+      std::snprintf(line, sizeof line, "%.6f,%.9g,%.9g,%.6g,%.9g,%.6g,%.6g,%.6g,%.6g\n", f.t_s[k] / f.period_s,
+                    f.reference_m[k], f.heel_m[k], f.force_n[k], f.nut_m[k], f.nut_speed_mps[k],
+                    f.limit_fill * f.force_limit_n, f.force_n[k] + f.emf_n_s_per_m * v, f.limit_fill * f.stall_force_n);
+      out << line;
+    }
+    if (!out.flush()) throw std::runtime_error("--floor-csv: cannot write " + tmp);
+  }
+  fs::rename(tmp, path);
+}
+
+int print_table73(const Table73Options& o, bool as_json, const std::string& floor_csv) {
   const Table73Result t = run_table73(o);
+  if (!floor_csv.empty()) {
+    const auto it = std::find_if(t.subjects.begin(), t.subjects.end(),
+                                 [&](const Table73Row& r) { return r.subject.number == o.sweep_subject; });
+    if (it == t.subjects.end() || it->floor.period_s <= 0.0)
+      throw std::invalid_argument("--floor-csv: no floor of subject " + std::to_string(o.sweep_subject));
+    write_floor_csv(it->floor, floor_csv);
+  }
   if (as_json) {
     json subjects = json::array(), sweep = json::array();
     for (const auto& r : t.subjects) {
@@ -374,6 +406,7 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 0;
   bool as_json = false, quiet = false, printed_derivs = false, exact_derivs = false, no_floor = false;
   double floor_fill = 1.0, floor_step = 0.002;
+  std::string floor_csv;
 
   app.add_option("--table", table,
                  "Reproduce a thesis table: 6.1 (= 7.1 norms), 7.2 (step responses) or 7.3 (treadmill subjects + Fig. "
@@ -383,6 +416,7 @@ int main(int argc, char** argv) {
   app.add_option("--floor-fill", floor_fill,
                  "--table 7.3: share of the actuator's limits the tracking floor's plan may use (1 = all)")
       ->check(CLI::Range(0.05, 1.0));
+  app.add_option("--floor-csv", floor_csv, "--table 7.3: write subject 2's floor stride as CSV (plot-stride.sh)");
   app.add_option("--floor-step", floor_step, "--table 7.3: the tracking floor's input grid [s] (default 0.002)")
       ->check(CLI::Range(0.0005, 0.05));
   app.add_option("--config", config_path, "YAML file with a single-run configuration (see config/sim/)")
@@ -615,7 +649,7 @@ int main(int argc, char** argv) {
       o.floor_options.step_s = floor_step;
       o.threads = threads;
       o.progress = !quiet;
-      return print_table73(o, as_json);
+      return print_table73(o, as_json, floor_csv);
     }
     if (table == "7.2") {
       if (plant.empty() && config_path.empty()) w.plant = PlantKind::kRealistic;  // it is an experiment

@@ -93,6 +93,21 @@ TEST(Table73, CliJsonHasThePromisedShape) {
   EXPECT_TRUE(j["settings"]["calibrate_phase"].is_boolean());
 }
 
+TEST(Table73, ARowWithoutAFloorSaysWhyAndTheTableStillPrints) {
+  // The motor layer off: no current limit, so no floor; the laws' rows are still reported.
+  const auto [status, out] = talus::testing::run_talus_sim(
+      std::string("--table 7.3 --json --quiet --cycles 1 --warmup-strides 1 --threads 1 --layer motor=0 "
+                  "--controller-config ") +
+      TALUS_SOURCE_DIR + "/config/controller.yaml");
+  ASSERT_EQ(status, 0) << out;
+  const auto j = nlohmann::json::parse(out);
+  for (const auto& s : j["subjects"]) {
+    EXPECT_TRUE(s["adaptive"]["rms_m"].is_number());
+    ASSERT_TRUE(s["floor"].contains("error")) << s["floor"].dump();
+    EXPECT_NE(s["floor"]["error"].get<std::string>().find("motor and screw layers"), std::string::npos);
+  }
+}
+
 TEST(Table73, ShapingLimitsComeFromThePlantFileAndController) {
   const Table73Options o = short_options();
   auto c = o.base.controller;

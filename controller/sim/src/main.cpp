@@ -197,6 +197,7 @@ json law_rms_json(const LawRms& l) {
 }
 
 json floor_json(const FloorResult& f) {
+  if (!f.error.empty()) return json{{"error", f.error}};
   if (f.period_s <= 0.0) return nullptr;  // not computed (--no-floor)
   return json{{"converged", f.converged},
               {"rms_m", f.rms_m},
@@ -258,7 +259,8 @@ int print_table73(const Table73Options& o, bool as_json, const std::string& floo
     const auto it = std::find_if(t.subjects.begin(), t.subjects.end(),
                                  [&](const Table73Row& r) { return r.subject.number == o.sweep_subject; });
     if (it == t.subjects.end() || it->floor.period_s <= 0.0)
-      throw std::invalid_argument("--floor-csv: no floor of subject " + std::to_string(o.sweep_subject));
+      throw std::invalid_argument("--floor-csv: no floor of subject " + std::to_string(o.sweep_subject) +
+                                  (it != t.subjects.end() && !it->floor.error.empty() ? ": " + it->floor.error : ""));
     write_floor_csv(it->floor, floor_csv);
   }
   if (as_json) {
@@ -370,6 +372,10 @@ int print_table73(const Table73Options& o, bool as_json, const std::string& floo
                 "(current", "voltage)", "shift", "unsaturated", "plan follower", "sat", "ad./fl.", "PID/fl.");
     auto floor_row = [](const char* label, const auto& row) {
       const FloorResult& f = row.floor;
+      if (!f.error.empty()) {
+        std::printf("%-13s | no floor: %s\n", label, f.error.c_str());
+        return;
+      }
       std::printf("%-13s | %6.2f %6.2f %8.1f%% %8.1f%% %8.1f%% %+4.0f ms | %11.2f | %13.2f %5.1f%% | %8.1f %8.1f%s\n",
                   label, f.rms_m * 1e3, f.max_abs_m * 1e3, 100 * f.limit_fraction, 100 * f.force_limit_fraction,
                   100 * f.voltage_limit_fraction, f.shift_s * 1e3, f.rms_unsaturated_m * 1e3, row.follower.rms_m * 1e3,

@@ -182,12 +182,17 @@ Table73Result run_table73(const Table73Options& o) {
   parallel_for(static_cast<int>(jobs.size()), o.threads, [&](int i) {
     const Job& j = jobs[static_cast<std::size_t>(i)];
     if (j.floor) {
-      *j.floor = tracking_floor(table73_floor_world(o, j.weight_kg, j.hz), o.floor_options);
-      // The plan (made at the mean period) followed in the row's own world, strides varying or not.
-      PlanFollowerOptions f;
-      f.warmup_strides = o.warmup_strides;
-      f.strides = o.strides;
-      *j.follower = follow_plan(*j.floor, world_params(table73_config(o, j.weight_kg, j.hz, j.law)), f);
+      try {
+        *j.floor = tracking_floor(table73_floor_world(o, j.weight_kg, j.hz), o.floor_options);
+        // The plan (made at the mean period) followed in the row's own world, strides varying or not.
+        PlanFollowerOptions f;
+        f.warmup_strides = o.warmup_strides;
+        f.strides = o.strides;
+        *j.follower = follow_plan(*j.floor, world_params(table73_config(o, j.weight_kg, j.hz, j.law)), f);
+      } catch (const std::exception& e) {  // a world without a floor (layers off): the row says why
+        *j.floor = FloorResult{};
+        j.floor->error = e.what();
+      }
     } else *j.out = law_rms(run(table73_config(o, j.weight_kg, j.hz, j.law)), o.warmup_strides);
     const int d = ++done;
     if (o.progress) {

@@ -13,6 +13,7 @@
 // reference is the wearer's own gait shifted in time, z_ref(t) = z_u(t + shift), the shift
 // searched over: a reference timed from a sensor is the gait shifted, so the floor is the
 // best over every timing a detector could give.
+#include <string>
 #include <vector>
 
 #include "talus/world/sea_world.hpp"
@@ -33,6 +34,7 @@ struct FloorOptions {
 };
 
 struct FloorResult {
+  std::string error;       // why this world has no floor (talus-sim's table), else empty
   bool converged = false;  // every solve met its tolerance
   double period_s = 0.0;
   double limit_fill = 1.0;              // FloorOptions::limit_fill it was solved with

@@ -5,6 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "talus/laws/force_to_current.hpp"
 #include "talus/simrun/dense_qp.hpp"
 
 namespace talus::simrun {
@@ -16,6 +17,7 @@ constexpr double kMmPerM = 1e3;  // the programme's cost is in mm^2: well scaled
 // The screw's and motor's limits at the nut, from the plant's parameters.
 struct NutLimits {
   double reflected_mass_kg, viscous1_n_s_per_m, viscous2_n_s_per_m;
+  double coulomb_n;  // nut + motor Coulomb friction at the nut: the margin taken from both limits
   double force_limit_n, stall_force_n, emf_n_s_per_m;
 };
 
@@ -29,7 +31,7 @@ NutLimits nut_limits(const sim::SeaPlantParams& p) {
   l.reflected_mass_kg = eta * j * n * n;
   // Coulomb friction (nut, and the motor's through the screw) only takes from the force budget:
   // its sign follows the speed, which would make the programme non-convex.
-  double coulomb = 0.0;
+  double& coulomb = l.coulomb_n;  // 0 without the friction layer
   if (p.layers.friction) {
     coulomb = p.friction.transmission_coulomb_n + eta * n * p.friction.motor_coulomb_nm;
     l.viscous1_n_s_per_m =
@@ -270,13 +272,15 @@ PlanFollowerResult follow_plan(const FloorResult& plan, const world::SeaWorldPar
   world::SeaWorld w(wp);
   const auto& p = wp.sim.plant;
   const NutLimits l = nut_limits(p);
-  const double n = kTwoPi / p.screw.lead_m, per_amp = p.screw.efficiency * n * p.motor.torque_constant_nm_per_a;
-  const double coulomb = p.layers.friction
-                             ? p.friction.transmission_coulomb_n + p.screw.efficiency * n * p.friction.motor_coulomb_nm
-                             : 0.0;
+  // Force -> current by eq. 3.1 (driving efficiency), clipped at the drive's limit.
+  laws::ForceToCurrentParams to_current;
+  to_current.lead_m = p.screw.lead_m;
+  to_current.efficiency = p.screw.efficiency;
+  to_current.torque_constant_nm_per_a = p.motor.torque_constant_nm_per_a;
+  to_current.current_limit_a = p.drive.current_limit_a;
   const double M = p.transmission_mass_kg + l.reflected_mass_kg;
   const double kp = M * o.bandwidth_radps * o.bandwidth_radps, kd = 2.0 * o.damping * o.bandwidth_radps * M;
-  const double i_max = p.drive.current_limit_a, dt = o.control_period_s;
+  const double dt = o.control_period_s;
   PlanFollowerResult r;
   double sum2 = 0.0;
   long counted = 0, saturated = 0;
@@ -292,18 +296,20 @@ PlanFollowerResult follow_plan(const FloorResult& plan, const world::SeaWorldPar
     const double force =
         at(plan.force_n) + kp * (at(plan.nut_m) - f.transmission_position_m) + kd * (at(plan.nut_speed_mps) - v1);
     // Give back the Coulomb friction the plan took from its force budget, along the nut's speed.
-    const double i_cmd = (force + coulomb * (v1 > 0.0 ? 1.0 : v1 < 0.0 ? -1.0 : 0.0)) / per_amp;
-    const double i = std::clamp(i_cmd, -i_max, i_max);
+    const laws::CurrentCommand i = laws::force_to_current(force + l.coulomb_n * (v1 > 0.0   ? 1.0
+                                                                                 : v1 < 0.0 ? -1.0
+                                                                                            : 0.0),
+                                                          to_current);
     if (g.stride_index >= o.warmup_strides) {
       double ph = std::fmod(g.phase + plan.shift_s / g.period_s, 1.0);
       if (ph < 0.0) ph += 1.0;
       const double e = w.truth().x2_m - w.wearer_gait(ph).z_m;
       sum2 += e * e;
       r.max_abs_m = std::max(r.max_abs_m, std::abs(e));
-      saturated += std::abs(i_cmd) >= i_max;
+      saturated += i.saturated;
       ++counted;
     }
-    w.step(i, dt);
+    w.step(i.current_a, dt);
   }
   r.rms_m = counted > 0 ? std::sqrt(sum2 / static_cast<double>(counted)) : 0.0;
   r.saturated_fraction = counted > 0 ? static_cast<double>(saturated) / static_cast<double>(counted) : 0.0;

@@ -27,9 +27,18 @@ reference:
   calibrate_phase: true           # learn it per subject from the heel and the spring (docs/controllers-adaptive.md,
                                   # "Learned phase at detection"): Table 7.3 -35 % adaptive, -30 % PID (the demo walks that subject).
                                   # It assumes a wearer: on a bench without one (the orthosis alone), set false
-  calibration_rate: 0.5           # of one stride's measured lead, applied at its end (0.2 / 0.3 / 1: measured in the doc)
+  calibration_rate: 0.5           # of one stride's measured lead, applied at its end (0.2 / 0.3 / 1: measured in the doc);
+                                  # the first stride's lead is taken whole
   calibration_min_phase: 0.0      # the arch loads after the heel strike
   calibration_max_phase: 0.15     # and by foot flat
+  # The subject's stride plan (docs/controllers.md, "The stride plan"): the heel moved early where the reference asks
+  # more speed or force than the actuator has, and the wearer's force along it as the adaptive phase model's prior.
+  # Made before the trial for the subject's weight and stride: ./talus sim --write-plan plans/NAME.yaml --weight KG
+  # --stride S. "" = none (both laws on the reference itself). This one: the default subject (bridge.yaml).
+  plan_file: plans/subject-2.yaml
+  plan_period_tolerance: 0.1      # the plan applies while the stride period is within 10 % of the plan's
+  plan_settled_phase: 0.005       # and the learned phase at detection moved less than this at its last update
+  plan_fade_s: 0.5                # faded in and out (C4 blend) over this
   shaping:                        # the reference reshaped to what the actuator can follow (docs/controllers-adaptive.md, "Reference shaping")
     enabled: false                # true: both laws track the shaped reference (ControllerState still reports the error against the
                                   # original). Off: it meets <= 5 % saturation (PID) but the heel then tracks the original reference
@@ -87,6 +96,8 @@ adaptive:
   # reference's phase, which wraps before a longer stride's strike). Table 7.3 --stride-cv 0.05: 4.47/4.26/4.21 mm against
   # 5.14/4.55/4.45 with false; constant stride 3.67/3.49/3.46 against 3.64/3.46/3.43
   phase_model_strike_phase: true
+  # A stride after which the learned phase at detection moved by more than this is not learned from (it ran mistimed).
+  phase_model_max_phase_at_strike_change: 0.005
   phase_model_period_smoothing: 0.3  # of that mean period per strike (1 = the last stride: cv 0.05 4.62/4.33/4.27 mm)
   blend_time_s: 0.2               # start-up blend from the measured state (no force spike)
   # |F| the law may ask for before it is a fault. With ~168 kg reflected at the nut the law asks

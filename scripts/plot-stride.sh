@@ -19,7 +19,8 @@ mkdir -p "$OUT"
 CFG="$ROOT/config/controller.yaml"
 # The shipped controller.yaml with shaping on (file paths made absolute for the copy).
 sed -e 's|^\(    enabled:\) false|\1 true|' -e "s|motor_file: plant/|motor_file: $ROOT/config/plant/|" \
-    -e "s|params_file: controller/|params_file: $ROOT/config/controller/|" "$CFG" > "$TMP/shaped.yaml"
+    -e "s|params_file: controller/|params_file: $ROOT/config/controller/|" \
+    -e "s|^\(  plan_file:\) .*|\1 \"\"|" "$CFG" > "$TMP/shaped.yaml"  # shaping instead of the stride plan
 grep -q '^    enabled: true' "$TMP/shaped.yaml" || { echo "plot-stride.sh: reference.shaping.enabled not found in $CFG" >&2; exit 2; }
 STRIDE=12  # the 13th stride (0-based): the phase model and the learned phase at detection have converged
 run() {  # law config out.csv

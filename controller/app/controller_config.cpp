@@ -3,6 +3,8 @@
 #include <cstring>
 #include <filesystem>
 
+#include "stride_plan_file.hpp"
+
 #include "talus/adaptive/params_fields.hpp"
 #include "talus/cable_law/gain_conditions.hpp"
 #include "talus/cable_law/params_fields.hpp"
@@ -77,7 +79,23 @@ void for_each_field(ReferenceConfig& r, V&& v) {
   sh("force_margin", r.shaping.force_margin, 0.05, 1.0);  // of the force limit, for accelerating the nut
   sh("bandwidth_radps", r.shaping.bandwidth_radps, 1.0, 2000.0);
   sh("smoothing_radps", r.shaping.smoothing_radps, 1.0, 2000.0);
-  sh("preview_s", r.shaping.preview_s, -1.0, 0.5);  // < 0: 2 / smoothing_radps
+  sh("preview_s", r.shaping.preview_s, -1.0, 0.5);                 // < 0: 2 / smoothing_radps
+  v("plan_file", r.plan_file);                                     // the subject's stride plan ("" = none)
+  v("plan_period_tolerance", r.plan_period_tolerance, 0.01, 0.5);  // |T - T_plan| / T_plan for the plan to apply
+  v("plan_fade_s", r.plan_fade_s, 0.01, 5.0);                      // the plan faded in and out over this
+  v("plan_settled_phase", r.plan_settled_phase, 1e-4, 0.15);       // learned phase's last step for the plan to apply
+}
+
+// reference.plan_file: the stride plan, relative to the file that names it.
+void read_plan_file(const ConfigNode& ref, ReferenceConfig& r) {
+  namespace fs = std::filesystem;
+  fs::path p(r.plan_file);
+  if (p.is_relative()) p = fs::path(ref.file()).parent_path() / p;
+  if (!fs::exists(p))
+    ref.fail("plan_file", "file '" + p.string() + "' does not exist (talus sim --write-plan makes one)");
+  const StridePlanFile f = load_stride_plan(p.string());
+  r.plan = f.heel;
+  r.plan_heel_force_mps2 = f.heel_force_mps2;
 }
 
 // reference.shaping.motor_file: the motor and drive numbers of the envelope, from the plant file
@@ -121,6 +139,14 @@ adaptive::AdaptiveLawParams adaptive_params(const ControllerConfig& c) {
   p.plant.k_npm = m.k_npm;
   p.plant.g_mps2 = m.g_mps2;
   p.dt_s = c.control_period_s;
+  // The stride plan's heel force is where the phase model starts (and leaks back to), unless the
+  // configuration gives a prior itself: its first 2J + 1 coefficients, zero beyond the plan's.
+  const int J = p.phase_model.harmonics;
+  if (J > 0 && p.phase_model.psi0.empty() && c.reference.plan.enabled && !c.reference.plan_heel_force_mps2.empty()) {
+    p.phase_model.psi0.assign(2 * static_cast<std::size_t>(J) + 1, 0.0);
+    for (std::size_t i = 0; i < p.phase_model.psi0.size() && i < c.reference.plan_heel_force_mps2.size(); ++i)
+      p.phase_model.psi0[i] = c.reference.plan_heel_force_mps2[i];
+  }
   return p;
 }
 
@@ -175,6 +201,15 @@ void read_law_sections(const ConfigNode& root, ControllerConfig& c) {
     if (ref->optional_child("shaping") && (c.reference.shaping.enabled || !c.reference.shaping_motor_file.empty())) {
       read_shaping_motor(*ref, c.reference);
     }
+    if (ref->has("plan_file")) {
+      c.reference.plan = {};
+      c.reference.plan_heel_force_mps2.clear();
+      if (!c.reference.plan_file.empty()) read_plan_file(*ref, c.reference);
+    }
+    if (c.reference.plan.enabled && c.reference.shaping.enabled)
+      ref->fail(ref->has("plan_file") ? "plan_file" : "shaping",
+                "a stride plan and reference.shaping both reshape the reference: use one (plan_file: \"\" or "
+                "shaping.enabled: false)");
     const auto& s = c.reference.gait.strike;
     if (s.off_threshold >= s.on_threshold) ref->fail("strike_off_load", "must be below strike_on_load (hysteresis)");
     const auto& g = c.reference.gait;

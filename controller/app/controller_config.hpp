@@ -4,6 +4,7 @@
 // for_each_field visitor (talus/config_fields.hpp). talus-sim reads the same sections with the same
 // code (read_law_sections) from its run files and from controller.yaml.
 #include <string>
+#include <vector>
 
 #include "talus/adaptive/backstepping_law.hpp"
 #include "talus/cable_law/params.hpp"
@@ -13,6 +14,7 @@
 #include "talus/laws/gait_reference.hpp"
 #include "talus/laws/reference_shaper.hpp"
 #include "talus/laws/step_reference.hpp"
+#include "talus/laws/stride_plan.hpp"
 #include "talus/laws/two_loop_pid.hpp"
 #include "talus/realtime.hpp"
 #include "talus/system_config.hpp"
@@ -41,6 +43,17 @@ struct ReferenceConfig {
   laws::ReferenceShaperParams shaping{};
   std::string shaping_motor_file;  // relative to the file that names it
   std::string shaping_motor_preset = "realistic";
+  // `reference.plan_file`: the subject's stride plan (stride_plan_file.hpp, relative to the file
+  // that names it; empty = none). Its heel offset is added to the reference before either law
+  // while the reference's stride period is within plan_period_tolerance of the plan's, faded in
+  // and out over plan_fade_s; ControllerState reports the error against the reference without it.
+  // Its heel force is the adaptive law's phase-model prior (adaptive_params()).
+  std::string plan_file;
+  double plan_period_tolerance = 0.1;  // relative
+  double plan_fade_s = 0.5;
+  double plan_settled_phase = 0.005;  // with calibrate_phase: applies once the learned phase moved less than this
+  laws::StridePlan plan{};
+  std::vector<double> plan_heel_force_mps2;  // [c0, a_1, b_1, ...] a_4 d along the plan
 };
 
 // The series-elastic model both laws are designed on (thesis eq. 4.1-4.2). On the realistic

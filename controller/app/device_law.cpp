@@ -11,6 +11,7 @@
 #include "talus/laws/gait_reference.hpp"
 #include "talus/laws/reference_shaper.hpp"
 #include "talus/laws/step_reference.hpp"
+#include "talus/laws/stride_plan.hpp"
 #include "talus/sim/sensors.hpp"
 
 namespace talus::controller {
@@ -41,11 +42,12 @@ class SeaDeviceLaw : public DeviceLaw {
   LawOutput step(const msg::SensorSample& s, bool enabled, const CurrentWindow& w, msg::ControllerState& st) override {
     adaptive::GaitPhase phase;
     const laws::HeelReference target = reference(s, phase);
-    // The reference the law tracks: the target reshaped to what the actuator can follow.
+    // The reference the law tracks: the target reshaped to what the actuator can follow, by the
+    // subject's stride plan (a periodic offset in the phase) or by the shaper.
     const laws::HeelReference ref =
         shaping_.enabled
             ? laws::reference_shaper_step(shaping_, shaper_, reference_at(s, shaping_.preview()), cfg_.control_period_s)
-            : target;
+            : planned(target, phase, static_cast<double>(s.hw_time_ns()) * 1e-9);
     const laws::SeaMeasurement m{s.transmission_position_m(), s.transmission_velocity_mps(), s.heel_position_m(),
                                  s.heel_velocity_mps()};
     LawOutput out;
@@ -118,6 +120,42 @@ class SeaDeviceLaw : public DeviceLaw {
     return o.ref;
   }
 
+  // The target with the stride plan's offset while the stride is the plan's (its period within the
+  // tolerance), faded in and out with the reference's C4 blend so the law's d4r/dt4 stays bounded.
+  laws::HeelReference planned(const laws::HeelReference& target, adaptive::GaitPhase& phase, double t_s) {
+    const auto& r = cfg_.reference;
+    if (!r.plan.enabled) return target;
+    const bool period_known = phase.period_s > 0.0 && (r.source != ReferenceSource::Fsr || phase.strikes >= 2);
+    const bool period_fits = std::abs(phase.period_s - r.plan.period_s) <= r.plan_period_tolerance * r.plan.period_s;
+    // The plan's heel force (the adaptive phase model's prior) is the subject's on the plan's stride: it
+    // applies from the start, the stride taken to be the plan's until a measured period says otherwise.
+    set_engaged(prior_, !period_known || period_fits, t_s);
+    double s[5];
+    laws::smoothstep9((t_s - prior_.switch_s) / r.plan_fade_s, s);
+    const double sign = prior_.engaged ? 1.0 : -1.0;
+    phase.prior_weight = prior_.engaged ? s[0] : 1.0 - s[0];
+    phase.prior_weight_rate = sign * s[1] / r.plan_fade_s;
+    phase.prior_weight_acc = sign * s[2] / (r.plan_fade_s * r.plan_fade_s);
+    // The heel offset is indexed by the reference's phase: it applies once the learned phase at detection
+    // has settled (on a mistimed reference it pushes at the wrong moment), on a measured stride of its period.
+    const bool settled =
+        r.source != ReferenceSource::Fsr || !r.gait.calibration.enabled ||
+        (gait_.calibration_updates > 0 && std::abs(gait_.last_calibration_step) <= r.plan_settled_phase);
+    set_engaged(offset_, settled && period_known && period_fits, t_s);
+    const laws::HeelReference with = laws::apply_stride_plan(r.plan, target, phase.phase, phase.period_s);
+    return offset_.engaged ? laws::blend_references(target, with, t_s, offset_.switch_s, r.plan_fade_s)
+                           : laws::blend_references(with, target, t_s, offset_.switch_s, r.plan_fade_s);
+  }
+  struct Engagement {
+    bool engaged = false;
+    double switch_s = -1e300;  // when it last engaged or disengaged (faded over plan_fade_s from then)
+  };
+  static void set_engaged(Engagement& e, bool want, double t_s) {
+    if (want == e.engaged) return;
+    e.engaged = want;
+    e.switch_s = t_s;
+  }
+
   // The target reference `ahead_s` after this sample, as the reference generator's state has it now.
   laws::HeelReference reference_at(const msg::SensorSample& s, double ahead_s) const {
     const auto& r = cfg_.reference;
@@ -141,6 +179,8 @@ class SeaDeviceLaw : public DeviceLaw {
   laws::ActuatorFeedback feedback_{};
   sim::Fsr402 fsr_;
   uint32_t strides_ = 0;
+  Engagement offset_{};             // the stride plan's heel offset
+  Engagement prior_{true, -1e300};  // its heel force, the phase model's prior: on from the start
 };
 
 class CableDeviceLaw : public DeviceLaw {

@@ -6,7 +6,8 @@ add_library(talus_laws
   src/force_to_current.cpp
   src/gait_reference.cpp
   src/step_reference.cpp
-  src/reference_shaper.cpp)
+  src/reference_shaper.cpp
+  src/stride_plan.cpp)
 target_include_directories(talus_laws PUBLIC include)
 target_link_libraries(talus_laws PUBLIC talus_gait)
 target_compile_features(talus_laws PUBLIC cxx_std_17)

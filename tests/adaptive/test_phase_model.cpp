@@ -438,3 +438,63 @@ TEST(PhaseModel, StrikeLockedPhaseWithoutStrikesIsTheWrappedPhase) {
   }
   EXPECT_GE(b.phase_model_updates(), 1u);
 }
+
+TEST(PhaseModel, StrikeLockedModelHoldsAtTheStridesEndWhenTheStrikeIsLate) {
+  // The reference gives the strike the phase 0.1, so the stride runs from 0.1 to 1.1. A longer stride
+  // (no strike by then) holds the model at its value at 1.1, the same point of the cycle as 0.1:
+  // f = psi^T h(phi) must not jump. Holding at phase 0 instead stepped f by psi_1 (cos 0.2 pi - 1) m2,
+  // here 19 N, at every late strike with a learned phase at detection.
+  AdaptiveLawParams p = recommended_params(1);
+  p.dt_s = 1e-4;
+  p.gains.gamma = 0.0;
+  p.phase_model.harmonics = 1;
+  p.phase_model.strike_phase = true;
+  p.phase_model.psi0 = {0.0, 200.0, 0.0};  // f = 200 cos(2 pi phi) [m/s^2]: +-100 N on the 0.5 kg heel
+  p.force_fault_n = 1e9;                   // the start from rest against it asks a lot; f is what is tested
+  AdaptiveBacksteppingLaw law(p);
+  PlantState x{};
+  double last = 0.0, max_step = 0.0, step_at_hold = 0.0;
+  for (long i = 0; i < static_cast<long>(1.3 / p.dt_s); ++i) {  // one strike at 0, none at 1.0
+    const double t = i * p.dt_s;
+    const GaitPhase g{std::fmod(0.1 + t, 1.0), 1.0, 1, 0.1};
+    const auto o = law.step(SeaMeasurement{x.z1, x.v1, x.z2, x.v2}, thesis_reference(t, 1.0), false, g);
+    ASSERT_FALSE(o.fault) << to_string(o.reason);
+    if (i > 0) {
+      const double s = std::abs(o.d_hat_n - last);
+      if (t > 0.3) max_step = std::max(max_step, s);
+      if (std::abs(t - 1.0) < 1.5 * p.dt_s) step_at_hold = std::max(step_at_hold, s);
+    }
+    last = o.d_hat_n;
+    x = rk4_step(p.plant, x, o.force_n, t, p.dt_s, [](double) { return 0.0; });
+  }
+  std::printf("d_hat step at the stride's end %.3f N, largest step after 0.3 s %.3f N\n", step_at_hold, max_step);
+  EXPECT_LT(step_at_hold, 2.0);
+  EXPECT_LT(max_step, 2.0);
+}
+
+TEST(PhaseModel, AStrideRunOnAMovingPhaseAtDetectionIsNotLearnedFrom) {
+  // The learned phase at detection moves by 0.01 at every strike (the reference is being retimed):
+  // with max_phase_at_strike_change 0.005 no stride is learned from; with the default (1) each is.
+  auto updates = [](double max_change) {
+    AdaptiveLawParams p = recommended_params(1);
+    p.dt_s = 1e-4;
+    p.phase_model.harmonics = 4;
+    p.phase_model.strike_phase = true;
+    p.phase_model.max_phase_at_strike_change = max_change;
+    AdaptiveBacksteppingLaw law(p);
+    PlantState x{};
+    auto d = [](double t) { return thesis_disturbance_n(t, 1.0, 80.0); };
+    for (long i = 0; i < static_cast<long>(8.0 / p.dt_s); ++i) {
+      const double t = i * p.dt_s;
+      const auto k = static_cast<std::int64_t>(t);  // a strike every second
+      const double at_strike = 0.01 * static_cast<double>(k);
+      const GaitPhase g{std::fmod(at_strike + (t - static_cast<double>(k)), 1.0), 1.0, k + 1, at_strike};
+      const auto o = law.step(SeaMeasurement{x.z1, x.v1, x.z2, x.v2}, thesis_reference(t, 1.0), false, g);
+      EXPECT_FALSE(o.fault) << to_string(o.reason);
+      x = rk4_step(p.plant, x, o.force_n, t, p.dt_s, d);
+    }
+    return law.phase_model_updates();
+  };
+  EXPECT_EQ(updates(0.005), 0u);
+  EXPECT_GE(updates(1.0), 5u);
+}

@@ -195,6 +195,9 @@ TEST(SimConfig, TypoInARunFileNamesFileLineAndKeyAsInControllerYaml) {
   const std::string motor = "motor_file: plant/sim-sea.yaml";
   ASSERT_NE(controller_text.find(motor), std::string::npos);
   controller_text.replace(controller_text.find(motor), motor.size(), "motor_file: " + src + "plant/sim-sea.yaml");
+  const std::string plan = "plan_file: plans/subject-2.yaml";
+  ASSERT_NE(controller_text.find(plan), std::string::npos);
+  controller_text.replace(controller_text.find(plan), plan.size(), "plan_file: " + src + "plans/subject-2.yaml");
   const auto controller_file =
       with_typo(controller_text, "  blend_time_s:", "  blend_tme_s:", "controller-typo.yaml", line);
   ASSERT_FALSE(controller_file.empty());
@@ -243,6 +246,9 @@ TEST(SimConfig, CableLawValuesAreCheckedAgainstTheirBounds) {
   const std::string motor = "motor_file: plant/sim-sea.yaml";
   ASSERT_NE(controller_text.find(motor), std::string::npos);
   controller_text.replace(controller_text.find(motor), motor.size(), "motor_file: " + src + "plant/sim-sea.yaml");
+  const std::string plan = "plan_file: plans/subject-2.yaml";
+  ASSERT_NE(controller_text.find(plan), std::string::npos);
+  controller_text.replace(controller_text.find(plan), plan.size(), "plan_file: " + src + "plans/subject-2.yaml");
   const auto controller_file = with_typo(controller_text, "params_file: controller/switched-cable.yaml",
                                          "params_file: " + cable, "controller-cable-bounds.yaml", unused);
   ASSERT_FALSE(controller_file.empty());

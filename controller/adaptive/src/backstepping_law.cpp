@@ -283,7 +283,12 @@ void AdaptiveBacksteppingLaw::learn_phase_model(double period_s) {
   CMat M(n, n);
   CVec lc(n), xs(n);
   for (int i = 0; i < n; ++i) lc(i) = pair_.l(i);
-  for (int i = 0; i <= 2 * J; ++i) psi_[static_cast<std::size_t>(i)] *= 1.0 - pm.forgetting;
+  // Leakage towards the prior psi0 (sigma-modification about a nominal value; psi0 empty: towards 0).
+  for (int i = 0; i <= 2 * J; ++i) {
+    const std::size_t k = static_cast<std::size_t>(i);
+    const double prior = k < pm.psi0.size() ? pm.psi0[k] : 0.0;
+    psi_[k] = prior + (1.0 - pm.forgetting) * (psi_[k] - prior);
+  }
   for (int j = 0; j <= J; ++j) {
     const double w = 2.0 * M_PI * j / period_s;
     for (int r = 0; r < n; ++r)
@@ -398,24 +403,37 @@ AdaptiveLawOutput AdaptiveBacksteppingLaw::step(const SeaMeasurement& m, const H
       dphi = first || new_stride ? 0.0 : p_.dt_s * rate;
       if (phi >= 1.0 + phase.phase_at_strike) {  // past the expected end of the stride: held until the strike
         hold = true;
-        phi = 0.0;
+        phi = 1.0 + phase.phase_at_strike;  // the stride's end (phase 0 only when the sensor fires at the strike)
         dphi = 0.0;
       }
     }
     if (new_stride) {
       const bool saturated_stride =
           static_cast<double>(acc_saturated_) > pm.max_saturated_fraction * static_cast<double>(acc_ticks_);
-      if (acc_valid_ && acc_dphi_ >= pm.min_stride_phase && !saturated_stride) learn_phase_model(learn_period_s);
+      const bool phase_moved = std::abs(phase.phase_at_strike - last_phase_at_strike_) > pm.max_phase_at_strike_change;
+      if (acc_valid_ && acc_dphi_ >= pm.min_stride_phase && !saturated_stride && !phase_moved)
+        learn_phase_model(learn_period_s);
       acc_.fill(0.0);
       acc_dphi_ = 0.0;
       acc_ticks_ = 0;
       acc_saturated_ = 0;
       acc_valid_ = true;  // the first (partial) stride after a reset is not learned from
     }
+    last_phase_at_strike_ = phase.phase_at_strike;
     const PhaseSeriesValue fv = phase_series(psi_.data(), Jp, phi);
     f = fv.v;
     fd = hold ? 0.0 : fv.dv * rate;
     fdd = hold ? 0.0 : fv.d2v * rate * rate;
+    if (!pm.psi0.empty() &&
+        (phase.prior_weight != 1.0 || phase.prior_weight_rate != 0.0 || phase.prior_weight_acc != 0.0)) {
+      // f - (1 - w) psi0^T h, differentiated with w(t) (Leibniz).
+      const PhaseSeriesValue p0 = phase_series(pm.psi0.data(), Jp, phi);
+      const double off = 1.0 - phase.prior_weight, w1 = phase.prior_weight_rate, w2 = phase.prior_weight_acc;
+      const double p0d = hold ? 0.0 : p0.dv * rate, p0dd = hold ? 0.0 : p0.d2v * rate * rate;
+      f -= off * p0.v;
+      fd += -off * p0d + w1 * p0.v;
+      fdd += -off * p0dd + 2.0 * w1 * p0d + w2 * p0.v;
+    }
     // accumulate theta_hat^T zeta h(phi) dphi for the stride (rectangle rule on the phase advance)
     if (dphi > 0.0 && blend_.weight(static_cast<double>(tick_) * p_.dt_s) >= 1.0) {
       const double y = s * dphi;

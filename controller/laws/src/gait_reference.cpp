@@ -100,7 +100,12 @@ void calibrate_at_strike(const PhaseCalibrationParams& c, GaitReferenceState& s,
                       s.ticks_used >= c.min_usable_fraction * static_cast<double>(s.ticks_seen);
   if (c.enabled && enough && s.sum_dr_dr > 0.0 && period_s > 0.0) {
     const double lead = s.sum_lead_dr / s.sum_dr_dr / period_s;
-    s.phase_offset = std::clamp(s.phase_offset + c.rate * lead, c.min_phase, c.max_phase);
+    // The first measured lead is taken whole (nothing to average it with yet, as the stride estimator
+    // takes its first interval), later ones by `rate`.
+    const double rate = s.calibration_updates == 0 ? 1.0 : c.rate;
+    const double before = s.phase_offset;
+    s.phase_offset = std::clamp(s.phase_offset + rate * lead, c.min_phase, c.max_phase);
+    s.last_calibration_step = s.phase_offset - before;
     ++s.calibration_updates;
   }
   clear_stride_sums(s);

@@ -218,6 +218,15 @@ json follower_json(const FloorResult& f, const PlanFollowerResult& r) {
   return json{{"rms_m", r.rms_m}, {"max_abs_m", r.max_abs_m}, {"saturated_fraction", r.saturated_fraction}};
 }
 
+json planned_json(const PlannedLaws& p) {
+  if (!p.computed) return nullptr;  // --no-plan
+  if (!p.error.empty()) return json{{"error", p.error}};
+  return json{{"limit_fill", p.limit_fill},
+              {"rms_vs_reference_m", p.rms_vs_reference_m},
+              {"adaptive", law_rms_json(p.adaptive)},
+              {"pid", law_rms_json(p.pid)}};
+}
+
 json shaping_json(const talus::controller::ControllerConfig& c) {
   const auto p = talus::controller::shaping_params(c);
   if (!p.enabled) return json{{"enabled", false}};
@@ -273,6 +282,7 @@ int print_table73(const Table73Options& o, bool as_json, const std::string& floo
            {"pid", law_rms_json(r.pid)},
            {"floor", floor_json(r.floor)},
            {"plan_follower", follower_json(r.floor, r.follower)},
+           {"stride_plan", planned_json(r.planned)},
            {"thesis",
             {{"adaptive_rms_m", r.subject.thesis_adaptive_rms_m}, {"pid_rms_m", r.subject.thesis_pid_rms_m}}}});
     }
@@ -282,7 +292,8 @@ int print_table73(const Table73Options& o, bool as_json, const std::string& floo
                        {"adaptive", law_rms_json(r.adaptive)},
                        {"pid", law_rms_json(r.pid)},
                        {"floor", floor_json(r.floor)},
-                       {"plan_follower", follower_json(r.floor, r.follower)}});
+                       {"plan_follower", follower_json(r.floor, r.follower)},
+                       {"stride_plan", planned_json(r.planned)}});
     }
     json out{{"subjects", subjects},
              {"sweep", sweep},
@@ -309,6 +320,11 @@ int print_table73(const Table73Options& o, bool as_json, const std::string& floo
                {"plan_follower",
                 "the floor's force as feed-forward + a PD on the nut towards the floor's plan, timed by the true gait "
                 "phase, in the row's world: an oracle that knows the wearer model, not a shipped law"},
+               {"stride_plan",
+                "both laws again with the row's own stride plan (controller.yaml reference.plan_file; talus-sim "
+                "--write-plan): the floor at the reference's own timing on limit_fill of the limits, its heel as the "
+                "reference's offset and its heel force as the adaptive phase model's prior; rms_vs_reference_m: the "
+                "plan's own heel against the reference"},
                {"calibrate_phase", o.base.controller.reference.gait.calibration.enabled},
                {"shaping", shaping_json(o.base.controller)}}}};
     std::cout << out.dump(2) << "\n";
@@ -352,6 +368,32 @@ int print_table73(const Table73Options& o, bool as_json, const std::string& floo
   for (const auto& r : t.sweep) {
     std::printf("%5.2f Hz      | %s | %s | %6.2f | %7.2f\n", r.stride_hz, cell(r.adaptive).c_str(), cell(r.pid).c_str(),
                 r.pid.rms_bound_m * 1e3, ratio(r.pid.rms_m, r.adaptive.rms_m));
+  }
+  if (o.plan_fill > 0.0) {
+    std::printf(
+        "\nwith the subject's stride plan (controller.yaml reference.plan_file, made for the row's weight and stride "
+        "on %.0f %% of the limits; its heel force is the adaptive phase model's prior): RMS against the same "
+        "reference; plan: the plan's own heel against it\n",
+        100 * o.plan_fill);
+    auto planned_row = [&](const char* label, const PlannedLaws& p) {
+      if (!p.error.empty()) {
+        std::printf("%-13s | no stride plan: %s\n", label, p.error.c_str());
+        return;
+      }
+      std::printf("%-13s | %s | %s | %6.2f | %7.2f\n", label, cell(p.adaptive).c_str(), cell(p.pid).c_str(),
+                  p.rms_vs_reference_m * 1e3, ratio(p.pid.rms_m, p.adaptive.rms_m));
+    };
+    std::printf("%-13s | %-32s | %-32s | %6s | %7s\n", "", " adaptive: RMS planned max  sat",
+                " PID: RMS planned  max  sat", "plan", "PID/ad.");
+    char label[32];
+    for (const auto& r : t.subjects) {
+      std::snprintf(label, sizeof label, "%7d %5.0f", r.subject.number, r.subject.weight_kg);
+      planned_row(label, r.planned);
+    }
+    for (const auto& r : t.sweep) {
+      std::snprintf(label, sizeof label, "%5.2f Hz", r.stride_hz);
+      planned_row(label, r.planned);
+    }
   }
   std::printf("\nagainst the wearer's own gait (true phase) [mm], and the phase at detection the reference %s:\n",
               o.base.controller.reference.gait.calibration.enabled ? "learned" : "was given");
@@ -411,7 +453,10 @@ int main(int argc, char** argv) {
   int q = 0, cycles = 0, csv_every = 0, threads = 2, stride_count = 50, warmup = -1;
   std::uint64_t seed = 0;
   bool as_json = false, quiet = false, printed_derivs = false, exact_derivs = false, no_floor = false;
-  double floor_fill = 1.0, floor_step = 0.002;
+  double floor_fill = 1.0, floor_step = 0.002, plan_fill = 1.0;
+  bool no_plan = false;
+  std::string write_plan;
+  int plan_harmonics = 30;
   std::string floor_csv;
 
   app.add_option("--table", table,
@@ -423,6 +468,15 @@ int main(int argc, char** argv) {
                  "--table 7.3: share of the actuator's limits the tracking floor's plan may use (1 = all)")
       ->check(CLI::Range(0.05, 1.0));
   app.add_option("--floor-csv", floor_csv, "--table 7.3: write subject 2's floor stride as CSV (plot-stride.sh)");
+  app.add_flag("--no-plan", no_plan, "--table 7.3: skip the laws' runs with each row's stride plan");
+  app.add_option("--write-plan", write_plan,
+                 "Write the stride plan of a subject (--weight, default 58 kg) at a stride (--stride, default "
+                 "1/0.67 s) on --plan-fill of the limits, for controller.yaml reference.plan_file");
+  app.add_option("--plan-fill", plan_fill,
+                 "--table 7.3, --write-plan: share of the actuator's limits the stride plan may use (default 1)")
+      ->check(CLI::Range(0.05, 1.0));
+  app.add_option("--plan-harmonics", plan_harmonics, "--table 7.3: Fourier terms of the stride plan")
+      ->check(CLI::Range(1, 64));
   app.add_option("--floor-step", floor_step, "--table 7.3: the tracking floor's input grid [s] (default 0.002)")
       ->check(CLI::Range(0.0005, 0.05));
   app.add_option("--config", config_path, "YAML file with a single-run configuration (see config/sim/)")
@@ -639,7 +693,7 @@ int main(int argc, char** argv) {
       o.progress = !quiet;
       return print_table71(o, as_json);
     }
-    if (table == "7.3") {
+    if (table == "7.3" || !write_plan.empty()) {
       // The product's law configuration (config/controller.yaml unless --controller-config), the
       // realistic plant with the wearer, the FSR reference; flags and a run file on top.
       Table73Options o;
@@ -652,9 +706,32 @@ int main(int argc, char** argv) {
       if (app.count("--stride")) o.stride_hz = 1.0 / stride;
       o.floor = !no_floor;
       o.floor_options.limit_fill = floor_fill;
+      o.plan_fill = no_plan ? 0.0 : plan_fill;
+      o.plan_harmonics = plan_harmonics;
       o.floor_options.step_s = floor_step;
       o.threads = threads;
       o.progress = !quiet;
+      if (!write_plan.empty()) {
+        // The subject's plan, as Table 7.3 makes it for its rows.
+        const double kg = weight > 0 ? weight : 58.0;
+        if (!quiet)
+          std::fprintf(stderr, "stride plan: %.0f kg, %.2f Hz, %.0f %% of the limits ...\n", kg, o.stride_hz,
+                       100 * plan_fill);
+        o.plan_fill = plan_fill;
+        const auto plan = talus::simrun::table73_stride_plan(o, kg, o.stride_hz);
+        char head[512];
+        std::snprintf(
+            head, sizeof head,
+            "# Stride plan (docs/controllers.md, \"The stride plan\"): the realistic orthosis with a %.0f kg wearer\n"
+            "# (config/plant/sim-sea.yaml) at a %.4f s stride, on %.0f %% of the actuator's current and back-EMF\n"
+            "# limits. Written by: talus sim --write-plan FILE --weight %.0f --stride %.4f --plan-fill %g\n"
+            "# Regenerate it when the plant, the wearer model or the laws' model change.\n",
+            kg, 1.0 / o.stride_hz, 100 * plan_fill, kg, 1.0 / o.stride_hz, plan_fill);
+        talus::controller::write_stride_plan(plan, write_plan, head);
+        std::printf("%s: %d harmonics, the plan's heel %.3f mm RMS from the reference\n", write_plan.c_str(),
+                    plan.heel.harmonics, plan.rms_vs_reference_m * 1e3);
+        return 0;
+      }
       return print_table73(o, as_json, floor_csv);
     }
     if (table == "7.2") {

@@ -114,6 +114,10 @@ namespace talus::simrun {
 RunConfig table73_config(const Table73Options& o, double weight_kg, double stride_hz, msg::ControlLaw law) {
   RunConfig c = o.base;
   c.controller.law = law;
+  // On the reference itself: controller.yaml's plan_file is one subject's (run_table73 gives each
+  // row its own plan for its planned runs).
+  c.controller.reference.plan = {};
+  c.controller.reference.plan_heel_force_mps2.clear();
   c.world.plant = PlantKind::kRealistic;
   c.world.layers.wearer = 1;
   c.world.weight_kg = weight_kg;
@@ -155,6 +159,13 @@ LawRms law_rms(const RunResult& r, int warmup) {
 }
 }  // namespace
 
+controller::StridePlanFile table73_stride_plan(const Table73Options& o, double weight_kg, double stride_hz) {
+  FloorOptions f = o.floor_options;
+  f.limit_fill = o.plan_fill;
+  return make_stride_plan(table73_floor_world(o, weight_kg, stride_hz), o.base.controller.model.design(), f,
+                          o.plan_harmonics);
+}
+
 Table73Result run_table73(const Table73Options& o) {
   struct Job {
     double weight_kg, hz;
@@ -162,21 +173,52 @@ Table73Result run_table73(const Table73Options& o) {
     LawRms* out;
     FloorResult* floor;  // a floor job (and the plan follower's run) instead of a law run
     PlanFollowerResult* follower;
+    const controller::StridePlanFile* plan;  // the law runs with this stride plan (nullptr: none)
   };
   Table73Result t;
   for (int s : o.subjects) {
     if (s < 1 || s > 3) throw std::invalid_argument("Table 7.3 has subjects 1-3");
-    t.subjects.push_back({kTable73[static_cast<std::size_t>(s - 1)], {}, {}, {}, {}});
+    t.subjects.push_back({kTable73[static_cast<std::size_t>(s - 1)], {}, {}, {}, {}, {}});
   }
-  for (double hz : o.sweep_hz) t.sweep.push_back({hz, {}, {}, {}, {}});
+  for (double hz : o.sweep_hz) t.sweep.push_back({hz, {}, {}, {}, {}, {}});
+  const double w_sweep = kTable73[static_cast<std::size_t>(std::clamp(o.sweep_subject, 1, 3) - 1)].weight_kg;
+  // Each row's stride plan first: its planned law runs need it.
+  struct PlanJob {
+    double weight_kg, hz;
+    PlannedLaws* row;
+    controller::StridePlanFile plan;
+  };
+  std::vector<PlanJob> plans;
+  if (o.plan_fill > 0.0) {
+    for (auto& r : t.subjects) plans.push_back({r.subject.weight_kg, o.stride_hz, &r.planned, {}});
+    for (auto& r : t.sweep) plans.push_back({w_sweep, r.stride_hz, &r.planned, {}});
+  }
+  parallel_for(static_cast<int>(plans.size()), o.threads, [&](int i) {
+    PlanJob& p = plans[static_cast<std::size_t>(i)];
+    p.row->computed = true;
+    p.row->limit_fill = o.plan_fill;
+    try {
+      p.plan = table73_stride_plan(o, p.weight_kg, p.hz);
+      p.row->rms_vs_reference_m = p.plan.rms_vs_reference_m;
+    } catch (const std::exception& e) {  // a world without a floor (layers off): the row says why
+      p.row->error = e.what();
+    }
+    if (o.progress)
+      std::fprintf(stderr, "table 7.3: stride plan %d/%zu (%.0f kg, %.2f Hz)\n", i + 1, plans.size(), p.weight_kg,
+                   p.hz);
+  });
   std::vector<Job> jobs;
   auto add = [&](double kg, double hz, auto& row) {
-    jobs.push_back({kg, hz, msg::LAW_ADAPTIVE_BACKSTEPPING, &row.adaptive, nullptr, nullptr});
-    jobs.push_back({kg, hz, msg::LAW_PID, &row.pid, nullptr, nullptr});
-    if (o.floor) jobs.push_back({kg, hz, msg::LAW_PID, nullptr, &row.floor, &row.follower});
+    jobs.push_back({kg, hz, msg::LAW_ADAPTIVE_BACKSTEPPING, &row.adaptive, nullptr, nullptr, nullptr});
+    jobs.push_back({kg, hz, msg::LAW_PID, &row.pid, nullptr, nullptr, nullptr});
+    if (o.floor) jobs.push_back({kg, hz, msg::LAW_PID, nullptr, &row.floor, &row.follower, nullptr});
+    for (const PlanJob& p : plans) {
+      if (p.row != &row.planned || !p.row->error.empty()) continue;
+      jobs.push_back({kg, hz, msg::LAW_ADAPTIVE_BACKSTEPPING, &row.planned.adaptive, nullptr, nullptr, &p.plan});
+      jobs.push_back({kg, hz, msg::LAW_PID, &row.planned.pid, nullptr, nullptr, &p.plan});
+    }
   };
   for (auto& r : t.subjects) add(r.subject.weight_kg, o.stride_hz, r);
-  const double w_sweep = kTable73[static_cast<std::size_t>(std::clamp(o.sweep_subject, 1, 3) - 1)].weight_kg;
   for (auto& r : t.sweep) add(w_sweep, r.stride_hz, r);
   std::atomic<int> done{0};
   parallel_for(static_cast<int>(jobs.size()), o.threads, [&](int i) {
@@ -193,13 +235,19 @@ Table73Result run_table73(const Table73Options& o) {
         *j.floor = FloorResult{};
         j.floor->error = e.what();
       }
-    } else *j.out = law_rms(run(table73_config(o, j.weight_kg, j.hz, j.law)), o.warmup_strides);
+    } else {
+      RunConfig c = table73_config(o, j.weight_kg, j.hz, j.law);
+      c.controller.reference.plan = j.plan ? j.plan->heel : laws::StridePlan{};
+      c.controller.reference.plan_heel_force_mps2 = j.plan ? j.plan->heel_force_mps2 : std::vector<double>{};
+      *j.out = law_rms(run(c), o.warmup_strides);
+    }
     const int d = ++done;
     if (o.progress) {
-      std::fprintf(stderr, "table 7.3: %d/%zu runs (%.0f kg, %.2f Hz, %s)\n", d, jobs.size(), j.weight_kg, j.hz,
+      std::fprintf(stderr, "table 7.3: %d/%zu runs (%.0f kg, %.2f Hz, %s%s)\n", d, jobs.size(), j.weight_kg, j.hz,
                    j.floor                 ? "tracking floor"
                    : j.law == msg::LAW_PID ? "pid"
-                                           : "adaptive");
+                                           : "adaptive",
+                   j.plan ? ", stride plan" : "");
     }
   });
   return t;

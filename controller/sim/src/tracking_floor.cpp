@@ -5,6 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "talus/adaptive/backstepping_law.hpp"
 #include "talus/laws/force_to_current.hpp"
 #include "talus/simrun/dense_qp.hpp"
 
@@ -314,6 +315,40 @@ PlanFollowerResult follow_plan(const FloorResult& plan, const world::SeaWorldPar
   r.rms_m = counted > 0 ? std::sqrt(sum2 / static_cast<double>(counted)) : 0.0;
   r.saturated_fraction = counted > 0 ? static_cast<double>(saturated) / static_cast<double>(counted) : 0.0;
   return r;
+}
+
+controller::StridePlanFile make_stride_plan(const world::SeaWorldParams& world, const laws::SeaModel& model,
+                                            FloorOptions o, int harmonics) {
+  o.shift_min_s = o.shift_max_s = 0.0;
+  const FloorResult floor = tracking_floor(world, o);
+  const int n = static_cast<int>(floor.heel_m.size());
+  auto fit = [&](const std::vector<double>& v, int J) {
+    laws::StridePlan p;
+    if (!laws::fit_stride_plan(p, v.data(), n, J))
+      throw std::invalid_argument("stride plan: cannot fit " + std::to_string(J) + " harmonics to " +
+                                  std::to_string(n) + " samples of the stride");
+    p.enabled = true;
+    p.period_s = floor.period_s;
+    return p;
+  };
+  std::vector<double> offset(floor.heel_m.size()), a4d(floor.heel_m.size());
+  for (std::size_t k = 0; k < offset.size(); ++k) offset[k] = floor.heel_m[k] - floor.reference_m[k];
+  controller::StridePlanFile plan;
+  plan.heel = fit(offset, harmonics);
+  plan.weight_kg = world.disturbance.weight_kg;
+  plan.limit_fill = o.limit_fill;
+  plan.rms_vs_reference_m = floor.rms_m;
+  // The heel's acceleration from its own series (the grid's samples are its positions).
+  const laws::StridePlan heel = fit(floor.heel_m, harmonics);
+  const double a3 = model.k_npm / model.m2_kg;
+  for (int k = 0; k < n; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    const double acc = laws::stride_plan_offset(heel, static_cast<double>(k) / n, floor.period_s).d2z_mps2;
+    a4d[i] = acc - a3 * (floor.nut_m[i] - floor.heel_m[i]) + model.g_mps2;
+  }
+  const laws::StridePlan d = fit(a4d, adaptive::kMaxPhaseHarmonics);
+  plan.heel_force_mps2.assign(d.coefficients, d.coefficients + 2 * adaptive::kMaxPhaseHarmonics + 1);
+  return plan;
 }
 
 }  // namespace talus::simrun

@@ -104,6 +104,10 @@ struct PhaseDisturbanceModel {
   // holds past 1 + that.
   bool strike_phase = false;
   double period_smoothing = 1.0;  // (0, 1]; 1 = the reference's period (the last stride)
+  // A stride after which the reference's phase at the strike (its learned phase at detection) moved
+  // by more than this is not learned from: it ran on a phase that was off by that much, and what
+  // it taught would sit that far from the events it came from (1 = learn regardless).
+  double max_phase_at_strike_change = 1.0;
 };
 
 // The stride phase the reference runs on (the phase model's phi): phase in [0, 1), period > 0.
@@ -115,6 +119,11 @@ struct GaitPhase {
   // The phase the reference gives the detected strike (its phase at detection, learned or
   // configured): a stride runs from it to 1 + it, so the strike-locked phase holds only past that.
   double phase_at_strike = 0.0;
+  // The weight of the phase model's prior psi0 (PhaseDisturbanceModel::psi0) in f, with its first two
+  // time derivatives: f = (psi_hat - (1 - w) psi0)^T h(phi), so w = 1 is the model as learned from
+  // psi0 and w = 0 leaves only what was learned beyond it. The stride plan's heel force is such a
+  // prior, true only on the plan's stride: SeaDeviceLaw fades it in and out with the plan.
+  double prior_weight = 1.0, prior_weight_rate = 0.0, prior_weight_acc = 0.0;  // [1], [1/s], [1/s^2]
 };
 
 struct AdaptiveLawParams {
@@ -229,6 +238,7 @@ class AdaptiveBacksteppingLaw {
   // Strike-locked phase: strikes counted at the last step, strikes seen since reset(), time since the
   // strike, the law's stride period T_bar.
   std::int64_t last_strikes_ = -1, strikes_seen_ = 0;
+  double last_phase_at_strike_ = 0.0;
   double since_strike_s_ = 0.0, stride_period_s_ = 0.0;
   double acc_dphi_ = 0.0, last_phase_ = -1.0;
   std::uint64_t acc_ticks_ = 0, acc_saturated_ = 0;

@@ -45,7 +45,8 @@ std::enable_if_t<std::is_same_v<std::remove_const_t<P>, AdaptiveLawParams>> for_
   v("phase_model_max_saturated_fraction", p.phase_model.max_saturated_fraction, 0.0, 1.0);  // anti-windup
   v("phase_model_strike_phase", p.phase_model.strike_phase);  // phase = time since the strike / own period
   v("phase_model_period_smoothing", p.phase_model.period_smoothing, 1e-6, 1.0);  // of that period, per strike
-  v("blend_time_s", p.blend_time_s, 0.0, 10.0);                                  // start-up blend (0 = thesis start)
+  v("phase_model_max_phase_at_strike_change", p.phase_model.max_phase_at_strike_change, 0.0, 1.0);  // per stride
+  v("blend_time_s", p.blend_time_s, 0.0, 10.0);                  // start-up blend (0 = thesis start)
   v("theta_prior_period_s", p.theta_prior_period_s, 0.0, 10.0);  // theta_hat(0) for this stride (0 = none)
   v("force_fault_n", p.force_fault_n, 1.0, 1e15);                // |F| fault limit
 }

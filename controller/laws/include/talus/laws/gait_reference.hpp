@@ -122,6 +122,7 @@ struct GaitReferenceState {
   std::int64_t ticks_used = 0, ticks_seen = 0;
   bool stride_undriven = false;  // a tick of this stride was not driven: it is not learned from
   std::int64_t calibration_updates = 0;
+  double last_calibration_step = 0.0;  // the phase offset's change at its last update
   const ReferenceSegment& current() const { return seg[n_seg - 1]; }
 };
 

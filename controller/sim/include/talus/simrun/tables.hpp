@@ -106,9 +106,18 @@ struct Table73Options {
   std::vector<int> subjects{1, 2, 3};
   bool floor = true;  // the tracking floor of each row (issue 18 item 3), at the mean stride period
   FloorOptions floor_options{};
+  // Both laws also run with the row's stride plan (stride_plan.hpp; make_stride_plan on plan_fill of
+  // the limits, its heel offset as plan_harmonics Fourier terms). 0 = not run. The runs on the
+  // reference never use a plan (controller.yaml's plan_file is for one subject).
+  double plan_fill = 1.0;
+  int plan_harmonics = 30;
   int threads = 2;
   bool progress = false;
 };
+
+// The stride plan of one row's world (make_stride_plan on plan_fill of the limits). Throws
+// std::invalid_argument with the floor's reason when the world has none.
+controller::StridePlanFile table73_stride_plan(const Table73Options& o, double weight_kg, double stride_hz);
 
 struct LawRms {
   bool ok = false;
@@ -120,24 +129,35 @@ struct LawRms {
   double rms_vs_gait_m = 0.0;       // against the wearer's own gait (true phase)
   double phase_at_detection = 0.0;  // the reference's, learned by the end of the run
 };
+// Both laws again with the row's own stride plan (controller.yaml reference.plan_file made for that
+// subject and stride by make_stride_plan), unless Table73Options::plan_fill is 0.
+struct PlannedLaws {
+  bool computed = false;
+  std::string error;  // why the row has no plan (its world has no floor)
+  double limit_fill = 0.0, rms_vs_reference_m = 0.0;
+  LawRms adaptive, pid;
+};
 struct Table73Row {
   Table73Subject subject;
-  LawRms adaptive, pid;
+  LawRms adaptive, pid;           // on the reference (no stride plan)
   FloorResult floor{};            // empty (period 0) unless Table73Options::floor
   PlanFollowerResult follower{};  // following the floor's plan in the row's world (an oracle)
+  PlannedLaws planned{};
 };
 struct SweepRow {
   double stride_hz;
   LawRms adaptive, pid;
   FloorResult floor{};
   PlanFollowerResult follower{};
+  PlannedLaws planned{};
 };
 struct Table73Result {
   std::vector<Table73Row> subjects;
   std::vector<SweepRow> sweep;
 };
 
-// The run for one subject weight, stride frequency and law (exposed for tests and the CLI).
+// The run for one subject weight, stride frequency and law, on the reference (no stride plan;
+// exposed for tests and the CLI).
 RunConfig table73_config(const Table73Options& o, double weight_kg, double stride_hz, msg::ControlLaw law);
 // The world of a row at the mean stride period (constant strides): what its tracking floor solves.
 world::SeaWorldParams table73_floor_world(const Table73Options& o, double weight_kg, double stride_hz);

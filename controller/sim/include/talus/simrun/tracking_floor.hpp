@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "stride_plan_file.hpp"
+#include "talus/laws/sea_law.hpp"
 #include "talus/world/sea_world.hpp"
 
 namespace talus::simrun {
@@ -73,5 +75,13 @@ struct PlanFollowerResult {
 };
 PlanFollowerResult follow_plan(const FloorResult& plan, const world::SeaWorldParams& world,
                                const PlanFollowerOptions& o = {});
+
+// A subject's stride plan (controller.yaml reference.plan_file, stride_plan.hpp): the floor of
+// `world` at reference shift 0 (the reference the law is given, timed by the learned phase) on
+// o.limit_fill of the limits. Its heel minus the reference as `harmonics` Fourier terms, and the
+// heel force along it in the laws' model `model` (eq. 4.2: a_4 d = d2z_h/dt2 - a_3 (z_t - z_h) + g:
+// the wearer, the ground, the heel's damping) as 16 terms for the adaptive phase model's prior.
+controller::StridePlanFile make_stride_plan(const world::SeaWorldParams& world, const laws::SeaModel& model,
+                                            FloorOptions o, int harmonics);
 
 }  // namespace talus::simrun

@@ -35,11 +35,17 @@ StridePlanFile load_stride_plan(const std::string& path) {
   f.heel.harmonics = static_cast<int>(c.size() / 2);
   f.heel.enabled = true;
   if (n.has("heel_force_mps2")) {
-    f.heel_force_mps2 =
-        n.required_list("heel_force_mps2", 1, 2 * adaptive::kMaxPhaseHarmonics + 1, Range<double>{-2.0e4, 2.0e4});
+    f.heel_force_mps2 = n.required_list("heel_force_mps2", 1, 2 * adaptive::kMaxPhaseHarmonics + 1,
+                                        Range<double>{-kMaxPlanHeelForceMps2, kMaxPlanHeelForceMps2});
     if (f.heel_force_mps2.size() % 2 == 0)
       n.fail("heel_force_mps2",
              "needs 2J + 1 values ([c0, a_1, b_1, ...]), got " + std::to_string(f.heel_force_mps2.size()));
+    double force = 0.0;
+    for (double v : f.heel_force_mps2) force += std::abs(v);
+    if (force > kMaxPlanHeelForceMps2)
+      n.fail("heel_force_mps2", "the heel force could reach " + std::to_string(force) +
+                                    " m/s^2 (sum of |c|); a plan's is at most " +
+                                    std::to_string(kMaxPlanHeelForceMps2) + " m/s^2, 10 kN on the 0.5 kg heel");
   }
   root.finish();
   return f;

@@ -28,6 +28,9 @@ struct StridePlanFile {
 // The largest offset a plan may ask of the heel: |delta| <= sum |c| <= this. A plan moves the
 // heel early by a few mm; more is a broken file, not a plan.
 inline constexpr double kMaxPlanOffsetM = 0.02;
+// The largest heel force a plan may give the phase model, |a_4 d| <= sum |c| [m/s^2]: 10 kN on the
+// 0.5 kg heel, far above a walking subject's (the shipped plan's sum is 715).
+inline constexpr double kMaxPlanHeelForceMps2 = 2.0e4;
 
 StridePlanFile load_stride_plan(const std::string& path);
 void write_stride_plan(const StridePlanFile& plan, const std::string& path, const std::string& header_comment);

@@ -105,6 +105,7 @@ TEST(StridePlanFile, BadPlansAreRefusedWithFileLineAndKey) {
         Case{"[1.0e-4, 2.0e-4, -1.0e-4]", "[1.0e-2, 1.0e-2, -1.0e-2]", "the offset could reach 30"},
         Case{"[1.0e-4, 2.0e-4, -1.0e-4]", "[1.0e-4, .nan, -1.0e-4]", "stride_plan.heel_offset_m"},
         Case{"  period_s: 1.5\n", "", "missing required key 'period_s'"},
+        Case{"[9.0, 100.0, -14.0]", "[9.0, 15000.0, -14000.0]", "the heel force could reach"},
         Case{"  period_s: 1.5\n", "  period_s: 3.5\n", "stride_plan.period_s: 3.5 is out of range"},
         Case{"  limit_fill: 1\n", "  limit_fill: 1\n  limt_fill: 1\n", "unknown key"}}) {
     std::string text = good;

@@ -256,9 +256,9 @@ TEST(Table73, LearnedPhaseAtDetectionPutsTheHeelOnTheWearersGait) {
 TEST(DemoWorld, ShippedRigWalksTheDefaultSubjectAsTable73Does) {
   // ./talus demo's world offline (bridge.yaml + controller.yaml, as talus-sim --rig): Table 7.3's
   // subject 2 (58 kg, 0.67 Hz, the wearer layer on, grf 1 in the heel window) with the shipped
-  // adaptive law. 60 s from rest: 3.15 mm RMS (the first stride, before the first strike, reaches
-  // 41 mm; over DDS `./talus demo --duration 60` gives the same 3.15 mm). The orthosis-alone world
-  // the demo ran before gave 5.27 mm over 20 s.
+  // adaptive law and the subject's stride plan. 60 s from rest: 2.54 mm RMS (the first stride, before
+  // the first strike, reaches 41 mm; over DDS `./talus demo --duration 60` gave 2.41 mm). Before the
+  // plan 3.15 mm; the orthosis-alone world the demo ran before that gave 5.27 mm over 20 s.
   const auto [status, out] = talus::testing::run_talus_sim(std::string("--rig --config-dir ") + TALUS_SOURCE_DIR +
                                                            "/config --duration 60 --json --quiet");
   ASSERT_EQ(status, 0) << out;
@@ -269,7 +269,8 @@ TEST(DemoWorld, ShippedRigWalksTheDefaultSubjectAsTable73Does) {
   std::printf("demo world: heel error %.2f mm RMS, max %.1f mm, %d strides\n", rms_mm,
               t["heel_error_mm"]["max"].get<double>(), t["strides"].get<int>());
   EXPECT_EQ(t["strides"].get<int>(), 41) << "60 s of 1.4925 s strides: the bridge walks the default subject";
-  EXPECT_LE(rms_mm, 3.5);
+  // With the subject's stride plan 2.54 mm (session 30); without it (plan_file: "") 3.16 mm.
+  EXPECT_LE(rms_mm, 3.0);
 }
 
 TEST(Table73, StridePlanHalvesTheAdaptiveErrorAndKeepsItWithinTwiceTheThesis) {

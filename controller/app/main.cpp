@@ -242,6 +242,13 @@ int main(int argc, char** argv) {
     Controller controller(cfg, sys);
     apply_loop_realtime(cfg.realtime);  // the thread that answers every sample
     spdlog::info("device {} law {}", cfg.device.name, law_name(cfg.law));
+    if (cfg.reference.plan.enabled && cfg.device.kind != msg::DEVICE_KIND_CABLE) {
+      spdlog::info(
+          "stride plan {}: made for a {:.4f} s stride, applies within {:.0f} % of it once the learned phase has "
+          "settled ({} harmonics)",
+          cfg.reference.plan_file, cfg.reference.plan.period_s, 100 * cfg.reference.plan_period_tolerance,
+          cfg.reference.plan.harmonics);
+    }
     controller.set_stats_after(stats_after_s);
     controller.run(duration_s);
     if (!stats_json.empty()) write_json_file(stats_json, controller.run_stats());

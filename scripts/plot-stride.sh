@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # One stride of Table 7.3's subject 2 (58 kg, 0.67 Hz, realistic plant + wearer, FSR reference) per
-# law, from talus-sim CSV traces: the original reference, the shaped reference, the heel with the
-# shipped configuration (shaping off) and with reference.shaping on, and the motor current against
-# its limit; and the tracking floor's stride (talus-sim --table 7.3 --floor-csv): the best any
+# law, from talus-sim CSV traces: the original reference, the reference with the subject's stride
+# plan and the shaped reference, the heel with the shipped configuration (the plan), without the
+# plan and with reference.shaping on, and the motor current against its limit; and the tracking floor's stride (talus-sim --table 7.3 --floor-csv): the best any
 # controller could do on the actuator, with its force against both limits. Needs gnuplot
 # (Debian: gnuplot-nox); the tests do not.
 #   scripts/plot-stride.sh [BUILD_DIR] [OUT_DIR]     (defaults build/release, docs/img)
@@ -22,6 +22,11 @@ sed -e 's|^\(    enabled:\) false|\1 true|' -e "s|motor_file: plant/|motor_file:
     -e "s|params_file: controller/|params_file: $ROOT/config/controller/|" \
     -e "s|^\(  plan_file:\) .*|\1 \"\"|" "$CFG" > "$TMP/shaped.yaml"  # shaping instead of the stride plan
 grep -q '^    enabled: true' "$TMP/shaped.yaml" || { echo "plot-stride.sh: reference.shaping.enabled not found in $CFG" >&2; exit 2; }
+# The shipped controller.yaml without the subject's stride plan: both laws on the reference itself.
+sed -e "s|motor_file: plant/|motor_file: $ROOT/config/plant/|" \
+    -e "s|params_file: controller/|params_file: $ROOT/config/controller/|" \
+    -e "s|^\(  plan_file:\) .*|\1 \"\"|" "$CFG" > "$TMP/noplan.yaml"
+grep -q '^  plan_file: ""' "$TMP/noplan.yaml" || { echo "plot-stride.sh: reference.plan_file not found in $CFG" >&2; exit 2; }
 STRIDE=12  # the 13th stride (0-based): the phase model and the learned phase at detection have converged
 run() {  # law config out.csv
   "$SIM" --controller-config "$2" --law "$1" --plant realistic --layer wearer=1 --weight 58 --stride 1.4925 \
@@ -34,6 +39,7 @@ run() {  # law config out.csv
 for law in adaptive pid; do
   run "$law" "$CFG" "$TMP/$law-plain.dat"
   run "$law" "$TMP/shaped.yaml" "$TMP/$law-shaped.dat"
+  run "$law" "$TMP/noplan.yaml" "$TMP/$law-noplan.dat"
   gnuplot <<GP
 set terminal pngcairo size 1000,760 font ",11"
 set output "$OUT/stride-$law.png"
@@ -43,13 +49,16 @@ set key outside right
 set ylabel "heel z [mm]"
 set xrange [0:100]
 plot "$TMP/$law-plain.dat" u 1:2 w l lw 2 lc rgb "black" t "reference", \
+     "$TMP/$law-plain.dat" u 1:3 w l lw 2 dt 2 lc rgb "#2ca02c" t "with the stride plan", \
      "$TMP/$law-shaped.dat" u 1:3 w l lw 2 dt 2 lc rgb "gray40" t "shaped reference", \
-     "$TMP/$law-plain.dat" u 1:4 w l lw 1.5 lc rgb "#1f77b4" t "heel (shipped)", \
+     "$TMP/$law-plain.dat" u 1:4 w l lw 1.5 lc rgb "#1f77b4" t "heel (shipped: plan)", \
+     "$TMP/$law-noplan.dat" u 1:4 w l lw 1.5 lc rgb "#ff7f0e" t "heel (no plan)", \
      "$TMP/$law-shaped.dat" u 1:4 w l lw 1.5 lc rgb "#d62728" t "heel (shaped ref.)"
 set xlabel "the reference's gait phase [% of the stride]"
 set ylabel "motor current [A]"
 set yrange [-6:6]
-plot "$TMP/$law-plain.dat" u 1:5 w l lw 1.5 lc rgb "#1f77b4" t "shipped", \
+plot "$TMP/$law-plain.dat" u 1:5 w l lw 1.5 lc rgb "#1f77b4" t "shipped: plan", \
+     "$TMP/$law-noplan.dat" u 1:5 w l lw 1.5 lc rgb "#ff7f0e" t "no plan", \
      "$TMP/$law-shaped.dat" u 1:5 w l lw 1.5 lc rgb "#d62728" t "shaped ref.", \
      "$TMP/$law-plain.dat" u 1:6 w l lw 1 dt 3 lc rgb "black" t "+-limit", \
      "$TMP/$law-plain.dat" u 1:(-\$6) w l lw 1 dt 3 lc rgb "black" notitle

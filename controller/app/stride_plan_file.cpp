@@ -66,11 +66,7 @@ void write_stride_plan(const StridePlanFile& p, const std::string& path, const s
     if (!out) throw std::runtime_error("cannot write " + tmp);
     auto list = [&](const double* v, std::size_t n) {
       out << '[';
-      for (std::size_t i = 0; i < n; ++i) {
-        char b[32];
-        std::snprintf(b, sizeof b, "%.9g", v[i]);
-        out << (i ? ", " : "") << b;
-      }
+      for (std::size_t i = 0; i < n; ++i) out << (i ? ", " : "") << fmt(v[i]);
       out << "]\n";
     };
     out << header_comment;
@@ -96,9 +92,13 @@ void write_stride_plan(const StridePlanFile& p, const std::string& path, const s
       out << "  heel_force_mps2: ";
       list(p.heel_force_mps2.data(), p.heel_force_mps2.size());
     }
-    if (!out.flush()) throw std::runtime_error("cannot write " + tmp);
+    if (!out.flush()) {
+      out.close();
+      std::filesystem::remove(tmp);
+      throw std::runtime_error("cannot write " + tmp);
+    }
   }
-  std::filesystem::rename(tmp, path);
+  std::filesystem::rename(tmp, path);  // the plan is replaced whole or not at all
 }
 
 }  // namespace talus::controller

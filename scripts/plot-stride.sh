@@ -17,15 +17,16 @@ TMP="$(mktemp -d)"
 trap 'rm -rf "$TMP"' EXIT
 mkdir -p "$OUT"
 CFG="$ROOT/config/controller.yaml"
-# The shipped controller.yaml with shaping on (file paths made absolute for the copy).
-sed -e 's|^\(    enabled:\) false|\1 true|' -e "s|motor_file: plant/|motor_file: $ROOT/config/plant/|" \
-    -e "s|params_file: controller/|params_file: $ROOT/config/controller/|" \
-    -e "s|^\(  plan_file:\) .*|\1 \"\"|" "$CFG" > "$TMP/shaped.yaml"  # shaping instead of the stride plan
+# Copies of the shipped controller.yaml (file paths made absolute) without the stride plan: with
+# shaping on, and on the reference itself.
+copy_without_plan() {  # extra sed args...
+  sed -e "s|motor_file: plant/|motor_file: $ROOT/config/plant/|" \
+      -e "s|params_file: controller/|params_file: $ROOT/config/controller/|" \
+      -e "s|^\(  plan_file:\) .*|\1 \"\"|" "$@" "$CFG"
+}
+copy_without_plan -e 's|^\(    enabled:\) false|\1 true|' > "$TMP/shaped.yaml"
 grep -q '^    enabled: true' "$TMP/shaped.yaml" || { echo "plot-stride.sh: reference.shaping.enabled not found in $CFG" >&2; exit 2; }
-# The shipped controller.yaml without the subject's stride plan: both laws on the reference itself.
-sed -e "s|motor_file: plant/|motor_file: $ROOT/config/plant/|" \
-    -e "s|params_file: controller/|params_file: $ROOT/config/controller/|" \
-    -e "s|^\(  plan_file:\) .*|\1 \"\"|" "$CFG" > "$TMP/noplan.yaml"
+copy_without_plan > "$TMP/noplan.yaml"
 grep -q '^  plan_file: ""' "$TMP/noplan.yaml" || { echo "plot-stride.sh: reference.plan_file not found in $CFG" >&2; exit 2; }
 STRIDE=12  # the 13th stride (0-based): the phase model and the learned phase at detection have converged
 run() {  # law config out.csv

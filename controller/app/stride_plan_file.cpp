@@ -45,7 +45,7 @@ StridePlanFile load_stride_plan(const std::string& path) {
     if (force > kMaxPlanHeelForceMps2)
       n.fail("heel_force_mps2", "the heel force could reach " + std::to_string(force) +
                                     " m/s^2 (sum of |c|); a plan's is at most " +
-                                    std::to_string(kMaxPlanHeelForceMps2) + " m/s^2, 10 kN on the 0.5 kg heel");
+                                    std::to_string(kMaxPlanHeelForceMps2) + " m/s^2");
   }
   root.finish();
   return f;

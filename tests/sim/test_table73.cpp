@@ -331,3 +331,24 @@ TEST(Table73, StridePlanForAnotherCadenceIsNotApplied) {
   ASSERT_TRUE(c.ok) << c.failure;
   EXPECT_GT(c.rms_bound_m, 1e-4);
 }
+
+TEST(Table73, StridePlanWaitsForTheLearnedPhaseToSettle) {
+  // At 1.0 Hz the strides are more than half saturated, so the learned phase at detection never
+  // updates: the plan's heel offset, indexed by that phase, must not apply (the table's 1.0 Hz row:
+  // "not engaged"). With the phase fixed instead (calibrate_phase off) the same plan does apply.
+  Table73Options o = short_options();
+  o.floor_options.step_s = 0.004;
+  const auto plan = table73_stride_plan(o, 58.0, 1.0);
+  RunConfig learned = table73_config(o, 58.0, 1.0, talus::msg::LAW_ADAPTIVE_BACKSTEPPING);
+  ASSERT_TRUE(learned.controller.reference.gait.calibration.enabled);
+  learned.controller.reference.plan = plan.heel;
+  RunConfig fixed = learned;
+  fixed.controller.reference.gait.calibration.enabled = false;
+  const RunResult a = run(learned), b = run(fixed);
+  ASSERT_TRUE(a.ok) << a.failure;
+  ASSERT_TRUE(b.ok) << b.failure;
+  std::printf("1.0 Hz: plan offset applied %.3f mm RMS with the learned phase, %.3f mm with a fixed phase\n",
+              a.rms_bound_m * 1e3, b.rms_bound_m * 1e3);
+  EXPECT_EQ(a.rms_bound_m, 0.0);
+  EXPECT_GT(b.rms_bound_m, 1e-4);
+}

@@ -713,7 +713,7 @@ int main(int argc, char** argv) {
       o.progress = !quiet;
       if (!write_plan.empty()) {
         // The subject's plan, as Table 7.3 makes it for its rows.
-        const double kg = weight > 0 ? weight : 58.0;
+        const double kg = weight > 0 ? weight : kTable73[1].weight_kg;  // the default subject: Table 7.3's subject 2
         if (!quiet)
           std::fprintf(stderr, "stride plan: %.0f kg, %.2f Hz, %.0f %% of the limits ...\n", kg, o.stride_hz,
                        100 * plan_fill);

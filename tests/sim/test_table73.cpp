@@ -75,12 +75,20 @@ TEST(Table73, CliJsonHasThePromisedShape) {
       EXPECT_TRUE(s[law]["rms_bound_m"].is_number());
       EXPECT_TRUE(s[law]["rms_vs_gait_m"].is_number());
       EXPECT_TRUE(s[law]["phase_at_detection"].is_number());
+      const auto& tenths = s[law]["saturated_by_tenth"];
+      ASSERT_EQ(tenths.size(), 10u) << s[law].dump();
+      double sum = 0.0;
+      for (const auto& f : tenths) sum += f.get<double>();
+      EXPECT_NEAR(sum, s[law]["saturated_fraction_after_warmup"].get<double>(), 1e-12) << law;
     }
     // The tracking floor: the best any controller could do, so below both laws.
     ASSERT_TRUE(s["floor"].is_object()) << s.dump();
     EXPECT_TRUE(s["floor"]["converged"].get<bool>());
     for (const char* k : {"rms_m", "max_abs_m", "shift_s", "rms_vs_gait_m", "rms_unsaturated_m", "limit_fraction"})
       EXPECT_TRUE(s["floor"][k].is_number()) << k;
+    double at_limit = 0.0;
+    for (const auto& f : s["floor"]["limit_by_tenth"]) at_limit += f.get<double>();
+    EXPECT_NEAR(at_limit, s["floor"]["limit_fraction"].get<double>(), 1e-9);
     EXPECT_LT(s["floor"]["rms_m"].get<double>(), s["adaptive"]["rms_m"].get<double>());
     EXPECT_LT(s["floor"]["rms_m"].get<double>(), s["pid"]["rms_m"].get<double>());
   }
@@ -105,6 +113,29 @@ TEST(Table73, ARowWithoutAFloorSaysWhyAndTheTableStillPrints) {
     EXPECT_TRUE(s["adaptive"]["rms_m"].is_number());
     ASSERT_TRUE(s["floor"].contains("error")) << s["floor"].dump();
     EXPECT_NE(s["floor"]["error"].get<std::string>().find("motor and screw layers"), std::string::npos);
+  }
+}
+
+TEST(Table73, TheLawsSaturateAtHeelStrikeAndPushOff) {
+  // Where the 5 % saturation target is missed (docs/controllers.md, "Where the laws saturate"): for
+  // subject 2 on the reference (shipped gains) both laws saturate in the tenth after the heel strike
+  // and around push-off (40-70 % of the stride), not in mid-stance or swing.
+  const Table73Options o = short_options();
+  for (auto law : {talus::msg::LAW_ADAPTIVE_BACKSTEPPING, talus::msg::LAW_PID}) {
+    const RunResult r = run(table73_config(o, 58.0, 0.67, law));
+    ASSERT_TRUE(r.ok) << r.failure;
+    double sum = 0.0;
+    for (const double f : r.saturated_by_tenth) sum += f;
+    EXPECT_NEAR(sum, r.saturated_fraction_after_warmup, 1e-12);
+    const auto& t = r.saturated_by_tenth;
+    std::printf(
+        "%s: saturated %.1f %%, heel strike (0-10 %%) %.1f, push-off (40-70 %%) %.1f, mid-stance "
+        "(20-40 %%) %.1f\n",
+        law == talus::msg::LAW_PID ? "PID" : "adaptive", 100 * sum, 100 * t[0], 100 * (t[4] + t[5] + t[6]),
+        100 * (t[2] + t[3]));
+    EXPECT_GT(t[0], 0.02);
+    EXPECT_GT(t[0] + t[4] + t[5] + t[6], 0.7 * sum);
+    EXPECT_LT(t[2] + t[3], 0.005);
   }
 }
 

@@ -188,6 +188,7 @@ json law_rms_json(const LawRms& l) {
          {"max_abs_m", l.max_abs_m},
          {"saturated_fraction", l.saturated_fraction},
          {"saturated_fraction_after_warmup", l.saturated_fraction_after_warmup},
+         {"saturated_by_tenth", l.saturated_by_tenth},
          {"rms_shaped_m", l.rms_tracked_m},
          {"rms_bound_m", l.rms_bound_m},
          {"rms_vs_gait_m", l.rms_vs_gait_m},
@@ -206,6 +207,7 @@ json floor_json(const FloorResult& f) {
               {"rms_vs_gait_m", f.rms_vs_gait_m},
               {"rms_unsaturated_m", f.rms_unsaturated_m},
               {"limit_fraction", f.limit_fraction},
+              {"limit_by_tenth", f.limit_by_tenth},
               {"current_limit_fraction", f.force_limit_fraction},
               {"voltage_limit_fraction", f.voltage_limit_fraction},
               {"limit_fill", f.limit_fill},
@@ -308,6 +310,9 @@ int print_table73(const Table73Options& o, bool as_json, const std::string& floo
                {"gamma", o.base.controller.adaptive.gains.gamma},
                {"grf_scale", o.base.world.grf_scale},
                {"saturated_fraction", "of all ticks of the run, warm-up included"},
+               {"saturated_by_tenth",
+                "of the ticks after warm-up, those saturated with the wearer's true gait phase in each tenth of the "
+                "stride (the first: heel strike to 10 %); the ten sum to saturated_fraction_after_warmup"},
                {"rms_m", "z_h - the original (target) reference"},
                {"rms_shaped_m", "z_h - the shaped reference the law tracked"},
                {"rms_bound_m", "shaped - original reference: no law on this actuator does better"},
@@ -401,6 +406,33 @@ int print_table73(const Table73Options& o, bool as_json, const std::string& floo
     std::printf("%7d %5.0f | adaptive %6.2f  phase %.3f | PID %6.2f  phase %.3f\n", r.subject.number,
                 r.subject.weight_kg, r.adaptive.rms_vs_gait_m * 1e3, r.adaptive.phase_at_detection,
                 r.pid.rms_vs_gait_m * 1e3, r.pid.phase_at_detection);
+  }
+  std::printf(
+      "\nwhere the laws saturate [%% of the ticks after warm-up, by tenth of the wearer's stride; 0: heel strike to "
+      "10 %%]:\n%-27s |",
+      "");
+  for (int k = 0; k < 10; ++k) std::printf(" %4d", k);
+  std::printf(" |  all\n");
+  auto tenths_row = [](const char* label, const char* law, const LawRms& l) {
+    if (!l.ok) return;
+    std::printf("%-13s %-13s |", label, law);
+    for (const double f : l.saturated_by_tenth) std::printf(" %4.1f", 100 * f);
+    std::printf(" | %4.1f\n", 100 * l.saturated_fraction_after_warmup);
+  };
+  for (const auto& r : t.subjects) {
+    char label[32];
+    std::snprintf(label, sizeof label, "%7d %5.0f", r.subject.number, r.subject.weight_kg);
+    if (r.floor.error.empty() && r.floor.period_s > 0.0) {
+      std::printf("%-13s %-13s |", label, "floor");
+      for (const double f : r.floor.limit_by_tenth) std::printf(" %4.1f", 100 * f);
+      std::printf(" | %4.1f  (at a limit)\n", 100 * r.floor.limit_fraction);
+    }
+    tenths_row(label, "adaptive", r.adaptive);
+    tenths_row(label, "PID", r.pid);
+    if (o.plan_fill > 0.0 && r.planned.error.empty() && r.planned.computed) {
+      tenths_row(label, "adaptive+plan", r.planned.adaptive);
+      tenths_row(label, "PID+plan", r.planned.pid);
+    }
   }
   if (o.floor) {
     std::printf(

@@ -173,6 +173,7 @@ RunResult run(const RunConfig& cfg) {
   double sum_e2 = 0.0, sum_e2_cycle = 0.0, last_cycle_e2 = 0.0;
   double sum_e2_rms = 0.0, sum_f2 = 0.0, sum_tracked2 = 0.0, sum_bound2 = 0.0, sum_gait2 = 0.0;
   std::int64_t n_rms = 0, n_sat = 0, n_sat_rms = 0;
+  std::array<std::int64_t, 10> n_sat_tenth{};
   uint32_t strikes = 0;
   res.strides.reserve(static_cast<std::size_t>(duration / 0.4) + 8);
   StrideStats cur{0.0, world.gait().period_s, 0.0, 0.0};
@@ -241,6 +242,8 @@ RunResult run(const RunConfig& cfg) {
       const double eg = tr.x2_m - world.wearer_gait_z_m();
       sum_gait2 += eg * eg;
       n_sat_rms += a.out.saturated;
+      if (a.out.saturated)
+        ++n_sat_tenth[std::min<std::size_t>(9, static_cast<std::size_t>(10.0 * std::max(0.0, g.phase)))];
       ++n_rms;
     }
     cur.max_abs_m = std::max(cur.max_abs_m, std::abs(e));
@@ -286,6 +289,8 @@ RunResult run(const RunConfig& cfg) {
   res.rms_vs_gait_m = n_rms > 0 ? std::sqrt(sum_gait2 / static_cast<double>(n_rms)) : 0.0;
   res.phase_at_detection = fsr ? law.phase_at_detection() : std::numeric_limits<double>::quiet_NaN();
   res.saturated_fraction_after_warmup = n_rms > 0 ? static_cast<double>(n_sat_rms) / static_cast<double>(n_rms) : 0.0;
+  for (std::size_t k = 0; k < n_sat_tenth.size(); ++k)
+    res.saturated_by_tenth[k] = n_rms > 0 ? static_cast<double>(n_sat_tenth[k]) / static_cast<double>(n_rms) : 0.0;
   res.rms_force_n = res.ticks > 0 ? std::sqrt(sum_f2 / static_cast<double>(res.ticks)) : 0.0;
   res.saturated_fraction = res.ticks > 0 ? static_cast<double>(n_sat) / static_cast<double>(res.ticks) : 0.0;
   if (step_mode) {

@@ -155,6 +155,7 @@ LawRms law_rms(const RunResult& r, int warmup) {
   l.rms_vs_gait_m = r.rms_vs_gait_m;
   l.phase_at_detection = r.phase_at_detection;
   l.saturated_fraction_after_warmup = r.saturated_fraction_after_warmup;
+  l.saturated_by_tenth = r.saturated_by_tenth;
   return l;
 }
 }  // namespace

@@ -251,6 +251,7 @@ FloorResult tracking_floor(const world::SeaWorldParams& wp, const FloorOptions& 
     at_force += f;
     at_voltage += v;
     at_either += f || v;
+    if (f || v) res.limit_by_tenth[static_cast<std::size_t>(std::min(9, 10 * k / N))] += 1.0 / N;
   }
   res.force_limit_fraction = static_cast<double>(at_force) / N;
   res.voltage_limit_fraction = static_cast<double>(at_voltage) / N;

@@ -4,6 +4,7 @@
 // period, talus-controller's law (talus_controller_core: make_device_law from a ControllerConfig)
 // answers it, and its force (force-input plants) or current goes to the world over the next
 // period. Single process, no DDS, deterministic for a given configuration and seed.
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -98,6 +99,9 @@ struct RunResult {
   double rms_tracked_m = 0.0;                    // RMS of z_h - the shaped reference the law tracked         [m]
   double rms_bound_m = 0.0;                      // RMS of shaped - target: what the nut cannot follow         [m]
   double saturated_fraction_after_warmup = 0.0;  // of ticks in strides >= warmup_strides
+  // Where in the stride it saturated: share of those ticks saturated with the wearer's true gait phase in
+  // tenth k (k = 0: from the heel strike to 10 % of the stride); the ten sum to the fraction above.
+  std::array<double, 10> saturated_by_tenth{};
   // RMS of z_h - the healthy heel trajectory at the true gait phase (the wearer's own gait), same
   // samples: what the heel did for the wearer, whatever the reference's timing   [m]
   double rms_vs_gait_m = 0.0;

@@ -126,8 +126,9 @@ struct LawRms {
   double rms_tracked_m = 0.0;  // against the shaped reference the law tracked (= rms_m without shaping)
   double rms_bound_m = 0.0;    // shaped - original: what the nut cannot follow within the limits
   double saturated_fraction_after_warmup = 0.0;
-  double rms_vs_gait_m = 0.0;       // against the wearer's own gait (true phase)
-  double phase_at_detection = 0.0;  // the reference's, learned by the end of the run
+  std::array<double, 10> saturated_by_tenth{};  // RunResult's: where in the wearer's stride it saturated
+  double rms_vs_gait_m = 0.0;                   // against the wearer's own gait (true phase)
+  double phase_at_detection = 0.0;              // the reference's, learned by the end of the run
 };
 // Both laws again with the row's own stride plan (controller.yaml reference.plan_file made for that
 // subject and stride by make_stride_plan), unless Table73Options::plan_fill is 0.

@@ -13,6 +13,7 @@
 // reference is the wearer's own gait shifted in time, z_ref(t) = z_u(t + shift), the shift
 // searched over: a reference timed from a sensor is the gait shifted, so the floor is the
 // best over every timing a detector could give.
+#include <array>
 #include <string>
 #include <vector>
 
@@ -46,7 +47,9 @@ struct FloorResult {
   double force_limit_fraction = 0.0;    // share of the stride at the current limit (best shift)
   double voltage_limit_fraction = 0.0;  // share on the back-EMF line
   double limit_fraction = 0.0;          // at either
-  double rms_unsaturated_m = 0.0;       // the best at the best shift that never reaches a limit
+  // Share of the stride at either limit in each tenth of its phase (0: heel strike); sums to limit_fraction.
+  std::array<double, 10> limit_by_tenth{};
+  double rms_unsaturated_m = 0.0;  // the best at the best shift that never reaches a limit
   double force_limit_n = 0.0, stall_force_n = 0.0, emf_n_s_per_m = 0.0;  // the bounds used
   int iterations = 0;                                                    // ADMM, all solves
   // One stride at the best shift, on the grid: time, reference, heel, nut force, nut position

@@ -35,6 +35,9 @@ reference:
   # more speed or force than the actuator has, and the wearer's force along it as the adaptive phase model's prior.
   # Made before the trial for the subject's weight and stride: ./talus sim --write-plan plans/NAME.yaml --weight KG
   # --stride S. "" = none (both laws on the reference itself). This one: the default subject (bridge.yaml).
+  # plans/subject-2-headroom.yaml: the same subject on 80 % of the limits, for a law that should stay out of saturation
+  # (adaptive <= 5 % of the stride once settled, 1.5 mm against 1.2; docs/controllers.md, "Where the laws saturate");
+  # use it with adaptive.phase_model_harmonics: 16, so that the plan's heel force resolves the heel strike.
   plan_file: plans/subject-2.yaml
   plan_period_tolerance: 0.1      # the plan applies while the stride period is within 10 % of the plan's
   plan_settled_phase: 0.005       # and the learned phase at detection moved less than this at its last update
@@ -88,7 +91,7 @@ adaptive:
   freeze_on_saturation: true      # theta_hat held while the actuator saturates: no learning of the saturation as a disturbance. thesis: false
   # Phase-indexed disturbance model (docs/controllers-adaptive.md, "Phase-harmonic disturbance model"): the stride-periodic
   # heel force as a Fourier series in the gait phase, learned stride by stride from the observer. thesis: harmonics 0 (off)
-  phase_model_harmonics: 8        # Fourier terms J (0 = off); 4: Table 7.3 worse than 8, 12 / 16 no better
+  phase_model_harmonics: 8        # Fourier terms J (0 = off); 4: Table 7.3 worse than 8, 12 / 16 no better (16 with plans/*-headroom.yaml)
   phase_model_learning_rate: 0.1  # of the per-stride correction (0.3 and more drift over 14 strides without leakage)
   phase_model_forgetting: 0.1     # leakage per stride: psi <- (1 - sigma) psi + rate * correction (0: slow drift measured)
   phase_model_max_saturated_fraction: 0.35  # anti-windup: strides saturated longer than this are not learned from (the demo's 1 Hz world: 54 %)

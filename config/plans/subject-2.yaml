@@ -1,6 +1,6 @@
 # Stride plan (docs/controllers.md, "The stride plan"): the realistic orthosis with a 58 kg wearer
 # (config/plant/sim-sea.yaml) at a 1.4925 s stride, on 100 % of the actuator's current and back-EMF
-# limits. Written by: talus sim --write-plan FILE --weight 58 --stride 1.4925 --plan-fill 1
+# limits. Written by: talus sim --write-plan FILE --weight 58 --stride 1.4925373 --plan-fill 1 --plan-harmonics 30
 # Regenerate it when the plant, the wearer model or the laws' model change.
 stride_plan:
   weight_kg: 58                    # the subject it was made for [kg]

@@ -47,33 +47,36 @@ TEST(StridePlanFile, ShippedPlanIsWhatThePlantGivesToday) {
   // config/plans/subject-2.yaml is derived data: made from plant/sim-sea.yaml, the wearer model and
   // controller.yaml's model by talus-sim --write-plan. When one of them changes, this fails until the
   // plan is written again (the command is in the file's header).
+  // The same for its headroom plan (plans/subject-2-headroom.yaml, on 80 % of the limits).
   Table73Options o;
   apply_controller_file(kSrc + "controller.yaml", o.base);
   ASSERT_TRUE(o.base.controller.reference.plan.enabled) << "controller.yaml ships the default subject's plan";
-  const auto shipped = talus::controller::load_stride_plan(kSrc + "plans/subject-2.yaml");
-  o.plan_fill = shipped.limit_fill;
-  o.plan_harmonics = shipped.heel.harmonics;
-  const auto now = table73_stride_plan(o, shipped.weight_kg, 1.0 / shipped.heel.period_s);
-  double max_diff = 0.0;
-  for (int i = 0; i < 1000; ++i) {
-    const double ph = i / 1000.0;
-    const double a = talus::laws::stride_plan_offset(shipped.heel, ph, shipped.heel.period_s).z_m;
-    const double b = talus::laws::stride_plan_offset(now.heel, ph, now.heel.period_s).z_m;
-    max_diff = std::max(max_diff, std::abs(a - b));
+  for (const char* file : {"plans/subject-2.yaml", "plans/subject-2-headroom.yaml"}) {
+    SCOPED_TRACE(file);
+    const auto shipped = talus::controller::load_stride_plan(kSrc + file);
+    const auto now = table73_stride_plan(o, shipped.weight_kg, 1.0 / shipped.heel.period_s, shipped.limit_fill,
+                                         shipped.heel.harmonics);
+    double max_diff = 0.0;
+    for (int i = 0; i < 1000; ++i) {
+      const double ph = i / 1000.0;
+      const double a = talus::laws::stride_plan_offset(shipped.heel, ph, shipped.heel.period_s).z_m;
+      const double b = talus::laws::stride_plan_offset(now.heel, ph, now.heel.period_s).z_m;
+      max_diff = std::max(max_diff, std::abs(a - b));
+    }
+    double df = 0.0, f = 0.0;
+    ASSERT_EQ(shipped.heel_force_mps2.size(), now.heel_force_mps2.size());
+    for (std::size_t i = 0; i < now.heel_force_mps2.size(); ++i) {
+      df += std::pow(shipped.heel_force_mps2[i] - now.heel_force_mps2[i], 2);
+      f += std::pow(now.heel_force_mps2[i], 2);
+    }
+    std::printf("shipped plan against the plant today: heel offset %.2e mm apart at most, heel force %.2e relative\n",
+                max_diff * 1e3, std::sqrt(df / f));
+    EXPECT_LT(max_diff, 1e-5) << "regenerate: the command is in the file's header";
+    EXPECT_LT(std::sqrt(df / f), 1e-3);
+    // It is the default subject's: bridge.yaml's weight and stride.
+    EXPECT_EQ(shipped.weight_kg, 58.0);
+    EXPECT_NEAR(shipped.heel.period_s, 1.4925, 1e-3);
   }
-  double df = 0.0, f = 0.0;
-  ASSERT_EQ(shipped.heel_force_mps2.size(), now.heel_force_mps2.size());
-  for (std::size_t i = 0; i < now.heel_force_mps2.size(); ++i) {
-    df += std::pow(shipped.heel_force_mps2[i] - now.heel_force_mps2[i], 2);
-    f += std::pow(now.heel_force_mps2[i], 2);
-  }
-  std::printf("shipped plan against the plant today: heel offset %.2e mm apart at most, heel force %.2e relative\n",
-              max_diff * 1e3, std::sqrt(df / f));
-  EXPECT_LT(max_diff, 1e-5) << "regenerate: the command is in config/plans/subject-2.yaml's header";
-  EXPECT_LT(std::sqrt(df / f), 1e-3);
-  // It is the default subject's: bridge.yaml's weight and stride.
-  EXPECT_EQ(shipped.weight_kg, 58.0);
-  EXPECT_NEAR(shipped.heel.period_s, 1.4925, 1e-3);
 }
 
 TEST(StridePlanFile, AWrittenPlanReadsBackAsWritten) {

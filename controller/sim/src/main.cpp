@@ -225,6 +225,7 @@ json planned_json(const PlannedLaws& p) {
   if (!p.error.empty()) return json{{"error", p.error}};
   return json{{"limit_fill", p.limit_fill},
               {"rms_vs_reference_m", p.rms_vs_reference_m},
+              {"phase_model_harmonics", p.phase_harmonics},
               {"adaptive", law_rms_json(p.adaptive)},
               {"pid", law_rms_json(p.pid)}};
 }
@@ -285,6 +286,7 @@ int print_table73(const Table73Options& o, bool as_json, const std::string& floo
            {"floor", floor_json(r.floor)},
            {"plan_follower", follower_json(r.floor, r.follower)},
            {"stride_plan", planned_json(r.planned)},
+           {"stride_plan_headroom", planned_json(r.headroom)},
            {"thesis",
             {{"adaptive_rms_m", r.subject.thesis_adaptive_rms_m}, {"pid_rms_m", r.subject.thesis_pid_rms_m}}}});
     }
@@ -295,7 +297,8 @@ int print_table73(const Table73Options& o, bool as_json, const std::string& floo
                        {"pid", law_rms_json(r.pid)},
                        {"floor", floor_json(r.floor)},
                        {"plan_follower", follower_json(r.floor, r.follower)},
-                       {"stride_plan", planned_json(r.planned)}});
+                       {"stride_plan", planned_json(r.planned)},
+                       {"stride_plan_headroom", planned_json(r.headroom)}});
     }
     json out{{"subjects", subjects},
              {"sweep", sweep},
@@ -330,6 +333,9 @@ int print_table73(const Table73Options& o, bool as_json, const std::string& floo
                 "--write-plan): the floor at the reference's own timing on limit_fill of the limits, its heel as the "
                 "reference's offset and its heel force as the adaptive phase model's prior; rms_vs_reference_m: the "
                 "plan's own heel against the reference"},
+               {"stride_plan_headroom",
+                "the same with a plan on limit_fill of the limits that leaves the laws headroom, its offset and the "
+                "adaptive phase model on phase_model_harmonics Fourier terms"},
                {"calibrate_phase", o.base.controller.reference.gait.calibration.enabled},
                {"shaping", shaping_json(o.base.controller)}}}};
     std::cout << out.dump(2) << "\n";
@@ -374,12 +380,7 @@ int print_table73(const Table73Options& o, bool as_json, const std::string& floo
     std::printf("%5.2f Hz      | %s | %s | %6.2f | %7.2f\n", r.stride_hz, cell(r.adaptive).c_str(), cell(r.pid).c_str(),
                 r.pid.rms_bound_m * 1e3, ratio(r.pid.rms_m, r.adaptive.rms_m));
   }
-  if (o.plan_fill > 0.0) {
-    std::printf(
-        "\nwith the subject's stride plan (controller.yaml reference.plan_file, made for the row's weight and stride "
-        "on %.0f %% of the limits; its heel force is the adaptive phase model's prior): RMS against the same "
-        "reference; plan: the plan's own heel against it\n",
-        100 * o.plan_fill);
+  auto planned_rows = [&](PlannedLaws Table73Row::*in_subject, PlannedLaws SweepRow::*in_sweep) {
     auto planned_row = [&](const char* label, const PlannedLaws& p) {
       if (!p.error.empty()) {
         std::printf("%-13s | no stride plan: %s\n", label, p.error.c_str());
@@ -393,12 +394,27 @@ int print_table73(const Table73Options& o, bool as_json, const std::string& floo
     char label[32];
     for (const auto& r : t.subjects) {
       std::snprintf(label, sizeof label, "%7d %5.0f", r.subject.number, r.subject.weight_kg);
-      planned_row(label, r.planned);
+      planned_row(label, r.*in_subject);
     }
     for (const auto& r : t.sweep) {
       std::snprintf(label, sizeof label, "%5.2f Hz", r.stride_hz);
-      planned_row(label, r.planned);
+      planned_row(label, r.*in_sweep);
     }
+  };
+  if (o.plan_fill > 0.0) {
+    std::printf(
+        "\nwith the subject's stride plan (controller.yaml reference.plan_file, made for the row's weight and stride "
+        "on %.0f %% of the limits; its heel force is the adaptive phase model's prior): RMS against the same "
+        "reference; plan: the plan's own heel against it\n",
+        100 * o.plan_fill);
+    planned_rows(&Table73Row::planned, &SweepRow::planned);
+  }
+  if (o.headroom_fill > 0.0) {
+    std::printf(
+        "\nwith a headroom plan (on %.0f %% of the limits, its offset and the adaptive phase model on %d Fourier "
+        "terms; config/plans/subject-2-headroom.yaml is subject 2's)\n",
+        100 * o.headroom_fill, o.headroom_harmonics);
+    planned_rows(&Table73Row::headroom, &SweepRow::headroom);
   }
   std::printf("\nagainst the wearer's own gait (true phase) [mm], and the phase at detection the reference %s:\n",
               o.base.controller.reference.gait.calibration.enabled ? "learned" : "was given");
@@ -429,9 +445,13 @@ int print_table73(const Table73Options& o, bool as_json, const std::string& floo
     }
     tenths_row(label, "adaptive", r.adaptive);
     tenths_row(label, "PID", r.pid);
-    if (o.plan_fill > 0.0 && r.planned.error.empty() && r.planned.computed) {
+    if (r.planned.error.empty() && r.planned.computed) {
       tenths_row(label, "adaptive+plan", r.planned.adaptive);
       tenths_row(label, "PID+plan", r.planned.pid);
+    }
+    if (r.headroom.error.empty() && r.headroom.computed) {
+      tenths_row(label, "adaptive+hdrm", r.headroom.adaptive);
+      tenths_row(label, "PID+hdrm", r.headroom.pid);
     }
   }
   if (o.floor) {
@@ -489,6 +509,8 @@ int main(int argc, char** argv) {
   bool no_plan = false;
   std::string write_plan;
   int plan_harmonics = 30;
+  double headroom_fill = 0.8;
+  int headroom_harmonics = 16;
   std::string floor_csv;
 
   app.add_option("--table", table,
@@ -500,13 +522,20 @@ int main(int argc, char** argv) {
                  "--table 7.3: share of the actuator's limits the tracking floor's plan may use (1 = all)")
       ->check(CLI::Range(0.05, 1.0));
   app.add_option("--floor-csv", floor_csv, "--table 7.3: write subject 2's floor stride as CSV (plot-stride.sh)");
-  app.add_flag("--no-plan", no_plan, "--table 7.3: skip the laws' runs with each row's stride plan");
+  app.add_flag("--no-plan", no_plan,
+               "--table 7.3: skip the laws' runs with each row's stride plans (the plan and the headroom plan)");
   app.add_option("--write-plan", write_plan,
                  "Write the stride plan of a subject (--weight, default 58 kg) at a stride (--stride, default "
                  "1/0.67 s) on --plan-fill of the limits, for controller.yaml reference.plan_file");
   app.add_option("--plan-fill", plan_fill,
                  "--table 7.3, --write-plan: share of the actuator's limits the stride plan may use (default 1)")
       ->check(CLI::Range(0.05, 1.0));
+  app.add_option("--headroom-fill", headroom_fill,
+                 "--table 7.3: share of the limits the headroom plan may use (default 0.8; 0 = skip those runs)")
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--headroom-harmonics", headroom_harmonics,
+                 "--table 7.3: Fourier terms of the headroom plan's offset and of the adaptive phase model in its runs")
+      ->check(CLI::Range(1, talus::adaptive::kMaxPhaseHarmonics));
   app.add_option("--plan-harmonics", plan_harmonics, "--table 7.3: Fourier terms of the stride plan")
       ->check(CLI::Range(1, 64));
   app.add_option("--floor-step", floor_step, "--table 7.3: the tracking floor's input grid [s] (default 0.002)")
@@ -740,6 +769,8 @@ int main(int argc, char** argv) {
       o.floor_options.limit_fill = floor_fill;
       o.plan_fill = no_plan ? 0.0 : plan_fill;
       o.plan_harmonics = plan_harmonics;
+      o.headroom_fill = no_plan ? 0.0 : headroom_fill;
+      o.headroom_harmonics = headroom_harmonics;
       o.floor_options.step_s = floor_step;
       o.threads = threads;
       o.progress = !quiet;
@@ -756,9 +787,10 @@ int main(int argc, char** argv) {
             head, sizeof head,
             "# Stride plan (docs/controllers.md, \"The stride plan\"): the realistic orthosis with a %.0f kg wearer\n"
             "# (config/plant/sim-sea.yaml) at a %.4f s stride, on %.0f %% of the actuator's current and back-EMF\n"
-            "# limits. Written by: talus sim --write-plan FILE --weight %.0f --stride %.4f --plan-fill %g\n"
+            "# limits. Written by: talus sim --write-plan FILE --weight %.0f --stride %.8g --plan-fill %g "
+            "--plan-harmonics %d\n"
             "# Regenerate it when the plant, the wearer model or the laws' model change.\n",
-            kg, 1.0 / o.stride_hz, 100 * plan_fill, kg, 1.0 / o.stride_hz, plan_fill);
+            kg, 1.0 / o.stride_hz, 100 * plan_fill, kg, 1.0 / o.stride_hz, plan_fill, o.plan_harmonics);
         talus::controller::write_stride_plan(plan, write_plan, head);
         std::printf("%s: %d harmonics, the plan's heel %.3f mm RMS from the reference\n", write_plan.c_str(),
                     plan.heel.harmonics, plan.rms_vs_reference_m * 1e3);

@@ -161,10 +161,14 @@ LawRms law_rms(const RunResult& r, int warmup) {
 }  // namespace
 
 controller::StridePlanFile table73_stride_plan(const Table73Options& o, double weight_kg, double stride_hz) {
+  return table73_stride_plan(o, weight_kg, stride_hz, o.plan_fill, o.plan_harmonics);
+}
+
+controller::StridePlanFile table73_stride_plan(const Table73Options& o, double weight_kg, double stride_hz, double fill,
+                                               int harmonics) {
   FloorOptions f = o.floor_options;
-  f.limit_fill = o.plan_fill;
-  return make_stride_plan(table73_floor_world(o, weight_kg, stride_hz), o.base.controller.model.design(), f,
-                          o.plan_harmonics);
+  f.limit_fill = fill;
+  return make_stride_plan(table73_floor_world(o, weight_kg, stride_hz), o.base.controller.model.design(), f, harmonics);
 }
 
 Table73Result run_table73(const Table73Options& o) {
@@ -175,6 +179,7 @@ Table73Result run_table73(const Table73Options& o) {
     FloorResult* floor;  // a floor job (and the plan follower's run) instead of a law run
     PlanFollowerResult* follower;
     const controller::StridePlanFile* plan;  // the law runs with this stride plan (nullptr: none)
+    int phase_harmonics;                     // the adaptive phase model's terms (0: controller.yaml's)
   };
   Table73Result t;
   for (int s : o.subjects) {
@@ -187,19 +192,29 @@ Table73Result run_table73(const Table73Options& o) {
   struct PlanJob {
     double weight_kg, hz;
     PlannedLaws* row;
+    double fill;
+    int harmonics, phase_harmonics;  // the plan's offset terms; the phase model's in its runs (0: as configured)
     controller::StridePlanFile plan;
   };
   std::vector<PlanJob> plans;
-  if (o.plan_fill > 0.0) {
-    for (auto& r : t.subjects) plans.push_back({r.subject.weight_kg, o.stride_hz, &r.planned, {}});
-    for (auto& r : t.sweep) plans.push_back({w_sweep, r.stride_hz, &r.planned, {}});
-  }
+  const int configured_j = o.base.controller.adaptive.phase_model.harmonics;
+  auto add_plans = [&](double fill, int harmonics, int phase_harmonics, PlannedLaws Table73Row::*in_subject,
+                       PlannedLaws SweepRow::*in_sweep) {
+    if (fill <= 0.0) return;
+    for (auto& r : t.subjects)
+      plans.push_back({r.subject.weight_kg, o.stride_hz, &(r.*in_subject), fill, harmonics, phase_harmonics, {}});
+    for (auto& r : t.sweep)
+      plans.push_back({w_sweep, r.stride_hz, &(r.*in_sweep), fill, harmonics, phase_harmonics, {}});
+  };
+  add_plans(o.plan_fill, o.plan_harmonics, 0, &Table73Row::planned, &SweepRow::planned);
+  add_plans(o.headroom_fill, o.headroom_harmonics, o.headroom_harmonics, &Table73Row::headroom, &SweepRow::headroom);
   parallel_for(static_cast<int>(plans.size()), o.threads, [&](int i) {
     PlanJob& p = plans[static_cast<std::size_t>(i)];
     p.row->computed = true;
-    p.row->limit_fill = o.plan_fill;
+    p.row->limit_fill = p.fill;
+    p.row->phase_harmonics = p.phase_harmonics > 0 ? p.phase_harmonics : configured_j;
     try {
-      p.plan = table73_stride_plan(o, p.weight_kg, p.hz);
+      p.plan = table73_stride_plan(o, p.weight_kg, p.hz, p.fill, p.harmonics);
       p.row->rms_vs_reference_m = p.plan.rms_vs_reference_m;
     } catch (const std::exception& e) {  // a world without a floor (layers off): the row says why
       p.row->error = e.what();
@@ -210,13 +225,14 @@ Table73Result run_table73(const Table73Options& o) {
   });
   std::vector<Job> jobs;
   auto add = [&](double kg, double hz, auto& row) {
-    jobs.push_back({kg, hz, msg::LAW_ADAPTIVE_BACKSTEPPING, &row.adaptive, nullptr, nullptr, nullptr});
-    jobs.push_back({kg, hz, msg::LAW_PID, &row.pid, nullptr, nullptr, nullptr});
-    if (o.floor) jobs.push_back({kg, hz, msg::LAW_PID, nullptr, &row.floor, &row.follower, nullptr});
+    jobs.push_back({kg, hz, msg::LAW_ADAPTIVE_BACKSTEPPING, &row.adaptive, nullptr, nullptr, nullptr, 0});
+    jobs.push_back({kg, hz, msg::LAW_PID, &row.pid, nullptr, nullptr, nullptr, 0});
+    if (o.floor) jobs.push_back({kg, hz, msg::LAW_PID, nullptr, &row.floor, &row.follower, nullptr, 0});
     for (const PlanJob& p : plans) {
-      if (p.row != &row.planned || !p.row->error.empty()) continue;
-      jobs.push_back({kg, hz, msg::LAW_ADAPTIVE_BACKSTEPPING, &row.planned.adaptive, nullptr, nullptr, &p.plan});
-      jobs.push_back({kg, hz, msg::LAW_PID, &row.planned.pid, nullptr, nullptr, &p.plan});
+      if ((p.row != &row.planned && p.row != &row.headroom) || !p.row->error.empty()) continue;
+      jobs.push_back(
+          {kg, hz, msg::LAW_ADAPTIVE_BACKSTEPPING, &p.row->adaptive, nullptr, nullptr, &p.plan, p.phase_harmonics});
+      jobs.push_back({kg, hz, msg::LAW_PID, &p.row->pid, nullptr, nullptr, &p.plan, p.phase_harmonics});
     }
   };
   for (auto& r : t.subjects) add(r.subject.weight_kg, o.stride_hz, r);
@@ -240,6 +256,7 @@ Table73Result run_table73(const Table73Options& o) {
       RunConfig c = table73_config(o, j.weight_kg, j.hz, j.law);
       c.controller.reference.plan = j.plan ? j.plan->heel : laws::StridePlan{};
       c.controller.reference.plan_heel_force_mps2 = j.plan ? j.plan->heel_force_mps2 : std::vector<double>{};
+      if (j.phase_harmonics > 0) c.controller.adaptive.phase_model.harmonics = j.phase_harmonics;
       *j.out = law_rms(run(c), o.warmup_strides);
     }
     const int d = ++done;
@@ -248,7 +265,7 @@ Table73Result run_table73(const Table73Options& o) {
                    j.floor                 ? "tracking floor"
                    : j.law == msg::LAW_PID ? "pid"
                                            : "adaptive",
-                   j.plan ? ", stride plan" : "");
+                   j.plan ? (j.phase_harmonics > 0 ? ", headroom plan" : ", stride plan") : "");
     }
   });
   return t;

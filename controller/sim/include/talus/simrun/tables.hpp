@@ -111,6 +111,11 @@ struct Table73Options {
   // reference never use a plan (controller.yaml's plan_file is for one subject).
   double plan_fill = 1.0;
   int plan_harmonics = 30;
+  // And again with a plan that leaves the laws headroom (docs/controllers.md, "Where the laws saturate"):
+  // on headroom_fill of the limits, its offset and the adaptive phase model on headroom_harmonics Fourier
+  // terms (the heel force then resolves the heel strike). 0 = not run.
+  double headroom_fill = 0.8;
+  int headroom_harmonics = 16;
   int threads = 2;
   bool progress = false;
 };
@@ -118,6 +123,9 @@ struct Table73Options {
 // The stride plan of one row's world (make_stride_plan on plan_fill of the limits). Throws
 // std::invalid_argument with the floor's reason when the world has none.
 controller::StridePlanFile table73_stride_plan(const Table73Options& o, double weight_kg, double stride_hz);
+// The same on `fill` of the limits with its offset as `harmonics` terms (the headroom plan).
+controller::StridePlanFile table73_stride_plan(const Table73Options& o, double weight_kg, double stride_hz, double fill,
+                                               int harmonics);
 
 struct LawRms {
   bool ok = false;
@@ -136,6 +144,7 @@ struct PlannedLaws {
   bool computed = false;
   std::string error;  // why the row has no plan (its world has no floor)
   double limit_fill = 0.0, rms_vs_reference_m = 0.0;
+  int phase_harmonics = 0;  // the adaptive phase model's Fourier terms in these runs
   LawRms adaptive, pid;
 };
 struct Table73Row {
@@ -144,6 +153,7 @@ struct Table73Row {
   FloorResult floor{};            // empty (period 0) unless Table73Options::floor
   PlanFollowerResult follower{};  // following the floor's plan in the row's world (an oracle)
   PlannedLaws planned{};
+  PlannedLaws headroom{};  // with the plan on Table73Options::headroom_fill of the limits
 };
 struct SweepRow {
   double stride_hz;
@@ -151,6 +161,7 @@ struct SweepRow {
   FloorResult floor{};
   PlanFollowerResult follower{};
   PlannedLaws planned{};
+  PlannedLaws headroom{};
 };
 struct Table73Result {
   std::vector<Table73Row> subjects;

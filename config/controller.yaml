@@ -35,7 +35,7 @@ reference:
   # more speed or force than the actuator has, and the wearer's force along it as the adaptive phase model's prior.
   # Made before the trial for the subject's weight and stride: ./talus sim --write-plan plans/NAME.yaml --weight KG
   # --stride S. "" = none (both laws on the reference itself). This one: the default subject (bridge.yaml).
-  # plans/subject-2-headroom.yaml: the same subject on 80 % of the limits, for a law that should stay out of saturation
+  # plans/subject-2-headroom.yaml: the same subject on 78 % of the limits, for a law that should stay out of saturation
   # (adaptive <= 5 % of the stride once settled, 1.5 mm against 1.2; docs/controllers.md, "Where the laws saturate");
   # use it with adaptive.phase_model_harmonics: 16, so that the plan's heel force resolves the heel strike.
   plan_file: plans/subject-2.yaml

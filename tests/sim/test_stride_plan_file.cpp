@@ -47,7 +47,7 @@ TEST(StridePlanFile, ShippedPlanIsWhatThePlantGivesToday) {
   // config/plans/subject-2.yaml is derived data: made from plant/sim-sea.yaml, the wearer model and
   // controller.yaml's model by talus-sim --write-plan. When one of them changes, this fails until the
   // plan is written again (the command is in the file's header).
-  // The same for its headroom plan (plans/subject-2-headroom.yaml, on 80 % of the limits).
+  // The same for its headroom plan (plans/subject-2-headroom.yaml, on 78 % of the limits).
   Table73Options o;
   apply_controller_file(kSrc + "controller.yaml", o.base);
   ASSERT_TRUE(o.base.controller.reference.plan.enabled) << "controller.yaml ships the default subject's plan";

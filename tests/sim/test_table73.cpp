@@ -93,7 +93,7 @@ TEST(Table73, CliJsonHasThePromisedShape) {
     EXPECT_LT(s["floor"]["rms_m"].get<double>(), s["adaptive"]["rms_m"].get<double>());
     // Both plans: the subject's on all of the limits and the headroom plan.
     EXPECT_EQ(s["stride_plan"]["limit_fill"], 1.0);
-    EXPECT_EQ(s["stride_plan_headroom"]["limit_fill"], 0.8);
+    EXPECT_EQ(s["stride_plan_headroom"]["limit_fill"], Table73Options{}.headroom_fill);
     EXPECT_EQ(s["stride_plan_headroom"]["phase_model_harmonics"], 16);
     EXPECT_TRUE(s["stride_plan_headroom"]["adaptive"]["saturated_by_tenth"].is_array());
     EXPECT_LT(s["floor"]["rms_m"].get<double>(), s["pid"]["rms_m"].get<double>());
@@ -346,36 +346,43 @@ TEST(Table73, StridePlanHalvesTheAdaptiveErrorAndKeepsItWithinTwiceTheThesis) {
 }
 
 TEST(Table73, AHeadroomPlanKeepsTheAdaptiveLawUnderFivePercentSaturated) {
-  // Subject 2 with the shipped headroom plan (config/plans/subject-2-headroom.yaml: 80 % of the limits,
-  // 16 terms) and the phase model on 16 terms, once settled (10 strides after 10; docs/controllers.md,
-  // "Where the laws saturate"). Measured over 20 strides: adaptive 1.51 mm, 4.3 % saturated, under 1 %
-  // at the heel strike; the PID with the same plan 2.44 mm, 15.6 %, most of it at the heel strike,
-  // where it learns of the ground load only from the error.
+  // The three subjects with a headroom plan (78 % of the limits, 16 terms; subject 2's is the shipped
+  // config/plans/subject-2-headroom.yaml) and the phase model on 16 terms, once settled (10 strides after
+  // 10; docs/controllers.md, "Where the laws saturate, and a plan with headroom"). Measured over 20
+  // strides: adaptive 1.47 / 1.58 / 1.60 mm at 4.8 / 3.7 / 3.7 % saturated, under 1 % at the heel strike;
+  // the PID with the same plans 2.58 / 2.43 / 2.40 mm at 15-16 %, most of it at the heel strike, where it
+  // learns of the ground load only from the error.
   Table73Options o = short_options();
   o.warmup_strides = 10;
   o.strides = 10;
-  const auto plan =
+  const auto shipped =
       talus::controller::load_stride_plan(std::string(TALUS_SOURCE_DIR) + "/config/plans/subject-2-headroom.yaml");
-  ASSERT_EQ(plan.limit_fill, 0.8);
-  RunResult r[2];
-  int k = 0;
-  for (auto law : {talus::msg::LAW_ADAPTIVE_BACKSTEPPING, talus::msg::LAW_PID}) {
-    RunConfig c = table73_config(o, 58.0, 0.67, law);
-    c.controller.reference.plan = plan.heel;
-    c.controller.reference.plan_heel_force_mps2 = plan.heel_force_mps2;
-    c.controller.adaptive.phase_model.harmonics = talus::adaptive::kMaxPhaseHarmonics;
-    r[k] = run(c);
-    ASSERT_TRUE(r[k].ok) << r[k].failure;
-    std::printf("%s with the headroom plan: %.2f mm, %.1f %% saturated (%.1f at the heel strike)\n",
-                law == talus::msg::LAW_PID ? "PID" : "adaptive", r[k].rms_m * 1e3,
-                100 * r[k].saturated_fraction_after_warmup, 100 * r[k].saturated_by_tenth[0]);
-    ++k;
+  ASSERT_EQ(shipped.limit_fill, o.headroom_fill) << "the table's headroom plan is the shipped one";
+  ASSERT_EQ(shipped.heel.harmonics, o.headroom_harmonics);
+  for (const auto& subject : kTable73) {
+    const auto plan = subject.weight_kg == shipped.weight_kg
+                          ? shipped
+                          : table73_stride_plan(o, subject.weight_kg, 0.67, o.headroom_fill, o.headroom_harmonics);
+    RunResult r[2];
+    int k = 0;
+    for (auto law : {talus::msg::LAW_ADAPTIVE_BACKSTEPPING, talus::msg::LAW_PID}) {
+      RunConfig c = table73_config(o, subject.weight_kg, 0.67, law);
+      c.controller.reference.plan = plan.heel;
+      c.controller.reference.plan_heel_force_mps2 = plan.heel_force_mps2;
+      c.controller.adaptive.phase_model.harmonics = o.headroom_harmonics;
+      r[k] = run(c);
+      ASSERT_TRUE(r[k].ok) << r[k].failure;
+      std::printf("subject %d, %s with the headroom plan: %.2f mm, %.1f %% saturated (%.1f at the heel strike)\n",
+                  subject.number, law == talus::msg::LAW_PID ? "PID" : "adaptive", r[k].rms_m * 1e3,
+                  100 * r[k].saturated_fraction_after_warmup, 100 * r[k].saturated_by_tenth[0]);
+      ++k;
+    }
+    EXPECT_LE(r[0].saturated_fraction_after_warmup, 0.05) << "subject " << subject.number;
+    EXPECT_LT(r[0].saturated_by_tenth[0], 0.01) << "subject " << subject.number;
+    EXPECT_LT(r[0].rms_m, 2.0 * subject.thesis_adaptive_rms_m) << "subject " << subject.number;
+    EXPECT_LT(r[0].rms_m, 0.7 * r[1].rms_m) << "subject " << subject.number;
+    EXPECT_GT(r[1].saturated_by_tenth[0], 0.05) << "the PID's heel-strike saturation is not the plan's";
   }
-  EXPECT_LE(r[0].saturated_fraction_after_warmup, 0.05);
-  EXPECT_LT(r[0].saturated_by_tenth[0], 0.01);
-  EXPECT_LT(r[0].rms_m, 2.0 * kTable73[1].thesis_adaptive_rms_m);
-  EXPECT_LT(r[0].rms_m, 0.7 * r[1].rms_m);
-  EXPECT_GT(r[1].saturated_by_tenth[0], 0.05) << "the PID's heel-strike saturation is not the plan's";
 }
 
 TEST(Table73, StridePlanForAnotherCadenceIsNotApplied) {

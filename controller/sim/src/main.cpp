@@ -509,8 +509,8 @@ int main(int argc, char** argv) {
   bool no_plan = false;
   std::string write_plan;
   int plan_harmonics = 30;
-  double headroom_fill = 0.8;
-  int headroom_harmonics = 16;
+  double headroom_fill = talus::simrun::Table73Options{}.headroom_fill;
+  int headroom_harmonics = talus::simrun::Table73Options{}.headroom_harmonics;
   std::string floor_csv;
 
   app.add_option("--table", table,
@@ -531,11 +531,13 @@ int main(int argc, char** argv) {
                  "--table 7.3, --write-plan: share of the actuator's limits the stride plan may use (default 1)")
       ->check(CLI::Range(0.05, 1.0));
   app.add_option("--headroom-fill", headroom_fill,
-                 "--table 7.3: share of the limits the headroom plan may use (default 0.8; 0 = skip those runs)")
-      ->check(CLI::Range(0.0, 1.0));
+                 "--table 7.3: share of the limits the headroom plan may use (0 = skip those runs)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
   app.add_option("--headroom-harmonics", headroom_harmonics,
                  "--table 7.3: Fourier terms of the headroom plan's offset and of the adaptive phase model in its runs")
-      ->check(CLI::Range(1, talus::adaptive::kMaxPhaseHarmonics));
+      ->check(CLI::Range(1, talus::adaptive::kMaxPhaseHarmonics))
+      ->capture_default_str();
   app.add_option("--plan-harmonics", plan_harmonics, "--table 7.3: Fourier terms of the stride plan")
       ->check(CLI::Range(1, 64));
   app.add_option("--floor-step", floor_step, "--table 7.3: the tracking floor's input grid [s] (default 0.002)")

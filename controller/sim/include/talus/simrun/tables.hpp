@@ -113,8 +113,9 @@ struct Table73Options {
   int plan_harmonics = 30;
   // And again with a plan that leaves the laws headroom (docs/controllers.md, "Where the laws saturate"):
   // on headroom_fill of the limits, its offset and the adaptive phase model on headroom_harmonics Fourier
-  // terms (the heel force then resolves the heel strike). 0 = not run.
-  double headroom_fill = 0.8;
+  // terms (the heel force then resolves the heel strike). 0 = not run. 0.78: the largest share (of 0.77-0.80)
+  // with all three subjects under 5 % saturated once settled.
+  double headroom_fill = 0.78;
   int headroom_harmonics = 16;
   int threads = 2;
   bool progress = false;

@@ -107,6 +107,19 @@ TEST(Table73, CliJsonHasThePromisedShape) {
   EXPECT_TRUE(j["settings"]["calibrate_phase"].is_boolean());
 }
 
+TEST(Table73, AHeadroomFillTheFloorCannotSolveIsRefusedByName) {
+  // 0 skips the headroom runs; between 0 and 5 % of the limits there is no plan to make.
+  const std::string cmd = std::string(TALUS_BIN_DIR) + "/talus-sim --table 7.3 --quiet --headroom-fill 0.01 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (std::fgets(buf.data(), buf.size(), p)) out += buf.data();
+  EXPECT_NE(pclose(p), 0);
+  EXPECT_NE(out.find("--headroom-fill"), std::string::npos) << out;
+  EXPECT_NE(out.find("must be 0 or in [0.05, 1], got 0.01"), std::string::npos) << out;
+}
+
 TEST(Table73, ARowWithoutAFloorSaysWhyAndTheTableStillPrints) {
   // The motor layer off: no current limit, so no floor; the laws' rows are still reported.
   const auto [status, out] = talus::testing::run_talus_sim(

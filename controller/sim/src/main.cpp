@@ -526,19 +526,28 @@ int main(int argc, char** argv) {
                "--table 7.3: skip the laws' runs with each row's stride plans (the plan and the headroom plan)");
   app.add_option("--write-plan", write_plan,
                  "Write the stride plan of a subject (--weight, default 58 kg) at a stride (--stride, default "
-                 "1/0.67 s) on --plan-fill of the limits, for controller.yaml reference.plan_file");
+                 "1/0.67 s) on --plan-fill of the limits, its offset as --plan-harmonics terms, for controller.yaml "
+                 "reference.plan_file");
   app.add_option("--plan-fill", plan_fill,
                  "--table 7.3, --write-plan: share of the actuator's limits the stride plan may use (default 1)")
       ->check(CLI::Range(0.05, 1.0));
   app.add_option("--headroom-fill", headroom_fill,
-                 "--table 7.3: share of the limits the headroom plan may use (0 = skip those runs)")
-      ->check(CLI::Range(0.0, 1.0))
+                 "--table 7.3: share of the limits the headroom plan may use, 0.05-1 (0 = skip those runs)")
+      ->check([](const std::string& v) {
+        double f = -1.0;
+        try {
+          f = std::stod(v);
+        } catch (const std::exception&) {
+        }
+        return f == 0.0 || (f >= 0.05 && f <= 1.0) ? std::string() : "must be 0 or in [0.05, 1], got " + v;
+      })
       ->capture_default_str();
   app.add_option("--headroom-harmonics", headroom_harmonics,
                  "--table 7.3: Fourier terms of the headroom plan's offset and of the adaptive phase model in its runs")
       ->check(CLI::Range(1, talus::adaptive::kMaxPhaseHarmonics))
       ->capture_default_str();
-  app.add_option("--plan-harmonics", plan_harmonics, "--table 7.3: Fourier terms of the stride plan")
+  app.add_option("--plan-harmonics", plan_harmonics,
+                 "--table 7.3, --write-plan: Fourier terms of the stride plan's heel offset (default 30)")
       ->check(CLI::Range(1, 64));
   app.add_option("--floor-step", floor_step, "--table 7.3: the tracking floor's input grid [s] (default 0.002)")
       ->check(CLI::Range(0.0005, 0.05));

@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "controller_config.hpp"
@@ -248,6 +249,12 @@ int main(int argc, char** argv) {
           "settled ({} harmonics)",
           cfg.reference.plan_file, cfg.reference.plan.period_s, 100 * cfg.reference.plan_period_tolerance,
           cfg.reference.plan.harmonics);
+      // A plan with headroom wants the phase model to resolve its heel force (docs/controllers.md,
+      // "Where the laws saturate, and a plan with headroom"): say how much of it the prior uses.
+      const int force_terms = static_cast<int>(cfg.reference.plan_heel_force_mps2.size() / 2);
+      if (cfg.law == msg::LAW_ADAPTIVE_BACKSTEPPING && force_terms > 0)
+        spdlog::info("stride plan heel force: the adaptive phase model's prior on {} of its {} harmonics",
+                     std::min(force_terms, cfg.adaptive.phase_model.harmonics), force_terms);
     }
     controller.set_stats_after(stats_after_s);
     controller.run(duration_s);

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "contract_samples.hpp"
+#include "error_of.hpp"
 #include "expected_json.hpp"
 #include "talus/mcap/cdr.hpp"
 #include "talus/mcap/contracts.hpp"
@@ -60,14 +61,7 @@ void check_contract(uint64_t n) {
   EXPECT_EQ(mismatch(got, talus::testing::expected_json(type, n), type), "");
 }
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using talus::testing::error_of;
 
 }  // namespace
 

@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "contract_samples.hpp"
+#include "error_of.hpp"
 #include "mcap_test_files.hpp"
 #include "talus/mcap/contracts.hpp"
 #include "talus/mcap/crc32.hpp"
@@ -37,14 +38,7 @@ uint64_t count_messages(McapReader& r) {
   return n;
 }
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using talus::testing::error_of;
 
 // Offsets of the chunk records, in file order, from the summary.
 std::vector<ChunkIndex> chunks_of(const std::vector<uint8_t>& b) {

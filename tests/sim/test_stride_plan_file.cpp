@@ -7,6 +7,7 @@
 #include <fstream>
 #include <string>
 
+#include "error_of.hpp"
 #include "stride_plan_file.hpp"
 #include "talus/config.hpp"
 #include "talus/simrun/run_config.hpp"
@@ -19,14 +20,7 @@ using talus::controller::StridePlanFile;
 namespace {
 const std::string kSrc = std::string(TALUS_SOURCE_DIR) + "/config/";
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using talus::testing::error_of;
 
 std::string write(const std::string& name, const std::string& text) {
   const std::string path = ::testing::TempDir() + name;

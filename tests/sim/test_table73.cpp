@@ -93,7 +93,7 @@ TEST(Table73, CliJsonHasThePromisedShape) {
     EXPECT_LT(s["floor"]["rms_m"].get<double>(), s["adaptive"]["rms_m"].get<double>());
     // Both plans: the subject's on all of the limits and the headroom plan.
     EXPECT_EQ(s["stride_plan"]["limit_fill"], 1.0);
-    EXPECT_EQ(s["stride_plan_headroom"]["limit_fill"], Table73Options{}.headroom_fill);
+    EXPECT_EQ(s["stride_plan_headroom"]["limit_fill"], kHeadroomFill);
     EXPECT_EQ(s["stride_plan_headroom"]["phase_model_harmonics"], 16);
     EXPECT_TRUE(s["stride_plan_headroom"]["adaptive"]["saturated_by_tenth"].is_array());
     EXPECT_LT(s["floor"]["rms_m"].get<double>(), s["pid"]["rms_m"].get<double>());

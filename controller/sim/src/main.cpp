@@ -429,20 +429,20 @@ int print_table73(const Table73Options& o, bool as_json, const std::string& floo
       "");
   for (int k = 0; k < 10; ++k) std::printf(" %4d", k);
   std::printf(" |  all\n");
-  auto tenths_row = [](const char* label, const char* law, const LawRms& l) {
-    if (!l.ok) return;
-    std::printf("%-13s %-13s |", label, law);
-    for (const double f : l.saturated_by_tenth) std::printf(" %4.1f", 100 * f);
-    std::printf(" | %4.1f\n", 100 * l.saturated_fraction_after_warmup);
+  auto tenths = [](const char* label, const char* what, const std::array<double, 10>& by_tenth, double all,
+                   const char* note) {
+    std::printf("%-13s %-13s |", label, what);
+    for (const double f : by_tenth) std::printf(" %4.1f", 100 * f);
+    std::printf(" | %4.1f%s\n", 100 * all, note);
+  };
+  auto tenths_row = [&](const char* label, const char* law, const LawRms& l) {
+    if (l.ok) tenths(label, law, l.saturated_by_tenth, l.saturated_fraction_after_warmup, "");
   };
   for (const auto& r : t.subjects) {
     char label[32];
     std::snprintf(label, sizeof label, "%7d %5.0f", r.subject.number, r.subject.weight_kg);
-    if (r.floor.error.empty() && r.floor.period_s > 0.0) {
-      std::printf("%-13s %-13s |", label, "floor");
-      for (const double f : r.floor.limit_by_tenth) std::printf(" %4.1f", 100 * f);
-      std::printf(" | %4.1f  (at a limit)\n", 100 * r.floor.limit_fraction);
-    }
+    if (r.floor.error.empty() && r.floor.period_s > 0.0)
+      tenths(label, "floor", r.floor.limit_by_tenth, r.floor.limit_fraction, "  (at a limit)");
     tenths_row(label, "adaptive", r.adaptive);
     tenths_row(label, "PID", r.pid);
     if (r.planned.error.empty() && r.planned.computed) {
@@ -509,8 +509,8 @@ int main(int argc, char** argv) {
   bool no_plan = false;
   std::string write_plan;
   int plan_harmonics = 30;
-  double headroom_fill = talus::simrun::Table73Options{}.headroom_fill;
-  int headroom_harmonics = talus::simrun::Table73Options{}.headroom_harmonics;
+  double headroom_fill = talus::simrun::kHeadroomFill;
+  int headroom_harmonics = talus::simrun::kHeadroomHarmonics;
   std::string floor_csv;
 
   app.add_option("--table", table,

@@ -95,6 +95,11 @@ struct Table73Subject {
 inline constexpr std::array<Table73Subject, 3> kTable73{
     {{1, 68.0, 0.87e-3, 2.3e-3}, {2, 58.0, 0.89e-3, 1.92e-3}, {3, 56.0, 0.84e-3, 1.95e-3}}};
 
+// The headroom plan's share of the limits and its Fourier terms (Table73Options::headroom_*; 0.78: the largest
+// share, of 0.77-0.80, with all three subjects under 5 % saturated once settled).
+inline constexpr double kHeadroomFill = 0.78;
+inline constexpr int kHeadroomHarmonics = 16;
+
 struct Table73Options {
   RunConfig base;                               // law configuration (controller.yaml) and world; plant etc. set below
   double stride_hz = 0.67;                      // thesis §6.2: 1.7 km/h
@@ -113,10 +118,9 @@ struct Table73Options {
   int plan_harmonics = 30;
   // And again with a plan that leaves the laws headroom (docs/controllers.md, "Where the laws saturate"):
   // on headroom_fill of the limits, its offset and the adaptive phase model on headroom_harmonics Fourier
-  // terms (the heel force then resolves the heel strike). 0 = not run. 0.78: the largest share (of 0.77-0.80)
-  // with all three subjects under 5 % saturated once settled.
-  double headroom_fill = 0.78;
-  int headroom_harmonics = 16;
+  // terms (the heel force then resolves the heel strike). 0 = not run.
+  double headroom_fill = kHeadroomFill;
+  int headroom_harmonics = kHeadroomHarmonics;
   int threads = 2;
   bool progress = false;
 };

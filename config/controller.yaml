@@ -72,6 +72,7 @@ actuator:                         # force -> current (thesis eq. 3.1)
 output:                           # every law's current command, after the law (device_controller.hpp)
   slew_a_per_s: 5000              # |dI/dt| at most: steady tracking on sim-sea needs up to 3.5 A per 1 ms tick
   arming_ramp_s: 0.1              # after arming |I| <= limit * t / ramp: the current never steps at arming
+  spring_guard_m: 0.020           # no current winds the spring once it would coast past 20 mm (its potentiometer reads 25)
 
 # Gains for the realistic plant at the 1 kHz control period (docs/controllers.md sec. 7,
 # "Realistic plant at 1 kHz"; checked by tests/sim/test_realistic_1khz.cpp). The thesis values

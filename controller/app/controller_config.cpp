@@ -120,8 +120,9 @@ void read_shaping_motor(const ConfigNode& ref, ReferenceConfig& r) {
 // `output:`: the current command after the law (device_controller.hpp).
 template <class V>
 void for_each_field(OutputLimits& o, V&& v) {
-  v("slew_a_per_s", o.slew_a_per_s, 1.0, 1e7);     // |dI/dt| at most [A/s]
-  v("arming_ramp_s", o.arming_ramp_s, 0.0, 10.0);  // after arming |I| <= limit * t / ramp [s]
+  v("slew_a_per_s", o.slew_a_per_s, 1.0, 1e7);       // |dI/dt| at most [A/s]
+  v("arming_ramp_s", o.arming_ramp_s, 0.0, 10.0);    // after arming |I| <= limit * t / ramp [s]
+  v("spring_guard_m", o.spring_guard_m, 0.0, 0.05);  // no current winds the spring past this [m]
 }
 
 template <class P, class ForEach>

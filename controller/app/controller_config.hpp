@@ -72,6 +72,9 @@ struct LawModel {
 struct OutputLimits {
   double slew_a_per_s = 5000.0;  // |dI/dt| at most
   double arming_ramp_s = 0.1;    // after arming, |I| <= limit * t / ramp
+  // Series-elastic: no current that winds the spring once it would coast past this deflection [m]
+  // (spring_guard.hpp; 0 = off). Below safety.yaml's spring_sensor_range_m (the potentiometer's).
+  double spring_guard_m = 0.020;
 };
 
 struct ControllerConfig {

@@ -3,10 +3,16 @@
 #include <algorithm>
 #include <cmath>
 
+#include "spring_guard.hpp"
+
 namespace talus::controller {
 
 DeviceController::DeviceController(const ControllerConfig& cfg, msg::ControlLaw law)
-    : cfg_(cfg), law_(make_device_law(cfg, law)) {}
+    : cfg_(cfg), law_(make_device_law(cfg, law)) {
+  if (cfg.device.kind == msg::DEVICE_KIND_SERIES_ELASTIC) {
+    guard_ = {cfg.output.spring_guard_m, cfg.model.design().m1_kg, cfg.model.plant.k_npm};
+  }
+}
 
 void DeviceController::select(msg::ControlLaw law) {
   law_ = make_device_law(cfg_, law);
@@ -44,7 +50,14 @@ Answer DeviceController::answer(const msg::SensorSample& s, bool enabled, msg::C
   st.reference_blending(false);
   const bool drive = enabled && !faulted_;
   Answer a;
-  a.out = law_->step(s, drive, window(), st);
+  CurrentWindow w = window();
+  bool guarded = false;
+  if (drive) {
+    w = spring_guard(w, s.spring_deflection_m(), s.heel_velocity_mps() - s.transmission_velocity_mps(), guard_,
+                     guarded);
+  }
+  guarded_ticks_ += guarded;
+  a.out = law_->step(s, drive, w, st);
   if (a.out.fault && !faulted_) {
     faulted_ = true;
     fault_reason_ = a.out.fault_reason;

@@ -16,4 +16,5 @@ target_link_libraries(talus_sim_core PUBLIC talus_controller_core talus_world ta
 add_executable(talus-sim src/main.cpp src/rig.cpp)
 target_link_libraries(talus-sim PRIVATE talus_sim_core CLI11::CLI11 nlohmann_json::nlohmann_json
                       talus_bridge_core talus_trialfile talus_runtime
+                      talus_supervisor_app  # safety.yaml and the supervisor's checks
                       talus_launch_session)  # the device's tracking terms, as talus-launch reports them

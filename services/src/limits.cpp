@@ -80,6 +80,20 @@ std::vector<std::string> check_current_limits(const CurrentLimits& l) {
   return out;
 }
 
+std::vector<std::string> check_spring_limits(const SpringLimits& l) {
+  std::vector<std::string> out;
+  if (!l.guard.known() || !l.sensor_range.known() || l.guard.value_m <= 0.0) return out;
+  if (l.guard.value_m < l.sensor_range.value_m) return out;
+  char buf[64];
+  std::snprintf(buf, sizeof buf, " = %g m is not below ", l.guard.value_m);
+  std::string m = "series_elastic device: " + l.guard.where + buf + l.sensor_range.where;
+  std::snprintf(buf, sizeof buf, " = %g m", l.sensor_range.value_m);
+  out.push_back(m + buf +
+                ": the controller's spring guard would let the spring wind past what its potentiometer reads (lower "
+                "the guard, or 0 to turn it off)");
+  return out;
+}
+
 LimitFiles default_limit_files(const std::string& config_dir) {
   return {config_dir + "/bridge.yaml", config_dir + "/controller.yaml", config_dir + "/safety.yaml"};
 }
@@ -117,6 +131,15 @@ CurrentLimits read_current_limits(const LimitFiles& files, msg::DeviceKind kind)
   return l;
 }
 
+SpringLimits read_spring_limits(const LimitFiles& files) {
+  SpringLimits l;
+  auto length = [](const Limit& x) { return Length{x.value_a, x.where}; };  // read_limit reads any number
+  if (auto c = load_if_present(files.controller)) l.guard = length(read_limit(*c, "output", "spring_guard_m"));
+  if (auto s = load_if_present(files.safety))
+    l.sensor_range = length(read_limit(*s, kind_key(msg::DEVICE_KIND_SERIES_ELASTIC), "spring_sensor_range_m"));
+  return l;
+}
+
 void enforce_current_limits(const LimitFiles& files, const SystemConfig& sys,
                             const std::vector<msg::DeviceKind>& also) {
   std::vector<msg::DeviceKind> kinds = also;
@@ -127,13 +150,17 @@ void enforce_current_limits(const LimitFiles& files, const SystemConfig& sys,
     bool used = false;
     for (const auto k : kinds) used |= k == kind;
     if (!used) continue;
-    for (const auto& m : check_current_limits(read_current_limits(files, kind))) {
+    std::vector<std::string> found = check_current_limits(read_current_limits(files, kind));
+    if (kind == msg::DEVICE_KIND_SERIES_ELASTIC) {
+      for (auto& m : check_spring_limits(read_spring_limits(files))) found.push_back(std::move(m));
+    }
+    for (const auto& m : found) {
       message += "\n  " + m;
       ++n;
     }
   }
   if (n > 0) {
-    throw config::ConfigError("current limits contradict each other across files (" + std::to_string(n) +
+    throw config::ConfigError("limits contradict each other across files (" + std::to_string(n) +
                               (n == 1 ? " conflict" : " conflicts") + "):" + message);
   }
 }

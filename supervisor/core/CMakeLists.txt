@@ -10,6 +10,7 @@ add_library(talus_safety STATIC
   src/monitor.cpp
   src/state_machine.cpp
   src/supervisor.cpp
+  src/device_watch.cpp
   src/requests.cpp
   src/status_pacer.cpp)
 target_include_directories(talus_safety PUBLIC include)

@@ -2,5 +2,5 @@
 # the simulated gait, offline (the rig's composition: bridge backend + OutputGate + DeviceLaw).
 talus_add_gtest(talus_arming_test
   SOURCES arming_test.cpp
-  LIBS talus_bridge_core talus_controller_core
+  LIBS talus_bridge_core talus_controller_core talus_supervisor_app
   LABELS acceptance)

@@ -2,7 +2,8 @@
 // simulated gait (stance, swing, moving, resting on an end stop, with and without the ground
 // reaction), in the rig's composition (bridge backend + OutputGate + DeviceController, no DDS):
 // no law fault; the commanded current never steps by more than the configured slew and stays
-// inside the arming ramp; tracking converges within one stride.
+// inside the arming ramp; tracking converges within one stride. And through an operator's session
+// of short armings (e-stop, reset, re-arm) nothing trips the supervisor's own checks.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -15,6 +16,8 @@
 #include "bridge_tick.hpp"
 #include "controller_config.hpp"
 #include "device_controller.hpp"
+#include "safety_config.hpp"
+#include "talus/safety/device_watch.hpp"
 
 using namespace talus;
 
@@ -28,6 +31,7 @@ struct Setup {
   int arms;                                 // random arming moments
   int phase_model_harmonics = -1;           // adaptive phase model override (-1: controller.yaml's)
   double phase_model_max_saturated = -1.0;  // and its anti-windup fraction (-1: controller.yaml's)
+  double spring_guard_m = -1.0;             // output.spring_guard_m override (-1: controller.yaml's)
 };
 
 struct Stats {
@@ -57,6 +61,7 @@ class Rig {
     if (s.phase_model_harmonics >= 0) cc_.adaptive.phase_model.harmonics = s.phase_model_harmonics;
     if (s.phase_model_max_saturated >= 0.0)
       cc_.adaptive.phase_model.max_saturated_fraction = s.phase_model_max_saturated;
+    if (s.spring_guard_m >= 0.0) cc_.output.spring_guard_m = s.spring_guard_m;
     backend_ = bridge::make_backend(bc_);
     bridge::GateParams gp = bc_.gate;
     gp.assume_armed_for_tests = true;  // the supervisor's verdict is the test's `enabled`
@@ -80,6 +85,9 @@ class Rig {
   }
 
   const msg::SensorSample& sample() const { return s_; }
+  const msg::ActuatorCommand& command() const { return c_; }
+  int64_t now_ns() const { return static_cast<int64_t>(k_) * bc_.period_ns; }
+  uint64_t spring_guard_ticks() const { return law_->spring_guard_ticks(); }
   const msg::ControllerState& state() const { return st_; }
   const controller::ControllerConfig& cc() const { return cc_; }
   double period_s() const { return static_cast<double>(bc_.period_ns) * 1e-9; }
@@ -214,6 +222,105 @@ TEST(ArmingAtAnyMoment, PidWithTheGroundReaction) {
 TEST(ArmingAtAnyMoment, PidWithoutIt) { arm_at_random_moments({"pid, no disturbance", "pid", false, false, 20}); }
 TEST(ArmingAtAnyMoment, SwitchedCableLaw) {
   arm_at_random_moments({"switched-cable, sim-cable", "switched-cable", true, true, 50});
+}
+
+// An operator's session on a fresh system, as trial_session_test drives it over DDS: armed
+// stretches [arm, disarm) in simulated seconds, e-stops and re-arms in between.
+using Session = std::vector<std::pair<double, double>>;
+
+struct SessionResult {
+  bool tripped = false;
+  std::string why;
+  double max_deflection_m = 0.0;  // |spring deflection| while armed
+  uint64_t guard_ticks = 0;
+};
+
+SessionResult run_session(const Setup& s, const Session& armed) {
+  const std::string dir = std::string(TALUS_SOURCE_DIR) + "/config";
+  const SystemConfig sys = load_system_config(dir + "/talus.yaml");
+  const auto sc = supervisor::load_safety_config(dir + "/safety.yaml", sys);
+  Rig rig(s, 1);  // bridge.yaml's sensor seed: the trajectories of talus-sim --rig --arm-at/--disarm-at
+  safety::DeviceWatch watch(sc.params, sys.devices.front().id);
+  SessionResult r;
+  const double end = armed.back().second;
+  for (double t = 0.0; t < end && !watch.tripped(); t += rig.period_s()) {
+    bool on = false;
+    for (const auto& [a, d] : armed) on |= t >= a && t < d;
+    rig.tick(on);
+    watch.tick(rig.sample(), rig.command(), rig.now_ns(), on);
+    if (on) r.max_deflection_m = std::max(r.max_deflection_m, std::fabs(rig.sample().spring_deflection_m()));
+  }
+  r.tripped = watch.tripped();
+  if (r.tripped) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "t = %.3f s%s: %s", static_cast<double>(watch.first().time_ns) * 1e-9,
+                  watch.first_armed() ? "" : " (disarmed)", watch.first().detail.data());
+    r.why = buf;
+  }
+  r.guard_ticks = rig.spring_guard_ticks();
+  return r;
+}
+
+// Sessions that tripped the supervisor before the spring guard (talus-sim --rig --arm-at / --disarm-at,
+// 550 random sessions: first arming at 0.5-4 s, armed 0.3-1.5 s, e-stopped 0.8-1.8 s, four armings):
+// armed with the heel on its dorsiflexion stop, the adaptive law took the stop's reaction for a
+// disturbance and wound the spring against it past the potentiometer's 25 mm.
+const std::vector<Session> kSessionsThatTripped = {
+    {{3.116, 3.659}, {4.664, 5.685}, {6.542, 7.773}, {9.338, 12.338}},
+    {{3.748, 4.256}, {6.026, 6.612}, {7.877, 9.254}, {10.410, 13.410}},
+    {{3.201, 3.615}, {4.681, 5.620}, {6.473, 7.639}, {8.455, 11.455}},
+    {{3.157, 4.402}, {6.073, 6.989}, {7.934, 8.718}, {10.157, 13.157}},
+};
+
+std::vector<Session> random_sessions(int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> first(0.5, 4.0), on(0.3, 1.5), off(0.8, 1.8);
+  std::vector<Session> out;
+  for (int i = 0; i < n; ++i) {
+    Session s;
+    double t = first(rng);
+    for (int k = 0; k < 3; ++k) {
+      const double a = t;
+      t += on(rng);
+      s.emplace_back(a, t);
+      t += off(rng);
+    }
+    s.emplace_back(t, t + 3.0);
+    out.push_back(s);
+  }
+  return out;
+}
+
+// The supervisor's own checks (safety.yaml, its Monitor) hold on every tick of an operator's session,
+// whatever the law does after an arming.
+TEST(ArmingAtAnyMoment, TheSupervisorsLimitsHoldThroughAnOperatorsSession) {
+  for (const char* law : {"adaptive", "pid"}) {
+    std::vector<Session> sessions = kSessionsThatTripped;
+    for (const auto& r : random_sessions(20, 5)) sessions.push_back(r);
+    double max_deflection = 0.0;
+    uint64_t guard_ticks = 0;
+    for (std::size_t i = 0; i < sessions.size(); ++i) {
+      const SessionResult r = run_session({law, law, false, true, 0}, sessions[i]);
+      EXPECT_FALSE(r.tripped) << law << ", session " << i << ": the supervisor trips at " << r.why;
+      max_deflection = std::max(max_deflection, r.max_deflection_m);
+      guard_ticks += r.guard_ticks;
+    }
+    std::printf("%-8s %zu sessions: no trip; max |spring deflection| armed %.1f mm; spring guard held %llu ticks\n",
+                law, sessions.size(), max_deflection * 1e3, static_cast<unsigned long long>(guard_ticks));
+  }
+}
+
+// What the guard is for: without it the sessions above wind the spring past its sensor.
+TEST(ArmingAtAnyMoment, WithoutTheSpringGuardTheAdaptiveLawWindsTheSpringPastItsSensor) {
+  int tripped = 0;
+  for (const auto& s : kSessionsThatTripped) {
+    const SessionResult r = run_session({"adaptive, no spring guard", "adaptive", false, true, 0, -1, -1.0, 0.0}, s);
+    if (r.tripped)
+      std::printf("without the guard: %s (max |deflection| %.1f mm)\n", r.why.c_str(), r.max_deflection_m * 1e3);
+    tripped += r.tripped;
+  }
+  EXPECT_GE(tripped, 1) << "none of the sessions that tripped before the guard trips without it: the hazard it "
+                           "guards against may be gone (check the law against the end stop before removing it)";
 }
 
 // Study (not run by default; --gtest_also_run_disabled_tests): does the adaptive law's phase model make

@@ -1,6 +1,6 @@
 # talus-controller: the pure pieces of the process (unit) and the process over DDS (integration).
 talus_add_gtest(talus_controller_app_test
-  SOURCES law_requests_test.cpp
+  SOURCES law_requests_test.cpp spring_guard_test.cpp
   LIBS talus_controller_core
   LABELS unit)
 

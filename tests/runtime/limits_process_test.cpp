@@ -76,11 +76,23 @@ TEST_F(LimitRefusal, ControllerSaturationAboveTheSupervisorsLimitStopsEveryProce
   for (const char* program : {"talus-bridge", "talus-controller", "talus-supervisor"}) {
     const auto [code, out] = run(program);
     EXPECT_EQ(code, 2) << program << "\n" << out;
-    EXPECT_NE(out.find("configuration error: current limits contradict each other across files (1 conflict)"),
+    EXPECT_NE(out.find("configuration error: limits contradict each other across files (1 conflict)"),
               std::string::npos)
         << program << "\n"
         << out;
     EXPECT_NE(out.find(a + b), std::string::npos) << program << ": expected\n" << a + b << "\nin\n" << out;
+  }
+}
+
+TEST_F(LimitRefusal, ASpringGuardPastThePotentiometersRangeStopsEveryProcess) {
+  const int line = edit("controller.yaml", "  spring_guard_m: 0.020 ", "  spring_guard_m: 0.030 ");
+  const std::string a = dir_ + "/config/controller.yaml:" + std::to_string(line) +
+                        ":19: output.spring_guard_m = 0.03 m is not below " + dir_ + "/config/safety.yaml:";
+  for (const char* program : {"talus-bridge", "talus-controller", "talus-supervisor"}) {
+    const auto [code, out] = run(program);
+    EXPECT_EQ(code, 2) << program << "\n" << out;
+    EXPECT_NE(out.find(a), std::string::npos) << program << ": expected\n" << a << "\nin\n" << out;
+    EXPECT_NE(out.find("series_elastic.spring_sensor_range_m = 0.025 m"), std::string::npos) << program << "\n" << out;
   }
 }
 

@@ -120,3 +120,30 @@ TEST(CurrentLimits, EnforceThrowsAConfigErrorListingEveryConflict) {
   missing.bridge = "/nonexistent/bridge.yaml";  // absent file: its layer is not known, no refusal
   EXPECT_NO_THROW(enforce_current_limits(missing, sys));
 }
+
+TEST(SpringLimits, TheGuardMustBeBelowWhatThePotentiometerReads) {
+  SpringLimits l{{0.020, "c.yaml:76:3: output.spring_guard_m"},
+                 {0.025, "s.yaml:61:3: series_elastic.spring_sensor_range_m"}};
+  EXPECT_TRUE(check_spring_limits(l).empty());
+  l.guard.value_m = 0.025;
+  auto m = check_spring_limits(l);
+  ASSERT_EQ(m.size(), 1u);
+  EXPECT_THAT(m[0], HasSubstr("c.yaml:76:3: output.spring_guard_m = 0.025 m is not below "
+                              "s.yaml:61:3: series_elastic.spring_sensor_range_m = 0.025 m"));
+  l.guard.value_m = 0.0;  // off: nothing to contradict
+  EXPECT_TRUE(check_spring_limits(l).empty());
+  l.guard = {0.03, "c.yaml:76:3: output.spring_guard_m"};
+  l.sensor_range = {};  // not known
+  EXPECT_TRUE(check_spring_limits(l).empty());
+}
+
+TEST(SpringLimits, ShippedFilesAreReadWithTheirPlacesAndAreConsistent) {
+  const LimitFiles f = default_limit_files(std::string(TALUS_SOURCE_DIR) + "/config");
+  const SpringLimits l = read_spring_limits(f);
+  EXPECT_DOUBLE_EQ(l.guard.value_m, 0.020);
+  EXPECT_DOUBLE_EQ(l.sensor_range.value_m, 0.025);
+  EXPECT_THAT(l.guard.where, MatchesRegex(".*/config/controller.yaml:[0-9]+:[0-9]+: output.spring_guard_m"));
+  EXPECT_THAT(l.sensor_range.where,
+              MatchesRegex(".*/config/safety.yaml:[0-9]+:[0-9]+: series_elastic.spring_sensor_range_m"));
+  EXPECT_TRUE(check_spring_limits(l).empty());
+}

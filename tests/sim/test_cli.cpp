@@ -1,8 +1,11 @@
 // The talus-sim executable: flags, --json, --out.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -81,4 +84,47 @@ TEST(SimCli, AdaptiveWithDefaultFlagsStartsWithoutAFaultOnEveryPlant) {
   const auto limited = nlohmann::json::parse(
       sh("--law adaptive --plant realistic --adaptive-force-fault 2e4 --duration 0.01 --json --quiet").out);
   EXPECT_FALSE(limited["ok"].get<bool>());
+}
+
+// --rig --arm-at / --disarm-at: the supervisor's verdict over simulated time, and its own checks
+// (safety.yaml through its Monitor) on every tick.
+TEST(SimCli, RigArmsOnScheduleAndReportsWhatTheSupervisorWouldTripOn) {
+  const std::string cfg = std::string(TALUS_SOURCE_DIR) + "/config";
+  auto r = sh("--rig --config-dir " + cfg + " --duration 8 --arm-at 3,6 --disarm-at 4.5 --json --quiet");
+  ASSERT_EQ(r.status, 0) << r.out;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["armings"], 2);
+  EXPECT_EQ(j["trips"]["ticks"], 0) << r.out;
+  EXPECT_FALSE(j["trips"].contains("first"));
+  // The gate is open exactly while armed: ticks at 3.000-4.499 s and 6.000-8.000 s (the run's last).
+  const auto open = j["gate_open_ticks"].get<int>();
+  EXPECT_EQ(open, 1500 + 2001);
+  EXPECT_EQ(j["heel_error_mm"]["samples"], open) << "tracking is counted while armed";
+  EXPECT_LT(j["ankle_deg_while_armed"]["max"].get<double>(), 15.0);
+  EXPECT_GT(j["ankle_deg_while_armed"]["min"].get<double>(), -25.0);
+
+  // A limit the walking subject passes: the first trip is named as the supervisor would.
+  const std::string dir = "/tmp/talus-sim-rig-limits-" + std::to_string(getpid());
+  std::filesystem::remove_all(dir);
+  std::filesystem::copy(cfg, dir, std::filesystem::copy_options::recursive);
+  {
+    std::ifstream in(dir + "/safety.yaml");
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string from = "  ankle_angle_max_deg: 15.0";
+    const auto pos = text.find(from);
+    ASSERT_NE(pos, std::string::npos);
+    text.replace(pos, from.size(), "  ankle_angle_max_deg: 10.0");
+    std::ofstream(dir + "/safety.yaml") << text;
+  }
+  r = sh("--rig --config-dir " + dir + " --duration 8 --arm-at 3 --json --quiet");
+  std::filesystem::remove_all(dir);
+  ASSERT_EQ(r.status, 0) << r.out;
+  j = nlohmann::json::parse(r.out);
+  ASSERT_TRUE(j["trips"].contains("first")) << r.out;
+  EXPECT_EQ(j["trips"]["first"]["reason"], "ANKLE_ANGLE");
+  EXPECT_NEAR(j["trips"]["first"]["limit"].get<double>(), 10.0 * M_PI / 180.0, 1e-9);
+  EXPECT_GT(j["trips"]["ticks"].get<int>(), 0);
+
+  r = sh("--rig --config-dir " + cfg + " --duration 1 --arm-at -1 --quiet");
+  EXPECT_NE(r.status, 0) << "a negative arming time is refused";
 }

@@ -618,6 +618,16 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"sim-sea", "sim-cable", "replay"}));
   app.add_option("--ticks", rig.ticks, "--rig: run length in bridge ticks (default: from --duration, 10 s)");
   app.add_option("--mcap", rig.mcap_path, "--rig: write the trial as MCAP (the format talus-record writes)");
+  app.add_option("--safety-config", rig.safety_config,
+                 "--rig: safety.yaml whose limits are checked every tick (default: <config-dir>/safety.yaml)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--arm-at", rig.arm_at_s,
+                 "--rig: arm at these simulated times [s], comma-separated (default: armed from the start)")
+      ->delimiter(',')
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--disarm-at", rig.disarm_at_s, "--rig: disarm at these simulated times [s], comma-separated")
+      ->delimiter(',')
+      ->check(CLI::NonNegativeNumber);
   std::vector<double> adaptive_poles, pid_outer, pid_inner;
   double ke2 = -1, ke3 = -1, gamma = -1, rho2 = -1, rho3 = -1, lyap_q = -1, x_zeta = -1, x_wn = -1;
   double pid_zeta = -1, pid_wn = -1, theta_prior_period_s = -1;

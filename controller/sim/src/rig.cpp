@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -16,11 +17,14 @@
 #include "controller_config.hpp"
 #include "device_controller.hpp"
 #include "device_law.hpp"
+#include "safety_config.hpp"
 #include "session.hpp"
 #include "talus/limits.hpp"
 #include "talus/mcap/contracts.hpp"
 #include "talus/mcap/sink.hpp"
 #include "talus/mcap/writer.hpp"
+#include "talus/safety/device_watch.hpp"
+#include "talus/safety/names.hpp"
 #include "talus/topics.hpp"
 #include "talus/wire.hpp"
 
@@ -107,6 +111,32 @@ class RigRecording {
   std::unique_ptr<mcap::McapWriter> writer_;
 };
 
+// The supervisor's verdict over simulated time, from --arm-at / --disarm-at.
+class ArmingSchedule {
+ public:
+  ArmingSchedule(const std::vector<double>& arm_s, const std::vector<double>& disarm_s) {
+    for (const double t : arm_s) add(t, true, "--arm-at");
+    for (const double t : disarm_s) add(t, false, "--disarm-at");
+    std::sort(events_.begin(), events_.end());
+    if (arm_s.empty()) events_.insert(events_.begin(), {0, true});  // armed from the start
+  }
+  bool armed(int64_t now_ns) const {
+    bool a = false;
+    for (const auto& [t, arm] : events_) {
+      if (t > now_ns) break;
+      a = arm;
+    }
+    return a;
+  }
+
+ private:
+  void add(double t_s, bool arm, const char* flag) {
+    if (!std::isfinite(t_s) || t_s < 0.0) throw std::runtime_error(std::string(flag) + ": needs times >= 0 s");
+    events_.emplace_back(static_cast<int64_t>(std::llround(t_s * 1e9)), arm);
+  }
+  std::vector<std::pair<int64_t, bool>> events_;
+};
+
 std::string file_or(const std::string& explicit_file, const std::string& dir, const char* name) {
   return explicit_file.empty() ? (fs::path(dir) / name).string() : explicit_file;
 }
@@ -131,14 +161,20 @@ int run_rig(const RigOptions& o) {
 
   // The same cross-file current-limit check as the processes (issue 13.5): a rig that could not
   // start over DDS does not run offline either.
-  limits::enforce_current_limits({bridge_file, controller_file, (fs::path(dir) / "safety.yaml").string()}, sys,
-                                 {bc.device.kind});
+  const std::string safety_file = file_or(o.safety_config, dir, "safety.yaml");
+  limits::enforce_current_limits({bridge_file, controller_file, safety_file}, sys, {bc.device.kind});
+  const supervisor::SafetyConfig sc = supervisor::load_safety_config(safety_file, sys);
+  const ArmingSchedule schedule(o.arm_at_s, o.disarm_at_s);
   auto backend = bridge::make_backend(bc);
-  // No supervisor offline: the gate stands in for an ARMED one and keeps every other check.
+  // No supervisor process offline: the gate is given its verdict, DISARMED before arm_at_s and
+  // ARMED from it, one sole supervisor and one controller matched; every other check it keeps.
   bridge::GateParams gp = bc.gate;
-  gp.assume_armed_for_tests = true;
+  gp.assume_armed_for_tests = false;
   bridge::OutputGate gate(bc.device.id, gp);
-  controller::DeviceController law(cc, cc.law);  // enabled from the first tick: armed as talus-controller is
+  gate.on_writers(1, 1);
+  controller::DeviceController law(cc, cc.law);  // enabled once armed, as talus-controller follows the verdict
+  // What talus-supervisor would have tripped on, watching the run (its Monitor, safety.yaml).
+  safety::DeviceWatch watch(sc.params, bc.device.id);
 
   const uint64_t n_ticks =
       o.ticks > 0 ? o.ticks
@@ -174,7 +210,8 @@ int run_rig(const RigOptions& o) {
   // heel [mm]; or ankle [deg] in perturbation, tension [N] in tensioning, sub-laws, slack.
   launch::TrackingStats tracking(static_cast<double>(period) * 1e-9);
   double max_current = 0.0;
-  uint64_t done = 0, open_ticks = 0;
+  uint64_t done = 0, open_ticks = 0, armings = 0;
+  bool was_armed = false;
   const uint64_t progress_every = std::max<uint64_t>(1, n_ticks / 10);
 
   for (uint64_t k = 1; k <= n_ticks; ++k) {
@@ -184,11 +221,16 @@ int run_rig(const RigOptions& o) {
       break;
     }
     const int64_t now = static_cast<int64_t>(k) * period;  // the gate's clock: simulated
+    const bool armed = schedule.armed(now);
+    armings += armed && !was_armed;
+    was_armed = armed;
+    gate.on_status(
+        {true, armed ? msg::SAFETY_STATE_ARMED : msg::SAFETY_STATE_DISARMED, now, talus::SampleSource::Sole});
     bridge::stamp_sample(s, bc.device.id, k, last, gate, *backend, 0);
     s.publish_time_ns(s.hw_time_ns());
 
-    // Controller: the law answers the sample (talus-controller on_sample()), always enabled.
-    const controller::Answer a = law.answer(s, true, st);
+    // Controller: the law answers the sample (talus-controller on_sample()), enabled while armed.
+    const controller::Answer a = law.answer(s, armed, st);
     controller::fill_answer(cc.device.id, s, k, law.law(), a, law.fault_reason(), s.hw_time_ns(), c, st);
 
     // Bridge: the answer through the OutputGate to the actuator.
@@ -206,7 +248,8 @@ int run_rig(const RigOptions& o) {
                    s.truth().transmission_position_m(), s.heel_position_m(), st.reference(), st.error(),
                    c.motor_current_a(), last.current_a, static_cast<int>(last.gate));
     }
-    tracking.on_state(st, true);
+    watch.tick(s, c, now, armed);
+    tracking.on_state(st, armed);
     max_current = std::max(max_current, std::abs(last.current_a));
     open_ticks += last.gate == msg::GATE_OPEN;
     done = k;
@@ -242,6 +285,22 @@ int run_rig(const RigOptions& o) {
       if (dot == std::string::npos) j[f.key] = v;
       else j[f.key.substr(0, dot)][f.key.substr(dot + 1)] = v;
     }
+    j["armings"] = armings;
+    j["spring_guard_ticks"] = law.spring_guard_ticks();
+    nlohmann::json trips{{"ticks", watch.ticks_tripped()}};
+    if (watch.tripped()) {
+      trips["first"] = {{"reason", safety::reason_name(watch.first().reason)},
+                        {"t_s", static_cast<double>(watch.first().time_ns) * 1e-9},
+                        {"armed", watch.first_armed()},
+                        {"value", watch.first().value},
+                        {"limit", watch.first().limit},
+                        {"detail", watch.first().detail.data()}};
+    }
+    j["trips"] = trips;
+    if (watch.max_ankle_armed_rad() >= watch.min_ankle_armed_rad()) {
+      j["ankle_deg_while_armed"] = {{"min", watch.min_ankle_armed_rad() * 180.0 / M_PI},
+                                    {"max", watch.max_ankle_armed_rad() * 180.0 / M_PI}};
+    }
     if (fault) j["fault"] = fault_reason;
     if (!end_reason.empty()) j["ended"] = end_reason;
     if (!o.mcap_path.empty()) j["mcap"] = o.mcap_path;
@@ -262,6 +321,24 @@ int run_rig(const RigOptions& o) {
     if (!strides.empty()) std::printf("  per stride: %s\n", strides.c_str());
     std::printf("  %u strides; max applied current %.2f A; gate open %llu of %llu ticks\n", tracking.strides(),
                 max_current, static_cast<unsigned long long>(open_ticks), static_cast<unsigned long long>(done));
+    if (!o.arm_at_s.empty() || !o.disarm_at_s.empty())
+      std::printf("  armed %llu times\n", static_cast<unsigned long long>(armings));
+    if (law.spring_guard_ticks() > 0)
+      std::printf("  the spring guard (controller.yaml output.spring_guard_m) held the current on %llu ticks\n",
+                  static_cast<unsigned long long>(law.spring_guard_ticks()));
+    if (watch.max_ankle_armed_rad() >= watch.min_ankle_armed_rad()) {
+      std::printf("  ankle while armed %.2f ... %.2f deg\n", watch.min_ankle_armed_rad() * 180.0 / M_PI,
+                  watch.max_ankle_armed_rad() * 180.0 / M_PI);
+    }
+    if (watch.tripped()) {
+      std::printf(
+          "  the supervisor (safety.yaml) would have tripped at t = %.3f s%s: %s: %s (limits exceeded on %llu ticks)\n",
+          static_cast<double>(watch.first().time_ns) * 1e-9, watch.first_armed() ? "" : " (disarmed)",
+          safety::reason_name(watch.first().reason), watch.first().detail.data(),
+          static_cast<unsigned long long>(watch.ticks_tripped()));
+    } else {
+      std::printf("  within the supervisor's limits (safety.yaml) on every tick\n");
+    }
     if (!o.mcap_path.empty()) std::printf("  recording: %s\n", o.mcap_path.c_str());
   }
   return ok ? 0 : 2;

@@ -42,10 +42,11 @@ controller::ControllerConfig thesis_controller(int q) {
   c.reference.source = controller::ReferenceSource::SimTruth;
   c.reference.step = laws::StepReferenceParams{0.0, 0.01, 0.2};
   c.adaptive = adaptive::thesis_params(q);
-  // The law's current as it asks for it: no slew limit, no arming ramp (the thesis simulation
-  // has neither; talus-controller's come from controller.yaml's `output:`).
+  // The law's current as it asks for it: no slew limit, no arming ramp, no spring guard (the thesis
+  // simulation has none; talus-controller's come from controller.yaml's `output:`).
   c.output.slew_a_per_s = std::numeric_limits<double>::infinity();
   c.output.arming_ramp_s = 0.0;
+  c.output.spring_guard_m = 0.0;
   return c;
 }
 

@@ -39,6 +39,20 @@ struct CurrentLimits {
 // Every contradiction, one message each naming both places; empty when consistent. Pure.
 std::vector<std::string> check_current_limits(const CurrentLimits& l);
 
+// The series spring's deflection [m]. The controller's spring guard must be below what the
+// supervisor knows its potentiometer reads: past that the deflection is unknown (the supervisor
+// trips), so a guard at or beyond it guards nothing.
+struct Length {
+  double value_m = 0.0;
+  std::string where;
+  bool known() const { return !where.empty(); }
+};
+struct SpringLimits {
+  Length guard;         // controller.yaml output.spring_guard_m (0 = off)
+  Length sensor_range;  // safety.yaml series_elastic.spring_sensor_range_m
+};
+std::vector<std::string> check_spring_limits(const SpringLimits& l);
+
 // The process files of a rig (absolute or relative to the working directory).
 struct LimitFiles {
   std::string bridge;      // bridge.yaml (its sim_sea / sim_cable plant_file: the drive rating)
@@ -51,8 +65,11 @@ LimitFiles default_limit_files(const std::string& config_dir);
 // (its own process reports the missing key); a malformed value is a ConfigError.
 CurrentLimits read_current_limits(const LimitFiles& files, msg::DeviceKind kind);
 
+SpringLimits read_spring_limits(const LimitFiles& files);
+
 // For every device kind of the rig (and `also`, a process's own device kind when a flag changed
-// it): throws config::ConfigError listing every contradiction. What the three processes call.
+// it): throws config::ConfigError listing every contradiction of the current limits and, for the
+// series-elastic device, of the spring's. What the three processes call.
 void enforce_current_limits(const LimitFiles& files, const SystemConfig& sys,
                             const std::vector<msg::DeviceKind>& also = {});
 

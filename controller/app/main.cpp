@@ -162,6 +162,11 @@ class Controller {
     if (enabled && !was_enabled_) {
       spdlog::info("motion enabled: {} law starts from the measured state, current ramps in over {:.0f} ms",
                    law_name(law_.law()), cfg_.output.arming_ramp_s * 1e3);
+      guard_ticks_at_arming_ = law_.spring_guard_ticks();
+    }
+    if (!enabled && was_enabled_ && law_.spring_guard_ticks() > guard_ticks_at_arming_) {
+      spdlog::info("motion withdrawn: the spring guard held the current on {} samples of this arming",
+                   law_.spring_guard_ticks() - guard_ticks_at_arming_);
     }
     was_enabled_ = enabled;
 
@@ -182,9 +187,11 @@ class Controller {
 
   void maybe_heartbeat() {
     if (!heartbeat_.due()) return;  // the status text is built only when one is sent
-    const std::string text = law_.faulted() ? "law fault: " + law_.fault_reason()
-                                            : std::string("law ") + law_name(law_.law()) + ", compute p99 " +
-                                                  std::to_string(compute_.percentile(99) / 1000) + " us";
+    std::string text = law_.faulted() ? "law fault: " + law_.fault_reason()
+                                      : std::string("law ") + law_name(law_.law()) + ", compute p99 " +
+                                            std::to_string(compute_.percentile(99) / 1000) + " us";
+    if (law_.spring_guard_ticks() > 0)
+      text += ", spring guard " + std::to_string(law_.spring_guard_ticks()) + " samples";
     heartbeat_.tick(!law_.faulted(), text, commands_sent_, nullptr, &latency_);
   }
 
@@ -209,6 +216,7 @@ class Controller {
   msg::ActuatorCommand command_msg_;
   bool armed_now_ = false, was_enabled_ = false;
   uint64_t commands_sent_ = 0;
+  uint64_t guard_ticks_at_arming_ = 0;  // DeviceController::spring_guard_ticks() when motion was last enabled
   LatencyHistogram latency_, compute_;
   int64_t stats_from_ns_ = 0;
   uint64_t answer_allocations_ = 0, stats_start_answers_ = 0, stats_start_allocs_ = 0;

@@ -42,6 +42,8 @@ reference:
   plan_period_tolerance: 0.1      # the plan applies while the stride period is within 10 % of the plan's
   plan_settled_phase: 0.005       # and the learned phase at detection moved less than this at its last update
   plan_fade_s: 0.5                # faded in and out (C4 blend) over this
+  plan_pid_heel_force: false      # true: the PID feeds the plan's heel force forward too, as the adaptive law's prior (not the
+                                  # thesis's PID, which has no model of the load; it then tracks as well as the adaptive law, doc)
   shaping:                        # the reference reshaped to what the actuator can follow (docs/controllers-adaptive.md, "Reference shaping")
     enabled: false                # true: both laws track the shaped reference (ControllerState still reports the error against the
                                   # original). Off: it meets <= 5 % saturation (PID) but the heel then tracks the original reference

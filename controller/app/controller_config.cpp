@@ -84,6 +84,7 @@ void for_each_field(ReferenceConfig& r, V&& v) {
   v("plan_period_tolerance", r.plan_period_tolerance, 0.01, 0.5);  // |T - T_plan| / T_plan for the plan to apply
   v("plan_fade_s", r.plan_fade_s, 0.01, 5.0);                      // the plan faded in and out over this
   v("plan_settled_phase", r.plan_settled_phase, 1e-4, 0.15);       // learned phase's last step for the plan to apply
+  v("plan_pid_heel_force", r.plan_pid_heel_force);                 // the PID feeds the plan's heel force forward
 }
 
 // reference.plan_file: the stride plan, relative to the file that names it.
@@ -211,6 +212,8 @@ void read_law_sections(const ConfigNode& root, ControllerConfig& c) {
       ref->fail(ref->has("plan_file") ? "plan_file" : "shaping",
                 "a stride plan and reference.shaping both reshape the reference: use one (plan_file: \"\" or "
                 "shaping.enabled: false)");
+    if (c.reference.plan_pid_heel_force && !c.reference.plan.enabled)
+      ref->fail("plan_pid_heel_force", "needs a stride plan (reference.plan_file) whose heel force it feeds forward");
     const auto& s = c.reference.gait.strike;
     if (s.off_threshold >= s.on_threshold) ref->fail("strike_off_load", "must be below strike_on_load (hysteresis)");
     const auto& g = c.reference.gait;

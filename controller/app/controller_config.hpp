@@ -52,6 +52,9 @@ struct ReferenceConfig {
   double plan_period_tolerance = 0.1;  // relative
   double plan_fade_s = 0.5;
   double plan_settled_phase = 0.005;  // with calibrate_phase: applies once the learned phase moved less than this
+  // The PID also feeds the plan's heel force forward (KnownHeelForce), as the adaptive law's prior.
+  // Not the thesis's PID, which has no model of the load: off by default.
+  bool plan_pid_heel_force = false;
   laws::StridePlan plan{};
   std::vector<double> plan_heel_force_mps2;  // [c0, a_1, b_1, ...] a_4 d along the plan
 };

@@ -21,7 +21,11 @@ class SeaDeviceLaw : public DeviceLaw {
  public:
   SeaDeviceLaw(const ControllerConfig& c, msg::ControlLaw law)
       : cfg_(c),
-        runner_(law == msg::LAW_PID ? make_pid_runner(pid_params(c)) : make_adaptive_runner(adaptive_params(c))) {
+        runner_(law == msg::LAW_PID
+                    ? make_pid_runner(pid_params(c), c.reference.plan_pid_heel_force && c.reference.plan.enabled
+                                                         ? c.reference.plan_heel_force_mps2
+                                                         : std::vector<double>{})
+                    : make_adaptive_runner(adaptive_params(c))) {
     laws::gait_reference_reset(cfg_.reference.gait, gait_);
     shaping_ = shaping_params(cfg_);
     if (shaping_.enabled && !shaping_.actuator.complete()) {

@@ -1,6 +1,10 @@
 #include "sea_law_runner.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <stdexcept>
+
+#include "talus/laws/stride_plan.hpp"
 
 namespace talus::controller {
 namespace {
@@ -35,17 +39,33 @@ class AdaptiveRunner : public SeaLawRunner {
 
 class PidRunner : public SeaLawRunner {
  public:
-  explicit PidRunner(const laws::TwoLoopPidParams& p) : pid_(p) {}
+  PidRunner(const laws::TwoLoopPidParams& p, const std::vector<double>& heel_force) : pid_(p) {
+    if (heel_force.empty()) return;
+    if (heel_force.size() % 2 == 0 || heel_force.size() > 2 * laws::kMaxPlanHarmonics + 1)
+      throw std::invalid_argument("PID heel force: an odd number of Fourier coefficients, at most 2*64+1");
+    force_.enabled = true;
+    force_.harmonics = static_cast<int>(heel_force.size() / 2);
+    std::copy(heel_force.begin(), heel_force.end(), force_.coefficients);
+  }
   msg::ControlLaw id() const override { return msg::LAW_PID; }
   void reset(double) override { pid_.reset(); }
   void observe(const laws::SeaMeasurement&) override {}
   LawStep step(const laws::SeaMeasurement& m, const laws::HeelReference& r, double dt_s,
-               const laws::ActuatorFeedback& fb, const adaptive::GaitPhase&) override {
+               const laws::ActuatorFeedback& fb, const adaptive::GaitPhase& phase) override {
     laws::SeaLawInput in;
     in.meas = m;
     in.ref = r;
     in.dt_s = dt_s;
     in.actuator = fb;
+    if (force_.enabled && phase.period_s > 0.0) {
+      // w f(phi) with w the prior's weight (it fades out on a stride of another cadence): d/dt and
+      // d2/dt2 by the product rule, f's own from the series (stride_plan_offset: d^k/dt^k = f^(k) / T^k).
+      const laws::HeelReference f = laws::stride_plan_offset(force_, phase.phase, phase.period_s);
+      const double w = phase.prior_weight, dw = phase.prior_weight_rate, d2w = phase.prior_weight_acc;
+      in.known.f_mps2 = w * f.z_m;
+      in.known.df_mps3 = dw * f.z_m + w * f.dz_mps;
+      in.known.d2f_mps4 = d2w * f.z_m + 2.0 * dw * f.dz_mps + w * f.d2z_mps2;
+    }
     const auto o = pid_.step(in);
     LawStep s;
     s.force_n = o.force_n;
@@ -60,6 +80,7 @@ class PidRunner : public SeaLawRunner {
 
  private:
   laws::TwoLoopPid pid_;
+  laws::StridePlan force_{};  // the plan's heel force as a series in the phase (disabled: none)
 };
 
 }  // namespace
@@ -67,8 +88,9 @@ class PidRunner : public SeaLawRunner {
 std::unique_ptr<SeaLawRunner> make_adaptive_runner(const adaptive::AdaptiveLawParams& p) {
   return std::make_unique<AdaptiveRunner>(p);
 }
-std::unique_ptr<SeaLawRunner> make_pid_runner(const laws::TwoLoopPidParams& p) {
-  return std::make_unique<PidRunner>(p);
+std::unique_ptr<SeaLawRunner> make_pid_runner(const laws::TwoLoopPidParams& p,
+                                              const std::vector<double>& heel_force_mps2) {
+  return std::make_unique<PidRunner>(p, heel_force_mps2);
 }
 
 }  // namespace talus::controller

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "talus/adaptive/backstepping_law.hpp"
 #include "talus/contracts.hpp"
@@ -41,6 +42,10 @@ class SeaLawRunner {
 };
 
 std::unique_ptr<SeaLawRunner> make_adaptive_runner(const adaptive::AdaptiveLawParams& p);
-std::unique_ptr<SeaLawRunner> make_pid_runner(const laws::TwoLoopPidParams& p);
+// `heel_force_mps2`: the stride plan's heel force [c0, a_1, b_1, ...] (a_4 d along the plan, in the
+// gait phase) to feed forward, weighted by the phase's prior_weight as the adaptive law's prior is;
+// empty: none, the thesis's PID.
+std::unique_ptr<SeaLawRunner> make_pid_runner(const laws::TwoLoopPidParams& p,
+                                              const std::vector<double>& heel_force_mps2 = {});
 
 }  // namespace talus::controller

@@ -55,6 +55,29 @@ TEST(TwoLoopPid, ZeroErrorGivesFeedForwardForce) {
   }
 }
 
+TEST(TwoLoopPid, AKnownHeelForceIsFedForwardExactly) {
+  // With a known heel force f (eq. 4.2: z_h'' = a3 (z_t - z_h) - g + f) the spring carries m2 (g + z'' - f):
+  // on that trajectory the errors are zero and F = (m1 + m2)(g + z'') - m2 f + m1 m2 / k (z'''' - f'').
+  TwoLoopPidParams p;
+  p.form = PidForm::kConsistent;
+  TwoLoopPid pid(p);
+  const SeaModel& m = p.model;
+  for (double phase : {0.0, 0.2, 0.45, 0.63, 0.9}) {
+    SeaLawInput in;
+    in.ref = talus::gait::heel_reference(phase, 0.8);
+    in.known = {-400.0 * std::sin(2 * M_PI * phase), -3000.0 * std::cos(2 * M_PI * phase), 2.0e4 * std::sin(phase)};
+    in.meas = on_reference(m, in.ref);
+    in.meas.x1_m -= m.m2_kg * in.known.f_mps2 / m.k_npm;
+    in.meas.v1_mps -= m.m2_kg * in.known.df_mps3 / m.k_npm;
+    in.dt_s = 1e-5;
+    const auto out = pid.step(in);
+    const double expected =
+        feedforward_force(m, in.ref) - m.m2_kg * in.known.f_mps2 - m.m1_kg * m.m2_kg / m.k_npm * in.known.d2f_mps4;
+    EXPECT_NEAR(out.force_n, expected, 1e-6) << phase;
+    EXPECT_DOUBLE_EQ(out.heel_error_m, 0.0);
+  }
+}
+
 TEST(TwoLoopPid, StaticHoldNeedsTheWeight) {
   // Resting on the reference with no motion: F = (m1 + m2) g = 9.81 N.
   TwoLoopPidParams p;

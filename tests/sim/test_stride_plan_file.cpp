@@ -122,3 +122,13 @@ TEST(StridePlanFile, ControllerYamlNamingAMissingPlanSaysWhichKey) {
   EXPECT_NE(e.find("reference.plan_file"), std::string::npos) << e;
   EXPECT_NE(e.find("does not exist"), std::string::npos) << e;
 }
+
+TEST(StridePlanFile, ThePidFeedingAPlansHeelForceNeedsAPlan) {
+  Table73Options o;
+  const std::string path =
+      write("controller-pid-force-no-plan.yaml", "reference:\n  plan_file: \"\"\n  plan_pid_heel_force: true\n");
+  const std::string e = error_of([&] { apply_controller_file(path, o.base); });
+  EXPECT_NE(e.find(path + ":3:"), std::string::npos) << e;
+  EXPECT_NE(e.find("reference.plan_pid_heel_force"), std::string::npos) << e;
+  EXPECT_NE(e.find("needs a stride plan"), std::string::npos) << e;
+}

@@ -96,6 +96,8 @@ TEST(Table73, CliJsonHasThePromisedShape) {
     EXPECT_EQ(s["stride_plan_headroom"]["limit_fill"], kHeadroomFill);
     EXPECT_EQ(s["stride_plan_headroom"]["phase_model_harmonics"], 16);
     EXPECT_TRUE(s["stride_plan_headroom"]["adaptive"]["saturated_by_tenth"].is_array());
+    EXPECT_TRUE(s["stride_plan"]["pid_heel_force"]["rms_m"].is_number());
+    EXPECT_TRUE(s["stride_plan_headroom"]["pid_heel_force"]["saturated_by_tenth"].is_array());
     EXPECT_LT(s["floor"]["rms_m"].get<double>(), s["pid"]["rms_m"].get<double>());
   }
   EXPECT_EQ(j["subjects"][1]["thesis"]["adaptive_rms_m"], 0.89e-3);
@@ -396,6 +398,39 @@ TEST(Table73, AHeadroomPlanKeepsTheAdaptiveLawUnderFivePercentSaturated) {
     EXPECT_LT(r[0].rms_m, 0.7 * r[1].rms_m) << "subject " << subject.number;
     EXPECT_GT(r[1].saturated_by_tenth[0], 0.05) << "the PID's heel-strike saturation is not the plan's";
   }
+}
+
+TEST(Table73, GivenThePlansHeelForceThePidTracksAsTheAdaptiveLawDoes) {
+  // Subject 2 with the headroom plan, once settled (10 strides after 10): the PID also feeding the
+  // plan's heel force forward (reference.plan_pid_heel_force, KnownHeelForce) is no longer saturated at
+  // the heel strike and tracks within 10 % of the adaptive law (docs/controllers.md, "The PID with the
+  // plan's heel force"). Measured over 20 strides: PID + heel force 1.55 mm at 2.5 % saturated, adaptive
+  // 1.58 mm at 3.7 %, the thesis's PID 2.43 mm at 15.1 %. So the adaptive law's lead over the PID on this
+  // plant is its model of the load.
+  Table73Options o = short_options();
+  o.warmup_strides = 10;
+  o.strides = 10;
+  const auto plan =
+      talus::controller::load_stride_plan(std::string(TALUS_SOURCE_DIR) + "/config/plans/subject-2-headroom.yaml");
+  RunResult r[3];
+  for (int k = 0; k < 3; ++k) {
+    RunConfig c = table73_config(o, 58.0, 0.67, k == 0 ? talus::msg::LAW_ADAPTIVE_BACKSTEPPING : talus::msg::LAW_PID);
+    c.controller.reference.plan = plan.heel;
+    c.controller.reference.plan_heel_force_mps2 = plan.heel_force_mps2;
+    c.controller.adaptive.phase_model.harmonics = o.headroom_harmonics;
+    c.controller.reference.plan_pid_heel_force = k == 2;
+    r[k] = run(c);
+    ASSERT_TRUE(r[k].ok) << r[k].failure;
+    std::printf("%s: %.2f mm, %.1f %% saturated (%.1f at the heel strike)\n",
+                k == 0 ? "adaptive" : (k == 1 ? "PID" : "PID + heel force"), r[k].rms_m * 1e3,
+                100 * r[k].saturated_fraction_after_warmup, 100 * r[k].saturated_by_tenth[0]);
+  }
+  EXPECT_LE(r[2].saturated_fraction_after_warmup, 0.05);
+  EXPECT_LT(r[2].saturated_by_tenth[0], 0.01) << "the heel strike's load is known in advance";
+  EXPECT_LT(r[2].rms_m, 2.0 * 0.89e-3);
+  EXPECT_NEAR(r[2].rms_m / r[0].rms_m, 1.0, 0.1);
+  EXPECT_GT(r[1].saturated_fraction_after_warmup, 0.10) << "without it the PID saturates (the thesis's PID)";
+  EXPECT_LT(r[0].rms_m, 0.7 * r[1].rms_m);
 }
 
 TEST(Table73, StridePlanForAnotherCadenceIsNotApplied) {

@@ -54,8 +54,12 @@ SeaLawOutput two_loop_pid_step(const TwoLoopPidParams& p, const TwoLoopPidGains&
   const double j1 = ki1_int * s.int_e1_ms;
   const double i1 = p1 + j1;  // K_I * eI1 of the printed code
 
-  // Virtual control (a3 z_t)_desired, eq. 4.16 with PID terms (line 200).
-  const double v1 = a3 * r.z_m + grav + r.d2z_mps2 + g.k1 * e + g.k2 * de - i1;
+  // Virtual control (a3 z_t)_desired, eq. 4.16 with PID terms (line 200). A known heel force f
+  // (eq. 4.2: z_h'' = a3 (z_t - z_h) - g + f) is what the spring need not carry: -f here and its
+  // derivatives below, so that zero error gives F = (m1 + m2)(g + r2) - m2 f + m1 m2 / k (r4 - f2),
+  // r2, r4, f2 the second and fourth derivatives of r and the second of f.
+  const auto& kf = in.known;
+  const double v1 = a3 * r.z_m + grav + r.d2z_mps2 - kf.f_mps2 + g.k1 * e + g.k2 * de - i1;
   const double e2 = a3 * m.x1_m - v1;
 
   // xdot = (A+BK)x - B*i1   (nominal, d = 0, e2 = 0)
@@ -75,7 +79,7 @@ SeaLawOutput two_loop_pid_step(const TwoLoopPidParams& p, const TwoLoopPidGains&
     di1 = kp_channel * de + ki1_int * e;
     d2i1 = kp_channel * xd2 + ki1_int * de;
   }
-  const double de2 = a3 * m.v1_mps - a3 * r.dz_mps - r.d3z_mps3 - (g.k1 * xd1 + g.k2 * xd2) + di1;
+  const double de2 = a3 * m.v1_mps - a3 * r.dz_mps - r.d3z_mps3 - (g.k1 * xd1 + g.k2 * xd2) + di1 + kf.df_mps3;
 
   // xddot = (A+BK) xdot - B d(i1)/dt  (line 204, parenthesis restored)
   const double xdd1 = xd2;
@@ -85,8 +89,8 @@ SeaLawOutput two_loop_pid_step(const TwoLoopPidParams& p, const TwoLoopPidGains&
   const double p2 = appendix_c_integral ? p.k_i_inner * (e2 + de2 * dt) : 0.0;
   const double j2 = ki2_int * s.int_e2;
 
-  const double inner = a3 * (g.a2 * (m.x1_m - m.x2_m) + grav + r.d2z_mps2) + r.d4z_mps4 + g.s_k * kxdd - d2i1 +
-                       g.kp2_1 * e2 + g.kp2_2 * de2 - p2 - j2;
+  const double inner = a3 * (g.a2 * (m.x1_m - m.x2_m) + grav + r.d2z_mps2) + r.d4z_mps4 - kf.d2f_mps4 + g.s_k * kxdd -
+                       d2i1 + g.kp2_1 * e2 + g.kp2_2 * de2 - p2 - j2;
   SeaLawOutput out;
   out.force_n = g.c_force * inner;
   out.heel_error_m = e;

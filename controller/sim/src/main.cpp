@@ -227,7 +227,8 @@ json planned_json(const PlannedLaws& p) {
               {"rms_vs_reference_m", p.rms_vs_reference_m},
               {"phase_model_harmonics", p.phase_harmonics},
               {"adaptive", law_rms_json(p.adaptive)},
-              {"pid", law_rms_json(p.pid)}};
+              {"pid", law_rms_json(p.pid)},
+              {"pid_heel_force", law_rms_json(p.pid_heel_force)}};
 }
 
 json shaping_json(const talus::controller::ControllerConfig& c) {
@@ -332,7 +333,8 @@ int print_table73(const Table73Options& o, bool as_json, const std::string& floo
                 "both laws again with the row's own stride plan (controller.yaml reference.plan_file; talus-sim "
                 "--write-plan): the floor at the reference's own timing on limit_fill of the limits, its heel as the "
                 "reference's offset and its heel force as the adaptive phase model's prior; rms_vs_reference_m: the "
-                "plan's own heel against the reference"},
+                "plan's own heel against the reference; pid_heel_force: the PID also feeding the plan's heel force "
+                "forward (reference.plan_pid_heel_force; not the thesis's PID, which has no model of the load)"},
                {"stride_plan_headroom",
                 "the same with a plan on limit_fill of the limits that leaves the laws headroom, its offset and the "
                 "adaptive phase model on phase_model_harmonics Fourier terms"},
@@ -386,11 +388,12 @@ int print_table73(const Table73Options& o, bool as_json, const std::string& floo
         std::printf("%-13s | no stride plan: %s\n", label, p.error.c_str());
         return;
       }
-      std::printf("%-13s | %s | %s | %6.2f | %7.2f\n", label, cell(p.adaptive).c_str(), cell(p.pid).c_str(),
-                  p.rms_vs_reference_m * 1e3, ratio(p.pid.rms_m, p.adaptive.rms_m));
+      std::printf("%-13s | %s | %s | %6.2f | %7.2f | %s | %7.2f\n", label, cell(p.adaptive).c_str(),
+                  cell(p.pid).c_str(), p.rms_vs_reference_m * 1e3, ratio(p.pid.rms_m, p.adaptive.rms_m),
+                  cell(p.pid_heel_force).c_str(), ratio(p.pid_heel_force.rms_m, p.adaptive.rms_m));
     };
-    std::printf("%-13s | %-32s | %-32s | %6s | %7s\n", "", " adaptive: RMS planned max  sat",
-                " PID: RMS planned  max  sat", "plan", "PID/ad.");
+    std::printf("%-13s | %-32s | %-32s | %6s | %7s | %-32s | %7s\n", "", " adaptive: RMS planned max  sat",
+                " PID: RMS planned  max  sat", "plan", "PID/ad.", " PID + heel force: RMS ... sat", "ratio");
     char label[32];
     for (const auto& r : t.subjects) {
       std::snprintf(label, sizeof label, "%7d %5.0f", r.subject.number, r.subject.weight_kg);
@@ -448,10 +451,12 @@ int print_table73(const Table73Options& o, bool as_json, const std::string& floo
     if (r.planned.error.empty() && r.planned.computed) {
       tenths_row(label, "adaptive+plan", r.planned.adaptive);
       tenths_row(label, "PID+plan", r.planned.pid);
+      tenths_row(label, "PID+plan+F", r.planned.pid_heel_force);
     }
     if (r.headroom.error.empty() && r.headroom.computed) {
       tenths_row(label, "adaptive+hdrm", r.headroom.adaptive);
       tenths_row(label, "PID+hdrm", r.headroom.pid);
+      tenths_row(label, "PID+hdrm+F", r.headroom.pid_heel_force);
     }
   }
   if (o.floor) {

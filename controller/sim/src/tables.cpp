@@ -180,6 +180,7 @@ Table73Result run_table73(const Table73Options& o) {
     PlanFollowerResult* follower;
     const controller::StridePlanFile* plan;  // the law runs with this stride plan (nullptr: none)
     int phase_harmonics;                     // the adaptive phase model's terms (0: controller.yaml's)
+    bool pid_heel_force = false;             // the PID feeds the plan's heel force forward
   };
   Table73Result t;
   for (int s : o.subjects) {
@@ -233,6 +234,8 @@ Table73Result run_table73(const Table73Options& o) {
       jobs.push_back(
           {kg, hz, msg::LAW_ADAPTIVE_BACKSTEPPING, &p.row->adaptive, nullptr, nullptr, &p.plan, p.phase_harmonics});
       jobs.push_back({kg, hz, msg::LAW_PID, &p.row->pid, nullptr, nullptr, &p.plan, p.phase_harmonics});
+      jobs.push_back(
+          {kg, hz, msg::LAW_PID, &p.row->pid_heel_force, nullptr, nullptr, &p.plan, p.phase_harmonics, true});
     }
   };
   for (auto& r : t.subjects) add(r.subject.weight_kg, o.stride_hz, r);
@@ -257,12 +260,14 @@ Table73Result run_table73(const Table73Options& o) {
       c.controller.reference.plan = j.plan ? j.plan->heel : laws::StridePlan{};
       c.controller.reference.plan_heel_force_mps2 = j.plan ? j.plan->heel_force_mps2 : std::vector<double>{};
       if (j.phase_harmonics > 0) c.controller.adaptive.phase_model.harmonics = j.phase_harmonics;
+      c.controller.reference.plan_pid_heel_force = j.pid_heel_force;
       *j.out = law_rms(run(c), o.warmup_strides);
     }
     const int d = ++done;
     if (o.progress) {
       std::fprintf(stderr, "table 7.3: %d/%zu runs (%.0f kg, %.2f Hz, %s%s)\n", d, jobs.size(), j.weight_kg, j.hz,
                    j.floor                 ? "tracking floor"
+                   : j.pid_heel_force      ? "pid + heel force"
                    : j.law == msg::LAW_PID ? "pid"
                                            : "adaptive",
                    j.plan ? (j.phase_harmonics > 0 ? ", headroom plan" : ", stride plan") : "");

@@ -39,11 +39,18 @@ struct ActuatorFeedback {
   double applied_force_n = 0.0;  // force equivalent of the clipped command
 };
 
+// A force on the heel known in advance, as eq. 4.2 has it: a_4 d [m/s^2] (d / m_2) and its first
+// two time derivatives. The PID feeds it forward when given one (the thesis's PID has none).
+struct KnownHeelForce {
+  double f_mps2 = 0.0, df_mps3 = 0.0, d2f_mps4 = 0.0;
+};
+
 struct SeaLawInput {
   SeaMeasurement meas;
   HeelReference ref;
   double dt_s = 1e-5;         // control period (thesis Appendix C: 1e-5 s)
   ActuatorFeedback actuator;  // about the previous tick
+  KnownHeelForce known{};     // 0: nothing known (the thesis)
 };
 
 struct SeaLawOutput {

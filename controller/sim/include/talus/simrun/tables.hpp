@@ -151,6 +151,9 @@ struct PlannedLaws {
   double limit_fill = 0.0, rms_vs_reference_m = 0.0;
   int phase_harmonics = 0;  // the adaptive phase model's Fourier terms in these runs
   LawRms adaptive, pid;
+  // The PID again, also feeding the plan's heel force forward (reference.plan_pid_heel_force): what the
+  // thesis's PID does with the adaptive law's model of the load.
+  LawRms pid_heel_force;
 };
 struct Table73Row {
   Table73Subject subject;

@@ -360,6 +360,30 @@ TEST(Table73, StridePlanHalvesTheAdaptiveErrorAndKeepsItWithinTwiceTheThesis) {
   EXPECT_LT(r[0][1], 0.7 * r[1][1]) << "adaptive against PID, both with the plan";
 }
 
+namespace {
+// Once settled: 10 strides after 10 (the learned phase has settled, the plan's offset applies).
+Table73Options settled_options() {
+  Table73Options o = short_options();
+  o.warmup_strides = 10;
+  o.strides = 10;
+  return o;
+}
+talus::controller::StridePlanFile shipped_headroom_plan() {
+  return talus::controller::load_stride_plan(std::string(TALUS_SOURCE_DIR) + "/config/plans/subject-2-headroom.yaml");
+}
+// One law on a 0.67 Hz row with a headroom plan (the phase model on the table's headroom terms);
+// `pid_heel_force`: the PID also feeds the plan's heel force forward.
+RunResult run_with_headroom_plan(const Table73Options& o, double weight_kg, talus::msg::ControlLaw law,
+                                 const talus::controller::StridePlanFile& plan, bool pid_heel_force = false) {
+  RunConfig c = table73_config(o, weight_kg, 0.67, law);
+  c.controller.reference.plan = plan.heel;
+  c.controller.reference.plan_heel_force_mps2 = plan.heel_force_mps2;
+  c.controller.adaptive.phase_model.harmonics = o.headroom_harmonics;
+  c.controller.reference.plan_pid_heel_force = pid_heel_force;
+  return run(c);
+}
+}  // namespace
+
 TEST(Table73, AHeadroomPlanKeepsTheAdaptiveLawUnderFivePercentSaturated) {
   // The three subjects with a headroom plan (78 % of the limits, 16 terms; subject 2's is the shipped
   // config/plans/subject-2-headroom.yaml) and the phase model on 16 terms, once settled (10 strides after
@@ -367,11 +391,8 @@ TEST(Table73, AHeadroomPlanKeepsTheAdaptiveLawUnderFivePercentSaturated) {
   // strides: adaptive 1.47 / 1.58 / 1.60 mm at 4.8 / 3.7 / 3.7 % saturated, under 1 % at the heel strike;
   // the PID with the same plans 2.58 / 2.43 / 2.40 mm at 15-16 %, most of it at the heel strike, where it
   // learns of the ground load only from the error.
-  Table73Options o = short_options();
-  o.warmup_strides = 10;
-  o.strides = 10;
-  const auto shipped =
-      talus::controller::load_stride_plan(std::string(TALUS_SOURCE_DIR) + "/config/plans/subject-2-headroom.yaml");
+  const Table73Options o = settled_options();
+  const auto shipped = shipped_headroom_plan();
   ASSERT_EQ(shipped.limit_fill, o.headroom_fill) << "the table's headroom plan is the shipped one";
   ASSERT_EQ(shipped.heel.harmonics, o.headroom_harmonics);
   for (const auto& subject : kTable73) {
@@ -381,11 +402,7 @@ TEST(Table73, AHeadroomPlanKeepsTheAdaptiveLawUnderFivePercentSaturated) {
     RunResult r[2];
     int k = 0;
     for (auto law : {talus::msg::LAW_ADAPTIVE_BACKSTEPPING, talus::msg::LAW_PID}) {
-      RunConfig c = table73_config(o, subject.weight_kg, 0.67, law);
-      c.controller.reference.plan = plan.heel;
-      c.controller.reference.plan_heel_force_mps2 = plan.heel_force_mps2;
-      c.controller.adaptive.phase_model.harmonics = o.headroom_harmonics;
-      r[k] = run(c);
+      r[k] = run_with_headroom_plan(o, subject.weight_kg, law, plan);
       ASSERT_TRUE(r[k].ok) << r[k].failure;
       std::printf("subject %d, %s with the headroom plan: %.2f mm, %.1f %% saturated (%.1f at the heel strike)\n",
                   subject.number, law == talus::msg::LAW_PID ? "PID" : "adaptive", r[k].rms_m * 1e3,
@@ -407,19 +424,12 @@ TEST(Table73, GivenThePlansHeelForceThePidTracksAsTheAdaptiveLawDoes) {
   // plan's heel force"). Measured over 20 strides: PID + heel force 1.55 mm at 2.5 % saturated, adaptive
   // 1.58 mm at 3.7 %, the thesis's PID 2.43 mm at 15.1 %. So the adaptive law's lead over the PID on this
   // plant is its model of the load.
-  Table73Options o = short_options();
-  o.warmup_strides = 10;
-  o.strides = 10;
-  const auto plan =
-      talus::controller::load_stride_plan(std::string(TALUS_SOURCE_DIR) + "/config/plans/subject-2-headroom.yaml");
+  const Table73Options o = settled_options();
+  const auto plan = shipped_headroom_plan();
   RunResult r[3];
   for (int k = 0; k < 3; ++k) {
-    RunConfig c = table73_config(o, 58.0, 0.67, k == 0 ? talus::msg::LAW_ADAPTIVE_BACKSTEPPING : talus::msg::LAW_PID);
-    c.controller.reference.plan = plan.heel;
-    c.controller.reference.plan_heel_force_mps2 = plan.heel_force_mps2;
-    c.controller.adaptive.phase_model.harmonics = o.headroom_harmonics;
-    c.controller.reference.plan_pid_heel_force = k == 2;
-    r[k] = run(c);
+    r[k] = run_with_headroom_plan(o, 58.0, k == 0 ? talus::msg::LAW_ADAPTIVE_BACKSTEPPING : talus::msg::LAW_PID, plan,
+                                  k == 2);
     ASSERT_TRUE(r[k].ok) << r[k].failure;
     std::printf("%s: %.2f mm, %.1f %% saturated (%.1f at the heel strike)\n",
                 k == 0 ? "adaptive" : (k == 1 ? "PID" : "PID + heel force"), r[k].rms_m * 1e3,

@@ -166,8 +166,9 @@ int run_rig(const RigOptions& o) {
   const supervisor::SafetyConfig sc = supervisor::load_safety_config(safety_file, sys);
   const ArmingSchedule schedule(o.arm_at_s, o.disarm_at_s);
   auto backend = bridge::make_backend(bc);
-  // No supervisor process offline: the gate is given its verdict, DISARMED before arm_at_s and
-  // ARMED from it, one sole supervisor and one controller matched; every other check it keeps.
+  // No supervisor process offline: the gate is given its verdict from the schedule (--arm-at /
+  // --disarm-at; armed from the start without them), one sole supervisor and one controller
+  // matched; every other check it keeps.
   bridge::GateParams gp = bc.gate;
   gp.assume_armed_for_tests = false;
   bridge::OutputGate gate(bc.device.id, gp);
